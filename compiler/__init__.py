@@ -1,0 +1,1 @@
+"""compiler: resolves, validates and lowers a story's AST into a ``CompiledStory``."""

@@ -1,0 +1,408 @@
+"""The compiled story: the one contract between the compiler and the runtime.
+
+A ``CompiledStory`` holds everything the planner and renderer need, already
+resolved: per character and per time span the paper's competitive and
+cooperative terms (NOTES.md, Equations 4-11), the ordered check points, the
+action requirements, opponents, props, crowds expanded into characters,
+camera directives, seed, length and frame rate.  It never refers back to the
+AST; the runtime reads nothing else.
+
+Units: seconds, metres, degrees, metres per second.  Floor points are
+``(x, y)`` in metres as the story writes them.  Angles are counter-clockwise
+from +x on the floor.
+
+The JSON form is versioned (``FORMAT``/``VERSION``), has sorted keys, and
+rounds every float to 6 decimals; every constructor input is rounded the same
+way by the compiler (``q``), so ``CompiledStory.from_json(s.to_json()) == s``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import types
+import typing
+from dataclasses import dataclass
+from typing import Any, Literal, Union
+
+FORMAT = "stagefight.compiled-story"
+VERSION = 1
+FLOAT_DECIMALS = 6
+
+Point = tuple[float, float]
+
+
+def q(x: float) -> float:
+    """A float as the compiled story stores it (rounded to 6 decimals, no -0.0)."""
+    v = round(float(x), FLOAT_DECIMALS)
+    return 0.0 if v == 0 else v
+
+
+def qp(p: tuple[float, float]) -> Point:
+    return (q(p[0]), q(p[1]))
+
+
+# --------------------------------------------------------------------------
+# Objective terms
+
+
+@dataclass(frozen=True)
+class CompetitiveTerms:
+    """F_comp = f_mov + f_score + f_comb (NOTES.md, Eq. 4-8) and the recent-action penalty."""
+
+    w_q: float
+    """Weight of the facing term (q - q_d)^2."""
+    q_d: float
+    """Preferred angle off the opponent, degrees (the paper always uses 0)."""
+    w_r: float
+    """Weight of the distance term (r - r_d)^2."""
+    r_d: float
+    """Preferred distance to the opponent, metres."""
+    w_b_short: float
+    """Weight of damage dealt with short-range attacks (hooks, uppercuts, body shots)."""
+    w_b_long: float
+    """Weight of damage dealt with long-range attacks (jabs, straights, kicks, thrusts)."""
+    w_d: float
+    """Weight of damage received."""
+    w_s: float
+    """Weight of the action combination table, w_s * S."""
+    w_catch: float
+    """Reward for catching the runaway (chasers)."""
+    w_caught: float
+    """Penalty for being caught (runaways)."""
+    w_repeat: float
+    """Penalty per recent use of the same action (keeps pairs out of dull equilibria)."""
+
+    def __repr__(self) -> str:
+        return (
+            f"Comp(w_q={self.w_q:g}, q_d={self.q_d:g}, w_r={self.w_r:g}, r_d={self.r_d:g}, "
+            f"w_b={self.w_b_short:g}/{self.w_b_long:g}, w_d={self.w_d:g}, w_s={self.w_s:g}, "
+            f"catch={self.w_catch:g}, caught={self.w_caught:g}, repeat={self.w_repeat:g})"
+        )
+
+
+@dataclass(frozen=True)
+class CooperativeTerms:
+    """F_coop = f_mov2 + f_req (NOTES.md, Eq. 9-11)."""
+
+    w_q: float
+    """Weight of the global heading term (g - g_d)^2; 0 when following paths."""
+    w_p: float
+    """Weight of the position term |p - p_d|^2 toward the current check point."""
+    w_a: float
+    """Weight of the action requirement term (+w_a for A+, -w_a for A-)."""
+
+    def __repr__(self) -> str:
+        return f"Coop(w_q={self.w_q:g}, w_p={self.w_p:g}, w_a={self.w_a:g})"
+
+
+@dataclass(frozen=True)
+class Phase:
+    """From ``start`` on (until the next phase), how a character fights and thinks."""
+
+    start: float
+    """Seconds from the start of the story."""
+    style: str
+    """The style's name, for reports (``brawler``)."""
+    competitive: CompetitiveTerms
+    cooperative: CooperativeTerms
+    intelligence: int
+    """Game-tree depth, 1..6."""
+
+
+# --------------------------------------------------------------------------
+# Directions for the cooperative function
+
+
+@dataclass(frozen=True)
+class CheckPoint:
+    """A point on the floor a character must pass, in order (NOTES.md, check points)."""
+
+    position: Point
+    time: float | None
+    """Not before this time: on arrival the character waits until it has passed."""
+    actions: tuple[tuple[str, ...], ...] = ()
+    """Required actions on arrival, each an all-of set of tags (A+ while there)."""
+
+
+@dataclass(frozen=True)
+class Requirement:
+    """An action requirement: A+ (``must``) or A- (``must_not``) with its window."""
+
+    kind: Literal["must", "must_not"]
+    tags: tuple[str, ...]
+    """All of these tags name the action (``("fall",)``, ``("jab", "right")``)."""
+    start: float | None = None
+    """Window start in seconds (None: from the beginning)."""
+    end: float | None = None
+    """Window end in seconds (None: to the end)."""
+    at: Point | None = None
+    """Only near this floor point (within ``radius``)."""
+    radius: float | None = None
+    by: str | None = None
+    """The action must be caused by a blow of this character (``knocks down``)."""
+    after_reaching: tuple[str, int] | None = None
+    """Active once this character reaches this check point (0-based index)."""
+    line: int = 0
+    """The story line the requirement comes from, for reports."""
+
+
+@dataclass(frozen=True)
+class Opponent:
+    """Someone a character competes against from ``start`` on."""
+
+    name: str
+    role: Literal["fights", "chases", "flees"]
+    """What this character does to that one: fights it, chases it, or flees from it."""
+    start: float
+
+
+# --------------------------------------------------------------------------
+# Characters, props, camera, scenes
+
+
+@dataclass(frozen=True)
+class Character:
+    name: str
+    library: str
+    """Motion library name (``boxing``, ``sword``, ``running`` or an imported one)."""
+    colour: tuple[float, float, float]
+    """Linear RGB in 0..1."""
+    colour_name: str
+    team: str | None
+    start: Point
+    facing: float | None
+    """Initial heading in degrees, or None when ``facing_target`` decides it."""
+    facing_target: str | None
+    enters: float
+    """Seconds; the character is off stage before."""
+    phases: tuple[Phase, ...]
+    """Ascending ``start``; the first starts at 0."""
+    opponents: tuple[Opponent, ...] = ()
+    allies: tuple[str, ...] = ()
+    """Characters whose objectives are summed with this one's (chasing together, teams)."""
+    path: tuple[CheckPoint, ...] = ()
+    requirements: tuple[Requirement, ...] = ()
+    crowd: str | None = None
+    """The crowd this character was made by, if any."""
+    side: str | None = None
+    """``red``/``blue`` within a crowd."""
+
+    def phase_at(self, t: float) -> Phase:
+        current = self.phases[0]
+        for p in self.phases:
+            if p.start <= t + 1e-9:
+                current = p
+        return current
+
+
+@dataclass(frozen=True)
+class Prop:
+    """A box on the floor, standing or moving along a straight path."""
+
+    name: str
+    size: tuple[float, float, float]
+    """Length (along its heading), width, height in metres."""
+    start: Point
+    end: Point | None
+    """None for a standing prop."""
+    speed: float
+    """Metres per second (0 when standing)."""
+    start_time: float
+    """When it starts moving (moving props) or appears (standing props: 0)."""
+    heading: float
+    """Degrees; the direction of travel for moving props."""
+    colour: tuple[float, float, float] = (0.55, 0.55, 0.6)
+
+    def position_at(self, t: float) -> Point:
+        """Where the prop's centre is at ``t``; a moving prop waits at its start, then parks at its end."""
+        if self.end is None or self.speed <= 0 or t <= self.start_time:
+            return self.start
+        dx, dy = self.end[0] - self.start[0], self.end[1] - self.start[1]
+        length = (dx * dx + dy * dy) ** 0.5
+        s = min(1.0, (t - self.start_time) * self.speed / length) if length > 0 else 1.0
+        return (self.start[0] + s * dx, self.start[1] + s * dy)
+
+
+@dataclass(frozen=True)
+class CameraDirective:
+    start: float
+    mode: Literal["follow", "whole", "orbit"]
+    targets: tuple[str, ...] = ()
+    """Characters to keep framed (``follow``)."""
+    center: Point | None = None
+    """Orbit centre."""
+    distance: float | None = None
+    """Orbit radius in metres."""
+
+
+@dataclass(frozen=True)
+class Scene:
+    heading: str
+    """``EXT. STREET - NIGHT``."""
+    start: float
+    """Seconds; the scene runs until the next one starts."""
+
+
+@dataclass(frozen=True)
+class CombinationRecord:
+    """A row of the action combination table, as the story overrides or adds it."""
+
+    action: tuple[str, ...]
+    """Tags of the character's action (``("duck",)``)."""
+    against: tuple[str, ...]
+    """Tags of the opponent's action (``("jab", "right")``)."""
+    value: float
+    """Suitability S."""
+
+
+@dataclass(frozen=True)
+class CompiledStory:
+    title: str
+    author: str | None
+    source: str
+    """The story's file name (no directories), for reports."""
+    seed: int
+    length: float
+    frame_rate: float
+    default_library: str
+    characters: tuple[Character, ...]
+    props: tuple[Prop, ...] = ()
+    scenes: tuple[Scene, ...] = ()
+    camera: tuple[CameraDirective, ...] = ()
+    table: tuple[CombinationRecord, ...] = ()
+    version: int = VERSION
+
+    def character(self, name: str) -> Character:
+        for c in self.characters:
+            if c.name == name:
+                return c
+        raise KeyError(name)
+
+    # ---- JSON ---------------------------------------------------------
+
+    def to_json(self) -> str:
+        payload = {"format": FORMAT, **to_data(self)}
+        return json.dumps(payload, sort_keys=True, indent=2, ensure_ascii=False) + "\n"
+
+    @classmethod
+    def from_json(cls, text: str) -> "CompiledStory":
+        data = json.loads(text)
+        if not isinstance(data, dict) or data.get("format") != FORMAT:
+            raise ValueError("not a compiled stagefight story")
+        if data.get("version") != VERSION:
+            raise ValueError(
+                f"compiled story version {data.get('version')} is not supported (expected {VERSION});"
+                " compile the story again"
+            )
+        data = dict(data)
+        data.pop("format")
+        return from_data(cls, data)
+
+
+# --------------------------------------------------------------------------
+# A small typed codec for the frozen dataclasses above
+
+
+def to_data(value: Any, tp: Any = None) -> Any:
+    """Plain JSON-ready data (dicts, lists, rounded floats) from frozen dataclasses.
+
+    Fields annotated ``float`` are written as floats even when given an int,
+    so equal objects always give equal text.
+    """
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        hints = _hints(type(value))
+        return {f.name: to_data(getattr(value, f.name), hints.get(f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, (tuple, list)):
+        args = typing.get_args(tp) if tp is not None else ()
+        if len(args) == 2 and args[1] is Ellipsis:
+            return [to_data(v, args[0]) for v in value]
+        if args and len(args) == len(value):
+            return [to_data(v, a) for v, a in zip(value, args)]
+        return [to_data(v) for v in value]
+    if isinstance(value, dict):
+        return {str(k): to_data(v) for k, v in value.items()}
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, int) and not _wants_float(tp):
+        return value
+    if isinstance(value, (int, float)):
+        return q(value)
+    if hasattr(value, "item"):  # numpy scalars
+        return to_data(value.item(), tp)
+    raise TypeError(f"cannot encode {type(value).__name__}")
+
+
+def _wants_float(tp: Any) -> bool:
+    if tp is float:
+        return True
+    if typing.get_origin(tp) in (Union, types.UnionType):
+        return float in typing.get_args(tp)
+    return False
+
+
+def _hints(tp: type) -> dict[str, Any]:
+    hints = _HINTS.get(tp)
+    if hints is None:
+        hints = _HINTS[tp] = typing.get_type_hints(tp)
+    return hints
+
+
+_HINTS: dict[type, dict[str, Any]] = {}
+
+
+def from_data(tp: Any, data: Any) -> Any:
+    """The value of type ``tp`` that ``to_data`` made ``data`` from."""
+    origin = typing.get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        hints = _hints(tp)
+        kwargs = {}
+        for f in dataclasses.fields(tp):
+            if f.name in data:
+                kwargs[f.name] = from_data(hints[f.name], data[f.name])
+        return tp(**kwargs)
+    if origin in (Union, types.UnionType):
+        args = typing.get_args(tp)
+        if data is None and type(None) in args:
+            return None
+        inner = [a for a in args if a is not type(None)]
+        return from_data(inner[0], data)
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(from_data(args[0], v) for v in data)
+        return tuple(from_data(a, v) for a, v in zip(args, data))
+    if origin is Literal:
+        return data
+    if origin is dict:
+        vt = typing.get_args(tp)[1] if typing.get_args(tp) else Any
+        return {k: from_data(vt, v) for k, v in data.items()}
+    if tp is float:
+        return float(data)
+    if tp is Any:
+        return data
+    if tp is int:
+        return int(data)
+    return data
+
+
+__all__ = [
+    "FORMAT",
+    "VERSION",
+    "CompiledStory",
+    "Character",
+    "Phase",
+    "CompetitiveTerms",
+    "CooperativeTerms",
+    "CheckPoint",
+    "Requirement",
+    "Opponent",
+    "Prop",
+    "CameraDirective",
+    "Scene",
+    "CombinationRecord",
+    "q",
+    "qp",
+    "to_data",
+    "from_data",
+]

@@ -1,0 +1,1 @@
+"""dsl: the ``.story`` language, parsed from text into a typed AST."""

@@ -1,0 +1,1 @@
+"""The subcommands of ``stagefight``, one module each, each with ``register(subparsers)``."""

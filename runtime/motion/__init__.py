@@ -1,0 +1,1 @@
+"""runtime.motion: skeletons, BVH, captured sessions, the analyzer and the action-level motion graph."""
