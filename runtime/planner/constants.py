@@ -1,0 +1,64 @@
+"""The planner's constants: those the paper gives, and those we had to choose (marked).
+
+Every number the planner uses that is not in a story or a motion library
+lives here, so that a reader can see at once what was read from the paper and
+what was reconstructed.
+"""
+
+from __future__ import annotations
+
+TICKS_PER_SECOND = 60
+"""The planner's clock runs at the libraries' frame rate (the paper's 60 fps)."""
+
+VELOCITY_NORMALISER = 100.0
+"""V0 in D = |V| / V0 * w_part (paper).  Our velocities are in m/s; the paper's
+unit is not stated (reconstructed), so this constant scales damage against the
+movement terms and can be tuned here."""
+
+PART_WEIGHT = {"head": 2.0, "upper_torso": 1.0, "lower_torso": 1.0}
+"""w_part by body part (paper: torso 1.0; head and limbs reconstructed as 2.0 and 0.0);
+every other part (arms, hands, legs, the sword) weighs 0: a blow on the guard does no damage."""
+
+ATTACK_RANGE = 1.0
+"""Pruning rule 3: no attack when the opponent is farther than this (paper, boxing: 1 m).
+A library may widen it by its measured reach (a sword)."""
+DEFENCE_RANGE = 3.0
+"""Pruning rule 3: no defence when the opponent is farther than this (paper: 3 m)."""
+
+FACING_LIMIT_DEG = 60.0
+"""Pruning rule 2: at the last frame of an action the opponent must be within this angle of
+the character's heading (reconstructed: the paper says only "face their opponents")."""
+
+PENETRATION_DEPTH = 0.06
+"""Pruning rule 1: two bodies "brutally overlap" when core capsules (head, torso) interpenetrate
+deeper than this, metres (reconstructed)."""
+PENETRATION_STEP = 6
+"""Penetration is tested every this many ticks (10 Hz) and at the last frame."""
+
+HIT_STEP = 2
+"""Striking parts are swept between samples this many ticks apart (30 Hz, swept segments)."""
+
+CHECKPOINT_RADIUS = 1.0
+"""A check point counts as reached within this distance, metres (reconstructed)."""
+REQUIRED_GRACE = 3.0
+"""Seconds a character waits at a check point for a required action before moving on anyway."""
+
+RECENT_ACTIONS = 4
+"""The recent-action penalty counts uses of the same action among this many previous actions."""
+
+FALL_QUANTILE = 0.8
+"""A blow faster than this quantile of the library's attack impact speeds knocks the victim
+down when it lands on the head (reconstructed response rule)."""
+STAGGER_QUANTILE = 0.5
+"""A blow faster than this quantile makes the victim stagger or lose balance."""
+
+FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fall", "stumble"})
+"""Reactions are never chosen: they only follow a hit or a collision (get_up is chosen)."""
+
+BLEND_TICKS = 8
+"""Transitions between consecutive actions are cross-faded over this many ticks."""
+RESPONSE_BLEND_TICKS = 10
+"""A response motion is blended in from the simulated posture over this many ticks."""
+
+PHYSICS_TICKS = 6
+"""Jakobsen's method simulates this many ticks after an impulse before matching a response."""

@@ -1,0 +1,191 @@
+"""Blows: when an attack's striking part reaches an opponent, and what response it forces.
+
+During its active frames an attack's striking part is tested against every
+capsule of each player on the other side, every ``HIT_STEP`` ticks: the
+striking capsule at that tick and the tip's path since the previous sample
+(a swept segment, so a fast glove cannot pass through a head between
+samples).  The first contact decides: touching an arm, a hand or a sword is a
+block (no damage); otherwise the most vulnerable part touched is hit, with
+D = |V| / V0 * w_part, V the tip's speed at that tick.  A catch (the running
+library's grab) counts any contact.
+
+The response a blow forces is chosen from its speed and the part hit
+(``response_tag``) and, among the library's clips of that kind, the one whose
+first pose is nearest the victim's pose (``nearest_clip``).  The scene
+refines this with Jakobsen's method (``physics``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import constants as K
+from .batch import Batch, capsules_at
+from .game import NEVER, Game
+from .geometry import segment_distance
+from .libview import ATTACK, LibView
+
+
+@dataclass
+class Hits:
+    rows: np.ndarray
+    tick: np.ndarray
+    attacker: np.ndarray
+    victim: np.ndarray
+    part: np.ndarray
+    """Part index of the victim (-1 none)."""
+    speed: np.ndarray
+    blocked: np.ndarray
+    catch: np.ndarray
+
+    def damage(self, game: Game) -> np.ndarray:
+        d = np.zeros(self.rows.size)
+        for j in np.unique(self.victim):
+            m = (self.victim == j) & ~self.blocked & ~self.catch & (self.part >= 0)
+            w = game.players[j].view.part_weight[self.part[m]]
+            d[m] = self.speed[m] / K.VELOCITY_NORMALISER * w
+        return d
+
+
+def is_guard(name: str) -> bool:
+    return "arm" in name or "hand" in name or name == "sword"
+
+
+def _strike_capsule(b: Batch, game: Game, i: int, rows: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Floor-space striking capsule ends and the tip's previous sample for player i at ticks t."""
+    view = game.players[i].view
+    act = b.act[rows, i]
+    f = np.clip(t - b.t0[rows, i], 0, b.dur[rows, i])
+    sp = view.strike_part[act]
+    cap = view.caps[act, f, sp]  # (n, 2, 3)
+    th = b.th[rows, i]
+    cs, sn = np.cos(th), np.sin(th)
+    px, py = b.px[rows, i], b.py[rows, i]
+
+    def tf(p: np.ndarray) -> np.ndarray:
+        u, v = p[..., 0], p[..., 1]
+        if p.ndim == 3:
+            return np.stack([px[:, None] + cs[:, None] * u - sn[:, None] * v,
+                             py[:, None] + sn[:, None] * u + cs[:, None] * v, p[..., 2]], -1)
+        return np.stack([px + cs * u - sn * v, py + sn * u + cs * v, p[..., 2]], -1)
+
+    return tf(cap), tf(view.tip[act, f]), f
+
+
+def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Hits:
+    """The earliest contact on each row within ticks [lo, hi] (inclusive), over all attacker/victim pairs."""
+    n = rows.size
+    best = Hits(rows, np.full(n, NEVER, np.int64), np.full(n, -1, np.int64), np.full(n, -1, np.int64),
+                np.full(n, -1, np.int64), np.zeros(n), np.zeros(n, bool), np.zeros(n, bool))
+    players = game.players
+    step = K.HIT_STEP
+    for i, pi in enumerate(players):
+        vi = pi.view
+        act = b.act[rows, i]
+        sp = vi.strike_part[act]
+        cand = (sp >= 0) & ~b.landed[rows, i] & (vi.category[act] == ATTACK)
+        if not cand.any():
+            continue
+        w0 = b.t0[rows, i] + vi.active[act, 0]
+        w1 = np.minimum(b.t0[rows, i] + vi.active[act, 1] - 1, b.t0[rows, i] + b.dur[rows, i])
+        s0 = np.maximum(lo, w0)
+        s1 = np.minimum(hi, w1)
+        cand &= s0 <= s1
+        for j, pj in enumerate(players):
+            if pj.side == pi.side:
+                continue
+            sel = np.flatnonzero(cand)
+            if sel.size == 0:
+                break
+            r = rows[sel]
+            a0, a1, ws = s0[sel], s1[sel], w0[sel]
+            S = int(((a1 - a0).max() + step - 1) // step) + 1
+            ks = np.arange(S)
+            ticks = np.minimum(a0[:, None] + ks * step, a1[:, None])
+            valid = (ks == 0) | (a0[:, None] + (ks - 1) * step < a1[:, None])
+            prev = np.maximum(ticks - step, ws[:, None])
+            rr = np.repeat(r, S)
+            tf = ticks.reshape(-1)
+            cap, tip, f = _strike_capsule(b, game, i, rr, tf)
+            _, tip_prev, fp = _strike_capsule(b, game, i, rr, prev.reshape(-1))
+            vcaps = capsules_at(b, players, j, tf, rows=rr)  # (m, P, 2, 3)
+            d_static = segment_distance(cap[:, None, 0], cap[:, None, 1], vcaps[:, :, 0], vcaps[:, :, 1])
+            d_swept = segment_distance(tip_prev[:, None], tip[:, None], vcaps[:, :, 0], vcaps[:, :, 1])
+            dist = np.minimum(d_static, d_swept)
+            r_s = vi.radii[vi.strike_part[b.act[rr, i]]]
+            contact = dist < (r_s[:, None] + pj.view.radii[None, :])
+            contact = contact.reshape(sel.size, S, -1) & valid[:, :, None]
+            anyk = contact.any(axis=2)
+            has = anyk.any(axis=1)
+            if not has.any():
+                continue
+            k = np.argmax(anyk, axis=1)
+            tick = ticks[np.arange(sel.size), k]
+            first = contact[np.arange(sel.size), k]  # (n_sel, P)
+            names = pj.view.lib.part_names
+            guard = np.array([is_guard(nm) for nm in names])
+            blocked = (first & guard[None]).any(axis=1)
+            weight = np.where(first, pj.view.part_weight[None, :] + 1.0, 0.0)  # +1: any contact beats none
+            part = np.argmax(weight, axis=1)
+            flat = np.arange(sel.size) * S + k
+            act_i = b.act[rr[flat], i]
+            f_now = f[flat]
+            speed = np.linalg.norm(vi.tip[act_i, f_now] - vi.tip[act_i, np.maximum(f_now - 1, 0)], axis=1) * K.TICKS_PER_SECOND
+            catch = vi.is_catch[act_i]
+            better = has & (tick < best.tick[sel])
+            idx = sel[better]
+            best.tick[idx] = tick[better]
+            best.attacker[idx] = i
+            best.victim[idx] = j
+            best.part[idx] = part[better]
+            best.speed[idx] = speed[better]
+            best.blocked[idx] = blocked[better] & ~catch[better]
+            best.catch[idx] = catch[better]
+    return best
+
+
+RESPONSE_CHAIN = {
+    "fall": ("fall", "lose_balance", "stagger", "hit_head", "hit_body"),
+    "lose_balance": ("lose_balance", "stagger", "hit_head", "hit_body"),
+    "stagger": ("stagger", "lose_balance", "hit_body", "hit_head"),
+    "hit_head": ("hit_head", "hit_body", "stagger"),
+    "hit_body": ("hit_body", "hit_head", "stagger"),
+    "stumble": ("stumble", "fall", "stagger"),
+}
+
+
+def response_tag(view: LibView, part: str, speed: float, catch: bool) -> str | None:
+    """What kind of response a blow forces (None: it forces none)."""
+    if catch:
+        want = "stumble"
+    elif part == "head":
+        want = "fall" if speed >= view.fall_speed else ("lose_balance" if speed >= view.stagger_speed else "hit_head")
+    elif part in ("upper_torso", "lower_torso"):
+        want = "stagger" if speed >= view.fall_speed else "hit_body"
+    else:
+        return None
+    for tag in RESPONSE_CHAIN[want]:
+        if view.with_tag(tag).size:
+            return tag
+    return None
+
+
+def nearest_clip(view: LibView, tag: str, pose_caps: np.ndarray) -> int:
+    """Of the clips tagged ``tag``, the one whose first pose is nearest ``pose_caps`` (P, 2, 3),
+    given root-relative in the victim's heading frame; ties go to the lower index."""
+    clips = view.with_tag(tag)
+    first = view.caps[clips, 0]  # (n, P, 2, 3)
+    d = ((first - pose_caps[None]) ** 2).sum(axis=(1, 2, 3))
+    return int(clips[int(np.argmin(d))])
+
+
+def relative_pose(view: LibView, act: int, frame: int) -> np.ndarray:
+    """Capsules (P, 2, 3) of an action's frame relative to the root's floor position and heading then."""
+    caps = view.caps[act, frame]
+    u, v, phi = view.root[act, frame]
+    c, s = np.cos(-phi), np.sin(-phi)
+    du = caps[..., 0] - u
+    dv = caps[..., 1] - v
+    return np.stack([c * du - s * dv, s * du + c * dv, caps[..., 2]], axis=-1)

@@ -1,0 +1,165 @@
+"""A motion library laid out for batched planning: padded per-action arrays and lookup tables.
+
+``LibView`` is built once per library and story (the story's TABLE records
+amend the combination table).  Every per-frame array is padded to the longest
+action by repeating its last frame, so ``array[action, clip(frame, 0, dur)]``
+works for any batch of (action, frame) pairs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from compiler.compiled import CombinationRecord
+from runtime.motion.library import MotionLibrary
+from runtime.motion.vocabulary import SHORT_RANGE_ATTACKS
+
+from . import constants as K
+
+CATEGORY_CODES = {"attack": 0, "defence": 1, "transition": 2, "reaction": 3}
+ATTACK, DEFENCE, TRANSITION, REACTION = 0, 1, 2, 3
+CORE_PARTS = ("head", "upper_torso", "lower_torso")
+
+
+@dataclass(eq=False)
+class LibView:
+    lib: MotionLibrary
+    count: int
+    dur: np.ndarray
+    """(A,) ticks from the first to the last frame (frames - 1)."""
+    start_node: np.ndarray
+    end_node: np.ndarray
+    category: np.ndarray
+    """(A,) category codes (ATTACK, DEFENCE, TRANSITION, REACTION)."""
+    choosable: np.ndarray
+    """(A,) False for forced-only reactions."""
+    short_range: np.ndarray
+    """(A,) attacks scored with w_b_short."""
+    is_catch: np.ndarray
+    root: np.ndarray
+    """(A, F, 3) root (u, v, heading) padded."""
+    caps: np.ndarray
+    """(A, F, P, 2, 3) capsules in the action frame, padded."""
+    radii: np.ndarray
+    """(P,)"""
+    part_weight: np.ndarray
+    """(P,) w_part: head 2, torso 1, everything else 0."""
+    core: np.ndarray
+    """Indices of the core parts used for penetration tests."""
+    strike_part: np.ndarray
+    """(A,) part index of the striking part, -1 for non-attacks."""
+    active: np.ndarray
+    """(A, 2) active frames [first, last) of attacks."""
+    tip: np.ndarray
+    """(A, F, 3) the striking part's far end (its tip), padded; zeros for non-attacks."""
+    impact_speed: np.ndarray
+    """(A,) m/s."""
+    node_ptr: np.ndarray
+    """CSR over graph nodes: choosable actions starting at node n are node_idx[node_ptr[n]:node_ptr[n+1]]."""
+    node_idx: np.ndarray
+    table: np.ndarray
+    """(A, A) suitability S[defence, attack] (0 where no record)."""
+    tags: tuple[frozenset[str], ...]
+    base: tuple[str, ...]
+    fall_speed: float
+    stagger_speed: float
+    attack_range: float
+    defence_range: float
+    start_pose: np.ndarray
+    """(A, J, 3) root-relative joint positions of each action's first frame (response matching)."""
+
+    # ---- lookups -------------------------------------------------------
+
+    def mask(self, tags: tuple[str, ...]) -> np.ndarray:
+        """(A,) actions that carry all of ``tags``."""
+        want = set(tags)
+        return np.array([want <= t for t in self.tags], bool)
+
+    def with_tag(self, tag: str) -> np.ndarray:
+        return np.flatnonzero(self.mask((tag,)))
+
+    def out_actions(self, node: int) -> np.ndarray:
+        return self.node_idx[self.node_ptr[node]:self.node_ptr[node + 1]]
+
+    @property
+    def rest_node(self) -> int:
+        """The guard pose: the node most choosable actions start from."""
+        counts = np.diff(self.node_ptr)
+        return int(np.argmax(counts))
+
+
+def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = ()) -> LibView:
+    A = len(lib.actions)
+    offsets = np.asarray(lib.offsets, np.int64)
+    frames = np.diff(offsets)
+    fmax = int(frames.max())
+    pad = np.minimum(np.arange(fmax)[None, :], frames[:, None] - 1) + offsets[:-1, None]  # (A, F) rows
+    root = lib.root[pad].astype(np.float64)
+    caps = lib.capsules[pad].astype(np.float64)
+    names = lib.part_names
+    radii = np.array([p.radius for p in lib.parts], np.float64)
+    part_weight = np.array([K.PART_WEIGHT.get(n, 0.0) for n in names])
+    core = np.array([names.index(n) for n in CORE_PARTS if n in names], np.int64)
+
+    category = np.array([CATEGORY_CODES[a.category] for a in lib.actions], np.int8)
+    base = tuple(a.tags[0] for a in lib.actions)
+    tags = tuple(frozenset(a.tags) for a in lib.actions)
+    choosable = np.array([b not in K.FORCED_ONLY for b in base], bool)
+    short = np.array([b in SHORT_RANGE_ATTACKS for b in base], bool)
+    is_catch = np.array([b == "catch" for b in base], bool)
+    strike = np.full(A, -1, np.int64)
+    active = np.zeros((A, 2), np.int64)
+    impact = np.zeros(A)
+    tip = np.zeros((A, fmax, 3))
+    for a in lib.actions:
+        if a.attack is None or a.attack.striking_part not in names:
+            if a.category == "attack":
+                category[a.index] = CATEGORY_CODES["transition"]  # an attack with nothing to strike with
+            continue
+        pi = names.index(a.attack.striking_part)
+        strike[a.index] = pi
+        lo, hi = a.attack.active
+        active[a.index] = (max(0, lo), min(hi, int(frames[a.index])))
+        impact[a.index] = a.attack.impact_speed
+        tip[a.index] = caps[a.index, :, pi, 1]
+
+    start = np.asarray([a.start_node for a in lib.actions], np.int64)
+    end = np.asarray([a.end_node for a in lib.actions], np.int64)
+    n_nodes = int(max(start.max(), end.max())) + 1
+    order = np.lexsort((np.arange(A), start))
+    order = order[choosable[order]]
+    counts = np.bincount(start[order], minlength=n_nodes)
+    node_ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    node_idx = order.astype(np.int64)
+
+    table = np.zeros((A, A))
+    for (d, a), s in lib.table.items():
+        table[d, a] = s
+    for rec in records:
+        dm = np.array([set(rec.action) <= t for t in tags], bool)
+        am = np.array([set(rec.against) <= t for t in tags], bool)
+        table[np.ix_(dm, am)] = rec.value
+
+    speeds = impact[strike >= 0]
+    fall_speed = float(np.quantile(speeds, K.FALL_QUANTILE)) if speeds.size else np.inf
+    stagger_speed = float(np.quantile(speeds, K.STAGGER_QUANTILE)) if speeds.size else np.inf
+
+    start_pose = lib.joints[offsets[:-1]].astype(np.float64)  # the action frame is root-relative already
+
+    reach = max([a.attack.reach for a in lib.actions if a.attack is not None] or [0.0])
+    attack_range = max(lib.attack_range, K.ATTACK_RANGE)
+    # a weapon's reach widens the range: a sword reaches farther than a fist
+    if "sword" in names and reach > 0:
+        attack_range = max(attack_range, reach + 0.3)
+    return LibView(
+        lib=lib, count=A, dur=(frames - 1).astype(np.int64), start_node=start, end_node=end,
+        category=category, choosable=choosable, short_range=short, is_catch=is_catch,
+        root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
+        strike_part=strike, active=active, tip=tip, impact_speed=impact,
+        node_ptr=node_ptr, node_idx=node_idx, table=table, tags=tags, base=base,
+        fall_speed=fall_speed, stagger_speed=stagger_speed,
+        attack_range=attack_range, defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
+        start_pose=start_pose,
+    )

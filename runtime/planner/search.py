@@ -1,0 +1,250 @@
+"""The game tree: expand level by level, score the leaves, back up by the paper's rule.
+
+A node is the moment some player must choose (whoever's action ends first;
+ties go to the lower player index, the planner first).  Its children are
+that player's actions from its graph node, pruned by the paper's rules in
+order of importance with their fallback.  Between a node and the next, every
+blow is simulated: a hit cuts the victim's edge and forces a response edge
+(not a choice, not a level of depth).  After ``depth`` decisions the leaf
+closes every open edge at its end, still simulating blows, with players
+whose actions ended held still.
+
+Back-up (Eq. 2, 3): a max node (the planner's side moves) takes the child
+maximising S_comp + S_coop, a min node the child minimising S_comp - S_coop,
+and copies both scores; ties go to the first child in action order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .batch import Batch, root_batch
+from .contact import Hits, first_hits, nearest_clip, relative_pose, response_tag
+from .evaluate import close_edge, start_edge
+from .game import NEVER, Game
+from .pruning import prune
+
+
+@dataclass
+class SearchStats:
+    nodes: int = 0
+    """Nodes created (children of every expanded node, the root included)."""
+    expanded: int = 0
+    """Nodes whose children were generated."""
+    before: int = 0
+    """Actions available summed over expanded nodes, before pruning."""
+    after: int = 0
+    """... after pruning."""
+
+    def add(self, other: "SearchStats") -> None:
+        self.nodes += other.nodes
+        self.expanded += other.expanded
+        self.before += other.before
+        self.after += other.after
+
+
+@dataclass
+class SearchResult:
+    action: int
+    s_comp: float
+    s_coop: float
+    stats: SearchStats
+    root_children: list[tuple[int, float, float]] = field(default_factory=list)
+    """(action, S_comp, S_coop) of every root child after pruning, in order."""
+
+
+@dataclass
+class _Level:
+    batch: Batch
+    parent: np.ndarray | None = None
+    action: np.ndarray | None = None
+    mover: np.ndarray | None = None
+    """Per row of this level, the player who moves at it (set when it is expanded)."""
+
+
+def search(game: Game, depth: int) -> SearchResult:
+    """Choose the root mover's action by a depth-``depth`` tree (depth >= 1)."""
+    stats = SearchStats(nodes=1)
+    levels = [_Level(root_batch(game))]
+    finals: list[tuple[np.ndarray, np.ndarray]] = []
+    for _ in range(depth):
+        lvl = levels[-1]
+        child, parent, action, mover = expand(game, lvl.batch, stats)
+        lvl.mover = mover
+        levels.append(_Level(child, parent, action))
+        if child.n == 0:
+            break
+    # leaf values: the deepest level, and any childless node on the way
+    vals: list[tuple[np.ndarray, np.ndarray]] = []
+    for L, lvl in enumerate(levels):
+        n = lvl.batch.n
+        vals.append((np.full(n, np.nan), np.full(n, np.nan)))
+    for L, lvl in enumerate(levels):
+        n = lvl.batch.n
+        if n == 0:
+            continue
+        if L + 1 < len(levels) and levels[L + 1].batch.n:
+            has = np.zeros(n, bool)
+            has[levels[L + 1].parent] = True
+        else:
+            has = np.zeros(n, bool)
+        leaf = np.flatnonzero(~has)
+        if leaf.size:
+            sc, so = closure(game, lvl.batch.take(leaf))
+            vals[L][0][leaf] = sc
+            vals[L][1][leaf] = so
+    del finals
+    best_child = None
+    for L in range(len(levels) - 2, -1, -1):
+        nxt = levels[L + 1]
+        if nxt.batch.n == 0:
+            continue
+        idx, par = backup(game, levels[L].mover, nxt.parent, vals[L + 1][0], vals[L + 1][1])
+        vals[L][0][par] = vals[L + 1][0][idx]
+        vals[L][1][par] = vals[L + 1][1][idx]
+        if L == 0:
+            best_child = int(idx[0])
+    lv1 = levels[1] if len(levels) > 1 else None
+    if best_child is None or lv1 is None:
+        raise RuntimeError("the root has no actions to choose from")
+    root_children = [(int(a), float(sc), float(so)) for a, sc, so in zip(lv1.action, vals[1][0], vals[1][1])]
+    return SearchResult(int(lv1.action[best_child]), float(vals[0][0][0]), float(vals[0][1][0]), stats, root_children)
+
+
+def backup(game: Game, mover: np.ndarray, parent: np.ndarray, sc: np.ndarray, so: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Best child index for every parent that has children (children are grouped by parent)."""
+    sides = np.array([p.side for p in game.players])
+    psides = sides[mover[parent]]
+    key = np.where(psides > 0, sc + so, so - sc)
+    starts = np.flatnonzero(np.r_[True, parent[1:] != parent[:-1]])
+    gmax = np.maximum.reduceat(key, starts)
+    group = np.cumsum(np.r_[True, parent[1:] != parent[:-1]]) - 1
+    big = parent.size
+    cand = np.where(key == gmax[group], np.arange(parent.size), big)
+    idx = np.minimum.reduceat(cand, starts)
+    return idx, parent[starts]
+
+
+def expand(game: Game, b: Batch, stats: SearchStats) -> tuple[Batch, np.ndarray, np.ndarray, np.ndarray]:
+    """Children of every row of ``b``: (children, parent row, action, mover of each row of b)."""
+    players = game.players
+    n = b.n
+    ends = b.t0 + b.dur
+    mover = np.argmin(ends, axis=1)
+    T = ends[np.arange(n), mover]
+    parts: list[tuple[np.ndarray, np.ndarray, Batch]] = []
+    for c in range(game.size):
+        rows = np.flatnonzero(mover == c)
+        if rows.size == 0:
+            continue
+        close_edge(game, b, rows, c, T[rows])
+        view = players[c].view
+        act = b.act[rows, c]
+        node = np.where(b.dur[rows, c] == 0, view.start_node[act], view.end_node[act])
+        lo = view.node_ptr[node]
+        cnt = view.node_ptr[node + 1] - lo
+        parent = np.repeat(rows, cnt)
+        first = np.repeat(lo - np.cumsum(np.r_[0, cnt[:-1]]), cnt)
+        acts = view.node_idx[first + np.arange(parent.size)]
+        child = b.take(parent)
+        start_edge(game, child, np.arange(child.n), c, acts, T[parent])
+        keep = prune(game, child, c, T[parent], parent)
+        stats.expanded += rows.size
+        stats.before += int(parent.size)
+        stats.after += int(keep.sum())
+        parts.append((parent[keep], acts[keep], child.take(np.flatnonzero(keep))))
+    if not parts:
+        return b.take(np.zeros(0, np.int64)), np.zeros(0, np.int64), np.zeros(0, np.int64), mover
+    parent = np.concatenate([p[0] for p in parts])
+    acts = np.concatenate([p[1] for p in parts])
+    child = Batch.concat([p[2] for p in parts])
+    order = np.argsort(parent, kind="stable")
+    parent, acts, child = parent[order], acts[order], child.take(order)
+    stats.nodes += child.n
+    advance(game, child, T[parent] + 1)
+    return child, parent, acts, mover
+
+
+def advance(game: Game, b: Batch, lo: np.ndarray) -> None:
+    """Simulate blows from tick ``lo`` until the next decision of each row (in place)."""
+    lo = lo.copy()
+    active = np.arange(b.n)
+    while active.size:
+        hi = (b.t0[active] + b.dur[active]).min(axis=1)
+        hits = first_hits(game, b, active, lo[active], hi)
+        got = hits.tick <= hi
+        if not got.any():
+            return
+        sub = _subset(hits, got)
+        apply_hits(game, b, sub, respond=True)
+        lo[sub.rows] = sub.tick
+        active = sub.rows
+
+
+def closure(game: Game, b: Batch) -> tuple[np.ndarray, np.ndarray]:
+    """Leaf scores: run every open edge to its end (blows included, no new choices) and score it."""
+    b = b.take(np.arange(b.n))
+    n = b.n
+    lo = (b.t0 + b.dur).min(axis=1) + 1
+    while True:
+        e = np.where(b.open, b.t0 + b.dur, NEVER)
+        hi = e.min(axis=1)
+        active = np.flatnonzero(hi < NEVER)
+        if active.size == 0:
+            break
+        hits = first_hits(game, b, active, lo[active], hi[active])
+        got = hits.tick <= hi[active]
+        if got.any():
+            sub = _subset(hits, got)
+            apply_hits(game, b, sub, respond=False)
+            lo[sub.rows] = sub.tick
+        rest = active[~got]
+        if rest.size:
+            for c in range(game.size):
+                m = rest[b.open[rest, c] & (e[rest, c] == hi[rest])]
+                if m.size:
+                    close_edge(game, b, m, c, hi[m])
+            lo[rest] = hi[rest] + 1
+    del n
+    return b.s_comp, b.s_coop
+
+
+def _subset(h: Hits, m: np.ndarray) -> Hits:
+    return Hits(h.rows[m], h.tick[m], h.attacker[m], h.victim[m], h.part[m], h.speed[m], h.blocked[m], h.catch[m])
+
+
+def apply_hits(game: Game, b: Batch, h: Hits, *, respond: bool) -> None:
+    """Book the blows' damage; cut the victims and (in the tree) force their responses."""
+    players = game.players
+    dmg = h.damage(game)
+    b.landed[h.rows, h.attacker] = True
+    b.dealt[h.rows, h.attacker] += dmg
+    b.caught[h.rows, h.attacker] += h.catch
+    b.taken[h.rows, h.victim] += dmg
+    b.escaped[h.rows, h.victim] += h.catch
+    for j in np.unique(h.victim):
+        view = players[j].view
+        names = view.lib.part_names
+        m = np.flatnonzero(h.victim == j)
+        tags = [None if h.blocked[k] or h.part[k] < 0 else response_tag(view, names[h.part[k]], h.speed[k], bool(h.catch[k]))
+                for k in m]
+        cut = np.array([t is not None for t in tags], bool)
+        if not cut.any():
+            continue
+        mk = m[cut]
+        rows = h.rows[mk]
+        ticks = h.tick[mk]
+        close_edge(game, b, rows, j, ticks)
+        b.landed[rows, j] = True  # a cut attack cannot land any more
+        if not respond:
+            b.dur[rows, j] = ticks - b.t0[rows, j]
+            continue
+        clips = np.empty(rows.size, np.int64)
+        for k, (r, t, tag) in enumerate(zip(rows, ticks, [tags[i] for i in np.flatnonzero(cut)])):
+            f = int(np.clip(t - b.t0[r, j], 0, b.dur[r, j]))
+            clips[k] = nearest_clip(view, tag, relative_pose(view, int(b.act[r, j]), f))
+        for i in np.unique(h.attacker[mk]):
+            s = h.attacker[mk] == i
+            start_edge(game, b, rows[s], j, clips[s], ticks[s], forced=True, cause=int(i))

@@ -1,0 +1,451 @@
+"""The reference planner: the paper's game tree written plainly, one node at a time.
+
+Recursive, scalar, no batching: every rule of ``docs/planner.md`` spelled out
+so that the fast planner (``runtime.planner.search``) can be checked against
+it action for action and score for score on small scenes.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from runtime.planner import constants as K
+from runtime.planner.contact import RESPONSE_CHAIN, is_guard
+from runtime.planner.game import NEVER, Game
+from runtime.planner.libview import ATTACK, DEFENCE
+from runtime.motion.vocabulary import SHORT_RANGE_ATTACKS
+
+
+def wrap(a: float) -> float:
+    return math.pi - ((math.pi - a) % (2.0 * math.pi))
+
+
+def seg_dist(p1, q1, p2, q2) -> float:  # type: ignore[no-untyped-def]
+    """Closest distance between two 3D segments (Ericson, Real-Time Collision Detection 5.1.9)."""
+    d1 = [q1[i] - p1[i] for i in range(3)]
+    d2 = [q2[i] - p2[i] for i in range(3)]
+    r = [p1[i] - p2[i] for i in range(3)]
+
+    def dot(u, v):  # type: ignore[no-untyped-def]
+        return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+    a, e, f = dot(d1, d1), dot(d2, d2), dot(d2, r)
+    eps = 1e-12
+    if a <= eps and e <= eps:
+        s = t = 0.0
+    elif a <= eps:
+        s, t = 0.0, min(max(f / e, 0.0), 1.0)
+    else:
+        c = dot(d1, r)
+        if e <= eps:
+            t, s = 0.0, min(max(-c / a, 0.0), 1.0)
+        else:
+            b = dot(d1, d2)
+            denom = a * e - b * b
+            s = min(max((b * f - c * e) / denom, 0.0), 1.0) if denom > eps else 0.0
+            t = (b * s + f) / e
+            if t < 0.0:
+                t, s = 0.0, min(max(-c / a, 0.0), 1.0)
+            elif t > 1.0:
+                t, s = 1.0, min(max((b - c) / a, 0.0), 1.0)
+    c1 = [p1[i] + d1[i] * s for i in range(3)]
+    c2 = [p2[i] + d2[i] * t for i in range(3)]
+    w = [c1[i] - c2[i] for i in range(3)]
+    return math.sqrt(dot(w, w))
+
+
+@dataclass
+class P:
+    act: int
+    t0: int
+    dur: int
+    px: float
+    py: float
+    th: float
+    open: bool = False
+    forced: bool = False
+    cause: int = -1
+    landed: bool = False
+    dealt: float = 0.0
+    taken: float = 0.0
+    caught: float = 0.0
+    escaped: float = 0.0
+    pre_comp: float = 0.0
+    pre_coop: float = 0.0
+    ck: int = 0
+    arrived: bool = False
+    req_done: bool = False
+    hist: list[int] = field(default_factory=list)
+
+
+@dataclass
+class Node:
+    ps: list[P]
+    s_comp: float = 0.0
+    s_coop: float = 0.0
+
+
+class Reference:
+    def __init__(self, game: Game) -> None:
+        self.g = game
+        self.pl = game.players
+        self.nodes = 0
+        self.before = 0
+        self.after = 0
+
+    # ---- poses -----------------------------------------------------------
+    def frame(self, s: P, t: int) -> int:
+        return min(max(t - s.t0, 0), s.dur)
+
+    def pose(self, c: int, s: P, t: int) -> tuple[float, float, float]:
+        u, v, phi = (float(x) for x in self.pl[c].view.root[s.act, self.frame(s, t)])
+        cs, sn = math.cos(s.th), math.sin(s.th)
+        return s.px + cs * u - sn * v, s.py + sn * u + cs * v, wrap(s.th + phi)
+
+    def point(self, s: P, p) -> tuple[float, float, float]:  # type: ignore[no-untyped-def]
+        cs, sn = math.cos(s.th), math.sin(s.th)
+        return (s.px + cs * float(p[0]) - sn * float(p[1]), s.py + sn * float(p[0]) + cs * float(p[1]), float(p[2]))
+
+    def caps(self, c: int, s: P, t: int, parts=None):  # type: ignore[no-untyped-def]
+        view = self.pl[c].view
+        f = self.frame(s, t)
+        idx = range(len(view.radii)) if parts is None else parts
+        return [(int(k), self.point(s, view.caps[s.act, f, k, 0]), self.point(s, view.caps[s.act, f, k, 1])) for k in idx]
+
+    # ---- edges -----------------------------------------------------------
+    def close(self, n: Node, c: int, t: int) -> None:
+        s = n.ps[c]
+        if not s.open:
+            return
+        p = self.pl[c]
+        x, y, h = self.pose(c, s, t)
+        f_comp = 0.0
+        for o in p.opponents:
+            ox, oy, _ = self.pose(o, n.ps[o], t)
+            dx, dy = ox - x, oy - y
+            r = math.sqrt(dx * dx + dy * dy)
+            q = wrap(math.atan2(dy, dx) - h)
+            f_comp = f_comp - (p.comp.w_q * (q - math.radians(p.comp.q_d)) ** 2 + p.comp.w_r * (r - p.comp.r_d) ** 2)
+        w_b = p.comp.w_b_short if p.view.base[s.act] in SHORT_RANGE_ATTACKS else p.comp.w_b_long
+        f_comp = f_comp + (w_b * s.dealt - p.comp.w_d * s.taken)
+        f_comp = f_comp + (p.comp.w_catch * s.caught - p.comp.w_caught * s.escaped)
+        f_comp = f_comp + s.pre_comp
+        f_coop = s.pre_coop
+        if s.ck < len(p.path_xy):
+            tx, ty = (float(v) for v in p.path_xy[s.ck])
+            ex, ey = tx - x, ty - y
+            d2 = ex * ex + ey * ey
+            f_coop = f_coop - p.coop.w_p * d2
+            if p.coop.w_q:
+                gq = wrap(h - math.atan2(ey, ex))
+                f_coop = f_coop - p.coop.w_q * gq * gq
+            arrived = s.arrived or d2 <= K.CHECKPOINT_RADIUS ** 2
+            due = int(p.path_t[s.ck])
+            grace = int(K.REQUIRED_GRACE * K.TICKS_PER_SECOND)
+            ok = (due < 0 or t >= due) and (not p.path_needs[s.ck] or s.req_done or t >= max(due, 0) + grace)
+            if arrived and ok:
+                s.ck += 1
+                s.arrived = False
+                s.req_done = False
+            else:
+                s.arrived = arrived
+        n.s_comp = n.s_comp + p.side * f_comp
+        n.s_coop = n.s_coop + f_coop
+        s.open = False
+        s.dealt = s.taken = s.caught = s.escaped = s.pre_comp = s.pre_coop = 0.0
+
+    def start(self, n: Node, c: int, a: int, t: int, forced: bool = False, cause: int = -1) -> None:
+        s = n.ps[c]
+        p = self.pl[c]
+        view = p.view
+        x, y, h = self.pose(c, s, t)
+        s.act, s.t0, s.dur, s.px, s.py, s.th = a, t, int(view.dur[a]), x, y, h
+        s.open, s.forced, s.cause, s.landed = True, forced, cause, False
+        pre = 0.0
+        if p.comp.w_s:
+            for o in p.opponents:
+                oa = n.ps[o].act
+                if view.category[a] == DEFENCE and self.pl[o].view.category[oa] == ATTACK and self.pl[o].view is view:
+                    pre = pre + p.comp.w_s * float(view.table[a, oa])
+                else:
+                    pre = pre + 0.0
+        if p.comp.w_repeat:
+            pre = pre - p.comp.w_repeat * sum(1 for k in s.hist[-K.RECENT_ACTIONS:] if k == a)
+        s.hist = (s.hist + [a])[-K.RECENT_ACTIONS:]
+        s.pre_comp = pre
+        coop = 0.0
+        if p.rules and p.coop.w_a:
+            for rule in p.rules:
+                ok = bool(rule.mask[a]) and rule.start <= t < rule.end
+                if rule.at is not None:
+                    ok = ok and (x - rule.at[0]) ** 2 + (y - rule.at[1]) ** 2 <= rule.radius ** 2
+                if rule.by != -1:
+                    ok = ok and rule.by >= 0 and forced and cause == rule.by
+                if rule.after is not None:
+                    ok = ok and n.ps[rule.after[0]].ck > rule.after[1]
+                elif not rule.after_static:
+                    ok = False
+                coop = coop + (rule.sign * p.coop.w_a if ok else 0.0)
+        if len(p.path_needs) and s.arrived:
+            k = min(s.ck, len(p.path_needs) - 1)
+            if p.path_needs[k]:
+                for rule in p.rules:
+                    if rule.sign > 0 and rule.at is not None and rule.mask[a]:
+                        if math.hypot(p.path_xy[k, 0] - rule.at[0], p.path_xy[k, 1] - rule.at[1]) < 1e-6:
+                            s.req_done = True
+        s.pre_coop = coop
+
+    # ---- blows -----------------------------------------------------------
+    def first_hit(self, n: Node, lo: int, hi: int):  # type: ignore[no-untyped-def]
+        best = None
+        step = K.HIT_STEP
+        for i, pi in enumerate(self.pl):
+            s = n.ps[i]
+            vi = pi.view
+            sp = int(vi.strike_part[s.act])
+            if sp < 0 or s.landed or vi.category[s.act] != ATTACK:
+                continue
+            w0 = s.t0 + int(vi.active[s.act, 0])
+            w1 = min(s.t0 + int(vi.active[s.act, 1]) - 1, s.t0 + s.dur)
+            a0, a1 = max(lo, w0), min(hi, w1)
+            if a0 > a1:
+                continue
+            for j, pj in enumerate(self.pl):
+                if pj.side == pi.side:
+                    continue
+                ticks = []
+                k = 0
+                while True:
+                    t = min(a0 + k * step, a1)
+                    ticks.append(t)
+                    if a0 + k * step >= a1:
+                        break
+                    k += 1
+                for t in ticks:
+                    if best is not None and t >= best[0]:
+                        break
+                    f = self.frame(s, t)
+                    fp = self.frame(s, max(t - step, w0))
+                    c0 = self.point(s, vi.caps[s.act, f, sp, 0])
+                    c1 = self.point(s, vi.caps[s.act, f, sp, 1])
+                    tip = self.point(s, vi.tip[s.act, f])
+                    tipp = self.point(s, vi.tip[s.act, fp])
+                    contacts = []
+                    for k2, e0, e1 in self.caps(j, n.ps[j], t):
+                        d = min(seg_dist(c0, c1, e0, e1), seg_dist(tipp, tip, e0, e1))
+                        if d < float(vi.radii[sp]) + float(pj.view.radii[k2]):
+                            contacts.append(k2)
+                    if contacts:
+                        names = pj.view.lib.part_names
+                        catch = bool(vi.is_catch[s.act])
+                        blocked = any(is_guard(names[k2]) for k2 in contacts) and not catch
+                        part = max(contacts, key=lambda k2: (float(pj.view.part_weight[k2]), -k2))
+                        v = np.linalg.norm(vi.tip[s.act, f] - vi.tip[s.act, max(f - 1, 0)]) * K.TICKS_PER_SECOND
+                        best = (t, i, j, part, float(v), blocked, catch)
+                        break
+        return best
+
+    def response(self, j: int, part: int, speed: float, catch: bool) -> str | None:
+        view = self.pl[j].view
+        name = view.lib.part_names[part]
+        if catch:
+            want = "stumble"
+        elif name == "head":
+            want = "fall" if speed >= view.fall_speed else ("lose_balance" if speed >= view.stagger_speed else "hit_head")
+        elif name in ("upper_torso", "lower_torso"):
+            want = "stagger" if speed >= view.fall_speed else "hit_body"
+        else:
+            return None
+        for tag in RESPONSE_CHAIN[want]:
+            if any(tag in tg for tg in view.tags):
+                return tag
+        return None
+
+    def clip(self, j: int, tag: str, s: P, t: int) -> int:
+        view = self.pl[j].view
+        f = self.frame(s, t)
+        u, v, phi = (float(x) for x in view.root[s.act, f])
+        cs, sn = math.cos(-phi), math.sin(-phi)
+        cur = view.caps[s.act, f]
+        best, best_d = -1, math.inf
+        for a in range(view.count):
+            if tag not in view.tags[a]:
+                continue
+            d = 0.0
+            first = view.caps[a, 0]
+            for k in range(cur.shape[0]):
+                for e in range(2):
+                    du, dv = float(cur[k, e, 0]) - u, float(cur[k, e, 1]) - v
+                    rel = (cs * du - sn * dv, sn * du + cs * dv, float(cur[k, e, 2]))
+                    d += sum((float(first[k, e, i]) - rel[i]) ** 2 for i in range(3))
+            if d < best_d:
+                best, best_d = a, d
+        return best
+
+    def hit(self, n: Node, h, respond: bool) -> None:  # type: ignore[no-untyped-def]
+        t, i, j, part, speed, blocked, catch = h
+        w = float(self.pl[j].view.part_weight[part])
+        dmg = 0.0 if (blocked or catch) else speed / K.VELOCITY_NORMALISER * w
+        si, sj = n.ps[i], n.ps[j]
+        si.landed = True
+        si.dealt += dmg
+        si.caught += float(catch)
+        sj.taken += dmg
+        sj.escaped += float(catch)
+        tag = None if blocked else self.response(j, part, speed, catch)
+        if tag is None:
+            return
+        self.close(n, j, t)
+        sj.landed = True
+        if not respond:
+            sj.dur = t - sj.t0
+            return
+        self.start(n, j, self.clip(j, tag, sj, t), t, forced=True, cause=i)
+
+    def advance(self, n: Node, lo: int) -> None:
+        while True:
+            hi = min(s.t0 + s.dur for s in n.ps)
+            h = self.first_hit(n, lo, hi)
+            if h is None:
+                return
+            self.hit(n, h, respond=True)
+            lo = h[0]
+
+    def closure(self, n: Node) -> tuple[float, float]:
+        n = copy.deepcopy(n)
+        lo = min(s.t0 + s.dur for s in n.ps) + 1
+        while True:
+            ends = [s.t0 + s.dur if s.open else NEVER for s in n.ps]
+            hi = min(ends)
+            if hi >= NEVER:
+                return n.s_comp, n.s_coop
+            h = self.first_hit(n, lo, hi)
+            if h is not None:
+                self.hit(n, h, respond=False)
+                lo = h[0]
+                continue
+            for c, s in enumerate(n.ps):
+                if s.open and ends[c] == hi:
+                    self.close(n, c, hi)
+            lo = hi + 1
+
+    # ---- pruning ---------------------------------------------------------
+    def verdicts(self, n: Node, c: int, T: int) -> dict[str, bool]:
+        p = self.pl[c]
+        s = n.ps[c]
+        view = p.view
+        cat = view.category[s.act]
+        te = T + s.dur
+        out = {"range": True, "logic": True, "facing": True}
+        if p.opponents:
+            x, y, _ = self.pose(c, s, T)
+            xe, ye, he = self.pose(c, s, te)
+            r_min, attacking, best_e, ang = math.inf, False, math.inf, 0.0
+            for o in p.opponents:
+                so = n.ps[o]
+                ox, oy, _ = self.pose(o, so, T)
+                r_min = min(r_min, math.sqrt((ox - x) ** 2 + (oy - y) ** 2))
+                ov = self.pl[o].view
+                attacking = attacking or (ov.category[so.act] == ATTACK and T < so.t0 + int(ov.active[so.act, 1]))
+                oxe, oye, _ = self.pose(o, so, te)
+                de = math.sqrt((oxe - xe) ** 2 + (oye - ye) ** 2)
+                if de < best_e:
+                    best_e, ang = de, abs(wrap(math.atan2(oye - ye, oxe - xe) - he))
+            out["range"] = not (cat == ATTACK and r_min > view.attack_range) and not (cat == DEFENCE and r_min > view.defence_range)
+            out["logic"] = not (cat == DEFENCE and not attacking)
+            if p.role != "flees":
+                out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
+        bad = []
+        step = K.PENETRATION_STEP
+        k = 1
+        while True:
+            t = min(T + k * step, te)
+            bad.append(self.penetrates(n, c, t))
+            if T + k * step >= te:
+                break
+            k += 1
+        out["penetration"] = not any(bad)
+        out["penetration_last"] = not bad[-1]
+        return out
+
+    def penetrates(self, n: Node, c: int, t: int) -> bool:
+        pv = self.pl[c].view
+        mine = self.caps(c, n.ps[c], t, [int(k) for k in pv.core])
+        for o in range(len(self.pl)):
+            if o == c:
+                continue
+            ov = self.pl[o].view
+            for ka, a0, a1 in mine:
+                for kb, b0, b1 in self.caps(o, n.ps[o], t, [int(k) for k in ov.core]):
+                    if float(pv.radii[ka]) + float(ov.radii[kb]) - seg_dist(a0, a1, b0, b1) > K.PENETRATION_DEPTH:
+                        return True
+        x, y, _ = self.pose(c, n.ps[c], t)
+        for cx, cy, hl, hw, hd in self.g.standing_props:
+            du = (x - cx) * math.cos(hd) + (y - cy) * math.sin(hd)
+            dv = -(x - cx) * math.sin(hd) + (y - cy) * math.cos(hd)
+            if abs(du) < hl + 0.25 and abs(dv) < hw + 0.25:
+                return True
+        return False
+
+    # ---- the tree --------------------------------------------------------
+    def value(self, n: Node, remaining: int) -> tuple[float, float, int, list]:
+        if remaining == 0:
+            sc, so = self.closure(n)
+            return sc, so, -1, []
+        ends = [s.t0 + s.dur for s in n.ps]
+        T = min(ends)
+        c = ends.index(T)
+        n = copy.deepcopy(n)
+        self.close(n, c, T)
+        view = self.pl[c].view
+        s = n.ps[c]
+        node = int(view.start_node[s.act]) if s.dur == 0 else int(view.end_node[s.act])
+        cands = [a for a in range(view.count) if view.start_node[a] == node and view.choosable[a]]
+        children = []
+        for a in cands:
+            ch = copy.deepcopy(n)
+            self.start(ch, c, a, T)
+            children.append((a, ch, self.verdicts(ch, c, T)))
+        keep = list(range(len(children)))
+        for rule, fb in (("penetration", "penetration_last"), ("facing", None), ("range", None), ("logic", None)):
+            passed = [k for k in keep if children[k][2][rule]]
+            if passed:
+                keep = passed
+            elif fb is not None:
+                passed = [k for k in keep if children[k][2][fb]]
+                if passed:
+                    keep = passed
+        self.before += len(children)
+        self.after += len(keep)
+        if not children:
+            sc, so = self.closure(n)
+            return sc, so, -1, []
+        best = None
+        scored = []
+        for k in keep:
+            a, ch, _ = children[k]
+            self.nodes += 1
+            self.advance(ch, T + 1)
+            sc, so, _, _ = self.value(ch, remaining - 1)
+            scored.append((a, sc, so))
+            key = sc + so if self.pl[c].side > 0 else so - sc
+            if best is None or key > best[0]:
+                best = (key, sc, so, a)
+        assert best is not None
+        return best[1], best[2], best[3], scored
+
+
+def reference_search(game: Game, depth: int) -> tuple[int, float, float, list, Reference]:
+    ref = Reference(game)
+    ps = []
+    for c, st in enumerate(game.root):
+        view = game.players[c].view
+        ps.append(P(st.action, st.start, 0 if st.zero_length else int(view.dur[st.action]), st.x, st.y, st.heading,
+                    forced=st.forced, cause=st.cause, landed=st.landed, ck=st.checkpoint, arrived=st.arrived,
+                    req_done=st.req_done, hist=list(st.history)[-K.RECENT_ACTIONS:]))
+    sc, so, a, scored = ref.value(Node(ps), depth)
+    return a, sc, so, scored, ref
