@@ -153,8 +153,11 @@ class Reference:
                 s.req_done = False
             else:
                 s.arrived = arrived
-        n.s_comp = n.s_comp + p.side * f_comp
-        n.s_coop = n.s_coop + f_coop
+        if self.g.folded:
+            n.s_comp = n.s_comp + p.side * (f_comp + f_coop)
+        else:
+            n.s_comp = n.s_comp + p.side * f_comp
+            n.s_coop = n.s_coop + f_coop
         s.open = False
         s.dealt = s.taken = s.caught = s.escaped = s.pre_comp = s.pre_coop = 0.0
 
@@ -174,7 +177,8 @@ class Reference:
                 else:
                     pre = pre + 0.0
         if p.comp.w_repeat:
-            pre = pre - p.comp.w_repeat * sum(1 for k in s.hist[-K.RECENT_ACTIONS:] if k == a)
+            key = view.repeat_key
+            pre = pre - p.comp.w_repeat * sum(1 for k in s.hist[-K.RECENT_ACTIONS:] if key[k] == key[a])
         s.hist = (s.hist + [a])[-K.RECENT_ACTIONS:]
         s.pre_comp = pre
         coop = 0.0
@@ -215,7 +219,7 @@ class Reference:
             if a0 > a1:
                 continue
             for j, pj in enumerate(self.pl):
-                if pj.side == pi.side:
+                if not self.g.is_enemy(i, j):
                     continue
                 ticks = []
                 k = 0
@@ -302,7 +306,7 @@ class Reference:
         self.close(n, j, t)
         sj.landed = True
         if not respond:
-            sj.dur = t - sj.t0
+            sj.dur = min(t - sj.t0, sj.dur)
             return
         self.start(n, j, self.clip(j, tag, sj, t), t, forced=True, cause=i)
 

@@ -94,7 +94,7 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
         s1 = np.minimum(hi, w1)
         cand &= s0 <= s1
         for j, pj in enumerate(players):
-            if pj.side == pi.side:
+            if not game.is_enemy(i, j):
                 continue
             sel = np.flatnonzero(cand)
             if sel.size == 0:

@@ -82,8 +82,11 @@ def close_edge(game: Game, b: Batch, rows: np.ndarray, c: int, t: np.ndarray) ->
         b.arrived[rows, c] = arrived & ~advance
         b.req_done[rows, c] = b.req_done[rows, c] & ~advance
 
-    b.s_comp[rows] = b.s_comp[rows] + p.side * f_comp
-    b.s_coop[rows] = b.s_coop[rows] + f_coop
+    if game.folded:
+        b.s_comp[rows] = b.s_comp[rows] + p.side * (f_comp + f_coop)
+    else:
+        b.s_comp[rows] = b.s_comp[rows] + p.side * f_comp
+        b.s_coop[rows] = b.s_coop[rows] + f_coop
     b.open[rows, c] = False
     b.dealt[rows, c] = 0.0
     b.taken[rows, c] = 0.0
@@ -128,7 +131,8 @@ def start_edge(game: Game, b: Batch, rows: np.ndarray, c: int, actions: np.ndarr
     # the recent-action penalty
     hist = b.hist[rows, c]
     if comp.w_repeat:
-        uses = (hist == actions[:, None]).sum(axis=1)
+        keys = view.repeat_key
+        uses = ((hist >= 0) & (keys[np.maximum(hist, 0)] == keys[actions][:, None])).sum(axis=1)
         pre_comp = pre_comp - comp.w_repeat * uses
     b.hist[rows, c] = np.concatenate([hist[:, 1:], actions[:, None]], axis=1)
     b.pre_comp[rows, c] = pre_comp

@@ -102,7 +102,17 @@ class Game:
     """The player deciding at the root."""
     standing_props: tuple[tuple[float, float, float, float, float], ...] = ()
     """(cx, cy, half_length, half_width, heading) boxes that block movement."""
+    enemies: np.ndarray | None = None
+    """(C, C) who can strike whom; by default players of different sides."""
+    folded: bool = False
+    """The baseline of [1]: cooperative terms folded into the single min-max objective
+    (S_comp takes side * (F_comp + F_coop), S_coop stays 0) instead of the paper's separate sum."""
 
     @property
     def size(self) -> int:
         return len(self.players)
+
+    def is_enemy(self, i: int, j: int) -> bool:
+        if self.enemies is not None:
+            return bool(self.enemies[i, j])
+        return self.players[i].side != self.players[j].side

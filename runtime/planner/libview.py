@@ -69,6 +69,9 @@ class LibView:
     defence_range: float
     start_pose: np.ndarray
     """(A, J, 3) root-relative joint positions of each action's first frame (response matching)."""
+    repeat_key: np.ndarray
+    """(A,) what the recent-action penalty compares: the base tag of attacks and defences (a fighter
+    who ducks three times running is repetitive whichever duck it was), the clip itself otherwise."""
 
     # ---- lookups -------------------------------------------------------
 
@@ -153,6 +156,9 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = ()) 
     # a weapon's reach widens the range: a sword reaches farther than a fist
     if "sword" in names and reach > 0:
         attack_range = max(attack_range, reach + 0.3)
+    base_ids = {b: i for i, b in enumerate(sorted(set(base)))}
+    repeat_key = np.array([base_ids[base[a]] if category[a] in (ATTACK, DEFENCE) else len(base_ids) + a
+                           for a in range(A)], np.int64)
     return LibView(
         lib=lib, count=A, dur=(frames - 1).astype(np.int64), start_node=start, end_node=end,
         category=category, choosable=choosable, short_range=short, is_catch=is_catch,
@@ -161,5 +167,5 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = ()) 
         node_ptr=node_ptr, node_idx=node_idx, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
         attack_range=attack_range, defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
-        start_pose=start_pose,
+        start_pose=start_pose, repeat_key=repeat_key,
     )

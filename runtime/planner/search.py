@@ -239,7 +239,7 @@ def apply_hits(game: Game, b: Batch, h: Hits, *, respond: bool) -> None:
         close_edge(game, b, rows, j, ticks)
         b.landed[rows, j] = True  # a cut attack cannot land any more
         if not respond:
-            b.dur[rows, j] = ticks - b.t0[rows, j]
+            b.dur[rows, j] = np.minimum(ticks - b.t0[rows, j], b.dur[rows, j])
             continue
         clips = np.empty(rows.size, np.int64)
         for k, (r, t, tag) in enumerate(zip(rows, ticks, [tags[i] for i in np.flatnonzero(cut)])):

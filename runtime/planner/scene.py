@@ -1,0 +1,430 @@
+"""The scene: characters decide, act and collide over the story's length.
+
+Time runs in ticks (60 per second).  Whenever a character's action ends it
+plans its next one by a game-tree search against its current opponents
+(``actors.build_game`` + ``search``) and commits it.  Between decisions the
+committed actions play out for real: blows land (the same contact rules as
+in the search), Jakobsen's method shapes the first frames after each, and the
+nearest response motion is forced; moving props knock down whoever they
+meet; check points are reached and requirements met or missed.
+
+Characters linked by fights, chases or teams form a *component*; components
+never interact, so each is simulated on its own (in parallel processes when
+asked) and the results are merged in cast order: any ``jobs`` gives the
+same bytes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from compiler.compiled import CompiledStory, Prop
+from runtime.timeline import Event
+
+from . import constants as K
+from .actors import Actor, build_game, requirement_rules, ticks
+from .batch import root_batch
+from .contact import Hits, first_hits, response_tag
+from .game import Game
+from .libview import LibView
+from .physics import heading_frame, match_response, simulate
+from .search import search
+
+IMPULSE_TRANSFER = 0.25
+"""Share of the striking part's speed given to the struck joint (reconstructed)."""
+PROP_IMPULSE_TRANSFER = 0.5
+PROP_STEP = 2
+
+Progress = Callable[[int, int], None]
+
+
+@dataclass
+class ComponentResult:
+    names: list[str]
+    actors: list[Actor]
+    events: list[Event] = field(default_factory=list)
+    requirement_status: list[dict] = field(default_factory=list)
+
+
+def components(story: CompiledStory) -> list[list[str]]:
+    """Groups of characters linked by opponents or allies, each in cast order."""
+    parent = {c.name: c.name for c in story.characters}
+
+    def find(n: str) -> str:
+        while parent[n] != n:
+            parent[n] = parent[parent[n]]
+            n = parent[n]
+        return n
+
+    for c in story.characters:
+        for o in c.opponents:
+            if o.name in parent:
+                parent[find(o.name)] = find(c.name)
+        for a in c.allies:
+            if a in parent:
+                parent[find(a)] = find(c.name)
+    groups: dict[str, list[str]] = {}
+    for c in story.characters:
+        groups.setdefault(find(c.name), []).append(c.name)
+    return list(groups.values())
+
+
+def initial_heading(story: CompiledStory, name: str) -> float:
+    c = story.character(name)
+    if c.facing is not None:
+        return math.radians(c.facing)
+    target = c.facing_target
+    if target is None and c.opponents:
+        target = c.opponents[0].name
+    if target is not None:
+        t = story.character(target)
+        return math.atan2(t.start[1] - c.start[1], t.start[0] - c.start[0])
+    return 0.0
+
+
+def jitters(story: CompiledStory) -> dict[str, tuple[float, float, float]]:
+    """The seed's small perturbation of every start pose (x, y in metres, heading in radians), in cast order."""
+    rng = np.random.default_rng(story.seed)
+    out = {}
+    for c in story.characters:
+        dx, dy = rng.uniform(-0.03, 0.03, 2)
+        dh = rng.uniform(-math.radians(3), math.radians(3))
+        out[c.name] = (float(dx), float(dy), float(dh))
+    return out
+
+
+class Simulation:
+    def __init__(self, story: CompiledStory, names: list[str], views: dict[str, LibView], *,
+                 depth_override: int | None = None, progress: Progress | None = None, folded: bool = False) -> None:
+        self.story = story
+        self.end_tick = ticks(story.length)
+        self.depth_override = depth_override
+        self.folded = folded
+        self.progress = progress
+        jit = jitters(story)
+        self.actors: dict[str, Actor] = {}
+        for i, name in enumerate(names):
+            c = story.character(name)
+            view = views[c.library]
+            a = Actor(index=i, char=c, view=view, enter=max(0, ticks(c.enters)))
+            dx, dy, dh = jit[name]
+            a.x, a.y, a.th = c.start[0] + dx, c.start[1] + dy, initial_heading(story, name) + dh
+            a.reached = [None] * len(c.path)
+            a.errors = [math.inf] * len(c.path)
+            self.actors[name] = a
+        self.order = [self.actors[n] for n in names]
+        self.moving_props = [p for p in story.props if p.end is not None and p.speed > 0]
+        self.standing = tuple(
+            (p.start[0], p.start[1], p.size[0] / 2, p.size[1] / 2, math.radians(p.heading))
+            for p in story.props if p.end is None or p.speed <= 0
+        )
+        self.events: list[Event] = []
+        self.req_state: dict[tuple[str, int], str] = {}
+
+    # ---- the loop --------------------------------------------------------
+    def run(self) -> ComponentResult:
+        t = 0
+        while True:
+            for a in self.order:
+                if not a.entered and a.enter <= t:
+                    self.enter(a, t)
+            for a in self.order:
+                if a.entered and a.end <= t:
+                    self.decide(a, t)
+            if self.progress:
+                self.progress(min(t, self.end_tick), self.end_tick)
+            if t >= self.end_tick:
+                break
+            t_next = min([a.end for a in self.order if a.entered] + [a.enter for a in self.order if not a.entered] + [self.end_tick])
+            t_next = max(t_next, t + 1)
+            lo = t + 1
+            while True:
+                t_next = min([t_next] + [a.end for a in self.order if a.entered])
+                if self.step_contacts(lo, t_next) is None:
+                    break
+                lo = self.last_contact
+            self.track_checkpoints(t, t_next)
+            t = t_next
+        self.finish_requirements()
+        return ComponentResult([a.name for a in self.order], self.order, self.events,
+                               [dict(v=v, who=k[0], index=k[1]) for k, v in sorted(self.req_state.items())])
+
+    def enter(self, a: Actor, t: int) -> None:
+        a.entered = True
+        view = a.view
+        rest = view.out_actions(view.rest_node)
+        a.act, a.t0, a.dur = int(rest[0]), t, 0
+        if t > 0:
+            self.events.append(Event(t / K.TICKS_PER_SECOND, "enter", a.name))
+
+    def decide(self, a: Actor, t: int) -> None:
+        game = build_game(a, t, self.actors, requirement_rules, self.standing)
+        game.folded = self.folded
+        phase = a.char.phase_at(t / K.TICKS_PER_SECOND)
+        depth = self.depth_override or phase.intelligence
+        result = search(game, depth)
+        a.nodes += result.stats.nodes
+        a.expanded += result.stats.expanded
+        a.before += result.stats.before
+        a.after += result.stats.after
+        a.decisions += 1
+        self.begin(a, result.action, t)
+
+    def begin(self, a: Actor, act: int, t: int, *, forced: bool = False, cause: Actor | None = None,
+              sim: np.ndarray | None = None) -> None:
+        a.begin(act, t, forced=forced, cause=-1 if cause is None else cause.index,
+                cause_name=None if cause is None else cause.name, sim=sim)
+        self.check_requirements(a, act, t, forced, cause)
+        if a.arrived and a.ck < len(a.char.path) and a.char.path[a.ck].actions:
+            for req in a.char.requirements:
+                if req.kind == "must" and req.at is not None and set(req.tags) <= a.view.tags[act]:
+                    if math.dist(req.at, a.char.path[a.ck].position) < 1e-6:
+                        a.req_done = True
+
+    # ---- blows and props ---------------------------------------------------
+    def exec_game(self) -> tuple[Game, list[Actor]]:
+        present = [a for a in self.order if a.entered]
+        from .game import Player, PlayerState  # local: only the execution needs these together
+
+        players, root = [], []
+        for a in present:
+            phase = a.char.phase_at(0)
+            players.append(Player(a.name, +1, a.view, phase.competitive, phase.cooperative))
+            root.append(PlayerState(a.act, a.t0, a.x, a.y, a.th, a.forced, -1, a.landed, zero_length=a.dur == 0))
+        idx = {a.name: i for i, a in enumerate(present)}
+        enemies = np.zeros((len(present), len(present)), bool)
+        for a in present:
+            for o in a.char.opponents:
+                if o.name in idx:
+                    enemies[idx[a.name], idx[o.name]] = enemies[idx[o.name], idx[a.name]] = True
+        return Game(players, root, 0, 0, (), enemies), present
+
+    def step_contacts(self, lo: int, hi: int) -> int | None:
+        """Apply the earliest blow or prop collision in [lo, hi]; its tick, or None when there is none."""
+        game, present = self.exec_game()
+        hit_tick = None
+        h: Hits | None = None
+        if len(present) > 1:
+            b = root_batch(game)
+            h = first_hits(game, b, np.array([0]), np.array([lo]), np.array([hi]))
+            if h.tick[0] <= hi:
+                hit_tick = int(h.tick[0])
+        prop = self.first_prop_collision(lo, hit_tick if hit_tick is not None else hi)
+        if prop is not None and (hit_tick is None or prop[0] < hit_tick):
+            t, a, p = prop
+            self.prop_collision(a, p, t)
+            self.last_contact = t
+            return t
+        if hit_tick is None or h is None:
+            return None
+        att, vic = present[int(h.attacker[0])], present[int(h.victim[0])]
+        self.blow(att, vic, h, hit_tick)
+        self.last_contact = hit_tick
+        return hit_tick
+
+    def blow(self, att: Actor, vic: Actor, h: Hits, t: int) -> None:
+        view = vic.view
+        part = view.lib.part_names[int(h.part[0])]
+        speed = float(h.speed[0])
+        blocked, catch = bool(h.blocked[0]), bool(h.catch[0])
+        w = float(view.part_weight[int(h.part[0])])
+        damage = 0.0 if blocked or catch else speed / K.VELOCITY_NORMALISER * w
+        att.landed = True
+        sec = t / K.TICKS_PER_SECOND
+        if blocked:
+            self.events.append(Event(sec, "blocked", att.name, vic.name, {"part": part, "action": att.view.lib.actions[att.act].name}))
+            return
+        kind = "catch" if catch else "hit"
+        tag = response_tag(view, part, speed, catch)
+        self.events.append(Event(sec, kind, att.name, vic.name, {
+            "damage": round(damage, 6), "part": part, "speed": round(speed, 3),
+            "action": att.view.lib.actions[att.act].name, "response": tag or "",
+        }))
+        if tag is None:
+            return
+        tip_dir = self.tip_direction(att, t)
+        struck = view.lib.parts[int(h.part[0])].joint_a
+        clip, sim = self.physical_response(vic, tag, t, struck, tip_dir * speed * IMPULSE_TRANSFER)
+        self.begin(vic, clip, t, forced=True, cause=att, sim=sim)
+
+    def tip_direction(self, a: Actor, t: int) -> np.ndarray:
+        f = min(max(t - a.t0, 0), a.dur)
+        v = a.view.tip[a.act, f] - a.view.tip[a.act, max(f - 1, 0)]
+        c, s = math.cos(a.th), math.sin(a.th)
+        d = np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
+        n = float(np.linalg.norm(d))
+        return d / n if n > 1e-9 else np.array([math.cos(a.th), math.sin(a.th), 0.0])
+
+    def joints_at(self, a: Actor, t: np.ndarray) -> np.ndarray:
+        """Floor-space joints (n, J, 3) of the actor's current action at ticks t."""
+        lib = a.view.lib
+        f = np.clip(t - a.t0, 0, a.dur)
+        pts = lib.joints[lib.offsets[a.act] + f].astype(np.float64)
+        c, s = math.cos(a.th), math.sin(a.th)
+        u, v = pts[..., 0], pts[..., 1]
+        return np.stack([a.x + c * u - s * v, a.y + s * u + c * v, pts[..., 2]], -1)
+
+    def physical_response(self, vic: Actor, tag: str, t: int, struck: int, impulse: np.ndarray) -> tuple[int, np.ndarray]:
+        lib = vic.view.lib
+        n = K.PHYSICS_TICKS
+        now, prev = self.joints_at(vic, np.array([t, t - 1]))
+        targets = self.joints_at(vic, np.arange(t, t + n + 1))
+        feet = [p.joint_a for p in lib.parts if p.name in ("left_foot", "right_foot")]
+        support = min(feet, key=lambda j: now[j, 2]) if feet else None
+        sim = simulate(now, prev, targets, lib.skeleton.parents, struck, impulse, support, n)
+        x, y, h = vic.pose(t)
+        rel = heading_frame(sim[-1], np.array([x, y]), h)
+        vel = (heading_frame(sim[-1], np.array([x, y]), h) - heading_frame(sim[-2], np.array([x, y]), h)) * K.TICKS_PER_SECOND
+        clips = vic.view.with_tag(tag)
+        first = lib.joints[lib.offsets[clips]].astype(np.float64)
+        second = lib.joints[lib.offsets[clips] + 1].astype(np.float64)
+        k = match_response(rel, vel, first, (second - first) * K.TICKS_PER_SECOND)
+        return int(clips[k]), sim
+
+    def first_prop_collision(self, lo: int, hi: int) -> tuple[int, Actor, Prop] | None:
+        best = None
+        if not self.moving_props or lo > hi:
+            return None
+        tk = np.arange(lo, hi + 1, PROP_STEP)
+        if tk[-1] != hi:
+            tk = np.append(tk, hi)
+        for p in self.moving_props:
+            start = ticks(p.start_time)
+            tt = tk[tk >= start]
+            if tt.size == 0:
+                continue
+            centres = np.array([p.position_at(x / K.TICKS_PER_SECOND) for x in tt])
+            hd = math.radians(p.heading)
+            ca, sa = math.cos(hd), math.sin(hd)
+            hl, hw, height = p.size[0] / 2, p.size[1] / 2, p.size[2]
+            for a in self.order:
+                if not a.entered or p.name in a.struck_by_props:
+                    continue
+                caps = self.caps_at(a, tt)  # (n, P, 2, 3)
+                r = a.view.radii[None, :, None]
+                dx = caps[..., 0] - centres[:, None, None, 0]
+                dy = caps[..., 1] - centres[:, None, None, 1]
+                du = dx * ca + dy * sa
+                dv = -dx * sa + dy * ca
+                inside = (np.abs(du) < hl + r) & (np.abs(dv) < hw + r) & (caps[..., 2] < height + r)
+                hit = inside.any(axis=(1, 2))
+                if hit.any():
+                    t = int(tt[int(np.argmax(hit))])
+                    if best is None or t < best[0]:
+                        best = (t, a, p)
+        return best
+
+    def caps_at(self, a: Actor, t: np.ndarray) -> np.ndarray:
+        f = np.clip(t - a.t0, 0, a.dur)
+        caps = a.view.caps[a.act, f]
+        c, s = math.cos(a.th), math.sin(a.th)
+        u, v = caps[..., 0], caps[..., 1]
+        return np.stack([a.x + c * u - s * v, a.y + s * u + c * v, caps[..., 2]], -1)
+
+    def prop_collision(self, a: Actor, p: Prop, t: int) -> None:
+        a.struck_by_props.add(p.name)
+        self.events.append(Event(t / K.TICKS_PER_SECOND, "prop_collision", a.name, p.name, {"speed": p.speed}))
+        tag = None
+        for cand in ("fall", "lose_balance", "stagger"):
+            if a.view.with_tag(cand).size:
+                tag = cand
+                break
+        if tag is None:
+            return
+        hd = math.radians(p.heading)
+        impulse = np.array([math.cos(hd), math.sin(hd), 0.0]) * p.speed * PROP_IMPULSE_TRANSFER
+        lower = [q.joint_a for q in a.view.lib.parts if q.name == "lower_torso"]
+        clip, sim = self.physical_response(a, tag, t, lower[0] if lower else 0, impulse)
+        self.begin(a, clip, t, forced=True, sim=sim)
+
+    # ---- directions ----------------------------------------------------------
+    def track_checkpoints(self, t0: int, t1: int) -> None:
+        tk = np.arange(t0 + 1, t1 + 1)
+        if tk.size == 0:
+            return
+        for a in self.order:
+            path = a.char.path
+            if not a.entered or a.ck >= len(path):
+                continue
+            f = np.clip(tk - a.t0, 0, a.dur)
+            r = a.view.root[a.act, f]
+            c, s = math.cos(a.th), math.sin(a.th)
+            x = a.x + c * r[:, 0] - s * r[:, 1]
+            y = a.y + s * r[:, 0] + c * r[:, 1]
+            i = 0
+            while a.ck < len(path) and i < tk.size:
+                cp = path[a.ck]
+                d = np.hypot(x[i:] - cp.position[0], y[i:] - cp.position[1])
+                a.errors[a.ck] = min(a.errors[a.ck], float(d.min()))
+                if not a.arrived:
+                    near = np.flatnonzero(d <= K.CHECKPOINT_RADIUS)
+                    if near.size == 0:
+                        break
+                    i += int(near[0])
+                    a.arrived = True
+                    a.reached[a.ck] = int(tk[i])
+                due = ticks(cp.time)
+                grace = int(K.REQUIRED_GRACE * K.TICKS_PER_SECOND)
+                ok_from = max(due, 0)
+                if cp.actions and not a.req_done:
+                    ok_from = max(ok_from, max(due, 0) + grace)
+                j = max(i, int(np.searchsorted(tk, ok_from)))
+                if j >= tk.size:
+                    break
+                reached = a.reached[a.ck]
+                late = None if cp.time is None or reached is None else reached / K.TICKS_PER_SECOND - cp.time
+                self.events.append(Event(reached / K.TICKS_PER_SECOND if reached is not None else tk[j] / K.TICKS_PER_SECOND,
+                                         "checkpoint", a.name, None, {
+                                             "index": a.ck, "error_m": round(a.errors[a.ck], 4),
+                                             "late_s": None if late is None else round(late, 4)}))
+                a.ck += 1
+                a.arrived = False
+                a.req_done = False
+                i = j
+
+    def check_requirements(self, a: Actor, act: int, t: int, forced: bool, cause: Actor | None) -> None:
+        x, y, _ = a.pose(t)
+        for k, req in enumerate(a.char.requirements):
+            key = (a.name, k)
+            if self.req_state.get(key) in ("met", "missed"):
+                continue
+            if not set(req.tags) <= a.view.tags[act]:
+                continue
+            sec = t / K.TICKS_PER_SECOND
+            if req.start is not None and sec < req.start - 1e-9:
+                continue
+            if req.end is not None and sec >= req.end - 1e-9:
+                continue
+            if req.at is not None and math.hypot(x - req.at[0], y - req.at[1]) > (req.radius or K.CHECKPOINT_RADIUS):
+                continue
+            if req.after_reaching is not None:
+                other = self.actors.get(req.after_reaching[0])
+                if other is None or other.ck <= req.after_reaching[1]:
+                    continue
+            if req.kind == "must":
+                if req.by is not None and (not forced or cause is None or cause.name != req.by):
+                    continue
+                self.req_state[key] = "met"
+                self.events.append(Event(sec, "requirement_met", a.name, req.by, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+            else:
+                self.req_state[key] = "missed"
+                self.events.append(Event(sec, "requirement_missed", a.name, None, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+
+    def finish_requirements(self) -> None:
+        end = self.story.length
+        for a in self.order:
+            for k, req in enumerate(a.char.requirements):
+                key = (a.name, k)
+                if key in self.req_state:
+                    continue
+                when = min(end, req.end) if req.end is not None else end
+                if req.kind == "must":
+                    self.req_state[key] = "missed"
+                    self.events.append(Event(when, "requirement_missed", a.name, req.by, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                else:
+                    self.req_state[key] = "met"
+                    self.events.append(Event(when, "requirement_met", a.name, None, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))

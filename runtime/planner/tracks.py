@@ -1,0 +1,158 @@
+"""From performed actions to per-frame poses: placement, blending, resampling, world axes.
+
+Every tick between two action starts shows the current action's frame,
+placed at its action frame.  At each change the previous pose (held where it
+was) is cross-faded into the new action over ``BLEND_TICKS``; a response
+forced by a blow starts from the posture Jakobsen's method simulated and is
+blended in over ``RESPONSE_BLEND_TICKS``.  Joints and capsules blend
+linearly, rotations by slerp, so the video and the BVH show the same motion.
+The result is resampled from 60 ticks a second to the story's frame rate and
+turned to world axes (+Y up: floor (x, y), height h -> (x, h, -y)).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from runtime.motion import rotations as R
+from runtime.timeline import ActionRecord, CharacterTrack, CheckPointRecord, SkeletonData
+
+from . import constants as K
+from .actors import Actor
+
+
+def _smooth(x: np.ndarray) -> np.ndarray:
+    return x * x * (3.0 - 2.0 * x)
+
+
+def tick_poses(a: Actor, end_tick: int) -> dict[str, np.ndarray]:
+    """Per tick 0..end_tick: floor joints, floor capsules, local rotations, world root position, visibility."""
+    lib = a.view.lib
+    n = end_tick + 1
+    J = lib.skeleton.joint_count
+    P = len(lib.parts)
+    joints = np.zeros((n, J, 3))
+    caps = np.zeros((n, P, 2, 3))
+    rots = np.zeros((n, J, 4))
+    root = np.zeros((n, 3))
+    visible = np.zeros(n, bool)
+    recs = sorted(a.records, key=lambda r: r.start)
+    if not recs:
+        return dict(joints=joints, caps=caps, rots=rots, root=root, visible=visible)
+    part_a = np.array([p.joint_a for p in lib.parts])
+    part_b = np.array([p.joint_b if p.tip is None else p.joint_a for p in lib.parts])
+    prev = None
+    for k, r in enumerate(recs):
+        t0 = max(r.start, 0)
+        t1 = recs[k + 1].start if k + 1 < len(recs) else n
+        t1 = min(t1, n)
+        if t1 <= t0:
+            continue
+        tt = np.arange(t0, t1)
+        pose = _placed(a, r, tt)
+        if prev is not None:
+            held = _placed(a, prev, np.array([t0]))
+            blend = K.RESPONSE_BLEND_TICKS if r.sim is not None else K.BLEND_TICKS
+            m = min(blend, tt.size)
+            w = _smooth((np.arange(m) + 1.0) / (blend + 1.0))
+            src_j = np.repeat(held["joints"], m, axis=0)
+            src_c = np.repeat(held["caps"], m, axis=0)
+            if r.sim is not None:
+                sim = r.sim[np.minimum(np.arange(m), len(r.sim) - 1)]
+                delta = sim - src_j
+                src_j = sim
+                src_c = src_c + np.stack([delta[:, part_a], delta[:, part_b]], axis=2)
+            pose["joints"][:m] = src_j * (1 - w)[:, None, None] + pose["joints"][:m] * w[:, None, None]
+            pose["caps"][:m] = src_c * (1 - w)[:, None, None, None] + pose["caps"][:m] * w[:, None, None, None]
+            pose["root"][:m] = held["root"] * (1 - w)[:, None] + pose["root"][:m] * w[:, None]
+            pose["rots"][:m] = R.slerp(np.repeat(held["rots"], m, axis=0), pose["rots"][:m],
+                                       np.broadcast_to(w[:, None], (m, J)))
+        for key, arr in (("joints", joints), ("caps", caps), ("rots", rots), ("root", root)):
+            arr[t0:t1] = pose[key]
+        visible[t0:t1] = True
+        prev = r
+    first = recs[0]
+    if first.start > 0:  # before entering: the first pose, hidden
+        p0 = _placed(a, first, np.array([first.start]))
+        for key, arr in (("joints", joints), ("caps", caps), ("rots", rots), ("root", root)):
+            arr[: first.start] = p0[key]
+    return dict(joints=joints, caps=caps, rots=rots, root=root, visible=visible)
+
+
+def _placed(a: Actor, r, tt: np.ndarray) -> dict[str, np.ndarray]:  # type: ignore[no-untyped-def]
+    lib = a.view.lib
+    frames = int(lib.offsets[r.act + 1] - lib.offsets[r.act])
+    rows = lib.offsets[r.act] + np.clip(tt - r.start, 0, frames - 1)
+    c, s = np.cos(r.th), np.sin(r.th)
+
+    def place(p: np.ndarray) -> np.ndarray:
+        u, v = p[..., 0], p[..., 1]
+        return np.stack([r.x + c * u - s * v, r.y + s * u + c * v, p[..., 2]], -1)
+
+    joints = place(lib.joints[rows].astype(np.float64))
+    caps = place(lib.capsules[rows].astype(np.float64))
+    rf = lib.root[rows].astype(np.float64)
+    x = r.x + c * rf[:, 0] - s * rf[:, 1]
+    y = r.y + s * rf[:, 0] + c * rf[:, 1]
+    root = np.stack([x, lib.root_height[rows].astype(np.float64), -y], -1)
+    rots = lib.rotations[rows].astype(np.float64).copy()
+    rots[:, 0] = R.qmul(R.yaw(np.full(rows.size, r.th)), rots[:, 0])
+    return dict(joints=joints, caps=caps, rots=rots, root=root)
+
+
+def resample_ticks(arr: np.ndarray, fps: float, frame_count: int, *, quaternion: bool = False) -> np.ndarray:
+    """Tick-rate samples (ticks, ...) at the story's frame rate (frame_count, ...)."""
+    pos = np.arange(frame_count) * (K.TICKS_PER_SECOND / fps)
+    i0 = np.clip(np.floor(pos + 1e-9).astype(int), 0, arr.shape[0] - 1)
+    i1 = np.clip(i0 + 1, 0, arr.shape[0] - 1)
+    w = pos - np.floor(pos + 1e-9)
+    if np.allclose(w, 0):
+        return arr[i0]
+    if quaternion:
+        t = np.broadcast_to(w.reshape((-1,) + (1,) * (arr.ndim - 2)), arr[i0].shape[:-1])
+        return R.slerp(arr[i0], arr[i1], t)
+    shape = (-1,) + (1,) * (arr.ndim - 1)
+    return arr[i0] * (1 - w).reshape(shape) + arr[i1] * w.reshape(shape)
+
+
+def to_world(p: np.ndarray) -> np.ndarray:
+    """Floor space (x, y, h) to world axes (x, h, -y)."""
+    return np.stack([p[..., 0], p[..., 2], -p[..., 1]], axis=-1)
+
+
+HIGHLIGHT = ("left_hand", "right_hand", "sword")
+
+
+def build_track(a: Actor, end_tick: int, fps: float, frame_count: int) -> CharacterTrack:
+    lib = a.view.lib
+    tp = tick_poses(a, end_tick)
+    sk = lib.skeleton
+    path = []
+    for i, cp in enumerate(a.char.path):
+        reached = a.reached[i] / K.TICKS_PER_SECOND if i < len(a.reached) and a.reached[i] is not None else None
+        err = a.errors[i] if i < len(a.errors) and np.isfinite(a.errors[i]) else float("nan")
+        path.append(CheckPointRecord(cp.position, cp.time, reached, round(float(err), 6) if np.isfinite(err) else -1.0))
+    vis = resample_ticks(tp["visible"].astype(np.float64), fps, frame_count) > 0.5
+    actions = []
+    for r in sorted(a.records, key=lambda r: r.start):
+        if r.start >= end_tick:
+            break
+        info = lib.actions[r.act]
+        actions.append(ActionRecord(
+            start=r.start / K.TICKS_PER_SECOND, end=min(r.end, end_tick) / K.TICKS_PER_SECOND, action=info.name,
+            tags=info.tags, category=info.category, forced=r.forced, cut=r.cut,
+            root=(round(r.x, 6), round(r.y, 6), round(float(np.degrees(r.th)), 6)),
+        ))
+    return CharacterTrack(
+        name=a.name, colour=a.char.colour, library=lib.name,
+        skeleton=SkeletonData(sk.names, sk.parents, tuple(tuple(float(v) for v in o) for o in np.asarray(sk.offsets)),
+                              sk.rotation_orders, tuple((j, tuple(float(v) for v in off)) for j, off in sk.end_sites)),
+        part_names=lib.part_names, part_radii=tuple(float(p.radius) for p in lib.parts),
+        highlight_parts=tuple(n for n in lib.part_names if n in HIGHLIGHT),
+        actions=tuple(actions), path=tuple(path), team=a.char.team,
+        joints=to_world(resample_ticks(tp["joints"], fps, frame_count)).astype(np.float32),
+        capsules=to_world(resample_ticks(tp["caps"], fps, frame_count)).astype(np.float32),
+        root_positions=resample_ticks(tp["root"], fps, frame_count).astype(np.float32),
+        rotations=R.normalize(resample_ticks(tp["rots"], fps, frame_count, quaternion=True)).astype(np.float32),
+        visible=vis,
+    )

@@ -1,0 +1,34 @@
+"""The fast planner chooses exactly what the plain reference planner chooses, with the same scores."""
+
+from __future__ import annotations
+
+import pytest
+
+from runtime.planner.search import search
+
+from .planner_scenes import chase, random_duels
+from .reference_planner import reference_search
+
+
+def _same(fast, ref) -> None:  # type: ignore[no-untyped-def]
+    action, sc, so, scored, _ = ref
+    assert fast.action == action
+    assert fast.s_comp == pytest.approx(sc, rel=1e-9, abs=1e-9)
+    assert fast.s_coop == pytest.approx(so, rel=1e-9, abs=1e-9)
+    assert [a for a, _, _ in fast.root_children] == [a for a, _, _ in scored]
+    for (_, fc, fo), (_, rc, ro) in zip(fast.root_children, scored):
+        assert fc == pytest.approx(rc, rel=1e-9, abs=1e-9)
+        assert fo == pytest.approx(ro, rel=1e-9, abs=1e-9)
+
+
+@pytest.mark.parametrize("depth", [1, 2, 3])
+@pytest.mark.parametrize("scene", range(6))
+def test_duels_match_reference(depth: int, scene: int) -> None:
+    game = random_duels(6, seed=11)[scene]
+    _same(search(game, depth), reference_search(game, depth))
+
+
+@pytest.mark.parametrize("depth", [1, 2, 3])
+def test_two_chasers_match_reference(depth: int) -> None:
+    game = chase()
+    _same(search(game, depth), reference_search(game, depth))
