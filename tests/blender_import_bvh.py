@@ -54,7 +54,7 @@ with _open(out, "w") as fh:
         "bone_names": [b.name for b in arm.data.bones],
         "frame_start": start,
         "frame_end": end,
-        "frames": int(round(end - start)) + 1,
+        "frames": round(end - start) + 1,
         "fps": scene.render.fps / scene.render.fps_base,
         "scene_fps": scene.render.fps,
         "fps_base": scene.render.fps_base,

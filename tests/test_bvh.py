@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import random
 import time
 from pathlib import Path
 
@@ -327,7 +328,7 @@ def test_cmu_run(cmu_dir: Path) -> None:
     pos, _ = forward_kinematics(m)
     assert 0.85 < pos[1:, 0, 1].mean() < 1.05  # the hips of a running adult, metres
     assert -0.05 < pos[1:, :, 1].min() < 0.05  # feet on the floor
-    names, expected = reference_fk((cmu_dir / "02_03_run.bvh").read_text())
+    _, expected = reference_fk((cmu_dir / "02_03_run.bvh").read_text())
     assert np.abs(pos - expected * m.meta["scale"]).max() < 1e-9
 
 
@@ -338,7 +339,7 @@ def test_cmu_swordplay_unwrapped_hips(cmu_dir: Path) -> None:
     raw = np.array([[float(v) for v in ln.split()[3:6]] for ln in path.read_text().splitlines()[-1034:]])
     assert raw.min() < -360  # the file really holds an unwrapped angle
     full = bvh.load(path)
-    names, expected = reference_fk(path.read_text())
+    _, expected = reference_fk(path.read_text())
     assert np.abs(forward_kinematics(full)[0] - expected * full.meta["scale"]).max() < 1e-9
     # smooth through the gimbal-lock jump of the Euler angles near frame 908
     pos, _ = forward_kinematics(full)
@@ -365,21 +366,21 @@ ERRORS = [
     (edit(2, "JOINT Hips"), 2, "the hierarchy must start with ROOT, not JOINT"),
     (edit(2, "ROOT"), 2, "ROOT without a name"),
     ("\n".join(BASE.splitlines()[:15]) + "\n\n", 15, "no MOTION section: the file ends after the hierarchy (truncated?)"),
-    ("\n".join(BASE.splitlines()[:9]), 9, "joint 'Spine' (line 6) is never closed: a '}' is missing before MOTION "
-     "or the end of the file"),
+    ("\n".join(BASE.splitlines()[:9]), 9, ("joint 'Spine' (line 6) is never closed: a '}' is missing before MOTION "
+     "or the end of the file")),
     (edit(14, None), 15, "joint 'Hips' (line 2) is never closed: a '}' is missing before MOTION or the end of the file"),
     (edit(15, "}\n}"), 16, "unbalanced '}': every joint is already closed here"),
     (edit(15, "}\nROOT Other\n{\n}"), 16, "a second ROOT: files with more than one skeleton are not supported"),
     (edit(8, "\t\tOFFSET 0 ten 0"), 8, "'ten' is not a number (OFFSET of joint 'Spine')"),
     (edit(8, None), 6, "joint 'Spine' has no OFFSET"),
-    (edit(8, "\t\tOFFSETS 0 10 0"), 8, "unexpected 'OFFSETS' in joint 'Spine'; expected OFFSET, CHANNELS, JOINT, "
-     "End Site or '}'"),
-    (edit(9, "\t\tCHANNELS 3 Zrotation Xrotation"), 9, "CHANNELS says 3 but lists 2 channel names (then 'End'); "
-     "channels are Xposition ... Zrotation"),
-    (edit(9, "\t\tCHANNELS three Zrotation Xrotation Yrotation"), 9, "the channel count 'three' is not a whole "
-     "number (CHANNELS of joint 'Spine')"),
-    (edit(9, "\t\tCHANNELS 3 Zrotation Xrotation Zrotation"), 9, "channel Zrotation appears twice (CHANNELS of "
-     "joint 'Spine')"),
+    (edit(8, "\t\tOFFSETS 0 10 0"), 8, ("unexpected 'OFFSETS' in joint 'Spine'; expected OFFSET, CHANNELS, JOINT, "
+     "End Site or '}'")),
+    (edit(9, "\t\tCHANNELS 3 Zrotation Xrotation"), 9, ("CHANNELS says 3 but lists 2 channel names (then 'End'); "
+     "channels are Xposition ... Zrotation")),
+    (edit(9, "\t\tCHANNELS three Zrotation Xrotation Yrotation"), 9, ("the channel count 'three' is not a whole "
+     "number (CHANNELS of joint 'Spine')")),
+    (edit(9, "\t\tCHANNELS 3 Zrotation Xrotation Zrotation"), 9, ("channel Zrotation appears twice (CHANNELS of "
+     "joint 'Spine')")),
     (edit(12, "\t\t\tOFFSET 0 10"), 13, "'}' is not a number (OFFSET of the End Site of joint 'Spine')"),
     (edit(17, "Frame count: 2"), 17, "expected 'Frames: <count>' after MOTION"),
     (edit(17, "Frames: two"), 17, "the frame count 'two' is not a whole number"),
@@ -422,13 +423,36 @@ def test_broken_files_from_disk(tmp_path: Path) -> None:
         bvh.load(cut)
 
 
-@pytest.mark.parametrize("cut", range(0, len(BASE), 7))
-def test_every_truncation_is_a_motion_file_error(cut: int) -> None:
-    text = BASE[:cut]
-    try:
-        bvh.loads(text, name="t.bvh")
-    except MotionFileError:
-        pass  # any clear error; a truncation at a line end may also leave a valid file
+def test_any_damage_gives_a_motion_or_a_motion_file_error() -> None:
+    rng = random.Random(0)
+    texts = [BASE, *FEATURES.values()]
+    junk = ["{", "}", "\n", " ", "x", "0", "-", "ROOT", "JOINT a", "End Site", "MOTION", "Frames:", "nan", "1e999",
+            "CHANNELS 6", "OFFSET", "\r", "\u00b2", "\t", "\ufeff"]
+    outcomes = {"motion": 0, "error": 0}
+    for _ in range(600):
+        text = rng.choice(texts)
+        for _ in range(rng.randint(1, 3)):
+            i = rng.randrange(len(text) + 1)
+            op = rng.random()
+            if op < 0.4:
+                text = text[:i] + text[i + rng.randint(1, 20):]
+            elif op < 0.85:
+                text = text[:i] + rng.choice(junk) + text[i:]
+            else:
+                text = text[:i]
+        try:
+            bvh.loads(text, name="damaged.bvh")
+            outcomes["motion"] += 1
+        except MotionFileError as exc:
+            assert exc.message.startswith("damaged.bvh")
+            outcomes["error"] += 1
+    assert outcomes["error"] > 400 and outcomes["motion"] > 5
+
+
+def test_deep_nesting_is_refused() -> None:
+    text = "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\n" + "JOINT b\n{\nOFFSET 0 1 0\n" * 2000
+    with pytest.raises(MotionFileError, match="deep.bvh:905: the hierarchy nests more than 300 joints deep"):
+        bvh.loads(text, name="deep.bvh")
 
 
 # ----------------------------------------------------------------------------- units and resampling
@@ -508,5 +532,5 @@ def test_parsing_is_fast() -> None:
 def test_fk_of_loaded_motion_is_consistent() -> None:
     m = bvh.loads(BASE, name="b.bvh", scale=1.0)
     pos, _ = fk(m.skeleton, m.root_positions, m.rotations)
-    names, expected = reference_fk(BASE)
+    _, expected = reference_fk(BASE)
     assert np.abs(pos - expected).max() < 1e-9

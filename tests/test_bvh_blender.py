@@ -29,7 +29,7 @@ def blender_import(path: Path, frames: list[int]) -> dict:
     proc = subprocess.run(
         [str(BLENDER), "-b", "--factory-startup", "--python-exit-code", "1", "--python", str(SCRIPT), "--",
          str(path), str(out), *map(str, frames)],
-        capture_output=True, text=True, timeout=120,
+        check=False, capture_output=True, text=True, timeout=120,
     )
     assert proc.returncode == 0 and out.exists(), proc.stdout[-2000:] + proc.stderr[-2000:]
     return json.loads(out.read_text())

@@ -37,7 +37,7 @@ from runtime.errors import MotionFileError
 from . import rotations as R
 from .skeleton import Motion, Skeleton, fk, resample
 
-__all__ = ["load", "loads", "save", "dumps", "units_factor", "UNIT_FACTORS", "skeleton_from_data"]
+__all__ = ["UNIT_FACTORS", "dumps", "load", "loads", "save", "skeleton_from_data", "units_factor"]
 
 UNIT_FACTORS: dict[str, float] = {
     "m": 1.0,
@@ -50,6 +50,9 @@ UNIT_FACTORS: dict[str, float] = {
 
 TYPICAL_HIP_HEIGHT = 0.95
 """Metres: the standing hip height of an adult, the target of the units rule."""
+
+MAX_DEPTH = 300
+"""Joints nested deeper than this are refused (real skeletons stay below 100)."""
 
 _CHANNEL = re.compile(r"^([xyz])(position|rotation)$", re.IGNORECASE)
 _FRAMES = re.compile(r"^frames\s*:\s*(.*)$", re.IGNORECASE)
@@ -124,7 +127,9 @@ class _Hierarchy:
                 raise self.fail("unbalanced '}': every joint is already closed here", line)
             raise self.fail(f"unexpected {_show(word)} after the skeleton's last '}}'; expected MOTION", line)
 
-    def joint(self, parent: int, line: int) -> None:
+    def joint(self, parent: int, line: int, depth: int = 0) -> None:
+        if depth > MAX_DEPTH:
+            raise self.fail(f"the hierarchy nests more than {MAX_DEPTH} joints deep; this is not a skeleton", line)
         parts: list[str] = []
         while (tok := self.peek()) is not None and tok[1] == line and tok[0] != "{":
             parts.append(tok[0])
@@ -160,7 +165,7 @@ class _Hierarchy:
             elif key == "CHANNELS":
                 self.channels(joint, at)
             elif key == "JOINT":
-                self.joint(me, at)
+                self.joint(me, at, depth + 1)
             elif key == "END":
                 self.end_site(me, at)
             elif key == "ROOT":
@@ -176,7 +181,7 @@ class _Hierarchy:
         if joint.channels:
             raise self.fail(f"joint {joint.name!r} has a second CHANNELS line", line)
         tok, at = self.take("the channel count", ctx)
-        if not tok.isdigit():
+        if not (tok.isascii() and tok.isdigit()):
             raise self.fail(f"the channel count {_show(tok)} is not a whole number ({ctx})", at)
         count = int(tok)
         names: list[str] = []
@@ -262,8 +267,7 @@ def loads(text: str, *, name: str, scale: float | None = None, fps: float | None
     path = name
     if "\x00" in text:
         raise MotionFileError("this is binary data, not a BVH text file", path=path)
-    if text.startswith("\ufeff"):
-        text = text[1:]
+    text = text.removeprefix("\ufeff")
     lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
     if not any(s.strip() for s in lines):
         raise MotionFileError("the file is empty", path=path)
@@ -304,7 +308,7 @@ def loads(text: str, *, name: str, scale: float | None = None, fps: float | None
         at = body[0][0] if body else motion_at + 1
         raise MotionFileError("expected 'Frames: <count>' after MOTION", path=path, line=at)
     frames_line, count_text = body[0][0], m.group(1).strip()
-    if not count_text.isdigit():
+    if not (count_text.isascii() and count_text.isdigit()):
         raise MotionFileError(f"the frame count {_show(count_text)} is not a whole number", path=path, line=frames_line)
     frame_count = int(count_text)
     if len(body) < 2 or not (m := _FRAME_TIME.match(body[1][1].strip())):
@@ -481,11 +485,12 @@ def units_factor(skeleton: Skeleton) -> tuple[float, str]:
     17 units are CMU units, 35-40 inches, 90-100 centimetres, 0.8-1.1 metres.
     A skeleton with no extent (all offsets zero) is taken as metres.
     """
-    pts = _rest_points(skeleton)
-    below = -float(pts[:, 1].min())
-    extent = float((pts.max(axis=0) - pts.min(axis=0)).max())
+    with np.errstate(all="ignore"):  # absurd offsets must not warn; they end up as metres
+        pts = _rest_points(skeleton)
+        below = -float(pts[:, 1].min())
+        extent = float((pts.max(axis=0) - pts.min(axis=0)).max())
     h = max(below, 0.5 * extent)
-    if not h > 0:
+    if not (np.isfinite(h) and h > 0):
         return 1.0, "m"
     best = min(UNIT_FACTORS, key=lambda u: abs(np.log(h * UNIT_FACTORS[u] / TYPICAL_HIP_HEIGHT)))
     return UNIT_FACTORS[best], best
