@@ -201,6 +201,48 @@ Frame Time: 0.04
     "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\r\n\t\tEnd Site\r\n\t\t{\r\n\t\t\tOFFSET 0 -85 0\r\n"
     "\t\t}\r\n\t}\r\n}\r\nMOTION\r\nFrames:\t2\r\nFrame Time:\t0.0166667\r\n"
     "0 95 0 0 0 0 10 20 30\r\n\r\n1  96\t0 5 5 5 -10 -20 -30  \r\n\r\n\r\n",
+    "a root with one position channel and a 2-channel joint": """HIERARCHY
+ROOT Pelvis
+{
+	OFFSET 5 0 7
+	CHANNELS 4 Yposition Yrotation Xrotation Zrotation
+	JOINT Knee
+	{
+		OFFSET 0 -40 0
+		CHANNELS 2 Zrotation Xrotation
+		End Site
+		{
+			OFFSET 0 -40 0
+		}
+	}
+}
+MOTION
+Frames: 2
+Frame Time: 0.0333333
+90 10 20 30 40 50
+91 -10 -20 -30 -40 -50
+""",
+    "a root with rotation channels only": """HIERARCHY
+ROOT Pelvis
+{
+	OFFSET 0 90 0
+	CHANNELS 3 Yrotation Zrotation Xrotation
+	JOINT Spine
+	{
+		OFFSET 0 40 0
+		CHANNELS 3 Xrotation Yrotation Zrotation
+		End Site
+		{
+			OFFSET 0 30 0
+		}
+	}
+}
+MOTION
+Frames: 2
+Frame Time: 0.0333333
+10 20 30 40 50 60
+-10 -20 -30 -40 -50 -60
+""",
     "braces on the joint line, lower-case keywords and channels": """hierarchy
 root Hips {
   offset 0 0 0
