@@ -429,6 +429,8 @@ ERRORS = [
     (edit(18, None), 18, "expected 'Frame Time: <seconds>' after the Frames line"),
     (edit(18, "Frame Time: fast"), 18, "the frame time 'fast' is not a number"),
     (edit(18, "Frame Time: 0"), 18, "the frame time must be a positive number of seconds, not '0'"),
+    (edit(18, "Frame Time: 1e-320"), 18, ("a frame time of '1e-320' seconds is too short for motion capture "
+                                          "(over 100,000 frames a second)")),
     (edit(20, "1 90 0 10 0 0 5 0"), 20, "this frame line has 8 values but the hierarchy has 9 channels"),
     (BASE[:-8] + "\n", 20, "this frame line has 5 values but the hierarchy has 9 channels"),
     (edit(19, "0 90 0 abc 0 0 0 0 0"), 19, "'abc' is not a number (value 4 of this frame)"),

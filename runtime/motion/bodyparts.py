@@ -285,6 +285,13 @@ def map_body_parts(skeleton: Skeleton, overrides: str | os.PathLike[str] | Mappi
     def tip_part(part: str, a: int, vec: np.ndarray, radius: float) -> None:
         found[part] = BodyPart(part, a, a, radius, tuple(float(v) for v in vec))  # type: ignore[arg-type]
 
+    hips = [j for j in (pick("L", "thigh"), pick("R", "thigh")) if j is not None]
+    head, neck = pick("", "head"), pick("", "neck")
+    if neck is None and head is not None and skeleton.parents[head] >= 0:
+        neck = skeleton.parents[head]
+    top = neck if neck is not None else head
+    forward = _forward(rest, hips, top)
+
     # legs and arms
     for side, word in (("L", "left"), ("R", "right")):
         hip, knee, ankle, toe = (pick(side, r) for r in ("thigh", "knee", "ankle", "toe"))
@@ -301,7 +308,7 @@ def map_body_parts(skeleton: Skeleton, overrides: str | os.PathLike[str] | Mappi
             if far is not None and np.linalg.norm(far - rest[ankle]) > 0.02 * size:
                 vec = far - rest[ankle]
             else:
-                vec = _forward(skeleton, rest, roles, pick) * TIP_LENGTHS["foot"] * size
+                vec = forward * TIP_LENGTHS["foot"] * size
             tip_part(foot, ankle, vec, RADII["foot"] * size)
         shoulder, elbow, wrist, hand_end = (pick(side, r) for r in ("upper_arm", "elbow", "wrist", "hand_end"))
         chain(f"{word}_upper_arm", shoulder, elbow, "shoulder (upper arm)", "elbow (forearm)")
@@ -323,11 +330,6 @@ def map_body_parts(skeleton: Skeleton, overrides: str | os.PathLike[str] | Mappi
                 tip_part(hand, wrist, d / n * TIP_LENGTHS["hand"] * size, RADII["hand"] * size)
 
     # torso and head
-    hips = [j for j in (pick("L", "thigh"), pick("R", "thigh")) if j is not None]
-    head, neck = pick("", "head"), pick("", "neck")
-    if neck is None and head is not None and skeleton.parents[head] >= 0:
-        neck = skeleton.parents[head]
-    top = neck if neck is not None else head
     pelvis = 0
     if len(hips) < 2 or top is None:
         miss = "neck or head joint" if top is None else "hip (thigh) joints on both sides"
@@ -392,11 +394,11 @@ def map_body_parts(skeleton: Skeleton, overrides: str | os.PathLike[str] | Mappi
     return tuple(found[p] for p in wanted)
 
 
-def _forward(skeleton: Skeleton, rest: np.ndarray, roles: dict[int, tuple[str, str]], pick) -> np.ndarray:  # type: ignore[no-untyped-def]
-    """The rest pose's forward direction: left-to-right hip axis crossed with up."""
-    left, right, top = pick("L", "thigh"), pick("R", "thigh"), pick("", "neck") or pick("", "head")
-    if left is None or right is None or top is None:
+def _forward(rest: np.ndarray, hips: list[int], top: int | None) -> np.ndarray:
+    """The rest pose's forward direction: the right-to-left hip axis crossed with up (+Z if unknown)."""
+    if len(hips) < 2 or top is None:
         return np.array([0.0, 0.0, 1.0])
+    left, right = hips
     lr = rest[left] - rest[right]
     up = rest[top] - 0.5 * (rest[left] + rest[right])
     f = np.cross(lr, up)

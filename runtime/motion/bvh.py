@@ -322,6 +322,9 @@ def loads(text: str, *, name: str, scale: float | None = None, fps: float | None
     if not (np.isfinite(frame_time) and frame_time > 0):
         raise MotionFileError(f"the frame time must be a positive number of seconds, not {_show(time_text)}",
                               path=path, line=time_line)
+    if frame_time < 1e-5:
+        raise MotionFileError(f"a frame time of {_show(time_text)} seconds is too short for motion capture "
+                              "(over 100,000 frames a second)", path=path, line=time_line)
     data = body[2:]
     joints = hier.joints
     n_channels = sum(len(j.channels) for j in joints)
