@@ -1,9 +1,38 @@
-"""`stagefight plan`: not built yet (see the issues)."""
+"""`stagefight plan FILE -o DIR`: compile and plan a story; write the timeline, story, BVH and a summary."""
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
-    pass
+    p = sub.add_parser("plan", help="compile and plan a story (timeline, BVH per character, summary)",
+                       description="Compile a .story file and plan every character's actions by min-max search.")
+    p.add_argument("file", help="the .story file")
+    p.add_argument("-o", "--out", default="out", help="output folder (default: out)")
+    p.add_argument("--jobs", type=int, default=0, help="worker processes for independent groups (default: all cores)")
+    p.add_argument("--depth", type=int, default=None, help="override every character's intelligence (tree depth)")
+    p.add_argument("--folded", action="store_true", help="plan with the baseline objective of [1] (for comparisons)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from runtime.planner import plan_story
+    from runtime.progress import ProgressBar
+
+    from .common import compile_story, load_libraries, summary, timer, write_plan
+
+    story = compile_story(args.file)
+    libs = load_libraries(story)
+    t0 = timer()
+    bar = ProgressBar("planning", story.length * 60)
+    timeline = plan_story(story, libs, jobs=args.jobs or None, progress=bar, depth=args.depth, folded=args.folded)
+    bar.close()
+    seconds = timer() - t0
+    out = Path(args.out)
+    write_plan(timeline, story, out, timings={"planning_seconds": round(seconds, 3),
+                                              "real_time_factor": round(seconds / max(story.length, 1e-9), 4)})
+    print(summary(timeline, seconds))
+    print(f"wrote {out / 'timeline.json'}, {out / 'story.json'} and {len(timeline.characters)} BVH files in {out}/")
+    return 0

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import constants as K
-from .batch import Batch, capsules_at
+from .batch import Batch, capsules_at, pose2d
 from .game import NEVER, Game
 from .geometry import segment_distance
 from .libview import ATTACK, LibView
@@ -110,12 +110,29 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
             tf = ticks.reshape(-1)
             cap, tip, f = _strike_capsule(b, game, i, rr, tf)
             _, tip_prev, fp = _strike_capsule(b, game, i, rr, prev.reshape(-1))
-            vcaps = capsules_at(b, players, j, tf, rows=rr)  # (m, P, 2, 3)
-            d_static = segment_distance(cap[:, None, 0], cap[:, None, 1], vcaps[:, :, 0], vcaps[:, :, 1])
-            d_swept = segment_distance(tip_prev[:, None], tip[:, None], vcaps[:, :, 0], vcaps[:, :, 1])
-            dist = np.minimum(d_static, d_swept)
             r_s = vi.radii[vi.strike_part[b.act[rr, i]]]
-            contact = dist < (r_s[:, None] + pj.view.radii[None, :])
+            # broad phase (exact): the striking capsule and the swept tip lie within half their
+            # horizontal length of their midpoints; the victim lies within its body extent of its root
+            vx, vy, _ = pose2d(b, players, j, tf, rr)
+            vext = pj.view.body_extent[b.act[rr, j], np.clip(tf - b.t0[rr, j], 0, b.dur[rr, j])]
+
+            def gap(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+                mx, my = 0.5 * (p[:, 0] + q[:, 0]), 0.5 * (p[:, 1] + q[:, 1])
+                half = 0.5 * np.hypot(q[:, 0] - p[:, 0], q[:, 1] - p[:, 1])
+                return np.hypot(mx - vx, my - vy) - half
+
+            reach = vext + r_s
+            need = ((gap(cap[:, 0], cap[:, 1]) < reach) | (gap(tip_prev, tip) < reach)) & valid.reshape(-1)
+            nz = np.flatnonzero(need)
+            if nz.size == 0:
+                continue
+            vcaps = capsules_at(b, players, j, tf[nz], rows=rr[nz])  # (m, P, 2, 3)
+            d_static = segment_distance(cap[nz, None, 0], cap[nz, None, 1], vcaps[:, :, 0], vcaps[:, :, 1])
+            d_swept = segment_distance(tip_prev[nz, None], tip[nz, None], vcaps[:, :, 0], vcaps[:, :, 1])
+            dist_nz = np.minimum(d_static, d_swept)
+            contact_nz = dist_nz < (r_s[nz, None] + pj.view.radii[None, :])
+            contact = np.zeros((rr.size, pj.view.radii.size), bool)
+            contact[nz] = contact_nz
             contact = contact.reshape(sel.size, S, -1) & valid[:, :, None]
             anyk = contact.any(axis=2)
             has = anyk.any(axis=1)

@@ -37,32 +37,38 @@ def segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndar
     """Closest distance between segments p1-q1 and p2-q2, batched over leading axes (..., 3).
 
     Degenerate segments (points) are handled, so spheres are capsules of length 0.
+    (Ericson, Real-Time Collision Detection 5.1.9, with every branch turned into a select.)
     """
-    d1 = q1 - p1
-    d2 = q2 - p2
-    r = p1 - p2
-    a = np.einsum("...i,...i->...", d1, d1)
-    e = np.einsum("...i,...i->...", d2, d2)
-    f = np.einsum("...i,...i->...", d2, r)
-    c = np.einsum("...i,...i->...", d1, r)
-    b = np.einsum("...i,...i->...", d1, d2)
+    p1x, p1y, p1z = p1[..., 0], p1[..., 1], p1[..., 2]
+    p2x, p2y, p2z = p2[..., 0], p2[..., 1], p2[..., 2]
+    d1x, d1y, d1z = q1[..., 0] - p1x, q1[..., 1] - p1y, q1[..., 2] - p1z
+    d2x, d2y, d2z = q2[..., 0] - p2x, q2[..., 1] - p2y, q2[..., 2] - p2z
+    rx, ry, rz = p1x - p2x, p1y - p2y, p1z - p2z
+    a = d1x * d1x + d1y * d1y + d1z * d1z
+    e = d2x * d2x + d2y * d2y + d2z * d2z
+    f = d2x * rx + d2y * ry + d2z * rz
+    c = d1x * rx + d1y * ry + d1z * rz
+    b = d1x * d2x + d1y * d2y + d1z * d2z
     denom = a * e - b * b
     a_ok = a > EPS
     e_ok = e > EPS
     safe_a = np.where(a_ok, a, 1.0)
     safe_e = np.where(e_ok, e, 1.0)
-    safe_d = np.where(denom > EPS, denom, 1.0)
-    s = np.where(denom > EPS, np.clip((b * f - c * e) / safe_d, 0.0, 1.0), 0.0)
+    d_ok = denom > EPS
+    safe_d = np.where(d_ok, denom, 1.0)
+    s = np.where(d_ok, np.clip((b * f - c * e) / safe_d, 0.0, 1.0), 0.0)
     t = (b * s + f) / safe_e
     s = np.where(t < 0.0, np.clip(-c / safe_a, 0.0, 1.0), np.where(t > 1.0, np.clip((b - c) / safe_a, 0.0, 1.0), s))
     t = np.clip(t, 0.0, 1.0)
     # degenerate cases
-    s = np.where(~a_ok, 0.0, s)
-    t = np.where(~a_ok, np.clip(f / safe_e, 0.0, 1.0), t)
+    s = np.where(a_ok, s, 0.0)
+    t = np.where(a_ok, t, np.clip(f / safe_e, 0.0, 1.0))
     s = np.where(a_ok & ~e_ok, np.clip(-c / safe_a, 0.0, 1.0), s)
-    t = np.where(~e_ok, 0.0, t)
-    diff = (p1 + d1 * s[..., None]) - (p2 + d2 * t[..., None])
-    return np.sqrt(np.einsum("...i,...i->...", diff, diff))
+    t = np.where(e_ok, t, 0.0)
+    wx = rx + d1x * s - d2x * t
+    wy = ry + d1y * s - d2y * t
+    wz = rz + d1z * s - d2z * t
+    return np.sqrt(wx * wx + wy * wy + wz * wz)
 
 
 def segment_distance_scalar(p1, q1, p2, q2) -> float:  # type: ignore[no-untyped-def]

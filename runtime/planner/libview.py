@@ -69,6 +69,11 @@ class LibView:
     defence_range: float
     start_pose: np.ndarray
     """(A, J, 3) root-relative joint positions of each action's first frame (response matching)."""
+    body_extent: np.ndarray
+    """(A, F) the same reach for every part: nothing of the body lies farther from the root."""
+    core_extent: np.ndarray
+    """(A, F) how far any core capsule reaches from the root's floor position at that frame
+    (radius included): two bodies whose roots are farther apart than the sum cannot touch."""
     repeat_key: np.ndarray
     """(A,) what the recent-action penalty compares: the base tag of attacks and defences (a fighter
     who ducks three times running is repetitive whichever duck it was), the clip itself otherwise."""
@@ -81,7 +86,10 @@ class LibView:
         return np.array([want <= t for t in self.tags], bool)
 
     def with_tag(self, tag: str) -> np.ndarray:
-        return np.flatnonzero(self.mask((tag,)))
+        cache = self.__dict__.setdefault("_tag_cache", {})
+        if tag not in cache:
+            cache[tag] = np.flatnonzero(self.mask((tag,)))
+        return cache[tag]
 
     def out_actions(self, node: int) -> np.ndarray:
         return self.node_idx[self.node_ptr[node]:self.node_ptr[node + 1]]
@@ -156,6 +164,13 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = ()) 
     # a weapon's reach widens the range: a sword reaches farther than a fist
     if "sword" in names and reach > 0:
         attack_range = max(attack_range, reach + 0.3)
+    cc = caps[:, :, core]  # (A, F, Pc, 2, 3)
+    dx = cc[..., 0] - root[:, :, None, None, 0]
+    dy = cc[..., 1] - root[:, :, None, None, 1]
+    core_extent = (np.sqrt(dx * dx + dy * dy) + radii[core][None, None, :, None]).max(axis=(2, 3))
+    bx = caps[..., 0] - root[:, :, None, None, 0]
+    by = caps[..., 1] - root[:, :, None, None, 1]
+    body_extent = (np.sqrt(bx * bx + by * by) + radii[None, None, :, None]).max(axis=(2, 3))
     base_ids = {b: i for i, b in enumerate(sorted(set(base)))}
     repeat_key = np.array([base_ids[base[a]] if category[a] in (ATTACK, DEFENCE) else len(base_ids) + a
                            for a in range(A)], np.int64)
@@ -167,5 +182,5 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = ()) 
         node_ptr=node_ptr, node_idx=node_idx, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
         attack_range=attack_range, defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
-        start_pose=start_pose, repeat_key=repeat_key,
+        start_pose=start_pose, body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
     )

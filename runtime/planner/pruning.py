@@ -107,23 +107,31 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray) -> 
     S = int((b.dur[:, c].max() + step - 1) // step) if n else 0
     S = max(S, 1)
     ks = np.arange(1, S + 1)
+    pv = players[c].view
     for lo in range(0, n, CHUNK):
         rows = np.arange(lo, min(n, lo + CHUNK))
         ticks = np.minimum(T[rows, None] + ks[None] * step, te[rows, None])  # (m, S); the last sample is te
         m, s = ticks.shape
         rr = np.repeat(rows, s)
         tf = ticks.reshape(-1)
-        pv = players[c].view
-        mine = capsules_at(b, players, c, tf, pv.core, rows=rr)  # (m*s, Pc, 2, 3)
-        bad = np.zeros((m, s), bool)
+        bad = np.zeros(m * s, bool)
+        x, y, _ = pose2d(b, players, c, tf, rr)
+        ext_c = pv.core_extent[b.act[rr, c], np.clip(tf - b.t0[rr, c], 0, b.dur[rr, c])]
         for o in others:
             ov = players[o].view
-            theirs = capsules_at(b, players, o, tf, ov.core, rows=rr)
+            ox, oy, _ = pose2d(b, players, o, tf, rr)
+            ext_o = ov.core_extent[b.act[rr, o], np.clip(tf - b.t0[rr, o], 0, b.dur[rr, o])]
+            # broad phase: roots farther apart than both bodies' reach cannot overlap (exact, not a guess)
+            near = np.flatnonzero(np.hypot(ox - x, oy - y) < ext_c + ext_o - K.PENETRATION_DEPTH)
+            if near.size == 0:
+                continue
+            mine = capsules_at(b, players, c, tf[near], pv.core, rows=rr[near])
+            theirs = capsules_at(b, players, o, tf[near], ov.core, rows=rr[near])
             d = segment_distance(mine[:, :, None, 0], mine[:, :, None, 1], theirs[:, None, :, 0], theirs[:, None, :, 1])
             depth = pv.radii[pv.core][None, :, None] + ov.radii[ov.core][None, None, :] - d
-            bad |= (depth > K.PENETRATION_DEPTH).any(axis=(1, 2)).reshape(m, s)
+            bad[near] |= (depth > K.PENETRATION_DEPTH).any(axis=(1, 2))
+        bad = bad.reshape(m, s)
         for cx, cy, hl, hw, hd in game.standing_props:
-            x, y, _ = pose2d(b, players, c, tf, rr)
             ca, sa = math.cos(hd), math.sin(hd)
             du = (x - cx) * ca + (y - cy) * sa
             dv = -(x - cx) * sa + (y - cy) * ca

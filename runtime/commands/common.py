@@ -1,0 +1,92 @@
+"""What several commands share: compiling a story file, loading its libraries, writing a plan."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from compiler.compiled import CompiledStory
+from runtime.motion import bvh
+from runtime.motion.skeleton import Motion
+from runtime.progress import ProgressBar
+from runtime.timeline import CharacterTrack, Timeline, atomic_write_text
+
+
+def compile_story(path: str, *, quiet: bool = False) -> CompiledStory:
+    """Compile a .story file, printing its warnings; errors propagate as StoryErrors."""
+    from compiler import compile_file
+    from runtime.motion.catalog import default_catalog
+
+    result = compile_file(path, catalog=default_catalog())
+    if not quiet:
+        for w in result.warnings:
+            print(w.format(), file=sys.stderr)
+    return result.story
+
+
+def load_libraries(story: CompiledStory) -> dict:
+    """Every motion library the story's cast uses, built on first use (with progress)."""
+    from runtime.motion.library import load_library
+
+    libs = {}
+    for name in sorted({c.library for c in story.characters}):
+        bar = ProgressBar(f"library {name}", 1.0)
+        libs[name] = load_library(name, progress=bar)
+        bar.close()
+    return libs
+
+
+def track_motion(track: CharacterTrack, fps: float) -> Motion:
+    """The BVH motion of a planned character."""
+    sk = track.skeleton
+    skeleton = bvh.skeleton_from_data(sk.names, sk.parents, sk.offsets, sk.rotation_orders, sk.end_sites)
+    return Motion(skeleton, fps, track.root_positions.astype(float), track.rotations.astype(float), name=track.name)
+
+
+def write_plan(timeline: Timeline, story: CompiledStory, out: Path, *, timings: dict | None = None) -> list[Path]:
+    """timeline.json/.npz, story.json, one BVH per character, and timings.json (the only non-deterministic file)."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = list(timeline.save(out))
+    atomic_write_text(out / "story.json", story.to_json())
+    paths.append(out / "story.json")
+    for track in timeline.characters:
+        p = out / f"{track.name}.bvh"
+        bvh.save(p, track_motion(track, timeline.fps))
+        paths.append(p)
+    if timings is not None:
+        atomic_write_text(out / "timings.json", json.dumps(timings, indent=1, sort_keys=True) + "\n")
+    return paths
+
+
+def summary(timeline: Timeline, seconds: float) -> str:
+    """A short plain-text account of a planned scene."""
+    m = timeline.metrics
+    lines = [f"{timeline.title}: {timeline.length:g} s planned in {seconds:.1f} s "
+             f"({seconds / max(timeline.length, 1e-9):.2f}x real time)"]
+    for name, c in m.get("characters", {}).items():
+        lines.append(f"  {name:<10} {c['decisions']:4d} actions  hits {c['hits_landed']:3d} landed / {c['hits_taken']:3d} taken"
+                     f"  damage {c['damage_dealt']:.3f} dealt / {c['damage_taken']:.3f} taken  falls {c['falls']}"
+                     f"  actions/node {c['actions_before_pruning']:.1f} -> {c['actions_after_pruning']:.1f}")
+    for name, cps in m.get("path_error", {}).items():
+        for cp in cps:
+            planned = "-" if cp["time"] is None else f"{cp['time']:.1f}s"
+            reached = "never" if cp["reached"] is None else f"{cp['reached']:.1f}s"
+            late = "" if cp["late_s"] is None else f" ({cp['late_s']:+.1f}s)"
+            lines.append(f"  {name:<10} check point {cp['index'] + 1} {tuple(cp['position'])}: planned {planned}, "
+                         f"reached {reached}{late}, closest {cp['error_m']:.2f} m")
+    for r in m.get("requirements", []):
+        what = ("must " if r["kind"] == "must" else "must not ") + " ".join(r["tags"])
+        window = ""
+        if r["start"] is not None or r["end"] is not None:
+            window = f" [{'' if r['start'] is None else f'{r['start']:g}s'}..{'' if r['end'] is None else f'{r['end']:g}s'}]"
+        lines.append(f"  {r['who']:<10} {what}{window}: {'met' if r['met'] else 'MISSED'}")
+    props = [e for e in timeline.events if e.kind == "prop_collision"]
+    for e in props:
+        lines.append(f"  {e.who:<10} hit by {e.other} at {e.time:.1f}s")
+    return "\n".join(lines)
+
+
+def timer() -> float:
+    return time.perf_counter()
