@@ -80,7 +80,9 @@ def summary(timeline: Timeline, seconds: float) -> str:
         what = ("must " if r["kind"] == "must" else "must not ") + " ".join(r["tags"])
         window = ""
         if r["start"] is not None or r["end"] is not None:
-            window = f" [{'' if r['start'] is None else f'{r['start']:g}s'}..{'' if r['end'] is None else f'{r['end']:g}s'}]"
+            lo = "" if r["start"] is None else f"{r['start']:g}s"
+            hi = "" if r["end"] is None else f"{r['end']:g}s"
+            window = f" [{lo}..{hi}]"
         lines.append(f"  {r['who']:<10} {what}{window}: {'met' if r['met'] else 'MISSED'}")
     props = [e for e in timeline.events if e.kind == "prop_collision"]
     for e in props:
