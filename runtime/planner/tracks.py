@@ -19,6 +19,7 @@ from runtime.timeline import ActionRecord, CharacterTrack, CheckPointRecord, Ske
 
 from . import constants as K
 from .actors import Actor
+from .retarget import align_to_positions
 
 
 def _smooth(x: np.ndarray) -> np.ndarray:
@@ -57,16 +58,20 @@ def tick_poses(a: Actor, end_tick: int) -> dict[str, np.ndarray]:
             w = _smooth((np.arange(m) + 1.0) / (blend + 1.0))
             src_j = np.repeat(held["joints"], m, axis=0)
             src_c = np.repeat(held["caps"], m, axis=0)
+            src_r = np.repeat(held["rots"], m, axis=0)
+            src_root = np.repeat(held["root"], m, axis=0)
             if r.sim is not None:
+                # the blow's first frames as Jakobsen's method simulated them, for the video and the BVH alike
                 sim = r.sim[np.minimum(np.arange(m), len(r.sim) - 1)]
                 delta = sim - src_j
                 src_j = sim
                 src_c = src_c + np.stack([delta[:, part_a], delta[:, part_b]], axis=2)
+                src_root = to_world(sim[:, 0])
+                src_r = align_to_positions(lib.skeleton, src_r, src_root, to_world(sim))
             pose["joints"][:m] = src_j * (1 - w)[:, None, None] + pose["joints"][:m] * w[:, None, None]
             pose["caps"][:m] = src_c * (1 - w)[:, None, None, None] + pose["caps"][:m] * w[:, None, None, None]
-            pose["root"][:m] = held["root"] * (1 - w)[:, None] + pose["root"][:m] * w[:, None]
-            pose["rots"][:m] = R.slerp(np.repeat(held["rots"], m, axis=0), pose["rots"][:m],
-                                       np.broadcast_to(w[:, None], (m, J)))
+            pose["root"][:m] = src_root * (1 - w)[:, None] + pose["root"][:m] * w[:, None]
+            pose["rots"][:m] = R.slerp(src_r, pose["rots"][:m], np.broadcast_to(w[:, None], (m, J)))
         for key, arr in (("joints", joints), ("caps", caps), ("rots", rots), ("root", root)):
             arr[t0:t1] = pose[key]
         visible[t0:t1] = True
