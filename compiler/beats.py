@@ -1,0 +1,226 @@
+"""Resolve, continued: each beat form becomes directions at the beat's time.
+
+One function per clause of ``dsl.ast`` (fight, chase, path, knock-down, action
+requirement, style and intelligence change, camera).  A beat's time is its
+``At``/``From`` time, else the start of its scene (0 for beats in a CROWD
+block).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Callable
+
+from dsl import ast
+
+from . import constants as C
+from . import crowds as geometry
+from .compiled import q, qp
+from .diagnostics import fail
+from .directions import CameraShot, CheckPointIndex, Opposition, PathPoint, PathStep, PhaseChange
+
+if TYPE_CHECKING:
+    from .resolve import _Resolver, _Window
+
+
+def lower_beat(r: "_Resolver", beat: ast.Beat, time: float, crowd: str | None) -> None:
+    HANDLERS[type(beat.clause)](r, beat, beat.clause, time, crowd)
+
+
+def _at_a_time(beat: ast.Beat, what: str) -> None:
+    if isinstance(beat.prefix, (ast.AtPlace, ast.WhenReaches)):
+        fail(f"{what} starts at a time, not at a place or a check point", beat.prefix,
+             hint="write it as: From 0:20, ...")
+
+
+def window(r: "_Resolver", beat: ast.Beat, qualifiers: tuple[ast.Qualifier, ...], time: float,
+           crowd: str | None) -> "_Window":
+    """When and where a requirement applies, from the beat's prefix and qualifiers."""
+    from .resolve import _Window
+
+    starts: list[float] = []
+    ends: list[float] = []
+    at: tuple[float, float] | None = None
+    checkpoint: ast.CheckPointRef | None = None
+    after: CheckPointIndex | None = None
+    items: list[object] = ([beat.prefix] if beat.prefix is not None else []) + list(qualifiers)
+    for it in items:
+        if isinstance(it, ast.AtTime):
+            starts.append(it.time.seconds)
+            ends.append(it.time.seconds + C.AT_TIME_WINDOW)
+        elif isinstance(it, ast.FromTime):
+            starts.append(it.time.seconds)
+        elif isinstance(it, ast.Before):
+            ends.append(it.time.seconds)
+        elif isinstance(it, ast.After):
+            starts.append(it.time.seconds)
+        elif isinstance(it, ast.Between):
+            starts.append(it.start.seconds)
+            ends.append(it.end.seconds)
+        elif isinstance(it, (ast.AtPlace, ast.AtCheckPoint)):
+            if at is not None or checkpoint is not None:
+                fail("this beat names two places", it)
+            if isinstance(it, ast.AtPlace):
+                at = qp((it.point.x, it.point.y))
+            else:
+                checkpoint = it.checkpoint
+        elif isinstance(it, ast.WhenReaches):
+            names = list(dict.fromkeys(r.names(it.subject, crowd)))
+            if len(names) != 1:
+                fail("When ... reaches ... names one character", it.subject)
+            after = CheckPointIndex(names[0], it.checkpoint.index, it.checkpoint.span)
+    explicit = bool(starts or ends)
+    start = max(starts) if starts else (None if explicit or time <= 0 else time)
+    end = min(ends) if ends else None
+    if start is not None and end is not None and start > end:
+        fail("this beat's window is empty: it ends before it starts", qualifiers[-1] if qualifiers else beat)
+    return _Window(None if start is None else q(start), None if end is None else q(end), at, checkpoint, after)
+
+
+def _limit(pairs: list[tuple[str, str]], node: object) -> list[tuple[str, str]]:
+    if len(pairs) > C.MAX_OPPONENT_PAIRS:
+        fail(f"this beat pairs {len(pairs)} characters against each other; at most "
+             f"{C.MAX_OPPONENT_PAIRS} pairs are allowed", node,
+             hint="a crowd's pairs already fight each other")
+    return pairs
+
+
+def fight(r: "_Resolver", beat: ast.Beat, c: ast.Fight, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a fight")
+    if c.opponents is None:
+        names = r.names(c.fighters, crowd)
+        if len(names) < 2:
+            who = names[0] if names else "?"
+            fail(f"who does {who} fight?", c, hint=f"write: {who} fights NAME.")
+        pairs = [(names[i], names[j]) for i in range(len(names)) for j in range(i + 1, len(names))]
+        r.mention(names, time, c.fighters.span)
+    else:
+        pairs = r.matched(c.fighters, c.opponents, crowd)
+        r.mention([n for p in pairs for n in p], time, c.span)
+    for a, b in _limit(pairs, c):
+        r.emit(Opposition(a, b, "fights", time, c.span))
+
+
+def chase(r: "_Resolver", beat: ast.Beat, c: ast.Chase, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a chase")
+    pairs = _limit(r.matched(c.chasers, c.runaways, crowd), c)
+    r.mention([n for p in pairs for n in p], time, c.span)
+    for a, b in pairs:
+        r.emit(Opposition(a, b, "chases", time, c.span))
+
+
+def fights_like(r: "_Resolver", beat: ast.Beat, c: ast.FightsLike, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a change of style")
+    names = r.names(c.subject, crowd)
+    style = r.style_of(c.style)
+    r.mention(names, time, c.subject.span)
+    for n in dict.fromkeys(names):
+        r.emit(PhaseChange(n, time, style, None, c.span))
+
+
+def intelligence_change(r: "_Resolver", beat: ast.Beat, c: ast.IntelligenceChange, time: float,
+                        crowd: str | None) -> None:
+    _at_a_time(beat, "a change of intelligence")
+    names = r.names(ast.Subject((c.name,), span=c.name.span), crowd)
+    value = r.intelligence(c.value)
+    r.mention(names, time, c.name.span)
+    for n in dict.fromkeys(names):
+        r.emit(PhaseChange(n, time, None, value, c.span))
+
+
+def follow_path(r: "_Resolver", beat: ast.Beat, c: ast.FollowPath, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a path")
+    movers = [m for ref in c.subject.refs for m in r.movers_of(ref, crowd)]
+    r.mention([n for m in movers for n in m.names], time, c.subject.span)
+    for m in movers:
+        points = tuple(r.path_point(p, m.origin) for p in c.points)
+        for n in m.names:
+            r.emit(PathStep(n, points, c.span))
+
+
+def move_toward(r: "_Resolver", beat: ast.Beat, c: ast.MoveToward, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a path")
+    movers = [m for ref in c.subject.refs for m in r.movers_of(ref, crowd)]
+    r.mention([n for m in movers for n in m.names], time, c.subject.span)
+    by = q(c.by.seconds) if c.by else None
+    for m in movers:
+        point = geometry.toward(m.origin, (c.target.x, c.target.y), c.distance.metres)
+        for n in m.names:
+            r.emit(PathStep(n, (PathPoint(qp(point), by, c.span),), c.span))
+
+
+_DIRECTIONS = {"spiral": ("inward", "outward"), "circle": ("clockwise", "counter-clockwise")}
+
+
+def move_along(r: "_Resolver", beat: ast.Beat, c: ast.MoveAlong, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a path")
+    if c.direction is not None and c.direction not in _DIRECTIONS[c.curve]:
+        fail(f'along a {c.curve} one moves {" or ".join(_DIRECTIONS[c.curve])}, not {c.direction}', c)
+    if c.distance.metres <= 0:
+        fail("how far? the distance must be more than 0 m", c.distance)
+    movers = [m for ref in c.subject.refs for m in r.movers_of(ref, crowd)]
+    r.mention([n for m in movers for n in m.names], time, c.subject.span)
+    by = q(c.by.seconds) if c.by else None
+    for m in movers:
+        if m.crowd is None or m.pair is None:
+            fail(f"{m.names[0]} is not in a crowd, so it has no {c.curve} to move along", c.subject,
+                 hint="use: follow the path ..., or: goes to (x, y)")
+        shape = r.crowds[m.crowd].shape
+        wanted = geometry.Spiral if c.curve == "spiral" else geometry.Circle
+        if not isinstance(shape, wanted):
+            fail(f"{m.crowd} is not laid out on a {c.curve}", c)
+        anchor = r.crowds[m.crowd].anchors[m.pair]
+        points = geometry.along(shape, anchor, c.distance.metres, c.direction)
+        path = tuple(PathPoint(qp(p), by if i == len(points) - 1 else None, c.span) for i, p in enumerate(points))
+        for n in m.names:
+            r.emit(PathStep(n, path, c.span))
+
+
+def knock_down(r: "_Resolver", beat: ast.Beat, c: ast.KnockDown, time: float, crowd: str | None) -> None:
+    pairs = _limit(r.matched(c.attackers, c.victims, crowd), c)
+    w = window(r, beat, c.qualifiers, time, crowd)
+    r.mention([n for p in pairs for n in p], time, c.span)
+    for attacker, victim in pairs:
+        m = r.members[victim]
+        if "fall" not in m.info.tags:
+            fail(f"{victim}'s motions ({m.library}) have no fall, so {victim} cannot be knocked down", c.victims)
+        r.emit(r.need(victim, "must", ("fall",), w, attacker, beat, appends=w.at is not None,
+                      checkpoint_alternative=attacker))
+
+
+def action(r: "_Resolver", beat: ast.Beat, c: ast.Action, time: float, crowd: str | None) -> None:
+    names = list(dict.fromkeys(r.names(c.subject, crowd)))
+    w = window(r, beat, c.qualifiers, time, crowd)
+    r.mention(names, time, c.subject.span)
+    by_library: dict[str, tuple[str, ...]] = {}
+    for n in names:
+        m = r.members[n]
+        if m.library not in by_library:
+            by_library[m.library] = r.tags(c.words, m.info, f"{n}'s motions ({m.library})")
+        r.emit(r.need(n, c.modality, by_library[m.library], w, None, beat))
+
+
+def camera_follow(r: "_Resolver", beat: ast.Beat, c: ast.CameraFollow, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a camera move")
+    names = tuple(dict.fromkeys(r.names(c.targets, crowd)))
+    r.emit(CameraShot(time, "follow", names, None, None, c.span))
+
+
+def camera_whole(r: "_Resolver", beat: ast.Beat, c: ast.CameraWhole, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a camera move")
+    r.emit(CameraShot(time, "whole", (), None, None, c.span))
+
+
+def camera_orbit(r: "_Resolver", beat: ast.Beat, c: ast.CameraOrbit, time: float, crowd: str | None) -> None:
+    _at_a_time(beat, "a camera move")
+    if c.distance.metres <= 0:
+        fail("the camera's orbit needs a radius of more than 0 m", c.distance)
+    r.emit(CameraShot(time, "orbit", (), qp((c.center.x, c.center.y)), q(c.distance.metres), c.span))
+
+
+HANDLERS: dict[type, Callable[..., None]] = {
+    ast.Fight: fight, ast.Chase: chase, ast.FightsLike: fights_like,
+    ast.IntelligenceChange: intelligence_change, ast.FollowPath: follow_path,
+    ast.MoveToward: move_toward, ast.MoveAlong: move_along, ast.KnockDown: knock_down,
+    ast.Action: action, ast.CameraFollow: camera_follow, ast.CameraWhole: camera_whole,
+    ast.CameraOrbit: camera_orbit,
+}

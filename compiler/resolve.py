@@ -1,0 +1,690 @@
+"""Resolve: looks up every name of a story's AST and gives every beat its time.
+
+Styles fold their ``like`` chains into terms; CAST lines and CROWD blocks
+become ``Member``s with a motion library, a style and a start; props and the
+TABLE are lowered directly (nothing later refers to them); each beat becomes
+``directions`` (oppositions, phase changes, path steps, action requirements,
+camera shots) at its time.  Problems are recorded in ``Diagnostics``, one per
+construct, and the pass carries on.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import PurePath
+from typing import Iterable, Sequence
+
+from dsl import ast
+from dsl.errors import DuplicateNameError, Span, UnknownNameError, did_you_mean, nearest
+
+from . import constants as C
+from . import crowds as geometry
+from .compiled import CombinationRecord, CompetitiveTerms, CooperativeTerms, Prop, Scene, q, qp
+from .diagnostics import Diagnostics, Skip, fail
+from .directions import (
+    CameraShot, CheckPointIndex, Direction, Member, Mention, Need, Opposition, PathPoint, PathStep,
+    PhaseChange, Resolved, Style,
+)
+from .libraries import LibraryCatalog, LibraryInfo
+from .words import UnknownWord, action_tags, spoken_forms
+
+BEAT_VERBS = (
+    "fight", "fights", "chase", "chases", "follow", "follows", "flees", "knocks down", "goes to",
+    "moves toward", "moves along", "must", "must not", "never",
+)
+"""Verbs of the beats themselves, offered when an action word is misspelt (``figth``)."""
+
+_COMPETITIVE_FIELDS = {"w_q", "q_d", "w_r", "r_d", "w_b_short", "w_b_long", "w_d", "w_s",
+                       "w_catch", "w_caught", "w_repeat"}
+_COOPERATIVE_FIELDS = {"coop_w_q": "w_q", "w_p": "w_p", "w_a": "w_a"}
+
+
+def _colour_word(word: str) -> str | None:
+    word = C.COLOUR_ALIASES.get(word, word)
+    return word if word in C.PALETTE else None
+
+
+@dataclass(frozen=True)
+class _Mover:
+    """Who moves as one in a path beat: a character, or a crowd's pair (both fighters)."""
+
+    names: tuple[str, ...]
+    origin: tuple[float, float]
+    crowd: str | None
+    pair: int | None
+
+
+@dataclass(frozen=True)
+class _Crowd:
+    name: str
+    shape: geometry.Shape
+    anchors: tuple[geometry.Anchor, ...]
+    pairs: tuple[tuple[str, str], ...]
+    """(red, blue) names, per pair."""
+
+
+def resolve(story: ast.Story, catalog: LibraryCatalog, diag: Diagnostics) -> Resolved:
+    """The ``Resolved`` story; problems go to ``diag`` (the result is then incomplete)."""
+    return _Resolver(story, catalog, diag).run()
+
+
+class _Resolver:
+    def __init__(self, story: ast.Story, catalog: LibraryCatalog, diag: Diagnostics) -> None:
+        self.story = story
+        self.catalog = catalog
+        self.diag = diag
+        self.libraries = list(catalog.names())
+        self.roles = dict(catalog.role_words())
+        self.members: dict[str, Member] = {}
+        self.defined: dict[str, tuple[str, Span]] = {}
+        """Every capitalised name defined so far -> (what it is, where)."""
+        self.broken: set[str] = set()
+        """Names whose definition failed: beats naming them are skipped quietly."""
+        self.crowds: dict[str, _Crowd] = {}
+        self.styles: dict[str, Style] = {n: Style(n, c, k) for n, (c, k) in C.BUILTIN_STYLES.items()}
+        self.style_defs: dict[str, ast.StyleDef] = {}
+        self.broken_styles: set[str] = set()
+        self.crowd_oppositions: list[Opposition] = []
+        """Each crowd pair fights (or chases) from the crowd's entrance on."""
+
+    # ---- the whole story ---------------------------------------------
+
+    def run(self) -> Resolved:
+        header = self.title_page()
+        self.collect_styles()
+        for cm in self.story.cast:
+            with self.diag.guard():
+                self.cast_member(cm)
+        for cd in self.story.crowds:
+            with self.diag.guard():
+                self.crowd(cd)
+        self.check_facing()
+        props = []
+        for pd in self.story.props:
+            with self.diag.guard():
+                props.append(self.prop(pd))
+        table = self.table()
+        scenes, directions, mentions = self.beats()
+        return Resolved(
+            title=header["title"], author=header["author"], source=PurePath(self.story.filename).name,
+            seed=header["seed"], length=header["length"], frame_rate=header["frame_rate"],
+            default_library=header["motions"], members=tuple(self.members.values()), props=tuple(props),
+            table=table, scenes=scenes, directions=tuple(directions), mentions=tuple(mentions),
+        )
+
+    # ---- title page ----------------------------------------------------
+
+    def title_page(self) -> dict:
+        entries = {e.key: e for e in self.story.title_page}
+        stem = PurePath(self.story.filename).stem
+        out: dict = {
+            "title": C.DEFAULT_TITLE if self.story.filename.startswith("<") else stem,
+            "author": None, "seed": C.DEFAULT_SEED, "length": C.DEFAULT_LENGTH,
+            "frame_rate": C.DEFAULT_FRAME_RATE, "motions": C.DEFAULT_LIBRARY,
+        }
+        for key, e in entries.items():
+            with self.diag.guard():
+                v = e.value
+                if key in ("title", "author"):
+                    assert isinstance(v, ast.Text)
+                    out[key] = v.text
+                elif key == "seed":
+                    assert isinstance(v, ast.Number)
+                    out["seed"] = int(v.value)
+                elif key == "length":
+                    assert isinstance(v, ast.Time)
+                    if v.seconds <= 0:
+                        fail("the story's Length must be more than 0 s", v)
+                    out["length"] = v.seconds
+                elif key == "frame_rate":
+                    assert isinstance(v, ast.Number)
+                    if not 0 < v.value <= C.MAX_FRAME_RATE:
+                        fail(f"a frame rate is between 1 and {C.MAX_FRAME_RATE:g} frames per second", v)
+                    out["frame_rate"] = v.value
+                elif key == "motions":
+                    assert isinstance(v, ast.Word)
+                    out["motions"] = self.library(v)
+        self.default_library = out["motions"]
+        self.length = out["length"]
+        return out
+
+    def library(self, word: ast.Word) -> str:
+        """The library a word names (a library, or a role word, singular or plural)."""
+        found = self.library_or_none(word.text)
+        if found is None:
+            pool = self.libraries + list(self.roles)
+            fail(f'unknown motion library "{word.text}"', word, kind=UnknownNameError,
+                 hint=did_you_mean(word.text, pool) or "the libraries are " + ", ".join(sorted(pool)))
+        return found
+
+    def library_or_none(self, text: str) -> str | None:
+        for form in (text, text[:-3] + "man" if text.endswith("men") else text, text[:-1] if text.endswith("s") else text):
+            if form in self.libraries:
+                return form
+            if form in self.roles:
+                return self.roles[form]
+        return None
+
+    def info(self, library: str, node: object) -> LibraryInfo:
+        info = self.catalog.info(library)
+        if info is None:
+            fail(f'the motion library "{library}" cannot be found', node, kind=UnknownNameError)
+        return info
+
+    # ---- styles ----------------------------------------------------------
+
+    def collect_styles(self) -> None:
+        for d in self.story.styles:
+            name = d.name.text
+            if name in C.BUILTIN_STYLES:
+                self.diag.error(f'"{name}" is a built-in style; give yours another name', d.name,
+                                kind=DuplicateNameError, hint=f"for example: STYLE my_{name}, like {name}:")
+                continue
+            if name in self.style_defs:
+                first = self.style_defs[name].span.line
+                self.diag.error(f'the style "{name}" is defined twice', d.name, kind=DuplicateNameError,
+                                hint=f"the first is on line {first}")
+                continue
+            self.style_defs[name] = d
+        for name in self.style_defs:
+            with self.diag.guard():
+                self.style(name, ())
+
+    def style_names(self) -> list[str]:
+        return sorted(set(self.styles) | set(self.style_defs))
+
+    def style(self, name: str, chain: tuple[str, ...]) -> Style:
+        if name in self.styles:
+            return self.styles[name]
+        if name in self.broken_styles:
+            raise Skip()
+        d = self.style_defs[name]
+        base: Style
+        if d.like is None:
+            comp, coop = C.BASE_STYLE
+            base = Style(name, comp, coop)
+        else:
+            other = d.like.text
+            if other in chain or other == name:
+                self.broken_styles.update(chain + (name,))
+                circle = " -> ".join((*chain, name, other))
+                fail(f"the styles are like each other in a circle: {circle}", d.like)
+            if other not in self.styles and other not in self.style_defs:
+                self.broken_styles.add(name)
+                fail(f'unknown style "{other}"', d.like, kind=UnknownNameError,
+                     hint=did_you_mean(other, self.style_names()))
+            try:
+                base = self.style(other, chain + (name,))
+            except Exception:
+                self.broken_styles.add(name)
+                raise
+        comp = {f: getattr(base.competitive, f) for f in _COMPETITIVE_FIELDS}
+        coop = {"w_q": base.cooperative.w_q, "w_p": base.cooperative.w_p, "w_a": base.cooperative.w_a}
+        seen: dict[str, ast.StyleSetting] = {}
+        for s in d.settings:
+            if s.key in seen:
+                self.diag.warn(f'the style "{name}" sets {s.key} twice (the last one counts)', s,
+                               hint=f"first set on line {seen[s.key].span.line}")
+            seen[s.key] = s
+            if s.key in _COMPETITIVE_FIELDS:
+                comp[s.key] = s.value
+            else:
+                coop[_COOPERATIVE_FIELDS[s.key]] = s.value
+        style = Style(name, CompetitiveTerms(**{k: q(v) for k, v in comp.items()}),
+                      CooperativeTerms(**{k: q(v) for k, v in coop.items()}))
+        self.styles[name] = style
+        return style
+
+    def style_of(self, word: ast.Word) -> Style:
+        if word.text not in self.styles and word.text not in self.style_defs:
+            fail(f'unknown style "{word.text}"', word, kind=UnknownNameError,
+                 hint=did_you_mean(word.text, self.style_names()))
+        return self.style(word.text, ())
+
+    # ---- names -------------------------------------------------------------
+
+    def define(self, name: ast.Name, what: str) -> None:
+        if name.text in C.RESERVED_NAMES:
+            fail(f'"{name.text}" is a word of the language and cannot name a {what}', name)
+        if name.text in self.defined:
+            kind, span = self.defined[name.text]
+            fail(f'"{name.text}" is already the name of a {kind}', name, kind=DuplicateNameError,
+                 hint=f"defined on line {span.line}")
+        self.defined[name.text] = (what, name.span)
+
+    def intelligence(self, number: ast.Number | None, default: int = C.DEFAULT_INTELLIGENCE) -> int:
+        if number is None:
+            return default
+        v = number.value
+        if v != int(v) or not C.MIN_INTELLIGENCE <= v <= C.MAX_INTELLIGENCE:
+            fail(f"intelligence is a whole number from {C.MIN_INTELLIGENCE} to {C.MAX_INTELLIGENCE}, "
+                 f"not {number.text}", number,
+                 hint="it is how many actions ahead the character thinks (the paper finds 4 is plenty)")
+        return int(v)
+
+    # ---- CAST ----------------------------------------------------------
+
+    def cast_member(self, cm: ast.CastMember) -> None:
+        self.define(cm.name, "character")
+        try:
+            self.members[cm.name.text] = self.cast_fields(cm)
+        except Exception:
+            self.broken.add(cm.name.text)
+            raise
+
+    def cast_fields(self, cm: ast.CastMember) -> Member:
+        name = cm.name.text
+        colour: str | None = cm.colour.text if cm.colour else None
+        rest: list[ast.Word] = []
+        for w in cm.words:
+            c = _colour_word(w.text)
+            if c is None:
+                rest.append(w)
+                continue
+            if colour is not None:
+                fail(f"{name} has two colours", w)
+            colour = c
+        library, style = self.default_library, None
+        is_style = lambda w: w.text in self.styles or w.text in self.style_defs  # noqa: E731
+        if len(rest) == 1:
+            (w,) = rest
+            if is_style(w) and w.text in self.roles:  # "boxer", "swordsman": the performer and the style
+                library, style = self.library(w), self.style_of(w)
+            elif is_style(w):
+                style = self.style_of(w)
+            elif self.library_or_none(w.text):
+                library = self.library(w)
+            else:
+                pool = self.style_names() + self.libraries + list(self.roles) + list(C.PALETTE)
+                fail(f'"{w.text}" is not a style, a motion library or a colour', w, kind=UnknownNameError,
+                     hint=did_you_mean(w.text, pool))
+        elif len(rest) == 2:
+            first, second = rest
+            if self.library_or_none(first.text) is None and is_style(first):
+                pool = list(C.PALETTE) + self.libraries + list(self.roles)
+                fail(f'"{second.text}" is not a colour or a motion library', second, kind=UnknownNameError,
+                     hint=did_you_mean(second.text, pool))
+            library = self.library(first)
+            style = self.style_of(second)
+        elif len(rest) > 2:
+            extra = rest[2]
+            fail(f'{name} already has a motion library ("{rest[0].text}") and a style ("{rest[1].text}")',
+                 extra, kind=UnknownNameError,
+                 hint=did_you_mean(extra.text, C.PALETTE) or "give one library, one style and one colour")
+        info = self.info(library, cm.name)
+        if style is None:
+            default = C.LIBRARY_DEFAULT_STYLES.get(library)
+            if default is None:
+                fail(f"{name} needs a style", cm.name,
+                     hint="for example: " + ", ".join(sorted(C.BUILTIN_STYLES)))
+            style = self.styles[default]
+        if cm.at is None:
+            fail(f"where does {name} start? add at (x, y)", cm.name)
+        facing: float | None = None
+        target: str | None = None
+        if isinstance(cm.facing, ast.Angle):
+            facing = q(cm.facing.degrees)
+        elif isinstance(cm.facing, ast.Name):
+            target = cm.facing.text
+        return Member(
+            name=name, span=cm.name.span, library=library, info=info, style=style,
+            intelligence=self.intelligence(cm.intelligence), start=qp((cm.at.x, cm.at.y)), facing=facing,
+            facing_target=target, enters=q(cm.enters.seconds) if cm.enters else 0.0, colour_name=colour,
+            team=cm.team.text if cm.team else None,
+        )
+
+    def check_facing(self) -> None:
+        for cm in self.story.cast:
+            if isinstance(cm.facing, ast.Name) and cm.name.text in self.members:
+                with self.diag.guard():
+                    self.character(cm.facing)
+                    if cm.facing.text == cm.name.text:
+                        fail(f"{cm.name.text} cannot face itself", cm.facing)
+
+    def character(self, name: ast.Name) -> Member:
+        if name.text in self.members:
+            return self.members[name.text]
+        if name.text in self.broken:
+            raise Skip()
+        kind = self.defined.get(name.text, ("", None))[0]
+        if kind and kind != "character":
+            fail(f"{name.text} is a {kind}, not a character", name)
+        fail(f'unknown character "{name.text}"', name, kind=UnknownNameError,
+             hint=did_you_mean(name.text, list(self.members) + list(self.crowds)))
+
+    # ---- CROWD -----------------------------------------------------------
+
+    def crowd(self, cd: ast.CrowdDef) -> None:
+        name = cd.name.text
+        self.define(cd.name, "crowd")
+        self.broken.add(name)
+        if not cd.pairs:
+            fail(f"CROWD {name} needs a line saying who is in it", cd,
+                 hint="for example: 12 pairs of boxers, infighter against outboxer, intelligence 3")
+        if not cd.layouts:
+            fail(f"CROWD {name} needs a layout", cd,
+                 hint="for example: on a spiral around (0, 0) from 2 m to 12 m")
+        if len(cd.pairs) > 1:
+            fail(f"CROWD {name} says twice who is in it", cd.pairs[1])
+        if len(cd.layouts) > 1:
+            fail(f"CROWD {name} has two layouts", cd.layouts[1])
+        spec, layout = cd.pairs[0], cd.layouts[0]
+        count = spec.count.value
+        if count != int(count) or not 1 <= count <= C.MAX_CROWD_PAIRS:
+            fail(f"a crowd has from 1 to {C.MAX_CROWD_PAIRS} pairs, not {spec.count.text}", spec.count)
+        count = int(count)
+        library = self.library(spec.performers)
+        info = self.info(library, spec.performers)
+        if not spec.styles:
+            default = C.LIBRARY_DEFAULT_STYLES.get(library)
+            if default is None:
+                fail(f"CROWD {name} needs styles, for example: chaser against runaway", spec)
+            red_style = blue_style = self.styles[default]
+        else:
+            red_style = self.style_of(spec.styles[0])
+            blue_style = self.style_of(spec.styles[-1])
+        smart = [self.intelligence(n) for n in spec.intelligence] or [C.DEFAULT_INTELLIGENCE]
+        enters = q(spec.enters.seconds) if spec.enters else 0.0
+        shape = self.shape(layout, count)
+        anchors = geometry.anchors(shape, count)
+        spacing = (red_style.competitive.r_d + blue_style.competitive.r_d) / 2
+        width = max(2, len(str(count)))
+        pairs = []
+        for i, anchor in enumerate(anchors):
+            red_name, blue_name = f"{name}_RED_{i + 1:0{width}d}", f"{name}_BLUE_{i + 1:0{width}d}"
+            for n in (red_name, blue_name):
+                if n in self.defined:
+                    fail(f"CROWD {name} makes a character {n}, but that name is taken", cd.name,
+                         kind=DuplicateNameError, hint=f"defined on line {self.defined[n][1].line}")
+            red_at, blue_at = geometry.pair_positions(anchor, spacing)
+            for n, side, at, style, iq, partner in (
+                (red_name, "red", red_at, red_style, smart[0], blue_name),
+                (blue_name, "blue", blue_at, blue_style, smart[-1], red_name),
+            ):
+                self.members[n] = Member(
+                    name=n, span=cd.name.span, library=library, info=info, style=style, intelligence=iq,
+                    start=qp(at), facing=None, facing_target=partner, enters=enters, colour_name=side,
+                    team=None, crowd=name, side=side, pair=i,  # type: ignore[arg-type]
+                )
+                self.defined[n] = ("character", cd.name.span)
+            pairs.append((red_name, blue_name))
+            if blue_style.competitive.w_catch > 0 and red_style.competitive.w_catch <= 0:
+                self.crowd_oppositions.append(Opposition(blue_name, red_name, "chases", enters, cd.name.span))
+            else:
+                role = "chases" if red_style.competitive.w_catch > 0 else "fights"
+                self.crowd_oppositions.append(Opposition(red_name, blue_name, role, enters, cd.name.span))
+        self.crowds[name] = _Crowd(name, shape, tuple(anchors), tuple(pairs))
+        self.broken.discard(name)
+        self.check_crowding(name, layout)
+
+    def shape(self, layout: ast.Layout, count: int) -> geometry.Shape:
+        if isinstance(layout, ast.SpiralLayout):
+            if layout.outer.metres < layout.inner.metres:
+                fail("the spiral must grow outward: from the smaller radius to the larger", layout.outer)
+            return geometry.Spiral((layout.center.x, layout.center.y), layout.inner.metres, layout.outer.metres)
+        if isinstance(layout, ast.CircleLayout):
+            if layout.radius.metres <= 0:
+                fail("the circle's radius must be more than 0 m", layout.radius)
+            return geometry.Circle((layout.center.x, layout.center.y), layout.radius.metres)
+        cols, rows = layout.columns.value, layout.rows.value
+        for n in (layout.columns, layout.rows):
+            if n.value != int(n.value) or n.value < 1:
+                fail(f"a grid has whole numbers of columns and rows, not {n.text}", n)
+        if cols * rows < count:
+            fail(f"a grid of {int(cols)} by {int(rows)} has room for {int(cols * rows)} pairs, not {count}", layout)
+        center = (layout.center.x, layout.center.y) if layout.center else (0.0, 0.0)
+        return geometry.Grid(center, int(cols), int(rows), layout.spacing.metres)
+
+    def check_crowding(self, crowd: str, layout: ast.Layout) -> None:
+        members = [m for m in self.members.values() if m.crowd == crowd]
+        if len(members) > 400:
+            return  # too many to compare pairwise quickly; the layout's spacing is the animator's call
+        closest = math.inf
+        for i, a in enumerate(members):
+            for b in members[i + 1:]:
+                if a.pair != b.pair:
+                    closest = min(closest, math.dist(a.start, b.start))
+        if closest < C.CROWD_MIN_GAP:
+            self.diag.warn(f"fighters of different pairs of {crowd} start {closest:.2f} m apart; they may collide",
+                           layout, hint="spread the layout out or use fewer pairs")
+
+    # ---- PROP ------------------------------------------------------------
+
+    def prop(self, pd: ast.PropDef) -> Prop:
+        self.define(pd.name, "prop")
+        height = pd.height.metres if pd.height else C.DEFAULT_PROP_HEIGHT
+        size = (q(pd.length.metres), q(pd.width.metres), q(height))
+        colour = self.colour(pd.colour) if pd.colour else C.DEFAULT_PROP_COLOUR
+        if pd.route is not None:
+            r = pd.route
+            if r.speed.metres_per_second <= 0:
+                fail(f"{pd.name.text} moves, so its speed must be more than 0 m/s", r.speed)
+            dx, dy = r.end.x - r.start.x, r.end.y - r.start.y
+            if dx == 0 and dy == 0:
+                fail(f"{pd.name.text} goes nowhere: its route starts where it ends", r.end)
+            return Prop(pd.name.text, size, qp((r.start.x, r.start.y)), qp((r.end.x, r.end.y)),
+                        q(r.speed.metres_per_second), q(pd.starts.seconds) if pd.starts else 0.0,
+                        q(math.degrees(math.atan2(dy, dx))), colour)
+        assert pd.at is not None
+        return Prop(pd.name.text, size, qp((pd.at.x, pd.at.y)), None, 0.0, 0.0,
+                    q(pd.facing.degrees) if pd.facing else 0.0, colour)
+
+    def colour(self, node: ast.Word | ast.HexColour) -> tuple[float, float, float]:
+        if isinstance(node, ast.HexColour):
+            hex_colour = node.text
+        else:
+            name = _colour_word(node.text)
+            if name is None:
+                fail(f'unknown colour "{node.text}"', node, kind=UnknownNameError,
+                     hint=did_you_mean(node.text, C.PALETTE) or "colours: " + ", ".join(C.PALETTE) + ", or #rrggbb")
+            hex_colour = C.PALETTE[name]
+        r, g, b = C.srgb_to_linear(hex_colour)
+        return (q(r), q(g), q(b))
+
+    # ---- TABLE -----------------------------------------------------------
+
+    def table(self) -> tuple[CombinationRecord, ...]:
+        rows: dict[tuple[tuple[str, ...], tuple[str, ...]], tuple[CombinationRecord, ast.TableRow]] = {}
+        for row in self.story.table:
+            with self.diag.guard():
+                info = self.info(self.default_library, row)
+                mine = self.tags(row.action, info, f"the {info.name} motions")
+                theirs = self.tags(row.against, info, f"the {info.name} motions")
+                if not 0 <= row.value.value <= 1:
+                    fail(f"a combination's suitability is from 0 to 1, not {row.value.text}", row.value,
+                         hint="1 means the action answers the other perfectly, 0 not at all")
+                key = (mine, theirs)
+                if key in rows:
+                    self.diag.warn(f'"{row.action.text} against {row.against.text}" is in the table twice '
+                                   "(the last one counts)", row, hint=f"first on line {rows[key][1].span.line}")
+                rows[key] = (CombinationRecord(mine, theirs, q(row.value.value)), row)
+        return tuple(r for r, _ in rows.values())
+
+    def tags(self, words: ast.ActionWords, info: LibraryInfo, whose: str) -> tuple[str, ...]:
+        found = action_tags(words.words, info.tags, info.categories)
+        if not isinstance(found, UnknownWord):
+            return found
+        word = found.word
+        span = words.word_spans[found.index] if found.index < len(words.word_spans) else words.span
+        forms = spoken_forms(info.categories or info.tags)
+        suggestion = nearest(word, list(forms) + list(BEAT_VERBS))
+        if suggestion in BEAT_VERBS and suggestion not in forms:
+            fail(f'unknown verb "{word}"', span, kind=UnknownNameError, hint=f'did you mean "{suggestion}"?')
+        hint = f'did you mean "{suggestion}"?' if suggestion else (
+            f"{whose} have: " + ", ".join(sorted(info.categories or info.tags)))
+        fail(f'unknown action "{word}": {whose} have no such action', span, kind=UnknownNameError, hint=hint)
+
+    # ---- beats -----------------------------------------------------------
+
+    def beats(self) -> tuple[tuple[Scene, ...], list[Direction], list[Mention]]:
+        story = self.story
+        starts = self.scene_starts()
+        scenes = tuple(Scene(s.heading, q(t)) for s, t in zip(story.scenes, starts))
+        todo: list[tuple[ast.Beat, float, str | None]] = []
+        for cd in story.crowds:
+            for b in cd.beats:
+                todo.append((b, 0.0, cd.name.text))
+        for s, t in zip(story.scenes, starts):
+            for b in s.beats:
+                todo.append((b, t, None))
+        todo.sort(key=lambda item: (item[0].span.line, item[0].span.column))
+        self.out: list[Direction] = list(self.crowd_oppositions)
+        self.mentions: list[Mention] = []
+        for beat, scene_start, crowd in todo:
+            with self.diag.guard():
+                self.beat(beat, _explicit_time(beat) if _explicit_time(beat) is not None else scene_start, crowd)
+        return scenes, self.out, self.mentions
+
+    def scene_starts(self) -> list[float]:
+        first_scene: dict[str, int] = {}
+        for i, s in enumerate(self.story.scenes):
+            for b in s.beats:
+                for n in self.names_in(b):
+                    first_scene.setdefault(n, i)
+        starts: list[float] = []
+        for i, s in enumerate(self.story.scenes):
+            if i == 0:
+                starts.append(0.0)
+                continue
+            times = [t for b in s.beats if (t := _explicit_time(b)) is not None]
+            times += [self.members[n].enters for n, j in first_scene.items() if j == i]
+            starts.append(max(starts[-1], min(times)) if times else starts[-1])
+        return starts
+
+    def names_in(self, beat: ast.Beat) -> list[str]:
+        """Characters a beat names (leniently: unknown names are left to the full pass)."""
+        out: list[str] = []
+        for subject in _subjects(beat.clause):
+            for ref in subject.refs:
+                try:
+                    out += [n for m in self.movers_of(ref, _beat_crowd(beat, None, self)) for n in m.names]
+                except Exception:
+                    pass
+        return out
+
+    def movers_of(self, ref: ast.Ref, crowd_here: str | None) -> list[_Mover]:
+        if isinstance(ref, ast.Name):
+            if ref.text in self.crowds:
+                c = self.crowds[ref.text]
+                return [self.mover(n) for pair in c.pairs for n in pair]
+            if ref.text in self.broken:
+                raise Skip()
+            return [self.mover(self.character(ref).name)]
+        crowd = self.crowd_named(ref.crowd, crowd_here, ref)
+        if isinstance(ref, ast.CrowdSide):
+            side = 0 if ref.side == "red" else 1
+            return [self.mover(pair[side]) for pair in crowd.pairs]
+        return [_Mover(pair, qp(a.position), crowd.name, i) for i, (pair, a) in enumerate(zip(crowd.pairs, crowd.anchors))]
+
+    def mover(self, name: str) -> _Mover:
+        m = self.members[name]
+        return _Mover((name,), m.start, m.crowd, m.pair)
+
+    def crowd_named(self, name: ast.Name | None, here: str | None, node: object) -> _Crowd:
+        if name is not None:
+            if name.text in self.crowds:
+                return self.crowds[name.text]
+            if name.text in self.broken:
+                raise Skip()
+            fail(f'unknown crowd "{name.text}"', name, kind=UnknownNameError,
+                 hint=did_you_mean(name.text, self.crowds) or (
+                     "define it with CROWD NAME:" if not self.crowds else None))
+        if here is not None:
+            if here in self.crowds:
+                return self.crowds[here]
+            raise Skip()
+        if len(self.story.crowds) == 1:
+            only = self.story.crowds[0].name.text
+            if only in self.crowds:
+                return self.crowds[only]
+            raise Skip()
+        fail("which crowd? name it, for example: each pair of SPIRAL", node)
+
+    def names(self, subject: ast.Subject, crowd_here: str | None) -> list[str]:
+        out: list[str] = []
+        for ref in subject.refs:
+            for m in self.movers_of(ref, crowd_here):
+                out += m.names
+        return out
+
+    def matched(self, a: ast.Subject, b: ast.Subject, crowd_here: str | None) -> list[tuple[str, str]]:
+        """Who acts on whom: pair by pair for two sides of one crowd, else everyone on everyone."""
+        if len(a.refs) == 1 and len(b.refs) == 1:
+            ra, rb = a.refs[0], b.refs[0]
+            if isinstance(ra, ast.CrowdSide) and isinstance(rb, ast.CrowdSide):
+                ca = self.crowd_named(ra.crowd, crowd_here, ra)
+                cb = self.crowd_named(rb.crowd, crowd_here, rb)
+                if ca.name == cb.name:
+                    sa, sb = (0 if ra.side == "red" else 1), (0 if rb.side == "red" else 1)
+                    return [(pair[sa], pair[sb]) for pair in ca.pairs]
+        return [(x, y) for x in self.names(a, crowd_here) for y in self.names(b, crowd_here)]
+
+    def beat(self, beat: ast.Beat, time: float, crowd_here: str | None) -> None:
+        from .beats import lower_beat
+
+        crowd = _beat_crowd(beat, crowd_here, self)
+        lower_beat(self, beat, q(time), crowd)
+
+    def mention(self, names: Iterable[str], time: float, span: Span) -> None:
+        for n in dict.fromkeys(names):
+            self.mentions.append(Mention(n, time, span))
+
+    def emit(self, direction: Direction) -> None:
+        self.out.append(direction)
+
+    def path_point(self, p: ast.PathPoint, origin: tuple[float, float]) -> PathPoint:
+        x, y = (origin[0] + p.point.x, origin[1] + p.point.y) if p.relative else (p.point.x, p.point.y)
+        return PathPoint(qp((x, y)), q(p.time.seconds) if p.time else None, p.span)
+
+    def checkpoint_index(self, owner: str, ref: ast.CheckPointRef, alternative: str | None = None) -> CheckPointIndex:
+        return CheckPointIndex(owner, ref.index, ref.span, alternative)
+
+    def need(self, character: str, kind: str, tags: Sequence[str], window: "_Window", by: str | None,
+             beat: ast.Beat, appends: bool = False, checkpoint_alternative: str | None = None) -> Need:
+        cp = None
+        if window.checkpoint is not None:
+            cp = self.checkpoint_index(character, window.checkpoint, checkpoint_alternative)
+        return Need(character, kind, tuple(tags), window.start, window.end, window.at, cp,  # type: ignore[arg-type]
+                    window.after, by, beat.span.line, beat.span, appends)
+
+
+@dataclass(frozen=True)
+class _Window:
+    start: float | None
+    end: float | None
+    at: tuple[float, float] | None
+    checkpoint: ast.CheckPointRef | None
+    after: CheckPointIndex | None
+
+
+def _explicit_time(beat: ast.Beat) -> float | None:
+    if isinstance(beat.prefix, (ast.AtTime, ast.FromTime)):
+        return beat.prefix.time.seconds
+    return None
+
+
+def _subjects(clause: ast.Clause) -> list[ast.Subject]:
+    """The subjects whose characters a beat is about (not the camera's targets)."""
+    out = []
+    for name in ("subject", "fighters", "opponents", "chasers", "runaways", "attackers", "victims"):
+        s = getattr(clause, name, None)
+        if isinstance(s, ast.Subject):
+            out.append(s)
+    return out
+
+
+def _beat_crowd(beat: ast.Beat, here: str | None, r: _Resolver) -> str | None:
+    """The crowd ``the red side`` / ``each pair`` mean in this beat."""
+    if here is not None:
+        return here
+    subjects = _subjects(beat.clause)
+    if isinstance(beat.prefix, ast.WhenReaches):
+        subjects.append(beat.prefix.subject)
+    for s in subjects:
+        for ref in s.refs:
+            if isinstance(ref, (ast.CrowdSide, ast.EachPair)) and ref.crowd is not None:
+                return ref.crowd.text
+            if isinstance(ref, ast.Name) and ref.text in r.crowds:
+                return ref.text
+    return None

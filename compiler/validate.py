@@ -1,0 +1,150 @@
+"""Validate: what a resolved story may not ask for, and what it should hear about.
+
+Errors: a character fighting, chasing or knocking down itself; check point
+times going backwards; a check point that does not exist; a beat that names a
+character before it enters.  Warnings: a time past the story's ``Length``; a
+check point no character can reach in time at its library's top speed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, Iterator
+
+from dsl import ast
+from dsl.errors import Span
+
+from .diagnostics import Diagnostics
+from .directions import Need, Opposition, Resolved
+from .paths import assemble, locate
+
+
+def clock(seconds: float) -> str:
+    """``72.5`` -> ``1:12.5``: times as the story writes them."""
+    minutes, rest = divmod(seconds, 60)
+    text = f"{int(minutes)}:{int(rest):02d}"
+    frac = round(rest - int(rest), 3)
+    return text + (f"{frac:.3f}".rstrip("0")[1:] if frac else "")
+
+
+def validate(story: ast.Story, resolved: Resolved, diag: Diagnostics, *, complete: bool = True) -> None:
+    """Record the problems of ``resolved`` in ``diag``.
+
+    When earlier errors left the story ``complete=False``, only the checks that
+    cannot be misled by what is missing run (no check point look-ups, no warnings).
+    """
+    paths = assemble(resolved)
+    _themselves(resolved, diag)
+    _path_times(resolved, paths, diag)
+    _entrances(resolved, paths, diag)
+    if not complete:
+        return
+    _checkpoint_refs(resolved, paths, diag)
+    _past_length(story, resolved, diag)
+    _reachable(resolved, paths, diag)
+
+
+def _themselves(resolved: Resolved, diag: Diagnostics) -> None:
+    seen: set[tuple[str, Span]] = set()
+    for d in resolved.directions:
+        if isinstance(d, Opposition) and d.first == d.second and (d.first, d.span) not in seen:
+            seen.add((d.first, d.span))
+            verb = "fight" if d.role == "fights" else "chase"
+            diag.error(f"{d.first} cannot {verb} itself", d.span)
+        elif isinstance(d, Need) and d.by is not None and d.by == d.character and (d.by, d.span) not in seen:
+            seen.add((d.by, d.span))
+            diag.error(f"{d.by} cannot knock itself down", d.span)
+
+
+def _checkpoint_refs(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
+    seen: set[Span] = set()
+    for d in resolved.directions:
+        if not isinstance(d, Need):
+            continue
+        for ref in (d.at_checkpoint, d.after_reaching):
+            if ref is None or ref.span in seen:
+                continue
+            found = locate(paths, ref)
+            if isinstance(found, str):
+                seen.add(ref.span)
+                diag.error(found, ref.span, hint="give check points with: ... follow the path (x, y), ...")
+
+
+def _path_times(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
+    seen: set[Span] = set()
+    for name, path in paths.items():
+        last: float | None = None
+        for cp in path:
+            if cp.time is None:
+                continue
+            if last is not None and cp.time < last and cp.span not in seen:
+                seen.add(cp.span)
+                diag.error(f"{name}'s check point times go backwards: {clock(cp.time)} comes after {clock(last)}",
+                           cp.span)
+            last = cp.time if last is None else max(last, cp.time)
+
+
+def _entrances(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
+    enters = {m.name: m.enters for m in resolved.members}
+    seen: set[tuple[str, Span]] = set()
+    for m in resolved.mentions:
+        if m.time + 1e-9 < enters[m.character] and (m.character, m.span) not in seen:
+            seen.add((m.character, m.span))
+            diag.error(f"{m.character} enters at {clock(enters[m.character])}, but this beat happens at {clock(m.time)}",
+                       m.span, hint=f"move the beat to a later scene, or write: From {clock(enters[m.character])}, ...")
+    for name, path in paths.items():
+        for cp in path:
+            if cp.time is not None and cp.time + 1e-9 < enters[name] and (name, cp.span) not in seen:
+                seen.add((name, cp.span))
+                diag.error(f"{name} enters at {clock(enters[name])}, too late for a check point at {clock(cp.time)}",
+                           cp.span)
+
+
+def _times(node: Any) -> Iterator[ast.Time]:
+    if isinstance(node, ast.Time):
+        yield node
+    elif dataclasses.is_dataclass(node):
+        for f in dataclasses.fields(node):
+            if f.name != "span":
+                yield from _times(getattr(node, f.name))
+    elif isinstance(node, tuple):
+        for item in node:
+            yield from _times(item)
+
+
+def _past_length(story: ast.Story, resolved: Resolved, diag: Diagnostics) -> None:
+    length = resolved.length
+    for t in _times(story):
+        if t.seconds > length + 1e-9 and not _is_length(story, t):
+            diag.warn(f"{clock(t.seconds)} is after the end of the story (Length {clock(length)})", t)
+
+
+def _is_length(story: ast.Story, t: ast.Time) -> bool:
+    return any(e.key == "length" and e.value is t for e in story.title_page)
+
+
+def _reachable(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
+    by_span: dict[Span, list[str]] = {}
+    messages: dict[Span, str] = {}
+    for m in resolved.members:
+        speed = m.info.top_speed
+        position, since, walked = m.start, max(0.0, m.enters), 0.0
+        for cp in paths[m.name]:
+            walked += math.dist(position, cp.position)
+            position = cp.position
+            if cp.time is None:
+                continue
+            dt = cp.time - since
+            if walked > 1e-6 and (dt <= 0 or walked / dt > speed + 1e-9):
+                by_span.setdefault(cp.span, []).append(m.name)
+                if cp.span not in messages:
+                    need = "no time at all" if dt <= 0 else f"{walked / dt:.1f} m/s"
+                    messages[cp.span] = (
+                        f"{m.name} cannot reach ({cp.position[0]:g}, {cp.position[1]:g}) by {clock(cp.time)}: "
+                        f"{walked:.1f} m in {max(dt, 0):.1f} s needs {need}, and the {m.library} motions reach "
+                        f"{speed:g} m/s")
+            since, walked = cp.time, 0.0
+    for span, names in by_span.items():
+        extra = f" (and {len(names) - 1} more)" if len(names) > 1 else ""
+        diag.warn(messages[span] + extra, span, hint="give it more time or a shorter path")

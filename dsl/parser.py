@@ -1,0 +1,600 @@
+"""Parses the text of a ``.story`` file into a ``dsl.ast.Story``, reporting every broken line.
+
+The file is read line by line, like a screenplay:
+
+1. The text is normalised (a UTF-8 byte order mark dropped; CRLF and CR line
+   ends become LF) and split into physical lines.  ``#`` starts a comment,
+   except in a colour like ``#3366ff``.
+2. Physical lines are gathered into logical lines: a line that does not end
+   with a full stop or a colon continues on the following lines that are
+   indented deeper (tabs count to the next multiple of 8).
+3. Each logical line is classified by its first word and the block it is in
+   (title page, a ``STYLE``/``CAST``/``TABLE``/``CROWD`` block, a scene), and
+   parsed on its own with the matching start rule of ``story.lark``.  A broken
+   line is reported and skipped, so all broken lines of a file are reported in
+   one run.
+4. The lines' nodes are assembled into a ``Story``.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from typing import Any, Iterable
+
+from lark import Lark, Token
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
+
+from . import ast
+from .errors import Span, StoryError, StoryErrors, StorySyntaxError, nearest
+from .transformer import Locator, StoryTransformer
+
+MAX_ERRORS = 50
+"""A file with more broken lines than this is reported up to here (binary junk, the wrong file)."""
+
+TAB_WIDTH = 8
+
+START_RULES = (
+    "title_text", "seed_value", "length_value", "frame_rate_value", "motions_value",
+    "style_header", "style_sentence", "cast_header", "cast_line", "prop_line",
+    "table_header", "table_row", "crowd_header", "crowd_line", "scene_heading", "beat",
+)
+
+TITLE_KEYS: dict[str, ast.TitleKey] = {
+    "title": "title", "author": "author", "written by": "author", "seed": "seed",
+    "length": "length", "duration": "length", "frame rate": "frame_rate", "framerate": "frame_rate",
+    "fps": "frame_rate", "motions": "motions", "motion": "motions", "motion library": "motions",
+}
+"""Title page keys (lower case, single spaces) and their aliases."""
+
+TITLE_KEY_NAMES = {"title": "Title", "author": "Author", "seed": "Seed", "length": "Length",
+                   "frame_rate": "Frame rate", "motions": "Motions"}
+
+_TITLE_RULES: dict[str, str] = {
+    "title": "title_text", "author": "title_text", "seed": "seed_value",
+    "length": "length_value", "frame_rate": "frame_rate_value", "motions": "motions_value",
+}
+
+_BLOCK_ITEM_RULES = {"style": "style_sentence", "cast": "cast_line", "table": "table_row", "crowd": "crowd_line"}
+_BLOCK_WORDS = {"style": "a STYLE", "cast": "the CAST", "table": "the TABLE", "crowd": "a CROWD"}
+
+_TITLE_LINE = re.compile(r"([A-Za-z][A-Za-z ]*?)\s*:(.*)\Z", re.S)
+_COLOUR_AFTER_HASH = re.compile(r"[0-9a-fA-F]{6}(?![0-9A-Za-z_])")
+
+
+@lru_cache(maxsize=1)
+def grammar() -> Lark:
+    """The LALR parser of ``story.lark`` (built once)."""
+    return Lark.open(
+        "story.lark", rel_to=__file__, parser="lalr", lexer="contextual",
+        start=list(START_RULES), propagate_positions=True, maybe_placeholders=False,
+    )
+
+
+@lru_cache(maxsize=1)
+def _line_starts() -> dict[str, re.Pattern[str]]:
+    """Regexps of the words that open a line of each kind, taken from the grammar itself."""
+    g = grammar()
+
+    def terminal(name: str) -> re.Pattern[str]:
+        t = g.get_terminal(name)
+        return re.compile(t.pattern.to_regexp())
+
+    return {
+        "heading": terminal("HEADING"),
+        "style": terminal("_STYLE"),
+        "cast": terminal("_CAST"),
+        "prop": terminal("_PROP"),
+        "table": terminal("_TABLE"),
+        "crowd": terminal("_CROWD"),
+    }
+
+
+# --------------------------------------------------------------------------
+# 1-2. Physical and logical lines
+
+
+@dataclass
+class _Physical:
+    number: int
+    """1-based line number."""
+    indent: int
+    """Width of the leading white space, tabs to the next multiple of 8."""
+    start: int
+    """Offset of the first character that is not white space."""
+    end: int
+    """Offset just past the last character that is neither white space nor comment."""
+    comment: tuple[int, int] | None
+    """Offsets of the comment, if any."""
+
+
+@dataclass
+class _Logical:
+    first: _Physical
+    lines: list[_Physical] = field(default_factory=list)
+
+    @property
+    def start(self) -> int:
+        return self.first.start
+
+    @property
+    def end(self) -> int:
+        return self.lines[-1].end if self.lines else self.first.end
+
+
+def normalise(text: str) -> str:
+    """The text as the parser and the error messages see it: no BOM, LF line ends."""
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    return text
+
+
+def _indent_width(text: str, start: int, end: int) -> int:
+    width = 0
+    for ch in text[start:end]:
+        width = (width // TAB_WIDTH + 1) * TAB_WIDTH if ch == "\t" else width + 1
+    return width
+
+
+def _physical_lines(text: str) -> Iterable[_Physical]:
+    pos, number, n = 0, 1, len(text)
+    while pos <= n:
+        nl = text.find("\n", pos)
+        line_end = n if nl < 0 else nl
+        i = pos
+        while i < line_end and text[i] in " \t\f\v\u00a0":
+            i += 1
+        comment = None
+        j = text.find("#", i, line_end)
+        while j >= 0:
+            if j > i and _COLOUR_AFTER_HASH.match(text, j + 1):
+                j = text.find("#", j + 1, line_end)
+                continue
+            comment = (j, line_end)
+            break
+        content_end = comment[0] if comment else line_end
+        while content_end > i and text[content_end - 1].isspace():
+            content_end -= 1
+        if content_end > i:
+            yield _Physical(number, _indent_width(text, pos, i), i, content_end, comment)
+        if nl < 0:
+            break
+        pos, number = nl + 1, number + 1
+
+
+def _logical_lines(text: str) -> list[_Logical]:
+    """Physical lines, each with the deeper-indented lines that continue it."""
+    out: list[_Logical] = []
+    for line in _physical_lines(text):
+        if out:
+            last = out[-1]
+            tail = text[last.end - 1]
+            if line.indent > last.first.indent and tail not in ".:" and not _is_title_or_header(text, last.first):
+                last.lines.append(line)
+                continue
+        out.append(_Logical(line))
+    return out
+
+
+def _first_word_kind(text: str, start: int) -> str | None:
+    starts = _line_starts()
+    for kind in ("heading", "style", "cast", "prop", "table", "crowd"):
+        if starts[kind].match(text, start):
+            return kind
+    return None
+
+
+def _is_title_or_header(text: str, line: _Physical) -> bool:
+    if _first_word_kind(text, line.start) is not None:
+        return True
+    m = _TITLE_LINE.match(text[line.start:line.end])
+    return bool(m) and _title_key(m.group(1)) is not None
+
+
+def _title_key(raw: str) -> ast.TitleKey | None:
+    return TITLE_KEYS.get(" ".join(raw.lower().split()))
+
+
+# --------------------------------------------------------------------------
+# 3. Parsing one line, and telling what went wrong in words an animator knows
+
+_TERMINAL_WORDS: dict[str, str] = {
+    "CLOCK": "a time like 0:12 or 12s",
+    "NUMBER": "a number",
+    "NAME": "a name in capitals like HERO",
+    "WORD": "a word in lower case",
+    "HEXCOLOUR": "a colour like #3366ff",
+    "POSSESSIVE": "'s",
+    "TEXT": "some text",
+    "HEADING": "a scene heading like EXT. STREET - NIGHT",
+    "RANGE": '"short-range" or "long-range"',
+    "SIDE": '"red" or "blue"',
+    "ORDINAL": '"last", "first", "2nd", ...',
+    "MODAL": '"must", "must not" or "never"',
+    "CURVE": '"spiral" or "circle"',
+    "DIRECTION": '"inward", "outward", "clockwise" or "counter-clockwise"',
+    "LPAR": "a point like (2, 0)",
+    "RPAR": '")" to close the point',
+    "COMMA": 'a comma ","',
+    "DOT": "a full stop",
+    "COLON": 'a colon ":"',
+    "PLUS": '"+"',
+    "_SECONDS": "a time unit (s or min)",
+    "_MINUTES": "a time unit (s or min)",
+    "_METRES": "a distance unit (m or cm)",
+    "_CENTIMETRES": "a distance unit (m or cm)",
+    "_METRES_PER_SECOND": "a speed unit (m/s)",
+    "_DEGREES": "an angle unit (deg)",
+    "_FPS": '"fps"',
+    "$END": "the end of the line",
+}
+
+_KEYWORD_SPELLING: dict[str, str] = {
+    "_A": "a", "_CHECKPOINT": "check point", "_THE_OR_ITS": "the", "_FLEE": "flees",
+    "_GO": "goes", "_IS": "is", "_DEFENCES": "defences", "_REACHES": "reaches",
+    "_CATCHES": "catches", "_FIGHT": "fight", "_CHASE": "chase", "_FOLLOW": "follow",
+    "_KNOCK": "knocks", "_SHOW": "shows", "_ORBIT": "orbits", "_TOWARD": "toward",
+    "_ENTERS": "enters", "_KEEPS": "keeps", "_FACES": "faces", "_DEALS": "deals",
+    "_AVOIDS": "avoids", "_READS": "reads", "_ESCAPES": "escapes", "_OBEYS": "obeys",
+    "_PATHS": "paths", "_OPPONENT": "opponent", "_DIRECTIONS": "directions",
+    "_CAMERA": "CAMERA", "_CAST": "CAST", "_STYLE": "STYLE", "_PROP": "PROP", "_TABLE": "TABLE",
+    "_CROWD": "CROWD",
+}
+
+_KEYWORD_FORMS: dict[str, tuple[str, ...]] = {
+    "_FIGHT": ("fight", "fights"), "_CHASE": ("chase", "chases"), "_FOLLOW": ("follow", "follows"),
+    "_KNOCK": ("knock", "knocks"), "_FLEE": ("flee", "flees"), "_GO": ("goes", "moves", "heads"),
+    "_SHOW": ("show", "shows"), "_ORBIT": ("orbit", "orbits"), "_CHECKPOINT": ("checkpoint",),
+    "_REACHES": ("reach", "reaches"), "_TOWARD": ("toward", "towards"), "MODAL": ("must", "never"),
+    "SIDE": ("red", "blue"), "CURVE": ("spiral", "circle"), "ORDINAL": ("last", "first", "second", "third"),
+    "RANGE": ("short-range", "long-range"),
+}
+"""Spellings a misspelt word is compared with, per keyword terminal."""
+
+_WORD_IN_CONTEXT = {
+    "style_header": "a style name in lower case, like brawler",
+    "cast_line": "a motion library, a style or a colour, in lower case (boxer, outboxer, blue)",
+    "motions_value": "a motion library like boxing, sword or running",
+    "table_row": "an action like duck or right jab",
+    "prop_line": "a colour like grey",
+}
+
+_WORD_AT_POSITION = re.compile(r"[A-Za-z_][\w'\u2019-]*|\d[\w.:]*|\S")
+
+
+def _keyword_spelling(terminal: str) -> str:
+    if terminal in _KEYWORD_SPELLING:
+        return _KEYWORD_SPELLING[terminal]
+    return terminal.lstrip("_").lower().replace("_", " ")
+
+
+def describe_terminal(terminal: str, start: str = "beat", previous: str = "") -> str:
+    """A terminal of the grammar in an animator's words."""
+    if terminal == "WORD":
+        if previous in ("like", "a", "an"):
+            return "a style like infighter"
+        if start in ("beat", "crowd_line"):
+            return "an action like falls"
+        return _WORD_IN_CONTEXT.get(start, _TERMINAL_WORDS["WORD"])
+    if terminal in _TERMINAL_WORDS:
+        return _TERMINAL_WORDS[terminal]
+    return f'"{_keyword_spelling(terminal)}"'
+
+
+def _expected_phrase(expected: set[str], start: str, previous: str) -> str:
+    names = set(expected)
+    if "CLOCK" in names:  # a time is written as a clock or a number with a unit
+        names.discard("NUMBER")
+    if "_SECONDS" in names:
+        names.discard("_MINUTES")
+    if "_METRES" in names:
+        names.discard("_CENTIMETRES")
+    if "HEXCOLOUR" in names and "WORD" in names:
+        names.discard("HEXCOLOUR")
+    words = sorted({describe_terminal(t, start, previous) for t in names}, key=lambda w: (w.startswith('"'), w))
+    if not words:
+        return "something else"
+    if len(words) > 6:
+        words = words[:5] + ["..."]
+        return ", ".join(words)
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
+
+
+def _suggest_keyword(found: str, expected: Iterable[str]) -> str | None:
+    spellings: dict[str, str] = {}
+    for t in expected:
+        if t.startswith("_") or t in _KEYWORD_FORMS:
+            for form in _KEYWORD_FORMS.get(t, (_keyword_spelling(t),)):
+                spellings[form.lower()] = form
+    if not spellings or not found[:1].isalpha():
+        return None
+    best = nearest(found.lower(), spellings, cutoff=0.6)
+    return spellings[best] if best else None
+
+
+def _syntax_error(e: UnexpectedInput, start: str, chunk: str, base: int, locator: Locator) -> StorySyntaxError:
+    """Our error for lark's: where, what was found, what was expected, and a suggestion."""
+    if isinstance(e, UnexpectedToken):
+        expected = set(e.accepts or e.expected)
+        at_end = e.token.type == "$END"
+        pos = len(chunk.rstrip()) if at_end else (e.token.start_pos or 0)
+    elif isinstance(e, UnexpectedCharacters):
+        expected = set(e.allowed or ())
+        at_end = False
+        pos = e.pos_in_stream
+    else:  # pragma: no cover - lark raises only the two above for LALR
+        expected, at_end, pos = set(), True, len(chunk)
+    if not at_end and len(expected) > 1:
+        expected.discard("$END")
+    before = chunk[:pos].rstrip()
+    previous = before.split()[-1].lower() if before.split() else ""
+    phrase = _expected_phrase(expected, start, previous)
+    if at_end:
+        line, column = locator.line_column(base + pos)
+        span = Span(line, column, line, column + 1, locator.filename)
+        if "DOT" in expected and start in ("beat", "crowd_line"):
+            return StorySyntaxError("a beat ends with a full stop", span=span)
+        return StorySyntaxError(f"the line ends too early: expected {phrase}", span=span)
+    m = _WORD_AT_POSITION.match(chunk, pos)
+    found = m.group(0) if m else chunk[pos:pos + 1]
+    span = locator.span(base + pos, base + pos + max(len(found), 1))
+    shown = found if found.isprintable() else " ".join(f"U+{ord(c):04X}" for c in found[:4])
+    hint = None
+    suggestion = _suggest_keyword(found, expected)
+    if suggestion and suggestion.lower() != found.lower():
+        hint = f'did you mean "{suggestion}"?'
+    elif "WORD" in expected and found[:1].isupper() and found[1:2].islower():
+        hint = f'styles, libraries, actions and colours are written in lower case: "{found.lower()}"'
+    elif "NAME" in expected and found[:1].islower() and found.isalpha():
+        hint = f'names of characters, props and crowds are written in capitals: "{found.upper()}"'
+    if found in "()" and "RPAR" not in expected and "LPAR" not in expected:
+        message = f'unexpected "{shown}": expected {phrase}'
+    else:
+        message = f'expected {phrase}, found "{shown}"'
+    return StorySyntaxError(message, span=span, hint=hint)
+
+
+class _LineParser:
+    """Parses slices of one file with the shared grammar and one transformer."""
+
+    def __init__(self, text: str, filename: str) -> None:
+        self.text = text
+        self.locator = Locator(text, filename)
+        self.transformer = StoryTransformer(self.locator)
+        self.errors: list[StoryError] = []
+
+    def slice_of(self, line: _Logical) -> str:
+        chunk = self.text[line.start:line.end]
+        # Comments inside a continued line become blanks, so offsets stay true.
+        for phys in [line.first, *line.lines][:-1] if line.lines else []:
+            if phys.comment:
+                a, b = phys.comment
+                a, b = max(a, line.start) - line.start, min(b, line.end) - line.start
+                if 0 <= a < b:
+                    chunk = chunk[:a] + " " * (b - a) + chunk[b:]
+        return chunk
+
+    def parse(self, line: _Logical, start: str, *, chunk: str | None = None, base: int | None = None) -> Any:
+        """The node of ``line`` by rule ``start``, or None after recording the error."""
+        if chunk is None:
+            chunk = self.slice_of(line)
+        if base is None:
+            base = line.start
+        try:
+            tree = grammar().parse(chunk, start=start)
+        except UnexpectedInput as e:
+            self.errors.append(_syntax_error(e, start, chunk, base, self.locator))
+            return None
+        self.transformer.base = base
+        try:
+            return self.transformer.transform(tree)
+        except VisitError as e:
+            if isinstance(e.orig_exc, StoryError):
+                self.errors.append(e.orig_exc)
+                return None
+            raise e.orig_exc from None
+
+    def error(self, message: str, start: int, end: int, hint: str | None = None) -> None:
+        self.errors.append(StorySyntaxError(message, span=self.locator.span(start, end), hint=hint))
+
+
+# --------------------------------------------------------------------------
+# 4. Assembling the story
+
+
+@dataclass
+class _Block:
+    kind: str
+    node: Any
+    """The header's node (None when the header itself was broken)."""
+    items: list[Any] = field(default_factory=list)
+    lines: int = 0
+    """Lines written in the block, parsed or not."""
+
+
+class _Assembler:
+    def __init__(self, text: str, filename: str) -> None:
+        self.text = text
+        self.filename = filename
+        self.p = _LineParser(text, filename)
+        self.title: list[ast.TitleEntry] = []
+        self.styles: list[ast.StyleDef] = []
+        self.cast: list[ast.CastMember] = []
+        self.props: list[ast.PropDef] = []
+        self.table: list[ast.TableRow] = []
+        self.crowds: list[ast.CrowdDef] = []
+        self.scenes: list[ast.SceneBlock] = []
+        self.scene_beats: list[list[ast.Beat]] = []
+        self.block: _Block | None = None
+        self.gave_up = False
+
+    # ---- the walk ----------------------------------------------------
+
+    def run(self) -> ast.Story:
+        for line in _logical_lines(self.text):
+            if len(self.p.errors) >= MAX_ERRORS:
+                self.p.error(f"too many errors ({MAX_ERRORS}); stopping here", line.start, line.start + 1,
+                             hint="is this a .story file?")
+                self.gave_up = True
+                break
+            self.line(line)
+        self.close_block()
+        scenes = tuple(replace(s, beats=tuple(b)) for s, b in zip(self.scenes, self.scene_beats))
+        return ast.Story(self.filename, tuple(self.title), tuple(self.styles), tuple(self.cast),
+                         tuple(self.props), tuple(self.table), tuple(self.crowds), scenes)
+
+    def line(self, line: _Logical) -> None:
+        text = self.text
+        kind = _first_word_kind(text, line.start)
+        in_scene = bool(self.scenes)
+        if line.first.indent > 0 and self.block is not None and kind is None:
+            self.block_item(line)
+            return
+        if kind is not None:
+            self.close_block()
+            self.header(kind, line)
+            return
+        first_text = text[line.start:line.first.end]
+        m = _TITLE_LINE.match(first_text)
+        key = _title_key(m.group(1)) if m else None
+        if key is not None:
+            self.close_block()
+            if in_scene:
+                self.p.error(f"{TITLE_KEY_NAMES[key]} belongs on the title page, at the top of the file",
+                             line.start, line.start + len(m.group(1)) if m else line.start + 1)
+                return
+            self.title_line(line, key, m)  # type: ignore[arg-type]
+            return
+        if self.block is not None and not in_scene:
+            # Before the first scene an unindented line still belongs to the open block.
+            self.block_item(line)
+            return
+        self.close_block()
+        if in_scene:
+            beat = self.p.parse(line, "beat")
+            if beat is not None:
+                self.scene_beats[-1].append(beat)
+            return
+        self.outside_scene(line, m)
+
+    def outside_scene(self, line: _Logical, m: re.Match[str] | None) -> None:
+        text = self.text
+        word = text[line.start:line.first.end].split()[0]
+        if m and re.fullmatch(r"[A-Z][A-Z0-9_]*", m.group(1).strip()):
+            self.p.error(f"{m.group(1).strip()} looks like a cast line, but there is no CAST: above it",
+                         line.start, line.start + len(m.group(1).strip()),
+                         hint="put the characters in a block under a CAST: line")
+            return
+        if m:
+            raw = m.group(1).strip()
+            suggestion = nearest(raw, TITLE_KEY_NAMES.values(), cutoff=0.5)
+            hint = f'did you mean "{suggestion}"?' if suggestion else (
+                "the title page has " + ", ".join(TITLE_KEY_NAMES.values()))
+            self.p.error(f'unknown title page key "{raw}"', line.start, line.start + len(raw), hint=hint)
+            return
+        before = len(self.p.errors)
+        beat = self.p.parse(line, "beat")
+        if beat is not None:
+            self.p.error("this beat comes before the first scene heading", line.start, line.start + len(word),
+                         hint="open a scene first with a heading like EXT. STREET - NIGHT")
+            return
+        del self.p.errors[before:]
+        suggestion = nearest(word.rstrip(":."), ["STYLE", "CAST", "PROP", "TABLE", "CROWD", "INT.", "EXT.", "SCENE"]
+                             + list(TITLE_KEY_NAMES.values()), cutoff=0.6)
+        self.p.error(f'I don\'t understand "{word}" here', line.start, line.start + len(word),
+                     hint=f'did you mean "{suggestion}"?' if suggestion else
+                     "before the first scene heading come the title page (Title: ...), STYLE, CAST, PROP, "
+                     "TABLE and CROWD")
+
+    def title_line(self, line: _Logical, key: ast.TitleKey, m: re.Match[str]) -> None:
+        key_start = line.start
+        key_end = key_start + len(m.group(1))
+        colon = self.text.index(":", key_end, line.end + 1)
+        value_start = colon + 1
+        while value_start < line.end and self.text[value_start] in " \t":
+            value_start += 1
+        key_span = self.p.locator.span(key_start, key_end)
+        if value_start >= line.end:
+            self.p.error(f"{TITLE_KEY_NAMES[key]} has no value", colon, colon + 1)
+            return
+        chunk = self.p.slice_of(line)[value_start - line.start:]
+        value = self.p.parse(line, _TITLE_RULES[key], chunk=chunk, base=value_start)
+        if value is None:
+            return
+        for entry in self.title:
+            if entry.key == key:
+                self.p.error(f"{TITLE_KEY_NAMES[key]} is given twice", key_start, key_end,
+                             hint=f"the first is on line {entry.span.line}")
+                return
+        span = self.p.locator.span(line.start, line.end)
+        self.title.append(ast.TitleEntry(key, value, key_span, span=span))
+
+    def header(self, kind: str, line: _Logical) -> None:
+        if kind == "heading":
+            node = self.p.parse(line, "scene_heading")
+            if node is None:
+                node = ast.SceneBlock("SCENE", (), span=self.p.locator.span(line.start, line.end))
+            self.scenes.append(node)
+            self.scene_beats.append([])
+            return
+        if kind == "prop":
+            prop = self.p.parse(line, "prop_line")
+            if prop is not None:
+                self.props.append(prop)
+            return
+        node = self.p.parse(line, f"{kind}_header")
+        self.block = _Block(kind, node)
+
+    def block_item(self, line: _Logical) -> None:
+        assert self.block is not None
+        self.block.lines += 1
+        item = self.p.parse(line, _BLOCK_ITEM_RULES[self.block.kind])
+        if item is not None:
+            self.block.items.append(item)
+
+    def close_block(self) -> None:
+        block, self.block = self.block, None
+        if block is None or block.node is None:
+            return
+        if block.kind == "style":
+            settings = tuple(s for item in block.items for s in item)
+            self.styles.append(replace(block.node, settings=settings))
+        elif block.kind == "cast":
+            self.cast.extend(block.items)
+        elif block.kind == "table":
+            self.table.extend(block.items)
+        elif block.kind == "crowd":
+            pairs = tuple(i for i in block.items if isinstance(i, ast.CrowdPairs))
+            layouts = tuple(i for i in block.items if isinstance(i, (ast.SpiralLayout, ast.CircleLayout,
+                                                                     ast.GridLayout)))
+            beats = tuple(i for i in block.items if isinstance(i, ast.Beat))
+            self.crowds.append(replace(block.node, pairs=pairs, layouts=layouts, beats=beats))
+        if not block.lines and block.kind in ("cast", "crowd"):
+            self.p.errors.append(StorySyntaxError(
+                f"{_BLOCK_WORDS[block.kind]} block is empty", span=block.node.span,
+                hint="indent its lines under the header"))
+
+
+def parse_partial(text: str, filename: str = "<story>") -> tuple[ast.Story, list[StoryError]]:
+    """The story made of the lines that parse, and the errors of those that do not (in source order)."""
+    text = normalise(text)
+    assembler = _Assembler(text, filename)
+    story = assembler.run()
+    errors = sorted(assembler.p.errors, key=lambda e: e.sort_key())
+    for e in errors:
+        e.located(filename=filename, source=text)
+    return story, errors
+
+
+def parse(text: str, filename: str = "<story>") -> ast.Story:
+    """The ``Story`` of ``text``; raises ``StoryErrors`` with every broken line, in source order."""
+    story, errors = parse_partial(text, filename)
+    if errors:
+        raise StoryErrors(errors)
+    return story
+
+
+__all__ = ["parse", "parse_partial", "normalise", "grammar", "describe_terminal", "Token"]
