@@ -35,6 +35,15 @@ BEAT_VERBS = (
 )
 """Verbs of the beats themselves, offered when an action word is misspelt (``figth``)."""
 
+FIELD_WORDS = {
+    "w_q": "facing weight", "q_d": "facing angle", "w_r": "distance weight", "r_d": "distance",
+    "w_b_short": "short-range damage", "w_b_long": "long-range damage", "w_d": "damage avoidance",
+    "w_s": "defence reading", "w_catch": "catching reward", "w_caught": "escaping penalty",
+    "w_repeat": "repeat penalty", "coop_w_q": "heading weight", "w_p": "path following",
+    "w_a": "obedience to directions",
+}
+"""How messages name the style fields (``keeps 2 m`` sets the distance)."""
+
 _COMPETITIVE_FIELDS = {"w_q", "q_d", "w_r", "r_d", "w_b_short", "w_b_long", "w_d", "w_s",
                        "w_catch", "w_caught", "w_repeat"}
 _COOPERATIVE_FIELDS = {"coop_w_q": "w_q", "w_p": "w_p", "w_a": "w_a"}
@@ -222,15 +231,19 @@ class _Resolver:
         comp = {f: getattr(base.competitive, f) for f in _COMPETITIVE_FIELDS}
         coop = {"w_q": base.cooperative.w_q, "w_p": base.cooperative.w_p, "w_a": base.cooperative.w_a}
         seen: dict[str, ast.StyleSetting] = {}
+        twice: dict[Span, list[ast.StyleSetting]] = {}
         for s in d.settings:
             if s.key in seen:
-                self.diag.warn(f'the style "{name}" sets {s.key} twice (the last one counts)', s,
-                               hint=f"first set on line {seen[s.key].span.line}")
+                twice.setdefault(s.span, []).append(seen[s.key])
             seen[s.key] = s
             if s.key in _COMPETITIVE_FIELDS:
                 comp[s.key] = s.value
             else:
                 coop[_COOPERATIVE_FIELDS[s.key]] = s.value
+        for span, firsts in twice.items():
+            words = " and ".join(dict.fromkeys(FIELD_WORDS[f.key] for f in firsts))
+            self.diag.warn(f'the style "{name}" sets its {words} twice; the last one counts', span,
+                           hint=f"first set on line {firsts[0].span.line}")
         style = Style(name, CompetitiveTerms(**{k: q(v) for k, v in comp.items()}),
                       CooperativeTerms(**{k: q(v) for k, v in coop.items()}))
         self.styles[name] = style
@@ -309,9 +322,11 @@ class _Resolver:
             style = self.style_of(second)
         elif len(rest) > 2:
             extra = rest[2]
+            colour_hint = did_you_mean(extra.text, C.PALETTE)
+            if colour_hint:
+                fail(f'unknown colour "{extra.text}"', extra, kind=UnknownNameError, hint=colour_hint)
             fail(f'{name} already has a motion library ("{rest[0].text}") and a style ("{rest[1].text}")',
-                 extra, kind=UnknownNameError,
-                 hint=did_you_mean(extra.text, C.PALETTE) or "give one library, one style and one colour")
+                 extra, kind=UnknownNameError, hint="give one library, one style and one colour")
         info = self.info(library, cm.name)
         if style is None:
             default = C.LIBRARY_DEFAULT_STYLES.get(library)

@@ -146,5 +146,10 @@ def _reachable(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
                         f"{speed:g} m/s")
             since, walked = cp.time, 0.0
     for span, names in by_span.items():
-        extra = f" (and {len(names) - 1} more)" if len(names) > 1 else ""
+        others = names[1:]
+        extra = ""
+        if len(others) == 1:
+            extra = f" (nor can {others[0]})"
+        elif others:
+            extra = f" (nor can {len(others)} others)"
         diag.warn(messages[span] + extra, span, hint="give it more time or a shorter path")

@@ -5,9 +5,10 @@ The file is read line by line, like a screenplay:
 1. The text is normalised (a UTF-8 byte order mark dropped; CRLF and CR line
    ends become LF) and split into physical lines.  ``#`` starts a comment,
    except in a colour like ``#3366ff``.
-2. Physical lines are gathered into logical lines: a line that does not end
-   with a full stop or a colon continues on the following lines that are
-   indented deeper (tabs count to the next multiple of 8).
+2. Physical lines are gathered into logical lines: a line continues on the
+   next line when that one is indented deeper (tabs count to the next
+   multiple of 8) and the line ends with a comma or "and", or is a sentence
+   that ends with a full stop (a beat, a CAST line, a PROP) and has none yet.
 3. Each logical line is classified by its first word and the block it is in
    (title page, a ``STYLE``/``CAST``/``TABLE``/``CROWD`` block, a scene), and
    parsed on its own with the matching start rule of ``story.lark``.  A broken
@@ -165,20 +166,6 @@ def _physical_lines(text: str) -> Iterable[_Physical]:
         pos, number = nl + 1, number + 1
 
 
-def _logical_lines(text: str) -> list[_Logical]:
-    """Physical lines, each with the deeper-indented lines that continue it."""
-    out: list[_Logical] = []
-    for line in _physical_lines(text):
-        if out:
-            last = out[-1]
-            tail = text[last.end - 1]
-            if line.indent > last.first.indent and tail not in ".:" and not _is_title_or_header(text, last.first):
-                last.lines.append(line)
-                continue
-        out.append(_Logical(line))
-    return out
-
-
 def _first_word_kind(text: str, start: int) -> str | None:
     starts = _line_starts()
     for kind in ("heading", "style", "cast", "prop", "table", "crowd"):
@@ -207,7 +194,7 @@ _TERMINAL_WORDS: dict[str, str] = {
     "NAME": "a name in capitals like HERO",
     "WORD": "a word in lower case",
     "HEXCOLOUR": "a colour like #3366ff",
-    "POSSESSIVE": "'s",
+    "POSSESSIVE": '"\'s"',
     "TEXT": "some text",
     "HEADING": "a scene heading like EXT. STREET - NIGHT",
     "RANGE": '"short-range" or "long-range"',
@@ -265,6 +252,10 @@ _WORD_IN_CONTEXT = {
 _WORD_AT_POSITION = re.compile(r"[A-Za-z_][\w'\u2019-]*|\d[\w.:]*|\S")
 
 
+def _shorten(text: str, width: int = 24) -> str:
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
 def _keyword_spelling(terminal: str) -> str:
     if terminal in _KEYWORD_SPELLING:
         return _KEYWORD_SPELLING[terminal]
@@ -315,6 +306,31 @@ def _suggest_keyword(found: str, expected: Iterable[str]) -> str | None:
     return spellings[best] if best else None
 
 
+_BEAT_WORDS = ("fight", "fights", "chase", "chases", "follow", "follows", "knocks", "flees", "goes", "moves")
+_CONTEXT_WORDS = {
+    "beat": _BEAT_WORDS, "crowd_line": _BEAT_WORDS,
+    "cast_line": ("intelligence", "facing", "enters", "team"),
+    "prop_line": ("box", "from", "facing"),
+}
+"""Keywords a misspelt word just before a parse error was probably meant to be, per kind of line."""
+_PREVIOUS_WORD = re.compile(r"(?<![\w'-])([a-z][\w'-]*)\s*\Z")
+
+
+def _misspelt_keyword(start: str, chunk: str, pos: int, found: str) -> tuple[int, str, str] | None:
+    """``HERO fites BRUTE.``: a word the grammar took for an action or a style, just before the
+    error, that is near a keyword, was meant as that keyword."""
+    if start not in _CONTEXT_WORDS or found[:1].islower():
+        return None
+    m = _PREVIOUS_WORD.search(chunk, 0, pos)
+    if m is None:
+        return None
+    word = m.group(1)
+    suggestion = nearest(word, _CONTEXT_WORDS[start], cutoff=0.6)
+    if suggestion is None or suggestion == word.lower():
+        return None
+    return m.start(1), word, suggestion
+
+
 def _syntax_error(e: UnexpectedInput, start: str, chunk: str, base: int, locator: Locator) -> StorySyntaxError:
     """Our error for lark's: where, what was found, what was expected, and a suggestion."""
     if isinstance(e, UnexpectedToken):
@@ -340,8 +356,14 @@ def _syntax_error(e: UnexpectedInput, start: str, chunk: str, base: int, locator
         return StorySyntaxError(f"the line ends too early: expected {phrase}", span=span)
     m = _WORD_AT_POSITION.match(chunk, pos)
     found = m.group(0) if m else chunk[pos:pos + 1]
+    misspelt = _misspelt_keyword(start, chunk, pos, found)
+    if misspelt is not None:
+        word_start, word, suggestion = misspelt
+        span = locator.span(base + word_start, base + word_start + len(word))
+        what = "verb" if start in ("beat", "crowd_line") else "word"
+        return StorySyntaxError(f'unknown {what} "{word}"', span=span, hint=f'did you mean "{suggestion}"?')
     span = locator.span(base + pos, base + pos + max(len(found), 1))
-    shown = found if found.isprintable() else " ".join(f"U+{ord(c):04X}" for c in found[:4])
+    shown = _shorten(found) if found.isprintable() else " ".join(f"U+{ord(c):04X}" for c in found[:4])
     hint = None
     suggestion = _suggest_keyword(found, expected)
     if suggestion and suggestion.lower() != found.lower():
@@ -429,60 +451,83 @@ class _Assembler:
         self.scenes: list[ast.SceneBlock] = []
         self.scene_beats: list[list[ast.Beat]] = []
         self.block: _Block | None = None
-        self.gave_up = False
 
     # ---- the walk ----------------------------------------------------
 
     def run(self) -> ast.Story:
-        for line in _logical_lines(self.text):
+        lines = _physical_lines(self.text)
+        pending = next(lines, None)
+        while pending is not None:
+            first, pending = pending, next(lines, None)
+            route = self.route(first)
+            logical = _Logical(first)
+            while pending is not None and self.continues(logical, pending, route):
+                logical.lines.append(pending)
+                pending = next(lines, None)
             if len(self.p.errors) >= MAX_ERRORS:
-                self.p.error(f"too many errors ({MAX_ERRORS}); stopping here", line.start, line.start + 1,
+                self.p.error(f"too many errors ({MAX_ERRORS}); stopping here", first.start, first.start + 1,
                              hint="is this a .story file?")
-                self.gave_up = True
                 break
-            self.line(line)
+            self.handle(route, logical)
         self.close_block()
         scenes = tuple(replace(s, beats=tuple(b)) for s, b in zip(self.scenes, self.scene_beats))
         return ast.Story(self.filename, tuple(self.title), tuple(self.styles), tuple(self.cast),
                          tuple(self.props), tuple(self.table), tuple(self.crowds), scenes)
 
-    def line(self, line: _Logical) -> None:
-        text = self.text
-        kind = _first_word_kind(text, line.start)
-        in_scene = bool(self.scenes)
-        if line.first.indent > 0 and self.block is not None and kind is None:
-            self.block_item(line)
-            return
+    def route(self, first: _Physical) -> tuple[Any, ...]:
+        """What kind of line ``first`` opens, given the block and scene it is in."""
+        kind = _first_word_kind(self.text, first.start)
+        if first.indent > 0 and self.block is not None and kind is None:
+            return ("item",)
         if kind is not None:
-            self.close_block()
-            self.header(kind, line)
-            return
-        first_text = text[line.start:line.first.end]
-        m = _TITLE_LINE.match(first_text)
+            return ("header", kind)
+        m = _TITLE_LINE.match(self.text[first.start:first.end])
         key = _title_key(m.group(1)) if m else None
         if key is not None:
-            self.close_block()
-            if in_scene:
-                self.p.error(f"{TITLE_KEY_NAMES[key]} belongs on the title page, at the top of the file",
-                             line.start, line.start + len(m.group(1)) if m else line.start + 1)
-                return
-            self.title_line(line, key, m)  # type: ignore[arg-type]
-            return
-        if self.block is not None and not in_scene:
+            return ("title", key, m)
+        if self.block is not None and not self.scenes:
             # Before the first scene an unindented line still belongs to the open block.
+            return ("item",)
+        return ("beat",) if self.scenes else ("outside", m)
+
+    def continues(self, logical: _Logical, nxt: _Physical, route: tuple[Any, ...]) -> bool:
+        """Whether ``nxt`` carries on the line ``logical`` so far."""
+        if nxt.indent <= logical.first.indent or _is_title_or_header(self.text, nxt):
+            return False
+        if route[0] == "title" or (route[0] == "header" and route[1] != "prop"):
+            return False
+        tail = self.text[max(logical.start, logical.end - 4):logical.end]
+        if tail.endswith(",") or re.search(r"(^|\W)and$", tail, re.I):
+            return True
+        sentence = route[0] in ("beat", "outside", "header") or (
+            route[0] == "item" and self.block is not None and self.block.kind == "cast")
+        return sentence and tail[-1:] not in (".", ":")
+
+    def handle(self, route: tuple[Any, ...], line: _Logical) -> None:
+        what = route[0]
+        if what == "item":
             self.block_item(line)
             return
         self.close_block()
-        if in_scene:
+        if what == "header":
+            self.header(route[1], line)
+        elif what == "title":
+            key, m = route[1], route[2]
+            if self.scenes:
+                self.p.error(f"{TITLE_KEY_NAMES[key]} belongs on the title page, at the top of the file",
+                             line.start, line.start + len(m.group(1)))
+            else:
+                self.title_line(line, key, m)
+        elif what == "beat":
             beat = self.p.parse(line, "beat")
             if beat is not None:
                 self.scene_beats[-1].append(beat)
-            return
-        self.outside_scene(line, m)
+        else:
+            self.outside_scene(line, route[1])
 
     def outside_scene(self, line: _Logical, m: re.Match[str] | None) -> None:
         text = self.text
-        word = text[line.start:line.first.end].split()[0]
+        word = _shorten(text[line.start:line.first.end].split()[0])
         if m and re.fullmatch(r"[A-Z][A-Z0-9_]*", m.group(1).strip()):
             self.p.error(f"{m.group(1).strip()} looks like a cast line, but there is no CAST: above it",
                          line.start, line.start + len(m.group(1).strip()),
@@ -574,7 +619,8 @@ class _Assembler:
             self.crowds.append(replace(block.node, pairs=pairs, layouts=layouts, beats=beats))
         if not block.lines and block.kind in ("cast", "crowd"):
             self.p.errors.append(StorySyntaxError(
-                f"{_BLOCK_WORDS[block.kind]} block is empty", span=block.node.span,
+                f"{_BLOCK_WORDS[block.kind]} block is empty",
+                span=block.node if isinstance(block.node, Span) else block.node.span,
                 hint="indent its lines under the header"))
 
 

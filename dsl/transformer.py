@@ -311,6 +311,9 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
             fields.get("facing"), fields.get("enters"), fields.get("team"), span=self._span(meta),
         )
 
+    def cast_header(self, meta: Any, children: Sequence[Any]) -> Span:
+        return self._span(meta)
+
     # ---- PROP -------------------------------------------------------
 
     def prop_route(self, meta: Any, children: Sequence[Any]) -> tuple[str, Any]:
@@ -370,6 +373,9 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
     def action_words(self, meta: Any, children: Sequence[Token]) -> ast.ActionWords:
         return ast.ActionWords(tuple(str(t) for t in children), tuple(self._tspan(t) for t in children),
                                span=self._span(meta))
+
+    def table_header(self, meta: Any, children: Sequence[Any]) -> Span:
+        return self._span(meta)
 
     def table_row(self, meta: Any, children: Sequence[Any]) -> ast.TableRow:
         action, against, value = children
