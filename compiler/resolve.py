@@ -522,13 +522,19 @@ class _Resolver:
             return found
         word = found.word
         span = words.word_spans[found.index] if found.index < len(words.word_spans) else words.span
+        message = f'unknown action "{word}": {whose} have no such action'
+        for other in self.libraries:
+            elsewhere = self.catalog.info(other) if other != info.name else None
+            if elsewhere is not None and not isinstance(action_tags((word,), elsewhere.tags), UnknownWord):
+                fail(message, span, kind=UnknownNameError, hint=f'"{word}" is an action of the {other} motions')
         forms = spoken_forms(info.categories or info.tags)
-        suggestion = nearest(word, list(forms) + list(BEAT_VERBS))
-        if suggestion in BEAT_VERBS and suggestion not in forms:
+        verbs = list(BEAT_VERBS) if found.index == 0 else []
+        suggestion = nearest(word, list(forms) + verbs)
+        if suggestion in verbs and suggestion not in forms:
             fail(f'unknown verb "{word}"', span, kind=UnknownNameError, hint=f'did you mean "{suggestion}"?')
         hint = f'did you mean "{suggestion}"?' if suggestion else (
             f"{whose} have: " + ", ".join(sorted(info.categories or info.tags)))
-        fail(f'unknown action "{word}": {whose} have no such action', span, kind=UnknownNameError, hint=hint)
+        fail(message, span, kind=UnknownNameError, hint=hint)
 
     # ---- beats -----------------------------------------------------------
 
