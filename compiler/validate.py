@@ -139,11 +139,12 @@ def _reachable(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
             if walked > 1e-6 and (dt <= 0 or walked / dt > speed + 1e-9):
                 by_span.setdefault(cp.span, []).append(m.name)
                 if cp.span not in messages:
-                    need = "no time at all" if dt <= 0 else f"{walked / dt:.1f} m/s"
-                    messages[cp.span] = (
-                        f"{m.name} cannot reach ({cp.position[0]:g}, {cp.position[1]:g}) by {clock(cp.time)}: "
-                        f"{walked:.1f} m in {max(dt, 0):.1f} s needs {need}, and the {m.library} motions reach "
-                        f"{speed:g} m/s")
+                    where = f"{m.name} cannot reach ({cp.position[0]:g}, {cp.position[1]:g}) by {clock(cp.time)}"
+                    if dt <= 0:
+                        messages[cp.span] = f"{where}: {walked:.1f} m in no time"
+                    else:
+                        messages[cp.span] = (f"{where}: {walked:.1f} m in {dt:.1f} s needs {walked / dt:.1f} m/s, "
+                                             f"and the {m.library} motions reach {speed:g} m/s")
             since, walked = cp.time, 0.0
     for span, names in by_span.items():
         others = names[1:]

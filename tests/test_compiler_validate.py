@@ -52,7 +52,8 @@ def test_check_point_times_must_not_go_backwards() -> None:
         (1, 39, "HERO's check point times go backwards: 0:05 comes after 0:10")]
     assert problems("HERO follows the path (1, 0) at 0:10.\nHERO goes to (2, 0) at 0:09.") == [
         (2, 14, "HERO's check point times go backwards: 0:09 comes after 0:10")]
-    assert problems("HERO follows the path (1, 0) at 0:10, (2, 0), (3, 0) at 0:10.") == []
+    assert problems("HERO follows the path (1, 0) at 0:10, (2, 0), (3, 0) at 0:10.") == [
+        (1, 47, "warning: HERO cannot reach (3, 0) by 0:10: 2.0 m in no time")]
 
 
 def test_check_points_must_exist() -> None:
