@@ -24,7 +24,7 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from typing import Any, Iterable
 
-from lark import Lark, Token
+from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 from . import ast
@@ -313,22 +313,32 @@ _CONTEXT_WORDS = {
     "prop_line": ("box", "from", "facing"),
 }
 """Keywords a misspelt word just before a parse error was probably meant to be, per kind of line."""
-_PREVIOUS_WORD = re.compile(r"(?<![\w'-])([a-z][\w'-]*)\s*\Z")
+def _words_before_error(e: UnexpectedInput) -> list[Token]:
+    """The lower-case words the parser shifted last, just before the error (none if it shifted a keyword)."""
+    ip = getattr(e, "interactive_parser", None)
+    stack = list(getattr(getattr(ip, "parser_state", None), "value_stack", None) or [])
+    words: list[Token] = []
+    while stack:
+        top = stack.pop()
+        if isinstance(top, Token) and top.type == "WORD":
+            words.insert(0, top)
+        elif isinstance(top, Tree) and "action_words" in str(top.data):  # lark's helper rule for WORD+
+            words[:0] = [t for t in top.scan_values(lambda v: isinstance(v, Token) and v.type == "WORD")]
+        else:
+            break
+    return words
 
 
-def _misspelt_keyword(start: str, chunk: str, pos: int, found: str) -> tuple[int, str, str] | None:
-    """``HERO fites BRUTE.``: a word the grammar took for an action or a style, just before the
-    error, that is near a keyword, was meant as that keyword."""
+def _misspelt_keyword(e: UnexpectedInput, start: str, found: str) -> tuple[int, str, str] | None:
+    """``HERO fites BRUTE.``: the grammar took a misspelt keyword for an action (or a style), so the
+    error comes later; the first of the words just before the error that is near a keyword is blamed."""
     if start not in _CONTEXT_WORDS or found[:1].islower():
         return None
-    m = _PREVIOUS_WORD.search(chunk, 0, pos)
-    if m is None:
-        return None
-    word = m.group(1)
-    suggestion = nearest(word, _CONTEXT_WORDS[start], cutoff=0.6)
-    if suggestion is None or suggestion == word.lower():
-        return None
-    return m.start(1), word, suggestion
+    for word in _words_before_error(e):
+        suggestion = nearest(str(word), _CONTEXT_WORDS[start], cutoff=0.7)
+        if suggestion is not None and suggestion != str(word).lower():
+            return word.start_pos or 0, str(word), suggestion
+    return None
 
 
 def _syntax_error(e: UnexpectedInput, start: str, chunk: str, base: int, locator: Locator) -> StorySyntaxError:
@@ -356,7 +366,7 @@ def _syntax_error(e: UnexpectedInput, start: str, chunk: str, base: int, locator
         return StorySyntaxError(f"the line ends too early: expected {phrase}", span=span)
     m = _WORD_AT_POSITION.match(chunk, pos)
     found = m.group(0) if m else chunk[pos:pos + 1]
-    misspelt = _misspelt_keyword(start, chunk, pos, found)
+    misspelt = _misspelt_keyword(e, start, found)
     if misspelt is not None:
         word_start, word, suggestion = misspelt
         span = locator.span(base + word_start, base + word_start + len(word))

@@ -100,13 +100,12 @@ def test_unwritable_output(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     b"", b"\x89PNG\r\n\x1a\n\x00\x00garbage", b"\xff\xfe\x00T\x00i", "((((((\n\t \tHERO".encode(),
     b"\xef\xbb\xbfTitle: BOM\r\nCAST:\r\n\tHERO: boxer, at (0, 0).\r\n", ("x" * 100_000 + "\n").encode() * 3,
 ])
-def test_never_a_traceback(tmp_path: Path, content: bytes) -> None:
+def test_never_a_traceback(tmp_path: Path, content: bytes, capsys: pytest.CaptureFixture[str]) -> None:
     story = tmp_path / "junk.story"
     story.write_bytes(content)
-    out = run("check", str(story))
-    assert out.returncode in (0, 2)
-    assert "Traceback" not in out.stderr
-    assert len(out.stderr) < 20_000
+    assert main(["check", str(story)]) in (0, 2)  # any other exception fails the test
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err) < 20_000
 
 
 def test_help_and_version() -> None:
