@@ -145,7 +145,7 @@ def move_toward(r: "_Resolver", beat: ast.Beat, c: ast.MoveToward, time: float, 
     for m in movers:
         point = geometry.toward(m.origin, (c.target.x, c.target.y), c.distance.metres)
         for n in m.names:
-            r.emit(PathStep(n, (PathPoint(qp(point), by, c.span),), c.span))
+            r.emit(PathStep(n, (PathPoint(qp(point), by, c.by.span if c.by else c.span),), c.span))
 
 
 _DIRECTIONS = {"spiral": ("inward", "outward"), "circle": ("clockwise", "counter-clockwise")}
@@ -170,7 +170,9 @@ def move_along(r: "_Resolver", beat: ast.Beat, c: ast.MoveAlong, time: float, cr
             fail(f"{m.crowd} is not laid out on a {c.curve}", c)
         anchor = r.crowds[m.crowd].anchors[m.pair]
         points = geometry.along(shape, anchor, c.distance.metres, c.direction)
-        path = tuple(PathPoint(qp(p), by if i == len(points) - 1 else None, c.span) for i, p in enumerate(points))
+        last = len(points) - 1
+        path = tuple(PathPoint(qp(p), by if i == last else None, c.by.span if c.by and i == last else c.span)
+                     for i, p in enumerate(points))
         for n in m.names:
             r.emit(PathStep(n, path, c.span))
 

@@ -656,7 +656,8 @@ class _Resolver:
 
     def path_point(self, p: ast.PathPoint, origin: tuple[float, float]) -> PathPoint:
         x, y = (origin[0] + p.point.x, origin[1] + p.point.y) if p.relative else (p.point.x, p.point.y)
-        return PathPoint(qp((x, y)), q(p.time.seconds) if p.time else None, p.span)
+        # Problems with a timed check point (too early, unreachable) are told at its time.
+        return PathPoint(qp((x, y)), q(p.time.seconds) if p.time else None, p.time.span if p.time else p.span)
 
     def checkpoint_index(self, owner: str, ref: ast.CheckPointRef, alternative: str | None = None) -> CheckPointIndex:
         return CheckPointIndex(owner, ref.index, ref.span, alternative)

@@ -49,11 +49,11 @@ def test_nobody_acts_on_itself(beat: str, message: str) -> None:
 
 def test_check_point_times_must_not_go_backwards() -> None:
     assert problems("HERO follows the path (1, 0) at 0:10, (2, 0) at 0:05, (3, 0) at 0:12.") == [
-        (1, 39, "HERO's check point times go backwards: 0:05 comes after 0:10")]
+        (1, 49, "HERO's check point times go backwards: 0:05 comes after 0:10")]
     assert problems("HERO follows the path (1, 0) at 0:10.\nHERO goes to (2, 0) at 0:09.") == [
-        (2, 14, "HERO's check point times go backwards: 0:09 comes after 0:10")]
+        (2, 24, "HERO's check point times go backwards: 0:09 comes after 0:10")]
     assert problems("HERO follows the path (1, 0) at 0:10, (2, 0), (3, 0) at 0:10.") == [
-        (1, 47, "warning: HERO cannot reach (3, 0) by 0:10: 2.0 m in no time")]
+        (1, 57, "warning: HERO cannot reach (3, 0) by 0:10: 2.0 m in no time")]
 
 
 def test_check_points_must_exist() -> None:
@@ -72,7 +72,7 @@ def test_nobody_acts_before_entering() -> None:
     assert problems("From 0:20, ALLY fights BRUTE.\nAt 0:21, ALLY ducks.") == []
     assert problems("ALLY follows the path (6, 6) at 0:10.") == [
         (1, 1, "ALLY enters at 0:20, but this beat happens at 0:00"),
-        (1, 23, "ALLY enters at 0:20, too late for a check point at 0:10")]
+        (1, 33, "ALLY enters at 0:20, too late for a check point at 0:10")]
 
 
 def test_the_camera_may_frame_someone_before_they_enter() -> None:
@@ -87,7 +87,7 @@ def test_times_past_the_length_are_warnings() -> None:
 
 def test_unreachable_check_points_are_warnings() -> None:
     assert problems("HERO follows the path (3, 0), (3, 4) at 0:02.") == [
-        (1, 31, "warning: HERO cannot reach (3, 4) by 0:02: 7.0 m in 2.0 s needs 3.5 m/s, and the boxing motions "
+        (1, 41, "warning: HERO cannot reach (3, 4) by 0:02: 7.0 m in 2.0 s needs 3.5 m/s, and the boxing motions "
                 "reach 3 m/s")]
     # Measured from the previous timed point (3 m in 1 s is just fast enough); an entrance delays the start.
     assert problems("HERO follows the path (3, 0) at 0:01, (3, 3) at 0:02.") == []
@@ -112,5 +112,5 @@ def test_reachability_uses_the_librarys_top_speed() -> None:
     beat = "HERO and BRUTE follow the path (4, 0) at 0:02."
     assert problems(beat) == []
     assert problems(beat, SlowCatalog()) == [
-        (1, 32, "warning: HERO cannot reach (4, 0) by 0:02: 4.0 m in 2.0 s needs 2.0 m/s, and the boxing motions "
+        (1, 42, "warning: HERO cannot reach (4, 0) by 0:02: 4.0 m in 2.0 s needs 2.0 m/s, and the boxing motions "
                 "reach 1 m/s (nor can BRUTE)")]
