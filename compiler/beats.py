@@ -8,7 +8,8 @@ block).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable, Sequence
 
 from dsl import ast
 
@@ -16,10 +17,38 @@ from . import constants as C
 from . import crowds as geometry
 from .compiled import q, qp
 from .diagnostics import fail
-from .directions import CameraShot, CheckPointIndex, Opposition, PathPoint, PathStep, PhaseChange
+from .directions import CameraShot, CheckPointIndex, Need, Opposition, PathPoint, PathStep, PhaseChange
 
 if TYPE_CHECKING:
-    from .resolve import _Resolver, _Window
+    from .resolve import _Resolver
+
+
+@dataclass(frozen=True)
+class Window:
+    """When and where a requirement applies."""
+
+    start: float | None
+    end: float | None
+    at: tuple[float, float] | None
+    checkpoint: ast.CheckPointRef | None
+    after: CheckPointIndex | None
+
+
+def path_point(p: ast.PathPoint, origin: tuple[float, float]) -> PathPoint:
+    x, y = (origin[0] + p.point.x, origin[1] + p.point.y) if p.relative else (p.point.x, p.point.y)
+    # Problems with a timed check point (too early, unreachable) are told at its time.
+    return PathPoint(qp((x, y)), q(p.time.seconds) if p.time else None, p.time.span if p.time else p.span)
+
+def checkpoint_index(owner: str, ref: ast.CheckPointRef, alternative: str | None = None) -> CheckPointIndex:
+    return CheckPointIndex(owner, ref.index, ref.span, alternative)
+
+def need(character: str, kind: str, tags: Sequence[str], window: "Window", by: str | None,
+         beat: ast.Beat, appends: bool = False, checkpoint_alternative: str | None = None) -> Need:
+    cp = None
+    if window.checkpoint is not None:
+        cp = checkpoint_index(character, window.checkpoint, checkpoint_alternative)
+    return Need(character, kind, tuple(tags), window.start, window.end, window.at, cp,  # type: ignore[arg-type]
+                window.after, by, beat.span.line, beat.span, appends)
 
 
 def lower_beat(r: "_Resolver", beat: ast.Beat, time: float, crowd: str | None) -> None:
@@ -33,10 +62,8 @@ def _at_a_time(beat: ast.Beat, what: str) -> None:
 
 
 def window(r: "_Resolver", beat: ast.Beat, qualifiers: tuple[ast.Qualifier, ...], time: float,
-           crowd: str | None) -> "_Window":
+           crowd: str | None) -> Window:
     """When and where a requirement applies, from the beat's prefix and qualifiers."""
-    from .resolve import _Window
-
     starts: list[float] = []
     ends: list[float] = []
     at: tuple[float, float] | None = None
@@ -73,7 +100,7 @@ def window(r: "_Resolver", beat: ast.Beat, qualifiers: tuple[ast.Qualifier, ...]
     end = min(ends) if ends else None
     if start is not None and end is not None and start > end:
         fail("this beat's window is empty: it ends before it starts", qualifiers[-1] if qualifiers else beat)
-    return _Window(None if start is None else q(start), None if end is None else q(end), at, checkpoint, after)
+    return Window(None if start is None else q(start), None if end is None else q(end), at, checkpoint, after)
 
 
 def _limit(pairs: list[tuple[str, str]], node: object) -> list[tuple[str, str]]:
@@ -132,7 +159,7 @@ def follow_path(r: "_Resolver", beat: ast.Beat, c: ast.FollowPath, time: float, 
     movers = [m for ref in c.subject.refs for m in r.movers_of(ref, crowd)]
     r.mention([n for m in movers for n in m.names], time, c.subject.span)
     for m in movers:
-        points = tuple(r.path_point(p, m.origin) for p in c.points)
+        points = tuple(path_point(p, m.origin) for p in c.points)
         for n in m.names:
             r.emit(PathStep(n, points, c.span))
 
@@ -185,7 +212,7 @@ def knock_down(r: "_Resolver", beat: ast.Beat, c: ast.KnockDown, time: float, cr
         m = r.members[victim]
         if "fall" not in m.info.tags:
             fail(f"{victim}'s motions ({m.library}) have no fall, so {victim} cannot be knocked down", c.victims)
-        r.emit(r.need(victim, "must", ("fall",), w, attacker, beat, appends=w.at is not None,
+        r.emit(need(victim, "must", ("fall",), w, attacker, beat, appends=w.at is not None,
                       checkpoint_alternative=attacker))
 
 
@@ -198,7 +225,7 @@ def action(r: "_Resolver", beat: ast.Beat, c: ast.Action, time: float, crowd: st
         m = r.members[n]
         if m.library not in by_library:
             by_library[m.library] = r.tags(c.words, m.info, f"{n}'s motions ({m.library})")
-        r.emit(r.need(n, c.modality, by_library[m.library], w, None, beat))
+        r.emit(need(n, c.modality, by_library[m.library], w, None, beat))
 
 
 def camera_follow(r: "_Resolver", beat: ast.Beat, c: ast.CameraFollow, time: float, crowd: str | None) -> None:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
 
 from .constants import CROWD_PATH_STEP, CROWD_SPIRAL_PITCH
 
@@ -130,9 +129,6 @@ def pair_positions(anchor: Anchor, spacing: float) -> tuple[Point, Point]:
     dx, dy = math.cos(a) * spacing / 2, math.sin(a) * spacing / 2
     x, y = anchor.position
     return (x - dx, y - dy), (x + dx, y + dy)
-
-
-Direction = Literal["inward", "outward", "clockwise", "counter-clockwise"]
 
 
 def along(shape: Shape, anchor: Anchor, distance: float, direction: str | None) -> list[Point]:

@@ -13,19 +13,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import PurePath
-from typing import Iterable, Sequence
+from typing import Iterable
 
 from dsl import ast
 from dsl.errors import DuplicateNameError, Span, UnknownNameError, did_you_mean, nearest
 
 from . import constants as C
-from . import crowds as geometry
 from .compiled import CombinationRecord, CompetitiveTerms, CooperativeTerms, Prop, Scene, q, qp
+from .beats import lower_beat
 from .diagnostics import Diagnostics, Skip, fail
-from .directions import (
-    CameraShot, CheckPointIndex, Direction, Member, Mention, Need, Opposition, PathPoint, PathStep,
-    PhaseChange, Resolved, Style,
-)
+from .directions import Direction, Member, Mention, Opposition, Resolved, Style
+from .expand import Crowd, expand_crowd
 from .libraries import LibraryCatalog, LibraryInfo
 from .words import UnknownWord, action_tags, spoken_forms
 
@@ -64,15 +62,6 @@ class _Mover:
     pair: int | None
 
 
-@dataclass(frozen=True)
-class _Crowd:
-    name: str
-    shape: geometry.Shape
-    anchors: tuple[geometry.Anchor, ...]
-    pairs: tuple[tuple[str, str], ...]
-    """(red, blue) names, per pair."""
-
-
 def resolve(story: ast.Story, catalog: LibraryCatalog, diag: Diagnostics) -> Resolved:
     """The ``Resolved`` story; problems go to ``diag`` (the result is then incomplete)."""
     return _Resolver(story, catalog, diag).run()
@@ -90,7 +79,7 @@ class _Resolver:
         """Every capitalised name defined so far -> (what it is, where)."""
         self.broken: set[str] = set()
         """Names whose definition failed: beats naming them are skipped quietly."""
-        self.crowds: dict[str, _Crowd] = {}
+        self.crowds: dict[str, Crowd] = {}
         self.styles: dict[str, Style] = {n: Style(n, c, k) for n, (c, k) in C.BUILTIN_STYLES.items()}
         self.style_defs: dict[str, ast.StyleDef] = {}
         self.broken_styles: set[str] = set()
@@ -371,98 +360,7 @@ class _Resolver:
     # ---- CROWD -----------------------------------------------------------
 
     def crowd(self, cd: ast.CrowdDef) -> None:
-        name = cd.name.text
-        self.define(cd.name, "crowd")
-        self.broken.add(name)
-        if not cd.pairs:
-            fail(f"CROWD {name} needs a line saying who is in it", cd,
-                 hint="for example: 12 pairs of boxers, infighter against outboxer, intelligence 3")
-        if not cd.layouts:
-            fail(f"CROWD {name} needs a layout", cd,
-                 hint="for example: on a spiral around (0, 0) from 2 m to 12 m")
-        if len(cd.pairs) > 1:
-            fail(f"CROWD {name} says twice who is in it", cd.pairs[1])
-        if len(cd.layouts) > 1:
-            fail(f"CROWD {name} has two layouts", cd.layouts[1])
-        spec, layout = cd.pairs[0], cd.layouts[0]
-        count = spec.count.value
-        if count != int(count) or not 1 <= count <= C.MAX_CROWD_PAIRS:
-            fail(f"a crowd has from 1 to {C.MAX_CROWD_PAIRS} pairs, not {spec.count.text}", spec.count)
-        count = int(count)
-        library = self.library(spec.performers)
-        info = self.info(library, spec.performers)
-        if not spec.styles:
-            default = C.LIBRARY_DEFAULT_STYLES.get(library)
-            if default is None:
-                fail(f"CROWD {name} needs styles, for example: chaser against runaway", spec)
-            red_style = blue_style = self.styles[default]
-        else:
-            red_style = self.style_of(spec.styles[0])
-            blue_style = self.style_of(spec.styles[-1])
-        smart = [self.intelligence(n) for n in spec.intelligence] or [C.DEFAULT_INTELLIGENCE]
-        enters = q(spec.enters.seconds) if spec.enters else 0.0
-        shape = self.shape(layout, count)
-        anchors = geometry.anchors(shape, count)
-        spacing = (red_style.competitive.r_d + blue_style.competitive.r_d) / 2
-        width = max(2, len(str(count)))
-        pairs = []
-        for i, anchor in enumerate(anchors):
-            red_name, blue_name = f"{name}_RED_{i + 1:0{width}d}", f"{name}_BLUE_{i + 1:0{width}d}"
-            for n in (red_name, blue_name):
-                if n in self.defined:
-                    fail(f"CROWD {name} makes a character {n}, but that name is taken", cd.name,
-                         kind=DuplicateNameError, hint=f"defined on line {self.defined[n][1].line}")
-            red_at, blue_at = geometry.pair_positions(anchor, spacing)
-            for n, side, at, style, iq, partner in (
-                (red_name, "red", red_at, red_style, smart[0], blue_name),
-                (blue_name, "blue", blue_at, blue_style, smart[-1], red_name),
-            ):
-                self.members[n] = Member(
-                    name=n, span=cd.name.span, library=library, info=info, style=style, intelligence=iq,
-                    start=qp(at), facing=None, facing_target=partner, enters=enters, colour_name=side,
-                    team=None, crowd=name, side=side, pair=i,  # type: ignore[arg-type]
-                )
-                self.defined[n] = ("character", cd.name.span)
-            pairs.append((red_name, blue_name))
-            if blue_style.competitive.w_catch > 0 and red_style.competitive.w_catch <= 0:
-                self.crowd_oppositions.append(Opposition(blue_name, red_name, "chases", enters, cd.name.span))
-            else:
-                role = "chases" if red_style.competitive.w_catch > 0 else "fights"
-                self.crowd_oppositions.append(Opposition(red_name, blue_name, role, enters, cd.name.span))
-        self.crowds[name] = _Crowd(name, shape, tuple(anchors), tuple(pairs))
-        self.broken.discard(name)
-        self.check_crowding(name, layout)
-
-    def shape(self, layout: ast.Layout, count: int) -> geometry.Shape:
-        if isinstance(layout, ast.SpiralLayout):
-            if layout.outer.metres < layout.inner.metres:
-                fail("the spiral must grow outward: from the smaller radius to the larger", layout.outer)
-            return geometry.Spiral((layout.center.x, layout.center.y), layout.inner.metres, layout.outer.metres)
-        if isinstance(layout, ast.CircleLayout):
-            if layout.radius.metres <= 0:
-                fail("the circle's radius must be more than 0 m", layout.radius)
-            return geometry.Circle((layout.center.x, layout.center.y), layout.radius.metres)
-        cols, rows = layout.columns.value, layout.rows.value
-        for n in (layout.columns, layout.rows):
-            if n.value != int(n.value) or n.value < 1:
-                fail(f"a grid has whole numbers of columns and rows, not {n.text}", n)
-        if cols * rows < count:
-            fail(f"a grid of {int(cols)} by {int(rows)} has room for {int(cols * rows)} pairs, not {count}", layout)
-        center = (layout.center.x, layout.center.y) if layout.center else (0.0, 0.0)
-        return geometry.Grid(center, int(cols), int(rows), layout.spacing.metres)
-
-    def check_crowding(self, crowd: str, layout: ast.Layout) -> None:
-        members = [m for m in self.members.values() if m.crowd == crowd]
-        if len(members) > 400:
-            return  # too many to compare pairwise quickly; the layout's spacing is the animator's call
-        closest = math.inf
-        for i, a in enumerate(members):
-            for b in members[i + 1:]:
-                if a.pair != b.pair:
-                    closest = min(closest, math.dist(a.start, b.start))
-        if closest < C.CROWD_MIN_GAP:
-            self.diag.warn(f"fighters of different pairs of {crowd} start {closest:.2f} m apart; they may collide",
-                           layout, hint="spread the layout out or use fewer pairs")
+        expand_crowd(self, cd)
 
     # ---- PROP ------------------------------------------------------------
 
@@ -602,7 +500,7 @@ class _Resolver:
         m = self.members[name]
         return _Mover((name,), m.start, m.crowd, m.pair)
 
-    def crowd_named(self, name: ast.Name | None, here: str | None, node: object) -> _Crowd:
+    def crowd_named(self, name: ast.Name | None, here: str | None, node: object) -> Crowd:
         if name is not None:
             if name.text in self.crowds:
                 return self.crowds[name.text]
@@ -642,8 +540,6 @@ class _Resolver:
         return [(x, y) for x in self.names(a, crowd_here) for y in self.names(b, crowd_here)]
 
     def beat(self, beat: ast.Beat, time: float, crowd_here: str | None) -> None:
-        from .beats import lower_beat
-
         crowd = _beat_crowd(beat, crowd_here, self)
         lower_beat(self, beat, q(time), crowd)
 
@@ -653,32 +549,6 @@ class _Resolver:
 
     def emit(self, direction: Direction) -> None:
         self.out.append(direction)
-
-    def path_point(self, p: ast.PathPoint, origin: tuple[float, float]) -> PathPoint:
-        x, y = (origin[0] + p.point.x, origin[1] + p.point.y) if p.relative else (p.point.x, p.point.y)
-        # Problems with a timed check point (too early, unreachable) are told at its time.
-        return PathPoint(qp((x, y)), q(p.time.seconds) if p.time else None, p.time.span if p.time else p.span)
-
-    def checkpoint_index(self, owner: str, ref: ast.CheckPointRef, alternative: str | None = None) -> CheckPointIndex:
-        return CheckPointIndex(owner, ref.index, ref.span, alternative)
-
-    def need(self, character: str, kind: str, tags: Sequence[str], window: "_Window", by: str | None,
-             beat: ast.Beat, appends: bool = False, checkpoint_alternative: str | None = None) -> Need:
-        cp = None
-        if window.checkpoint is not None:
-            cp = self.checkpoint_index(character, window.checkpoint, checkpoint_alternative)
-        return Need(character, kind, tuple(tags), window.start, window.end, window.at, cp,  # type: ignore[arg-type]
-                    window.after, by, beat.span.line, beat.span, appends)
-
-
-@dataclass(frozen=True)
-class _Window:
-    start: float | None
-    end: float | None
-    at: tuple[float, float] | None
-    checkpoint: ast.CheckPointRef | None
-    after: CheckPointIndex | None
-
 
 def _explicit_time(beat: ast.Beat) -> float | None:
     if isinstance(beat.prefix, (ast.AtTime, ast.FromTime)):
