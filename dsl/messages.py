@@ -26,12 +26,12 @@ _TERMINAL_WORDS: dict[str, str] = {
     "POSSESSIVE": '"\'s"',
     "TEXT": "some text",
     "HEADING": "a scene heading like EXT. STREET - NIGHT",
-    "RANGE": '"short-range" or "long-range"',
-    "SIDE": '"red" or "blue"',
-    "ORDINAL": '"last", "first", "2nd", ...',
-    "MODAL": '"must", "must not" or "never"',
-    "CURVE": '"spiral" or "circle"',
-    "DIRECTION": '"inward", "outward", "clockwise" or "counter-clockwise"',
+    "RANGE": '"short-range"/"long-range"',
+    "SIDE": '"red"/"blue"',
+    "ORDINAL": '"last"/"first"/"2nd"/...',
+    "MODAL": '"must"/"must not"/"never"',
+    "CURVE": '"spiral"/"circle"',
+    "DIRECTION": '"inward"/"outward"/"clockwise"/"counter-clockwise"',
     "LPAR": "a point like (2, 0)",
     "RPAR": '")" to close the point',
     "COMMA": 'a comma ","',
@@ -78,7 +78,7 @@ _WORD_IN_CONTEXT = {
     "prop_line": "a colour like grey",
 }
 
-_WORD_AT_POSITION = re.compile(r"[A-Za-z_][\w'\u2019-]*|\d[\w.:]*|\S")
+_WORD_AT_POSITION = re.compile(r"[A-Za-z_][\w'\u2019-]*|\d+(?::\d+)?(?:\.\d+)?[A-Za-z]*|\S")
 
 
 def shorten(text: str, width: int = 24) -> str:

@@ -351,3 +351,15 @@ def test_parse_reports_every_broken_line() -> None:
         dsl.parse(HEADER + "HERO fights.\nHERO fites BRUTE.\nBRUTE falls\nHERO @ BRUTE.\n")
     assert [(x.span.line, x.span.column) for x in e.value.errors if x.span] == [(10, 6), (11, 12), (12, 6)]
     assert e.value.errors[0].message == 'unknown verb "fites"'
+
+
+def test_what_animators_also_write() -> None:
+    assert isinstance(clause("HERO and BRUTE fight each other."), ast.Fight)
+    until = clause("BRUTE must not fall until 0:30.")
+    assert isinstance(until, ast.Action) and isinstance(until.qualifiers[0], ast.Before)
+    assert isinstance(clause("The camera follows HERO."), ast.CameraFollow)
+    story = dsl.parse("STYLE brawler like infighter\n    stays 0.6 m from the opponent\n    deals 1000 damage\n"
+                      "    avoids 10 damage\nCAST\n    HERO: boxer, at (0, 0).\n")
+    assert [(s.key, s.value) for s in story.styles[0].settings] == [
+        ("r_d", 0.6), ("w_b_short", 1000), ("w_b_long", 1000), ("w_d", 10)]
+    assert story.styles[0].like is not None and len(story.cast) == 1
