@@ -22,7 +22,7 @@ from pathlib import Path
 from dsl.errors import (
     Span, StoryError, StoryErrors, StoryFileError, StoryWarning, UnknownNameError,
 )
-from dsl.parser import normalise, parse_partial
+from dsl.parser import MAX_ERRORS, normalise, parse_partial
 
 from .compiled import CompiledStory
 from .diagnostics import Diagnostics
@@ -65,7 +65,12 @@ def compile_source(text: str, filename: str = "<story>", catalog: LibraryCatalog
     for e in [*errors, *warnings]:
         e.located(filename=filename, source=source)
     if errors:
-        raise StoryErrors(sorted(errors, key=lambda e: e.sort_key()), warnings)
+        errors = sorted(errors, key=lambda e: e.sort_key())
+        if len(errors) > MAX_ERRORS + 1:
+            rest = errors[MAX_ERRORS]
+            errors = errors[:MAX_ERRORS] + [StoryError(
+                f"too many errors ({MAX_ERRORS}); stopping here", span=rest.span, filename=filename, source=source)]
+        raise StoryErrors(errors, warnings)
     return CompileResult(lower(resolved), warnings)
 
 

@@ -114,3 +114,22 @@ def test_help_and_version() -> None:
         assert out.returncode == 0 and "usage: stagefight" in out.stdout
     out = run("--version")
     assert out.returncode == 0 and out.stdout.startswith("stagefight ")
+
+
+def test_long_lists_of_problems_are_cut(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    story = tmp_path / "late.story"
+    story.write_text(KNOCKOUT.read_text() + "".join(f"At {50 + i}s, HERO ducks.\n" for i in range(60)))
+    assert main(["check", str(story)]) == 0
+    err = capsys.readouterr().err
+    assert err.count(": warning: ") == 50
+    assert err.endswith(f"{story}: and 10 more problems\n")
+
+
+def test_too_many_compile_errors_stop(capsys: pytest.CaptureFixture[str]) -> None:
+    from compiler import compile_source
+    from dsl.errors import StoryErrors
+
+    text = KNOCKOUT.read_text() + "".join(f"HERO fights HERO{i % 2 and '' or ''}.\n" for i in range(80))
+    with pytest.raises(StoryErrors) as e:
+        compile_source(text, "many.story")
+    assert len(e.value.errors) == 51 and e.value.errors[-1].message == "too many errors (50); stopping here"

@@ -18,6 +18,8 @@ from typing import TextIO
 EXIT_OK = 0
 EXIT_ERRORS = 2
 EXIT_INTERNAL = 3
+MAX_SHOWN = 50
+"""Problems printed per file; the rest are counted."""
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -76,9 +78,7 @@ def run_check(args: argparse.Namespace) -> int:
         except Exception as e:  # a bug must not look like a traceback to an animator
             status = max(status, _internal(path, e))
             continue
-        problems = sorted([*errors, *warnings], key=lambda p: p.sort_key())
-        for p in problems:
-            write(sys.stderr, p.format())
+        show(path, errors, warnings)
         if errors or (args.strict and warnings):
             status = max(status, EXIT_ERRORS)
         elif not args.quiet and result is not None:
@@ -91,6 +91,15 @@ def run_check(args: argparse.Namespace) -> int:
     return status
 
 
+def show(path: str, errors: list, warnings: list) -> None:  # type: ignore[type-arg]
+    """Print a file's errors and warnings in source order, at most ``MAX_SHOWN`` of them."""
+    problems = sorted([*errors, *warnings], key=lambda p: p.sort_key())
+    for p in problems[:MAX_SHOWN]:
+        write(sys.stderr, p.format())
+    if len(problems) > MAX_SHOWN:
+        write(sys.stderr, f"{path}: and {_count(len(problems) - MAX_SHOWN, 'more problem')}")
+
+
 def _count(n: int, word: str) -> str:
     return f"{n} {word}" + ("" if n == 1 else "s")
 
@@ -101,8 +110,7 @@ def run_compile(args: argparse.Namespace) -> int:
         result, errors, warnings = _compile(path)
     except Exception as e:
         return _internal(path, e)
-    for p in sorted([*errors, *warnings], key=lambda p: p.sort_key()):
-        write(sys.stderr, p.format())
+    show(path, errors, warnings)
     if errors or result is None:
         return EXIT_ERRORS
     text = result.story.to_json()
