@@ -19,8 +19,8 @@ from dsl import ast
 from dsl.errors import DuplicateNameError, Span, UnknownNameError, did_you_mean, nearest
 
 from . import constants as C
-from .compiled import CombinationRecord, CompetitiveTerms, CooperativeTerms, Prop, Scene, q, qp
 from .beats import lower_beat
+from .compiled import CombinationRecord, CompetitiveTerms, CooperativeTerms, Prop, Scene, q, qp
 from .diagnostics import Diagnostics, Skip, fail
 from .directions import Direction, Member, Mention, Opposition, Resolved, Style
 from .expand import Crowd, expand_crowd

@@ -129,7 +129,7 @@ def test_too_many_compile_errors_stop(capsys: pytest.CaptureFixture[str]) -> Non
     from compiler import compile_source
     from dsl.errors import StoryErrors
 
-    text = KNOCKOUT.read_text() + "".join(f"HERO fights HERO{i % 2 and '' or ''}.\n" for i in range(80))
+    text = KNOCKOUT.read_text() + "".join("HERO fights HERO.\n" for i in range(80))
     with pytest.raises(StoryErrors) as e:
         compile_source(text, "many.story")
     assert len(e.value.errors) == 51 and e.value.errors[-1].message == "too many errors (50); stopping here"
