@@ -359,7 +359,7 @@ def jump_back(p: Performer) -> None:
 DECK: dict[str, int] = {
     "jab": 8, "step_jab": 3, "straight": 8, "hook": 7, "uppercut": 5, "body_shot": 5, "kick": 3,
     "duck": 5, "sway_back": 4, "slip": 5, "block": 5, "parry": 4, "jump_back": 3,
-    "step": 14, "turn": 3, "circle": 3,
+    "step_forward": 4, "step_back": 4, "step_left": 3, "step_right": 3, "turn": 3, "circle": 3,
     "hit_head": 3, "hit_body": 3, "stagger": 2, "lose_balance": 2, "fall": 1,
 }
 """How many of each the actor performs in one take (about 100 actions and 25 guard holds)."""
@@ -400,25 +400,15 @@ def _lead(p: Performer) -> str:
     return fw.lead_side(p.pose)
 
 
-def _step(p: Performer) -> None:
-    """A step in a direction that keeps the actor near the middle of the floor; sometimes a switch step."""
+def _step(p: Performer, direction: str) -> None:
+    """A step ``direction``; forward and back are sometimes a switch step (orthodox <-> southpaw)."""
     rng = p.rng
-    dirs = list(fw.STEP_DIRECTIONS)
-    pos = p.body[:2]
-    if np.hypot(*pos) > 1.5 and rng.random() < 0.7:
-        c, s = np.cos(p.body[2]), np.sin(p.body[2])
-        home = -pos
-        local = np.array([c * home[0] - s * home[1], s * home[0] + c * home[1]])
-        scores = [np.dot(local, fw.STEP_DIRECTIONS[d]) for d in dirs]
-        d = dirs[int(np.argmax(scores))]
-    else:
-        d = dirs[int(rng.integers(4))]
     to = None
-    if d in ("forward", "back") and rng.random() < 0.3:
+    if direction in ("forward", "back") and rng.random() < 0.3:
         stance, level = p.guard.split("_")
         to = f"{'southpaw' if stance == 'orthodox' else 'orthodox'}_{level}"
     dist = rng.uniform(0.2, 0.42) if to is None else rng.uniform(0.15, 0.3)
-    fw.step(p, d, dist, to=to)
+    fw.step(p, direction, dist, to=to)
 
 
 def _turn_home(p: Performer) -> float:
@@ -450,7 +440,10 @@ _ACTIONS = {
     "block": lambda p: block(p, "high" if p.rng.random() < 0.55 else "low"),
     "parry": lambda p: parry(p, "l" if p.rng.random() < 0.5 else "r", "high" if p.rng.random() < 0.65 else "low"),
     "jump_back": jump_back,
-    "step": _step,
+    "step_forward": lambda p: _step(p, "forward"),
+    "step_back": lambda p: _step(p, "back"),
+    "step_left": lambda p: _step(p, "left"),
+    "step_right": lambda p: _step(p, "right"),
     "turn": lambda p: fw.turn(p, _turn_home(p)),
     "circle": lambda p: fw.circle(p, "left" if p.rng.random() < 0.5 else "right", int(p.rng.integers(2, 4))),
     "hit_head": lambda p: rx.hit_head(p, [None, "left", "right"][int(p.rng.integers(3))]),

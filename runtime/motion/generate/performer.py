@@ -247,4 +247,6 @@ class Performer:
         ch = {n: tr.evaluate(times) for n, tr in self.tracks.items()}
         for n, extra in self.breathing(frames).items():
             ch[n] = ch[n] + extra
-        return evaluate(skeleton, self.fps, ch, name)
+        out = evaluate(skeleton, self.fps, ch, name)
+        out.motion.meta["body"] = ch["body"]
+        return out

@@ -100,6 +100,17 @@ def evaluate(skeleton: Skeleton, fps: float, ch: dict[str, np.ndarray], name: st
     root = origin + R.rotate(q_body, np.stack([p[:, 0], np.zeros(n), p[:, 2]], axis=1))
     root[:, 1] = p[:, 1]
     limit = LEG * 0.985
+    # a planted foot the body has got too far from (sideways or along) pulls the pelvis back to
+    # it; not when lying down, where straight legs along the floor are meant
+    upright = np.clip((R.rotate(q_pelvis, np.broadcast_to(_Y, (n, 3)))[:, 1] - 0.5) / 0.3, 0.0, 1.0)
+    for side in ("Left", "Right"):
+        hip = root + R.rotate(q_pelvis, np.broadcast_to(off[idx[f"{side}UpLeg"]], (n, 3)))
+        ankle = feet[side][2]
+        grounded = np.clip((0.06 - (feet[side][1][:, 1] - BALL_HEIGHT)) / 0.04, 0.0, 1.0)
+        flat = (ankle - hip) * np.array([1.0, 0.0, 1.0])
+        dist = np.linalg.norm(flat, axis=1)
+        over = upright * grounded * _REACH_SOFTNESS * np.logaddexp(0.0, (dist - 0.92 * limit) / _REACH_SOFTNESS)
+        root += (over / np.maximum(dist, 1e-9))[:, None] * flat
     drop = np.zeros(n)
     for side in ("Left", "Right"):
         hip = root + R.rotate(q_pelvis, np.broadcast_to(off[idx[f"{side}UpLeg"]], (n, 3)))

@@ -299,7 +299,7 @@ def locomote(p: Runner, kind: str, speed: float, turn: float = 0.0) -> None:
 
 def turn_running(p: Runner, angle: float) -> None:
     p.begin(still=False)
-    t = _cycle(p, p.speed * 0.92, angle)
+    t = _cycle(p, p.speed * (0.97 if abs(angle) < 0.7 else 0.9), angle)
     p.finish(t, "turn", "transition", ("left" if angle > 0 else "right",), still=False)
 
 
@@ -552,11 +552,13 @@ def perform(p: Runner, scale: float = 1.0, progress: object = None) -> None:
     stand(p, rng.uniform(0.8, 1.4))
     quota["stand"] -= 1
     last = "stand"
-    while sum(max(q, 0) for q in quota.values()) > 0:
+    budget = 4 * total  # the choices favour what is left to do; this only guards against bad luck
+    while sum(max(q, 0) for q in quota.values()) > 0 and budget > 0:
+        budget -= 1
         opts = [o for o in _options(p) if not (o == "stand" and last == "stand")]
         w = np.array([max(quota[o], 0) + 0.15 for o in opts], float)
-        if p.moving and np.hypot(*p.body[:2]) > _ARENA and "turn" in opts:
-            w[opts.index("turn")] += 6.0
+        if p.moving and np.hypot(*p.body[:2]) > _ARENA and "turn" in opts and abs(_homeward(p, 3.2)) > 0.6:
+            w[opts.index("turn")] += 6.0  # heading out of the floor: turn back
         name = opts[int(rng.choice(len(opts), p=w / w.sum()))]
         _perform_one(p, name)
         quota[name] -= 1

@@ -118,7 +118,7 @@ def thrust(p: Performer, level: str = "", *, lunge: bool = False) -> None:
     d = np.array(tip) - hand
     p.key(t_ext, rhand_w=[1.0], rhand_body=hand, blade_body=d / np.linalg.norm(d),
           spine=(g.spine[0] + 0.10, g.spine[1], g.spine[2] - 0.25), clav=(g.clav[0], g.clav[1], g.clav[2] + 0.1, g.clav[3] + 0.3),
-          pelvis=(g.pelvis[0], g.pelvis[1] - 0.04 - (0.12 if lunge else 0.0), g.pelvis[2] + (0.35 if lunge else 0.06)),
+          pelvis=(g.pelvis[0], g.pelvis[1] - 0.04 - (0.14 if lunge else 0.0), g.pelvis[2] + (0.24 if lunge else 0.06)),
           lhand=np.array(g.lhand) + (0.10, -0.05, -0.25) if lunge else g.lhand)
     if lunge:
         lead = fw.lead_side(g)
@@ -219,7 +219,7 @@ def dodge(p: Performer, side: str) -> None:
 DECK: dict[str, int] = {
     "slash_horizontal": 9, "slash_vertical": 6, "slash_diagonal": 8, "thrust": 7, "lunge": 4,
     "block": 10, "parry": 7, "dodge": 7,
-    "step": 14, "turn": 3,
+    "step_forward": 4, "step_back": 4, "step_left": 3, "step_right": 3, "turn": 3,
     "hit_head": 3, "hit_body": 3, "stagger": 2, "lose_balance": 2, "fall": 1,
 }
 """One take (about 90 actions and 25 guard holds)."""
@@ -259,20 +259,13 @@ def _hold(p: Performer) -> None:
     fw.guard_hold(p, dur, to=to)
 
 
-def _step(p: Performer) -> None:
+def _step(p: Performer, direction: str) -> None:
+    """A step ``direction``; forward and back are sometimes a passing step that changes the lead foot."""
     rng = p.rng
-    dirs = list(fw.STEP_DIRECTIONS)
-    pos = p.body[:2]
-    if np.hypot(*pos) > 1.5 and rng.random() < 0.7:
-        c, s = np.cos(p.body[2]), np.sin(p.body[2])
-        local = np.array([c * -pos[0] - s * -pos[1], s * -pos[0] + c * -pos[1]])
-        d = dirs[int(np.argmax([np.dot(local, fw.STEP_DIRECTIONS[k]) for k in dirs]))]
-    else:
-        d = dirs[int(rng.integers(4))]
     to = None
-    if d in ("forward", "back") and rng.random() < 0.3:  # a passing step changes the lead foot
+    if direction in ("forward", "back") and rng.random() < 0.3:
         to = "left_middle" if _stance(p) == "right" else "right_middle"
-    fw.step(p, d, rng.uniform(0.2, 0.45) if to is None else rng.uniform(0.2, 0.35), to=to)
+    fw.step(p, direction, rng.uniform(0.2, 0.45) if to is None else rng.uniform(0.2, 0.35), to=to)
 
 
 def _turn(p: Performer) -> None:
@@ -294,7 +287,10 @@ _ACTIONS = {
     "block": lambda p: block(p, ["high", "low", "left", "right"][int(p.rng.integers(4))]),
     "parry": lambda p: parry(p, _side(p), "high" if p.rng.random() < 0.6 else "low"),
     "dodge": lambda p: dodge(p, ["back", "left", "right"][int(p.rng.integers(3))]),
-    "step": _step,
+    "step_forward": lambda p: _step(p, "forward"),
+    "step_back": lambda p: _step(p, "back"),
+    "step_left": lambda p: _step(p, "left"),
+    "step_right": lambda p: _step(p, "right"),
     "turn": _turn,
     "hit_head": lambda p: rx.hit_head(p, [None, "left", "right"][int(p.rng.integers(3))]),
     "hit_body": lambda p: rx.hit_body(p, [None, "left", "right"][int(p.rng.integers(3))]),
