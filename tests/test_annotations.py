@@ -59,11 +59,11 @@ BAD = [
     ("0 10 Jab attack\n", 1, "'Jab' is not a tag (lowercase letters, digits and _)"),
     ("0 10 jab attacks\n", 1, "unknown category 'attacks' (expected one of attack, defence, transition, reaction)"),
     ("0 10 guard transition\n12 20 jab attack\n", 2,
-     "action starts at frame 12 but the previous one ends at frame 10: it leaves a gap after the previous action"
-     " (actions must be contiguous)"),
+     ("action starts at frame 12 but the previous one ends at frame 10: it leaves a gap after the previous action"
+      " (actions must be contiguous)")),
     ("0 10 guard transition\n# note\n8 20 jab attack\n", 3,
-     "action starts at frame 8 but the previous one ends at frame 10: it overlaps the previous action"
-     " (actions must be contiguous)"),
+     ("action starts at frame 8 but the previous one ends at frame 10: it overlaps the previous action"
+      " (actions must be contiguous)")),
     ("0 10 jab attack foo=bar\n", 1, "unknown field 'foo' (known: part, targets, covers, directions, active, speed, impact)"),
     ("0 10 jab attack part=left_hnd\n", 1, "unknown body part 'left_hnd' (expected one of " + ", ".join(A.STRIKING_PARTS) + ")"),
     ("0 10 jab attack targets=head,hed\n", 1, "unknown target position 'hed' (expected one of head, upper_torso, lower_torso, legs)"),

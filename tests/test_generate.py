@@ -7,6 +7,7 @@ one test performs every full library to count its actions.
 from __future__ import annotations
 
 import json
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
@@ -49,7 +50,7 @@ def test_skeleton() -> None:
     pos, glob = forward_kinematics(rest)
     ends = end_site_positions(sk, pos, glob)
     assert 1.72 < ends[0, :, 1].max() < 1.78  # head top: a 1.75 m actor
-    tip = [k for k, (j, _) in enumerate(sk.end_sites) if j == sk.index("Sword")][0]
+    tip = next(k for k, (j, _) in enumerate(sk.end_sites) if j == sk.index("Sword"))
     blade = np.linalg.norm(ends[0, tip] - pos[0, sk.index("Sword")])
     assert 0.85 < blade < 1.0
     assert "Sword" not in build_skeleton().names
@@ -71,7 +72,7 @@ def test_every_base_tag_with_its_category(short) -> None:  # type: ignore[no-unt
 def test_actions_are_contiguous_and_plausibly_long(short) -> None:  # type: ignore[no-untyped-def]
     _, motion, records, _, _ = short
     assert records[0].start == 0 and records[-1].end == motion.frame_count
-    assert all(a.end == b.start for a, b in zip(records, records[1:]))
+    assert all(a.end == b.start for a, b in pairwise(records))
     lengths = np.array([r.frames for r in records]) / motion.fps
     assert lengths.min() >= 0.25 and lengths.max() <= 3.5, (lengths.min(), lengths.max())
 
@@ -83,7 +84,7 @@ def test_boundaries_are_still_double_support(short) -> None:  # type: ignore[no-
     contacts = motion.meta["contacts"]
     speed = np.linalg.norm(pos[2:] - pos[:-2], axis=2) * motion.fps / 2  # central difference
     still = 0
-    for prev, nxt in zip(records, records[1:]):
+    for prev, nxt in pairwise(records):
         b = nxt.start
         moving = speed[b - 1, 0] > 0.5
         if moving:
@@ -149,14 +150,14 @@ def test_poses_read_right(short) -> None:  # type: ignore[no-untyped-def]
             assert lo < fist[1] < hi, (r, fist)
         if lib == "sword" and r.category == "attack":  # the blade tip goes out in front
             a0, a1 = r.active
-            tip = max((_body_frame(motion, f, ends[f, end_of["Sword"]])[2] for f in range(a0, a1)))
+            tip = max(_body_frame(motion, f, ends[f, end_of["Sword"]])[2] for f in range(a0, a1))
             assert tip > 0.8, r
 
 
 def test_running_speeds() -> None:
-    motion, records = generate_session("running", np.random.default_rng(12))
+    _, records = generate_session("running", np.random.default_rng(12))
     # a cycle's speed is its mean: only cycles between two of the same gait are steady
-    by = {k: [b.speed for a, b in zip(records, records[1:]) if a.base == b.base == k] for k in ("walk", "run", "sprint")}
+    by = {k: [b.speed for a, b in pairwise(records) if a.base == b.base == k] for k in ("walk", "run", "sprint")}
     assert all(1.1 < v < 1.7 for v in by["walk"]) and by["walk"]
     assert all(3.0 < v < 4.0 for v in by["run"]) and by["run"]
     assert all(5.4 < v < 6.6 for v in by["sprint"]) and by["sprint"]

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import rotations as R
 from . import footwork as fw
 from . import reactions as rx
 from .performer import Performer
@@ -202,6 +201,9 @@ def kick(p: Performer, side: str, kind: str) -> None:
 
     t_shift = t0 + 0.22 / sp
     t_lift = t_shift + 0.02 / sp
+    targets: tuple[str, ...]
+    directions: tuple[str, ...]
+    mods: tuple[str, ...]
     px, py, pz = g.pelvis
     p.key(t_shift, pelvis=(px + 0.75 * (fx - px), py - 0.02, pz + 0.6 * (fz - pz)))
     if kind == "front":
@@ -262,9 +264,9 @@ def duck(p: Performer) -> None:
     side = p.rng.choice([-1.0, 1.0])
     t_down = t0 + (0.22 + 0.4 * depth) / sp
     t_end = t_down + (0.30 + 0.4 * depth) / sp
-    down = dict(pelvis=(g.pelvis[0] + (side * 0.06 if weave else 0.0), g.pelvis[1] - depth, g.pelvis[2] - 0.02),
-                spine=(g.spine[0] + 0.25 + depth, g.spine[1] + (side * 0.15 if weave else 0.0), g.spine[2]),
-                head=(g.head[0] - 0.25, g.head[1], g.head[2], 0.8))
+    down = {"pelvis": (g.pelvis[0] + (side * 0.06 if weave else 0.0), g.pelvis[1] - depth, g.pelvis[2] - 0.02),
+            "spine": (g.spine[0] + 0.25 + depth, g.spine[1] + (side * 0.15 if weave else 0.0), g.spine[2]),
+            "head": (g.head[0] - 0.25, g.head[1], g.head[2], 0.8)}
     if weave:
         t_a = t0 + 0.55 * (t_down - t0)
         p.key(t_a, pelvis=(g.pelvis[0] - side * 0.04, g.pelvis[1] - 0.6 * depth, g.pelvis[2]))
@@ -312,6 +314,8 @@ def block(p: Performer, level: str) -> None:
     g1 = p.take_guard()
     from .poses import posed
 
+    covers: tuple[str, ...]
+    dirs: tuple[str, ...]
     if level == "high":
         cover = posed(g.with_(head=(g.head[0] + 0.2, g.head[1], g.head[2], 1.0), pelvis=(g.pelvis[0], g.pelvis[1] - 0.03, g.pelvis[2])),
                       lfist=(0.07, 1.56, 0.16), rfist=(-0.07, 1.56, 0.16), lpole=(0.15, -1.0, 0.5), rpole=(-0.15, -1.0, 0.5))
@@ -368,7 +372,7 @@ DECK: dict[str, int] = {
 def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
     """One take of shadow boxing: the deck shuffled, with guard holds, combinations and footwork."""
     rng = p.rng
-    deck = [name for name, n in DECK.items() for _ in range(max(1, int(round(n * scale))))]
+    deck = [name for name, n in DECK.items() for _ in range(max(1, round(n * scale)))]
     order = [deck[i] for i in rng.permutation(len(deck))]
     fw.guard_hold(p, rng.uniform(0.6, 1.2))
     prev = "guard"

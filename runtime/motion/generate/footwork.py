@@ -9,6 +9,8 @@ fencer's step-and-drag does.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..annotations import ActionAnnotation
@@ -58,7 +60,7 @@ def guard_hold(p: Performer, duration: float, *, to: str | None = None) -> Actio
 
 def step(p: Performer, direction: str, distance: float, *, to: str | None = None, turn: float = 0.0,
          base: str | None = None, category: str = "transition", modifiers: tuple[str, ...] | None = None,
-         speed: float | None = None, finish: bool = True, fields: dict[str, object] | None = None,
+         speed: float | None = None, finish: bool = True, fields: dict[str, Any] | None = None,
          lean: tuple[float, float, float] | None = None) -> float:
     """A step-and-drag ``distance`` metres ``forward``/``back``/``left``/``right``; returns the end time.
 

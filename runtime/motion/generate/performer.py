@@ -99,7 +99,7 @@ class Performer:
     # ---- time and records -------------------------------------------------------------
     @property
     def frame(self) -> int:
-        return int(round(self.t * self.fps))
+        return round(self.t * self.fps)
 
     def at_frame(self, t: float) -> float:
         """``t`` moved up to the next whole frame."""
@@ -135,13 +135,13 @@ class Performer:
             t_end += int(self.rng.integers(1, 3)) / self.fps
             for tr in self.tracks.values():
                 tr.rest(t_end)
-        end = int(round(t_end * self.fps))
+        end = round(t_end * self.fps)
         if end <= self._start:
             raise ValueError(f"{base}: an action of no frames")
         act = None
         if active is not None:
-            a0 = max(self._start, int(round(active[0] * self.fps)))
-            a1 = min(end, max(a0 + 1, int(round(active[1] * self.fps))))
+            a0 = max(self._start, round(active[0] * self.fps))
+            a1 = min(end, max(a0 + 1, round(active[1] * self.fps)))
             act = (a0, a1)
         rec = ActionAnnotation(self._start, end, base, category, tuple(modifiers), active=act, **fields)  # type: ignore[arg-type]
         self.records.append(rec)

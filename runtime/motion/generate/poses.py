@@ -49,10 +49,10 @@ class Pose:
     rfoot: Vec = (-0.11, 0.0, -0.1, 0.0)
     name: str = ""
 
-    def with_(self, **changes: object) -> "Pose":
+    def with_(self, **changes: object) -> Pose:
         return replace(self, **changes)  # type: ignore[arg-type]
 
-    def mirrored(self, name: str = "") -> "Pose":
+    def mirrored(self, name: str = "") -> Pose:
         """Left and right swapped: x and yaw/roll/twist negated."""
         def mx(v: Vec) -> Vec:
             return (-v[0],) + tuple(v[1:])

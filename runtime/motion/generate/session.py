@@ -15,14 +15,16 @@ import json
 import os
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Callable
+from typing import Any
 
 import numpy as np
 
 from .. import bvh
-from ..annotations import ActionAnnotation, write as write_annotations
+from ..annotations import ActionAnnotation
+from ..annotations import write as write_annotations
 from ..skeleton import Motion, end_site_positions, forward_kinematics
 from . import boxing, running, sword
 from .performer import Performer
@@ -166,7 +168,7 @@ def session_files(library: str, *, cache_dir: str | os.PathLike[str] | None = No
     say = progress or _stderr_progress
     folder.mkdir(parents=True, exist_ok=True)
     (folder / MANIFEST).unlink(missing_ok=True)
-    takes = []
+    takes: list[dict[str, Any]] = []
     files = []
     started = time.perf_counter()
     for k in range(spec.takes):

@@ -86,6 +86,9 @@ def slash(p: Performer, kind: str, level: str = "") -> None:
     p.set_pose(t_end, g1)
     p.pose = g1
     axis, _, _ = kind.partition("_")
+    mods: tuple[str, ...]
+    dirs: tuple[str, ...]
+    targets: tuple[str, ...]
     if axis == "rising":
         mods, dirs, targets = ("diagonal", side), ("upwards", "horizontal"), ("lower_torso", "upper_torso")
     elif axis == "vertical":
@@ -137,10 +140,9 @@ def thrust(p: Performer, level: str = "", *, lunge: bool = False) -> None:
             p.foot_key(lead, t_end - 0.06 / sp, p.stance_foot(lead, b1, g1))
             p.body_key(t_end, b1, rest=True)
             p.body = b1
-            g1 = g1.with_(lfoot=g1.lfoot, rfoot=g1.rfoot)
     p.set_pose(t_end, g1)
     p.pose = g1
-    targets = {"high": ("head",), "low": ("lower_torso",), "": ("upper_torso",)}[level]
+    targets: tuple[str, ...] = {"high": ("head",), "low": ("lower_torso",), "": ("upper_torso",)}[level]
     if lunge:
         targets = ("upper_torso", "lower_torso") if not level else targets
     p.finish(t_end, "lunge" if lunge else "thrust", "attack", (level,) if level else (),
@@ -228,7 +230,7 @@ DECK: dict[str, int] = {
 def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
     """One take of sword fighting: the deck shuffled, with guard holds between."""
     rng = p.rng
-    deck = [name for name, n in DECK.items() for _ in range(max(1, int(round(n * scale))))]
+    deck = [name for name, n in DECK.items() for _ in range(max(1, round(n * scale)))]
     order = [deck[i] for i in rng.permutation(len(deck))]
     fw.guard_hold(p, rng.uniform(0.6, 1.2))
     prev = "guard"
