@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import os
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from runtime.errors import MotionFileError
@@ -99,16 +99,10 @@ class ActionAnnotation:
     def frames(self) -> int:
         return self.end - self.start
 
-    def shifted(self, frames: int) -> "ActionAnnotation":
+    def shifted(self, frames: int) -> ActionAnnotation:
         """The same action ``frames`` later (negative: earlier)."""
         act = None if self.active is None else (self.active[0] + frames, self.active[1] + frames)
-        return _replace(self, start=self.start + frames, end=self.end + frames, active=act)
-
-
-def _replace(a: ActionAnnotation, **changes: object) -> ActionAnnotation:
-    from dataclasses import replace
-
-    return replace(a, **changes)  # type: ignore[arg-type]
+        return replace(self, start=self.start + frames, end=self.end + frames, active=act)
 
 
 @dataclass(frozen=True)
