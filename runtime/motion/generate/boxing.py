@@ -119,10 +119,10 @@ def hook(p: Performer, side: str, *, body: bool = False) -> None:
         spine=(g.spine[0] + (0.12 if body else 0.04), g.spine[1] + s * (0.12 if body else 0.05), g.spine[2] - s * 0.45),
         clav=_clav(g.clav, side, 0.25, 0.2),
     )
-    r = p.rng.uniform(0.42, 0.55)
-    start = np.array([s * 0.42, h - 0.02, 0.30])
-    mid = np.array([s * 0.30, h, 0.52])
-    end = np.array([-s * 0.06, h, r + 0.15])
+    r = p.rng.uniform(0.38, 0.48)  # a hook lands with the elbow bent, the fist this far in front
+    start = np.array([s * 0.45, h - 0.03, 0.18])
+    mid = np.array([s * 0.36, h, 0.36])
+    end = np.array([-s * 0.08, h - 0.02, r])
     t_load = t0 + 0.08 / sp
     t_mid = t_load + 0.10 / sp
     t_ext = t_mid + 0.07 / sp
@@ -378,7 +378,7 @@ def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
     prev = "guard"
     for k, name in enumerate(order):
         attack = name in ("jab", "step_jab", "straight", "hook", "uppercut", "body_shot")
-        if prev != "guard" and (rng.random() < (0.25 if attack and prev == "attack" else 0.5) or prev == "reaction"):
+        if prev != "guard" and (rng.random() < (0.2 if attack and prev == "attack" else 0.35) or prev == "reaction"):
             _hold(p)
         _ACTIONS[name](p)
         prev = p.records[-1].category

@@ -260,11 +260,11 @@ def get_up(p: Runner) -> None:
 # ---- the take ---------------------------------------------------------------------------
 
 QUOTA: dict[str, int] = {
-    "walk": 12, "run": 28, "sprint": 14, "turn": 14, "stop": 6, "stand": 8, "side_step": 5,
-    "dodge": 8, "catch": 6, "stumble": 4, "fall": 2,
+    "walk": 6, "run": 30, "sprint": 15, "turn": 12, "stop": 5, "stand": 5, "side_step": 4,
+    "dodge": 8, "catch": 6, "stumble": 4, "fall": 1,
 }
-"""About how many of each one take performs (about 110 actions)."""
-_ARENA = 7.0
+"""About how many of each one take performs (about 105 actions in 80 s; steering adds turns)."""
+_ARENA = 8.0
 """Metres: beyond this distance from the middle the runner turns back."""
 
 
@@ -298,9 +298,12 @@ def perform(p: Runner, scale: float = 1.0, progress: object = None) -> None:
     while sum(max(q, 0) for q in quota.values()) > 0 and budget > 0:
         budget -= 1
         opts = [o for o in _options(p) if not (o == "stand" and last == "stand")]
-        w = np.array([max(quota[o], 0) + 0.15 for o in opts], float)
-        if p.moving and np.hypot(*p.body[:2]) > _ARENA and "turn" in opts and abs(_homeward(p, 3.2)) > 0.6:
-            w[opts.index("turn")] += 6.0  # heading out of the floor: turn back
+        # what is left of the quota decides; going on at the same gait is always possible
+        w = np.array([max(quota[o], 0) + (0.05 if o in ("walk", "run", "sprint", "turn") else 0.01) for o in opts])
+        if "stop" in opts:  # what is left to do standing still needs a stop first
+            w[opts.index("stop")] += 0.2 * sum(max(quota[k], 0) for k in ("stand", "side_step"))
+        if p.moving and np.hypot(*p.body[:2]) > _ARENA and "turn" in opts and abs(_homeward(p, 3.2)) > 1.2:
+            w[opts.index("turn")] += 3.0  # heading out of the floor: turn back
         name = opts[int(rng.choice(len(opts), p=w / w.sum()))]
         _perform_one(p, name)
         quota[name] -= 1
@@ -317,7 +320,7 @@ def perform(p: Runner, scale: float = 1.0, progress: object = None) -> None:
 def _perform_one(p: Runner, name: str) -> None:
     rng = p.rng
     far = np.hypot(*p.body[:2]) > 0.6 * _ARENA
-    drift = _homeward(p, 0.2) if far else rng.normal(0.0, 0.08)
+    drift = _homeward(p, 0.3) if far else rng.normal(0.0, 0.08)
     if name in ("walk", "run", "sprint"):
         speed = {"walk": rng.uniform(1.25, 1.55), "run": rng.uniform(3.2, 3.8), "sprint": rng.uniform(5.7, 6.3)}[name]
         locomote(p, name, speed, drift)
@@ -336,7 +339,7 @@ def _perform_one(p: Runner, name: str) -> None:
     elif name == "stop":
         stop(p)
     elif name == "stand":
-        stand(p, rng.uniform(0.4, 1.6))
+        stand(p, rng.uniform(0.3, 1.1))
     elif name == "side_step":
         side_step(p, "left" if rng.random() < 0.5 else "right")
     elif name == "dodge":

@@ -235,7 +235,7 @@ def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
     fw.guard_hold(p, rng.uniform(0.6, 1.2))
     prev = "guard"
     for k, name in enumerate(order):
-        if prev != "guard" and (rng.random() < 0.45 or prev == "reaction"):
+        if prev != "guard" and (rng.random() < 0.35 or prev == "reaction"):
             _hold(p)
         _ACTIONS[name](p)
         prev = p.records[-1].category
