@@ -181,6 +181,8 @@ def test_session_files_are_cached_and_remade_when_stale(tmp_path: Path) -> None:
         text = b.read_text()
         assert text.startswith("HIERARCHY\nROOT Hips") and "MOTION\nFrames:" in text
         frames = int(text.split("Frames: ")[1].split("\n")[0])
+        rows = text.split("Frame Time: ")[1].split("\n")[1:-1]
+        assert len(rows) == frames and len(rows[0].split()) == 6 + 3 * text.count("JOINT ")
         ann = read_annotations(a, vocabulary=BUILTIN["running"], frames=frames)
         assert ann.session == b.name and ann.fps == 60.0 and ann.actions[-1].end == frames
     stamp = files[0][0].stat().st_mtime_ns

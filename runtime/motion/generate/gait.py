@@ -115,11 +115,12 @@ class Path:
     """The body frame over one action: speed and heading blended by minimum jerk, integrated."""
 
     def __init__(self, start: np.ndarray, duration: float, v0: float, v1: float, turn: float = 0.0,
-                 lateral: float = 0.0, samples: int = 241) -> None:
+                 lateral: float = 0.0, samples: int = 241, *, brake: bool = False) -> None:
         self.T = duration
         s = np.linspace(0.0, 1.0, samples)
         m = minimum_jerk(s)
-        speed = v0 + (v1 - v0) * m
+        # braking to a stop sheds speed evenly (a firm stop), anything else blends smoothly
+        speed = v0 + (v1 - v0) * (s if brake else m)
         heading = start[2] + turn * m
         dt = duration / (samples - 1)
         vx, vz = speed * np.sin(heading), speed * np.cos(heading)

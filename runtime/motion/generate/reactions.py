@@ -65,10 +65,13 @@ def hit_body(p: Performer, side: str | None) -> None:
                          head=(g.head[0] + 0.1, g.head[1], g.head[2], 0.5)),
                  lfist=(0.09, 1.05, 0.22), rfist=(-0.09, 1.05, 0.22), lpole=(0.3, -1, -0.3), rpole=(-0.3, -1, -0.3))
     t_hit = t0 + 0.10 / sp
-    t_fold = t_hit + 0.22 / sp
+    t_fold = t_hit + 0.16 / sp
     t_end = t_fold + p.rng.uniform(0.45, 0.7) / sp
     p.key(t_hit, spine=(g.spine[0] + 0.28, g.spine[1], g.spine[2] - s * 0.1), pelvis=(g.pelvis[0], g.pelvis[1] - 0.03, g.pelvis[2] - 0.06))
-    p.set_pose(t_fold, fold, rest=False)
+    # the body does not stop folded: the trunk, the gloves and the legs turn round one after another
+    p.key(t_fold, spine=fold.spine, head=fold.head)
+    p.key(t_fold + 0.07 / sp, lhand=fold.lhand, rhand=fold.rhand, lpole=fold.lpole, rpole=fold.rpole)
+    p.key(t_fold + 0.14 / sp, pelvis=fold.pelvis)
     _guard_end(p, t_end, g1)
     p.finish(t_end, "hit_body", "reaction", () if side is None else (side,))
 

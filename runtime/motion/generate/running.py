@@ -91,7 +91,7 @@ def stop(p: Runner) -> None:
     v0 = p.speed
     g = gait_at(v0)
     D = p.at_frame(t0 + float(np.clip(3.2 / max(v0, 0.5), 0.9, 1.4))) - t0
-    path = Path(p.body, D, v0, 0.0)
+    path = Path(p.body, D, v0, 0.0, brake=True)
     end = path.at(1.0)
     stand = p.take_guard("stand")
     rball = p.stance_foot("r", end, stand)
@@ -102,7 +102,7 @@ def stop(p: Runner) -> None:
     _place(p, "l", t_l, lball[:3], float(lball[3]), None, g, lift=0.6 * g.lift)
     for s_ in (0.25, 0.5, 0.75):
         p.body_key(t0 + s_ * D, path.at(s_), vel=tuple(path.velocity(s_)))
-    t_end = p.at_frame(t0 + D + 0.12)
+    t_end = p.at_frame(t0 + D)
     p.key(t_r, spine=(-0.04, 0.0, 0.0), pelvis=(0.0, g.stance_h - 0.02, -0.02), pelvis_rot=(0.0, -0.02, 0.0),
           head=(0.05, 0.0, 0.0, 1.0))
     p.body_key(t_end, end, rest=True)
