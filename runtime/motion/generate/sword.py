@@ -16,7 +16,7 @@ import numpy as np
 from . import footwork as fw
 from . import reactions as rx
 from .performer import Performer
-from .poses import SWORD_GUARDS, posed
+from .poses import SWORD_GUARDS
 
 Key = tuple[tuple[float, float, float], tuple[float, float, float]]
 """(fist position, blade direction) in the body frame."""
@@ -304,6 +304,3 @@ _ACTIONS = {
 
 def new_performer(rng: np.random.Generator, fps: float) -> Performer:
     return Performer(fps, rng, SWORD_GUARDS["right_middle"], guards=SWORD_GUARDS, guard="right_middle", sword=True)
-
-
-_ = posed  # re-exported for callers writing their own cuts
