@@ -408,7 +408,8 @@ class Reference:
         view = self.pl[c].view
         s = n.ps[c]
         node = int(view.start_node[s.act]) if s.dur == 0 else int(view.end_node[s.act])
-        cands = [a for a in range(view.count) if view.start_node[a] == node and view.choosable[a]]
+        cands = [a for a in range(view.count) if view.start_node[a] == node and view.choosable[a]
+                 and view.variant_of[a] == a]
         children = []
         for a in cands:
             ch = copy.deepcopy(n)

@@ -62,3 +62,12 @@ RESPONSE_BLEND_TICKS = 10
 
 PHYSICS_TICKS = 6
 """Jakobsen's method simulates this many ticks after an impulse before matching a response."""
+
+VARIANT_TICKS = 18
+"""Action variants: clips with the same tags whose durations round to the same multiple of this
+many ticks (0.3 s), whose displacements round to the same VARIANT_METRES, turns to the same
+VARIANT_DEGREES and (attacks) reaches to the same VARIANT_METRES / 2 are searched as one choice;
+the scene then performs the least recently used clip of the chosen group.  This keeps a library
+of 400 clips from branching 200 ways at every node without losing any kind of action."""
+VARIANT_METRES = 0.25
+VARIANT_DEGREES = 20.0

@@ -59,6 +59,8 @@ class LibView:
     node_ptr: np.ndarray
     """CSR over graph nodes: choosable actions starting at node n are node_idx[node_ptr[n]:node_ptr[n+1]]."""
     node_idx: np.ndarray
+    variant_of: np.ndarray
+    """(A,) the representative searched in this clip's place (itself when variants are off)."""
     table: np.ndarray
     """(A, A) suitability S[defence, attack] (0 where no record)."""
     tags: tuple[frozenset[str], ...]
@@ -92,7 +94,12 @@ class LibView:
         return cache[tag]
 
     def out_actions(self, node: int) -> np.ndarray:
+        """The choices searched at a graph node (one per variant group), ascending."""
         return self.node_idx[self.node_ptr[node]:self.node_ptr[node + 1]]
+
+    def variants(self, action: int) -> np.ndarray:
+        """Every clip searched as ``action`` (its variant group), ascending."""
+        return np.flatnonzero(self.variant_of == self.variant_of[action])
 
     @property
     def rest_node(self) -> int:
@@ -101,7 +108,21 @@ class LibView:
         return int(np.argmax(counts))
 
 
-def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = ()) -> LibView:
+def variant_groups(lib: MotionLibrary, frames: np.ndarray) -> np.ndarray:
+    """For every action the lowest-index action of its variant group (see constants.VARIANT_TICKS)."""
+    rep: dict[tuple, int] = {}
+    out = np.arange(len(lib.actions))
+    for a in lib.actions:
+        key: tuple = (a.start_node, a.end_node, frozenset(a.tags), int(round((frames[a.index] - 1) / K.VARIANT_TICKS)),
+                      int(round(a.displacement[0] / K.VARIANT_METRES)), int(round(a.displacement[1] / K.VARIANT_METRES)),
+                      int(round(np.degrees(a.turn) / K.VARIANT_DEGREES)))
+        if a.attack is not None:
+            key += (a.attack.striking_part, frozenset(a.attack.targets), int(round(a.attack.reach / (K.VARIANT_METRES / 2))))
+        out[a.index] = rep.setdefault(key, a.index)
+    return out
+
+
+def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), *, variants: bool = True) -> LibView:
     A = len(lib.actions)
     offsets = np.asarray(lib.offsets, np.int64)
     frames = np.diff(offsets)
@@ -139,8 +160,9 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = ()) 
     start = np.asarray([a.start_node for a in lib.actions], np.int64)
     end = np.asarray([a.end_node for a in lib.actions], np.int64)
     n_nodes = int(max(start.max(), end.max())) + 1
+    variant_of = variant_groups(lib, frames) if variants else np.arange(A)
     order = np.lexsort((np.arange(A), start))
-    order = order[choosable[order]]
+    order = order[choosable[order] & (variant_of[order] == order)]
     counts = np.bincount(start[order], minlength=n_nodes)
     node_ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
     node_idx = order.astype(np.int64)
@@ -179,7 +201,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = ()) 
         category=category, choosable=choosable, short_range=short, is_catch=is_catch,
         root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
         strike_part=strike, active=active, tip=tip, impact_speed=impact,
-        node_ptr=node_ptr, node_idx=node_idx, table=table, tags=tags, base=base,
+        node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
         attack_range=attack_range, defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
         start_pose=start_pose, body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,

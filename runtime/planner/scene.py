@@ -172,7 +172,17 @@ class Simulation:
         a.before += result.stats.before
         a.after += result.stats.after
         a.decisions += 1
-        self.begin(a, result.action, t)
+        self.begin(a, self.pick_variant(a, result.action), t)
+
+    @staticmethod
+    def pick_variant(a: Actor, action: int) -> int:
+        """The least recently performed clip of the chosen action's variant group (lowest index on ties)."""
+        group = a.view.variants(action)
+        if group.size == 1:
+            return int(group[0])
+        recent = a.history[-12:]
+        last = {g: max((i for i, h in enumerate(recent) if h == g), default=-1) for g in group}
+        return int(min(group, key=lambda g: (last[int(g)], int(g))))
 
     def begin(self, a: Actor, act: int, t: int, *, forced: bool = False, cause: Actor | None = None,
               sim: np.ndarray | None = None) -> None:

@@ -55,62 +55,46 @@ class SearchResult:
     """(action, S_comp, S_coop) of every root child after pruning, in order."""
 
 
-@dataclass
-class _Level:
-    batch: Batch
-    parent: np.ndarray | None = None
-    action: np.ndarray | None = None
-    mover: np.ndarray | None = None
-    """Per row of this level, the player who moves at it (set when it is expanded)."""
+ROW_CHUNK = 1024
+"""Nodes expanded together: enough to keep numpy busy, few enough to bound memory at any depth."""
 
 
 def search(game: Game, depth: int) -> SearchResult:
     """Choose the root mover's action by a depth-``depth`` tree (depth >= 1)."""
     stats = SearchStats(nodes=1)
-    levels = [_Level(root_batch(game))]
-    finals: list[tuple[np.ndarray, np.ndarray]] = []
-    for _ in range(depth):
-        lvl = levels[-1]
-        child, parent, action, mover = expand(game, lvl.batch, stats)
-        lvl.mover = mover
-        levels.append(_Level(child, parent, action))
-        if child.n == 0:
-            break
-    # leaf values: the deepest level, and any childless node on the way
-    vals: list[tuple[np.ndarray, np.ndarray]] = []
-    for L, lvl in enumerate(levels):
-        n = lvl.batch.n
-        vals.append((np.full(n, np.nan), np.full(n, np.nan)))
-    for L, lvl in enumerate(levels):
-        n = lvl.batch.n
-        if n == 0:
-            continue
-        if L + 1 < len(levels) and levels[L + 1].batch.n:
-            has = np.zeros(n, bool)
-            has[levels[L + 1].parent] = True
-        else:
-            has = np.zeros(n, bool)
-        leaf = np.flatnonzero(~has)
-        if leaf.size:
-            sc, so = closure(game, lvl.batch.take(leaf))
-            vals[L][0][leaf] = sc
-            vals[L][1][leaf] = so
-    del finals
-    best_child = None
-    for L in range(len(levels) - 2, -1, -1):
-        nxt = levels[L + 1]
-        if nxt.batch.n == 0:
-            continue
-        idx, par = backup(game, levels[L].mover, nxt.parent, vals[L + 1][0], vals[L + 1][1])
-        vals[L][0][par] = vals[L + 1][0][idx]
-        vals[L][1][par] = vals[L + 1][1][idx]
-        if L == 0:
-            best_child = int(idx[0])
-    lv1 = levels[1] if len(levels) > 1 else None
-    if best_child is None or lv1 is None:
+    root = root_batch(game)
+    child, parent, action, mover = expand(game, root, stats)
+    if child.n == 0:
         raise RuntimeError("the root has no actions to choose from")
-    root_children = [(int(a), float(sc), float(so)) for a, sc, so in zip(lv1.action, vals[1][0], vals[1][1])]
-    return SearchResult(int(lv1.action[best_child]), float(vals[0][0][0]), float(vals[0][1][0]), stats, root_children)
+    sc, so = evaluate(game, child, depth - 1, stats)
+    idx, _ = backup(game, mover, parent, sc, so)
+    best = int(idx[0])
+    root_children = [(int(a), float(c), float(o)) for a, c, o in zip(action, sc, so)]
+    return SearchResult(int(action[best]), float(sc[best]), float(so[best]), stats, root_children)
+
+
+def evaluate(game: Game, b: Batch, remaining: int, stats: SearchStats) -> tuple[np.ndarray, np.ndarray]:
+    """Backed-up (S_comp, S_coop) of every row of ``b`` with ``remaining`` decisions still to expand."""
+    if remaining == 0 or b.n == 0:
+        return closure(game, b)
+    if b.n > ROW_CHUNK:
+        parts = [evaluate(game, b.take(np.arange(lo, min(b.n, lo + ROW_CHUNK))), remaining, stats)
+                 for lo in range(0, b.n, ROW_CHUNK)]
+        return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+    child, parent, _, mover = expand(game, b, stats)
+    sc = np.empty(b.n)
+    so = np.empty(b.n)
+    has = np.zeros(b.n, bool)
+    has[parent] = True
+    leaf = np.flatnonzero(~has)
+    if leaf.size:  # a node without actions is scored where it stands
+        sc[leaf], so[leaf] = closure(game, b.take(leaf))
+    if child.n:
+        csc, cso = evaluate(game, child, remaining - 1, stats)
+        idx, par = backup(game, mover, parent, csc, cso)
+        sc[par] = csc[idx]
+        so[par] = cso[idx]
+    return sc, so
 
 
 def backup(game: Game, mover: np.ndarray, parent: np.ndarray, sc: np.ndarray, so: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
