@@ -27,10 +27,9 @@ from .game import Game
 from .geometry import segment_distance, wrap_angle
 from .libview import ATTACK, DEFENCE
 
-CHUNK = 4096
 
 
-def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray) -> dict[str, np.ndarray]:
+def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Each rule's verdict for the mover ``c`` starting its action at ticks ``T`` on every row of ``b``."""
     players = game.players
     p = players[c]
@@ -65,7 +64,7 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray) -> dict[str, np.ndar
         out["logic"] = ~((cat == DEFENCE) & ~attacking)
         if p.role != "flees":
             out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
-    full, last = penetration(game, b, c, T, te)
+    full, last = penetration(game, b, c, T, te, parent)
     out["penetration"] = full
     out["penetration_last"] = last
     return out
@@ -73,7 +72,7 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray) -> dict[str, np.ndar
 
 def prune(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray) -> np.ndarray:
     """Which rows (candidate actions) survive, chosen per parent node lexicographically."""
-    m = rule_masks(game, b, c, T)
+    m = rule_masks(game, b, c, T, parent)
     keep = np.ones(b.n, bool)
     keep = _apply(keep, m["penetration"], parent, fallback=m["penetration_last"])
     for name in ("facing", "range", "logic"):
@@ -94,49 +93,101 @@ def _apply(keep: np.ndarray, rule: np.ndarray, parent: np.ndarray, fallback: np.
     return np.where(has[parent], cand, keep)
 
 
-def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(free during the whole action, free at its last frame) for the mover on every row."""
+def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
+                parent: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(free during the whole action, free at its last frame) for the mover on every row.
+
+    Samples every ``PENETRATION_STEP`` ticks after the start and the last frame.  Siblings share
+    their parent's opponents, so the opponents' sample poses are computed once per parent.
+    """
     n = b.n
     full = np.ones(n, bool)
     last = np.ones(n, bool)
     players = game.players
     others = [o for o in range(game.size) if o != c]
-    if not others and not game.standing_props:
+    if n == 0 or (not others and not game.standing_props):
         return full, last
+    if parent is None:
+        parent = np.arange(n)
     step = K.PENETRATION_STEP
-    S = int((b.dur[:, c].max() + step - 1) // step) if n else 0
-    S = max(S, 1)
-    ks = np.arange(1, S + 1)
     pv = players[c].view
-    for lo in range(0, n, CHUNK):
-        rows = np.arange(lo, min(n, lo + CHUNK))
-        ticks = np.minimum(T[rows, None] + ks[None] * step, te[rows, None])  # (m, S); the last sample is te
-        m, s = ticks.shape
-        rr = np.repeat(rows, s)
-        tf = ticks.reshape(-1)
-        bad = np.zeros(m * s, bool)
-        x, y, _ = pose2d(b, players, c, tf, rr)
-        ext_c = pv.core_extent[b.act[rr, c], np.clip(tf - b.t0[rr, c], 0, b.dur[rr, c])]
-        for o in others:
-            ov = players[o].view
-            ox, oy, _ = pose2d(b, players, o, tf, rr)
-            ext_o = ov.core_extent[b.act[rr, o], np.clip(tf - b.t0[rr, o], 0, b.dur[rr, o])]
-            # broad phase: roots farther apart than both bodies' reach cannot overlap (exact, not a guess)
-            near = np.flatnonzero(np.hypot(ox - x, oy - y) < ext_c + ext_o - K.PENETRATION_DEPTH)
-            if near.size == 0:
-                continue
-            mine = capsules_at(b, players, c, tf[near], pv.core, rows=rr[near])
-            theirs = capsules_at(b, players, o, tf[near], ov.core, rows=rr[near])
-            d = segment_distance(mine[:, :, None, 0], mine[:, :, None, 1], theirs[:, None, :, 0], theirs[:, None, :, 1])
-            depth = pv.radii[pv.core][None, :, None] + ov.radii[ov.core][None, None, :] - d
-            bad[near] |= (depth > K.PENETRATION_DEPTH).any(axis=(1, 2))
-        bad = bad.reshape(m, s)
-        for cx, cy, hl, hw, hd in game.standing_props:
-            ca, sa = math.cos(hd), math.sin(hd)
+    act = b.act[:, c]
+    dur = b.dur[:, c]
+    S = max(int((dur.max() - 1) // step), 0)  # grid samples strictly inside the action
+    ks = (np.arange(S) + 1) * step
+    inside = ks[None, :] < dur[:, None]  # (n, S)
+    starts = np.flatnonzero(np.r_[True, parent[1:] != parent[:-1]])
+    group = np.cumsum(np.r_[True, parent[1:] != parent[:-1]]) - 1
+    first_rows = starts  # one representative child per parent: the opponents are the same for all
+    cs, sn = np.cos(b.th[:, c]), np.sin(b.th[:, c])
+
+    def mover_xy(f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r = pv.root[act[:, None] if f.ndim == 2 else act, f]
+        u, v = r[..., 0], r[..., 1]
+        c2 = cs[:, None] if f.ndim == 2 else cs
+        s2 = sn[:, None] if f.ndim == 2 else sn
+        px = b.px[:, c][:, None] if f.ndim == 2 else b.px[:, c]
+        py = b.py[:, c][:, None] if f.ndim == 2 else b.py[:, c]
+        return px + c2 * u - s2 * v, py + s2 * u + c2 * v
+
+    fgrid = np.minimum(np.broadcast_to(ks[None, :], (n, S)), dur[:, None])
+    mgx, mgy = mover_xy(fgrid)                                  # (n, S)
+    mex, mey = mover_xy(dur)                                    # (n,)
+    ext_g = pv.core_extent[act[:, None], fgrid]
+    ext_e = pv.core_extent[act, dur]
+    bad_g = np.zeros((n, S), bool)
+    bad_e = np.zeros(n, bool)
+    for o in others:
+        ov = players[o].view
+        # the opponent at the grid ticks, once per parent
+        rp = first_rows
+        tg = T[rp][:, None] + ks[None, :]
+        og = _xy_ext(b, players, o, tg, rp)
+        ogx, ogy, oge = (a[group] for a in og)
+        oex, oey, oee = _xy_ext(b, players, o, te, np.arange(n))
+        near_g = inside & (np.hypot(ogx - mgx, ogy - mgy) < ext_g + oge - K.PENETRATION_DEPTH)
+        near_e = np.hypot(oex - mex, oey - mey) < ext_e + oee - K.PENETRATION_DEPTH
+        rows_g, k_g = np.nonzero(near_g)
+        if rows_g.size:
+            bad_g[rows_g, k_g] |= _overlap(b, players, c, o, rows_g, T[rows_g] + ks[k_g])
+        rows_e = np.flatnonzero(near_e)
+        if rows_e.size:
+            bad_e[rows_e] |= _overlap(b, players, c, o, rows_e, te[rows_e])
+    for cx, cy, hl, hw, hd in game.standing_props:
+        ca, sa = math.cos(hd), math.sin(hd)
+
+        def in_box(x: np.ndarray, y: np.ndarray) -> np.ndarray:
             du = (x - cx) * ca + (y - cy) * sa
             dv = -(x - cx) * sa + (y - cy) * ca
-            margin = 0.25
-            bad |= ((np.abs(du) < hl + margin) & (np.abs(dv) < hw + margin)).reshape(m, s)
-        full[rows] = ~bad.any(axis=1)
-        last[rows] = ~bad[:, -1]
+            return (np.abs(du) < hl + 0.25) & (np.abs(dv) < hw + 0.25)
+
+        bad_g |= inside & in_box(mgx, mgy)
+        bad_e |= in_box(mex, mey)
+    full = ~(bad_g.any(axis=1) | bad_e)
+    last = ~bad_e
     return full, last
+
+
+def _xy_ext(b: Batch, players: list, o: int, t: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # type: ignore[type-arg]
+    """Floor x, y and core extent of player o at ticks t (rows broadcast against t)."""
+    ov = players[o].view
+    shape = np.shape(t)
+    r2 = rows.reshape(rows.shape + (1,) * (len(shape) - 1))
+    f = np.clip(t - b.t0[r2, o], 0, b.dur[r2, o])
+    act = b.act[r2, o]
+    r = ov.root[act, f]
+    th = b.th[r2, o]
+    cs, sn = np.cos(th), np.sin(th)
+    x = b.px[r2, o] + cs * r[..., 0] - sn * r[..., 1]
+    y = b.py[r2, o] + sn * r[..., 0] + cs * r[..., 1]
+    return x, y, ov.core_extent[act, f]
+
+
+def _overlap(b: Batch, players: list, c: int, o: int, rows: np.ndarray, t: np.ndarray) -> np.ndarray:  # type: ignore[type-arg]
+    """Exact core-capsule interpenetration of players c and o at ticks t on rows."""
+    pv, ov = players[c].view, players[o].view
+    mine = capsules_at(b, players, c, t, pv.core, rows=rows)
+    theirs = capsules_at(b, players, o, t, ov.core, rows=rows)
+    d = segment_distance(mine[:, :, None, 0], mine[:, :, None, 1], theirs[:, None, :, 0], theirs[:, None, :, 1])
+    depth = pv.radii[pv.core][None, :, None] + ov.radii[ov.core][None, None, :] - d
+    return (depth > K.PENETRATION_DEPTH).any(axis=(1, 2))
