@@ -126,9 +126,26 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
             nz = np.flatnonzero(need)
             if nz.size == 0:
                 continue
-            vcaps = capsules_at(b, players, j, tf[nz], rows=rr[nz])  # (m, P, 2, 3)
-            d_static = segment_distance(cap[nz, None, 0], cap[nz, None, 1], vcaps[:, :, 0], vcaps[:, :, 1])
-            d_swept = segment_distance(tip_prev[nz, None], tip[nz, None], vcaps[:, :, 0], vcaps[:, :, 1])
+            # test in the victim's action frame: its capsules are gathered as stored, and only the
+            # striking part's few points are moved (distances do not change under a rigid motion)
+            rz = rr[nz]
+            fj = np.clip(tf[nz] - b.t0[rz, j], 0, b.dur[rz, j])
+            vcaps = pj.view.caps[b.act[rz, j], fj]  # (m, P, 2, 3)
+            thj = b.th[rz, j]
+            cj, sj, pxj, pyj = np.cos(thj), np.sin(thj), b.px[rz, j], b.py[rz, j]
+
+            def local(p: np.ndarray) -> np.ndarray:
+                """Floor-space points (m, ..., 3) in the victim's action frame."""
+                shape = (-1,) + (1,) * (p.ndim - 2)
+                c_, s_ = cj.reshape(shape), sj.reshape(shape)
+                dx = p[..., 0] - pxj.reshape(shape)
+                dy = p[..., 1] - pyj.reshape(shape)
+                return np.stack([c_ * dx + s_ * dy, -s_ * dx + c_ * dy, p[..., 2]], axis=-1)
+
+            lc = local(cap[nz])          # (m, 2, 3)
+            lt, ltp = local(tip[nz]), local(tip_prev[nz])
+            d_static = segment_distance(lc[:, None, 0], lc[:, None, 1], vcaps[:, :, 0], vcaps[:, :, 1])
+            d_swept = segment_distance(ltp[:, None], lt[:, None], vcaps[:, :, 0], vcaps[:, :, 1])
             dist_nz = np.minimum(d_static, d_swept)
             contact_nz = dist_nz < (r_s[nz, None] + pj.view.radii[None, :])
             contact = np.zeros((rr.size, pj.view.radii.size), bool)
