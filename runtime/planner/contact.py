@@ -144,10 +144,23 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
 
             lc = local(cap[nz])          # (m, 2, 3)
             lt, ltp = local(tip[nz]), local(tip_prev[nz])
-            d_static = segment_distance(lc[:, None, 0], lc[:, None, 1], vcaps[:, :, 0], vcaps[:, :, 1])
-            d_swept = segment_distance(ltp[:, None], lt[:, None], vcaps[:, :, 0], vcaps[:, :, 1])
-            dist_nz = np.minimum(d_static, d_swept)
-            contact_nz = dist_nz < (r_s[nz, None] + pj.view.radii[None, :])
+            reach_p = r_s[nz, None] + pj.view.radii[None, :]  # (m, P)
+            # per part, a sphere around each segment bounds the exact distance from below
+            mid = 0.5 * (vcaps[:, :, 0] + vcaps[:, :, 1])
+            half = 0.5 * np.linalg.norm(vcaps[:, :, 1] - vcaps[:, :, 0], axis=-1)
+
+            def bound(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+                m = 0.5 * (p + q)
+                h = 0.5 * np.linalg.norm(q - p, axis=-1)
+                return np.linalg.norm(mid - m[:, None], axis=-1) - half - h[:, None]
+
+            near = np.minimum(bound(lc[:, 0], lc[:, 1]), bound(ltp, lt)) < reach_p
+            mi, pi_ = np.nonzero(near)
+            contact_nz = np.zeros(near.shape, bool)
+            if mi.size:
+                e0, e1 = vcaps[mi, pi_, 0], vcaps[mi, pi_, 1]
+                d = np.minimum(segment_distance(lc[mi, 0], lc[mi, 1], e0, e1), segment_distance(ltp[mi], lt[mi], e0, e1))
+                contact_nz[mi, pi_] = d < reach_p[mi, pi_]
             contact = np.zeros((rr.size, pj.view.radii.size), bool)
             contact[nz] = contact_nz
             contact = contact.reshape(sel.size, S, -1) & valid[:, :, None]
