@@ -35,8 +35,9 @@ deeper than this, metres (reconstructed)."""
 PENETRATION_STEP = 6
 """Penetration is tested every this many ticks (10 Hz) and at the last frame."""
 
-HIT_STEP = 2
-"""Striking parts are swept between samples this many ticks apart (30 Hz, swept segments)."""
+HIT_STEP = 3
+"""Striking parts are swept between samples this many ticks apart (20 Hz, swept segments: a fist at
+10 m/s moves 17 cm between samples and is tested along the whole way)."""
 
 CHECKPOINT_RADIUS = 1.0
 """A check point counts as reached within this distance, metres (reconstructed)."""
