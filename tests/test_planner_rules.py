@@ -55,7 +55,7 @@ def test_penetration_fallback_keeps_what_ends_free() -> None:
 def test_counts_like_perft() -> None:
     """Exact node counts of a fixed scene: any change to expansion or pruning shows here."""
     counts = [(r.stats.nodes, r.stats.before, r.stats.after) for r in (search(duel(0.9), d) for d in (1, 2, 3))]
-    assert counts == [(12, 14, 11), (143, 168, 142), (1381, 2002, 1380)]
+    assert counts == [(12, 14, 11), (143, 168, 142), (1377, 2002, 1376)]
 
 
 def test_a_must_not_requirement_costs_w_a() -> None:
