@@ -1,0 +1,294 @@
+"""The classifier: each segment of a session labelled with a base tag, its category and modifiers.
+
+NOTES.md: segments are classified "by the trajectories of the joints with
+large acceleration".  ``features.measure`` reduces those trajectories (fists,
+feet, blade tip, head, root) to numbers in the segment's action frame; the
+rules below read them in a fixed order, first match wins, the way a person
+would: is the body going down or getting up?  Does a foot fly up (a kick)?
+Do both feet leave the floor (a jump)?  Does a fist shoot out fast and far
+(a punch, then which: low = body shot, sweeping across = hook, rising =
+uppercut, lead hand = jab, rear hand = straight)?  Does the head snap back
+(hit), drop (duck), lean back (sway back) or aside (slip)?  Does the body
+travel (a step, which way) or turn?  Is it moving at all (block, parry) or
+holding guard?
+
+Every threshold is a named constant in ``RULES`` (lengths in metres and
+speeds in m/s for a body of size 1; heights of fists relative to the
+standing shoulder height).  The sword and running vocabularies have their own
+rule lists with the same structure.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from .analyzer import Signals
+from .annotations import ActionAnnotation
+from .features import Hand, SegmentFeatures, measure
+from .vocabulary import BUILTIN
+
+__all__ = ["RULES", "Rules", "classify", "classify_segment"]
+
+
+@dataclass(frozen=True)
+class Rules:
+    """The classifier's thresholds."""
+
+    down: float = 0.5
+    """Lying or sitting: root height below this fraction of standing."""
+    up: float = 0.75
+    """Standing again: root height above this fraction."""
+    kick_lift: float = 0.25
+    """A kick lifts a foot this high, metres."""
+    kick_speed: float = 4.0
+    """... with the foot's tip this fast, m/s."""
+    flight: int = 4
+    """A jump: this many frames with neither foot down."""
+    jump_back: float = 0.10
+    """... travelling this far backwards."""
+    stagger: float = 0.45
+    """A stagger travels this far backwards in three steps or more."""
+    lose_balance_side: float = 0.12
+    """A loss of balance travels this far sideways ..."""
+    lose_balance_roll: float = 0.22
+    """... with the trunk leaning this far sideways (rad)."""
+    circle_lifts: int = 4
+    """Circling: this many foot lifts or more (two steps round the opponent)."""
+    turn: float = 0.30
+    """A turn changes the heading by this much, rad."""
+    punch_extension: float = 0.75
+    """A punch stretches the arm to this fraction of its length ..."""
+    punch_speed: float = 4.5
+    """... with the fist this fast, m/s ..."""
+    punch_reach: float = 0.25
+    """... and this far forward, metres."""
+    body_height: float = 0.93
+    """A punch lower than this (fist height / standing shoulder height) is a body shot."""
+    hook_across: float = 0.17
+    """A hook sweeps the fist across the body this far, metres ..."""
+    hook_extension: float = 0.58
+    """... with the arm bent, stretched to at least this fraction of its length."""
+    uppercut_lift: float = 0.22
+    """An uppercut drives the fist up this far ..."""
+    uppercut_up_speed: float = 1.8
+    """... this fast upwards, m/s ..."""
+    uppercut_dip: float = 0.05
+    """... with the head dipping this far (the legs drive it)."""
+    min_attack_time: float = 0.45
+    """Seconds: uppercuts, blocks, ducks last at least this long (a parry is quicker)."""
+    snap: float = 9.0
+    """A hit snaps the head against the chest at this acceleration, m/s^2, in its first 0.25 s."""
+    hit_back: float = 0.05
+    """... throwing the head back this far (a hit to the head), metres."""
+    fold_drop: float = 0.12
+    """A hit to the body folds the trunk: the head drops this far ..."""
+    fold_pitch: float = 0.15
+    """... and the trunk bends forward this far, rad."""
+    duck_drop: float = 0.17
+    """A duck takes the head down this far, metres ..."""
+    duck_pitch: float = 0.15
+    """... bending forward this far, rad."""
+    sway_back: float = 0.09
+    """A sway back takes the head back this far, metres ..."""
+    sway_pitch: float = 0.15
+    """... bending the trunk back this far, rad."""
+    slip_side: float = 0.10
+    """A slip takes the head aside this far, metres."""
+    step: float = 0.12
+    """A step travels this far, metres."""
+    active: float = 0.8
+    """Something happens: the mean joint speed peaks above this, m/s."""
+    parry_speed: float = 2.0
+    """A parry, quicker than ``min_attack_time``: one fist this fast ..."""
+    parry_across: float = 0.09
+    """... pushing across this far, metres ..."""
+    parry_reach: float = 0.30
+    """... reaching forward less than this ..."""
+    parry_other: float = 1.2
+    """... while the other fist stays (slower than this, m/s)."""
+    high: float = 1.06
+    """A block or parry above this fist height (over shoulder height) is high."""
+
+
+RULES = Rules()
+
+
+def classify(sig: Signals, segments: Sequence[tuple[int, int]], vocabulary: str = "boxing",
+             *, rules: Rules = RULES) -> list[ActionAnnotation]:
+    """Label every segment; ``vocabulary`` is ``boxing``, ``sword`` or ``running``."""
+    if vocabulary not in BUILTIN:
+        raise ValueError(f"unknown vocabulary {vocabulary!r}")
+    out = []
+    for s, e in segments:
+        base, mods = classify_segment(measure(sig, s, e), vocabulary, rules=rules)
+        out.append(ActionAnnotation(s, e, base, BUILTIN[vocabulary][base], tuple(mods)))
+    return out
+
+
+def classify_segment(f: SegmentFeatures, vocabulary: str = "boxing", *, rules: Rules = RULES) -> tuple[str, list[str]]:
+    """(base tag, modifiers) of one segment's features."""
+    return _CLASSIFIERS[vocabulary](f, rules)
+
+
+# --------------------------------------------------------------------------- shared pieces
+
+
+def _side(x: float) -> str:
+    return "left" if x > 0 else "right"
+
+
+def _common_start(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]] | None:
+    """Getting up and falling: the same in every library."""
+    if f.height_start < r.down and f.height_end > r.up:
+        return "get_up", []
+    if f.height_end < r.down or (f.height_min < r.down and f.height_end < r.up):
+        return "fall", []
+    return None
+
+
+def _step(f: SegmentFeatures, r: Rules, names: dict[str, str]) -> tuple[str, list[str]] | None:
+    """A step: which way the root travelled (``names`` maps forward/back/left/right to tags)."""
+    du, dv = f.displacement
+    if (du * du + dv * dv) ** 0.5 < r.step or f.lifts < 1:
+        return None
+    if abs(du) >= abs(dv):
+        way = "forward" if du > 0 else "back"
+    else:
+        way = "left" if dv > 0 else "right"
+    return names[way], ["step", way]
+
+
+def _punch_hand(f: SegmentFeatures, r: Rules) -> Hand | None:
+    cands = [h for h in f.hands if h.extension >= r.punch_extension and h.speed >= r.punch_speed
+             and h.reach >= r.punch_reach]
+    return max(cands, key=lambda h: h.extension * h.speed) if cands else None
+
+
+# --------------------------------------------------------------------------- boxing
+
+
+def _boxing(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
+    got = _common_start(f, r)
+    if got:
+        return got
+    du, dv = f.displacement
+    foot = max(f.feet, key=lambda h: h.speed)
+    lifted = max(range(2), key=lambda k: f.foot_lift[k])
+    if f.foot_lift[lifted] >= r.kick_lift and f.feet[lifted].speed >= r.kick_speed:
+        side = ("left", "right")[lifted]
+        low = f.feet[lifted].height < 0.5
+        return "kick", [side] + (["low"] if low else [])
+    if f.flight >= r.flight and du < -r.jump_back:
+        return "jump_back", []
+    if du <= -r.stagger and f.lifts >= 3:
+        return "stagger", []
+    if f.lifts >= 3 and abs(dv) >= r.lose_balance_side and f.trunk_roll >= r.lose_balance_roll:
+        return "lose_balance", [_side(dv)]
+    if f.lifts >= r.circle_lifts:
+        return "circle", [_side(dv)]
+    fast = max(f.hands, key=lambda h: h.speed)
+    slow = f.hands[1] if fast is f.hands[0] else f.hands[0]
+    if (f.duration < r.min_attack_time and fast.speed >= r.parry_speed and fast.across >= r.parry_across
+            and fast.reach < r.parry_reach and slow.speed < r.parry_other and f.lifts == 0):
+        return "parry", [fast.side, "high" if fast.height >= r.high - 0.06 else "low"]
+    hand = _punch_hand(f, r)
+    if hand is not None:
+        mods = [hand.side, "punch"]
+        if hand.height < r.body_height:
+            return "body_shot", mods + (["hook"] if hand.across >= r.hook_across else [])
+        if hand.across >= r.hook_across:
+            return "hook", mods
+        if du >= r.step and f.lifts >= 1:
+            mods += ["step", "forward"]
+        return ("jab" if hand.side == f.lead else "straight"), mods
+    hooker = max(f.hands, key=lambda h: h.speed)
+    if (hooker.speed >= r.punch_speed + 1.0 and hooker.across >= r.hook_across and hooker.reach >= 0.2
+            and hooker.extension >= r.hook_extension and f.duration >= r.min_attack_time):
+        mods = [hooker.side, "punch"]
+        if hooker.height < r.body_height:
+            return "body_shot", mods + ["hook"]
+        return "hook", mods
+    if abs(f.turn) >= r.turn and f.lifts <= 2:
+        return "turn", [_side(f.turn)]
+    riser = max(f.hands, key=lambda h: h.lift * h.up_speed)
+    other = f.hands[1] if riser is f.hands[0] else f.hands[0]
+    if (riser.lift >= r.uppercut_lift and riser.up_speed >= r.uppercut_up_speed and f.head_drop >= r.uppercut_dip
+            and f.duration >= r.min_attack_time and other.lift < r.uppercut_lift):
+        return "uppercut", [riser.side, "punch"]
+    if f.head_snap >= r.snap and f.head_back >= r.hit_back and f.head_side < r.slip_side + 0.02:
+        return "hit_head", []
+    if f.head_snap >= r.snap * 0.66 and f.head_drop >= r.fold_drop and f.trunk_pitch >= r.fold_pitch:
+        return "hit_body", []
+    if f.head_drop >= r.duck_drop and f.trunk_pitch >= r.duck_pitch:
+        return "duck", []
+    if f.head_back >= r.sway_back and f.trunk_back >= r.sway_pitch:
+        return "sway_back", []
+    got = _step(f, r, {"forward": "step_forward", "back": "step_back", "left": "step_left", "right": "step_right"})
+    if got:
+        return got
+    if f.head_side >= r.slip_side:
+        return "slip", [_side(f.head_side_signed)]
+    if f.still >= r.active:
+        return "block", ["high" if f.hands_high >= r.high else "low"]
+    return "guard", []
+
+
+# --------------------------------------------------------------------------- sword and running
+
+
+def _sword(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
+    got = _common_start(f, r)
+    if got:
+        return got
+    tip = f.blade or max(f.hands, key=lambda h: h.speed)
+    du, dv = f.displacement
+    if tip.speed >= 2 * r.punch_speed and tip.reach >= r.punch_reach:
+        if du >= 2 * r.step:
+            return "lunge", []
+        if abs(tip.sweep) < 0.15 and tip.fall < 0.15:
+            return "thrust", []
+        kind = "vertical" if tip.fall >= 2 * abs(tip.sweep) else ("horizontal" if tip.fall < 0.5 * abs(tip.sweep) else "diagonal")
+        return "slash", [kind]
+    if du <= -r.stagger and f.lifts >= 3:
+        return "stagger", []
+    if f.head_snap >= r.snap and f.head_back >= r.hit_back:
+        return "hit_head", []
+    if abs(f.turn) >= r.turn and f.lifts <= 2:
+        return "turn", [_side(f.turn)]
+    if f.head_side >= r.slip_side or f.head_drop >= r.duck_drop:
+        return "dodge", []
+    got = _step(f, r, {"forward": "step_forward", "back": "step_back", "left": "step_left", "right": "step_right"})
+    if got:
+        return got
+    if f.still >= r.active:
+        return ("parry" if f.duration < r.min_attack_time else "block"), []
+    return "guard", []
+
+
+def _running(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
+    got = _common_start(f, r)
+    if got:
+        return got
+    hand = _punch_hand(f, r)
+    if hand is not None:
+        return "catch", [hand.side]
+    if abs(f.turn) >= 2 * r.turn:
+        return "turn", [_side(f.turn)]
+    speed = f.speed_mean
+    if speed >= 4.5:
+        return "sprint", []
+    if speed >= 2.2 or f.flight >= r.flight:
+        return "run", []
+    if speed >= 0.5:
+        return "walk", []
+    if f.head_side >= r.slip_side:
+        return "dodge", []
+    if f.lifts >= 1 and abs(f.displacement[1]) >= r.step:
+        return "side_step", [_side(f.displacement[1])]
+    return "stand", []
+
+
+_CLASSIFIERS: dict[str, Callable[[SegmentFeatures, Rules], tuple[str, list[str]]]] = {
+    "boxing": _boxing, "sword": _sword, "running": _running,
+}
