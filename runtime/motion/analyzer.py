@@ -84,6 +84,11 @@ class Thresholds:
     """Seconds: no action is shorter."""
     max_length: float = 3.0
     """Seconds: a longer piece is split at its stillest frame."""
+    cycle_speed: float = 0.6
+    """Gait cycles (running vocabulary): a left touchdown starts one when the root moves at least this
+    fast (m/s) ..."""
+    cycle_window: float = 0.25
+    """... all through this many seconds either side of it (locomotion, not a single step)."""
 
 
 THRESHOLDS = Thresholds()
@@ -200,7 +205,10 @@ def signals(motion: Motion, parts: tuple[BodyPart, ...] | None = None, *,
     fps = motion.fps
     sig = thresholds.smooth_frames * fps / 60.0
     F = len(pos)
+    start = 1 if motion.meta.get("rest_pose_first_frame") and F > 2 else 0
     ps = smooth(pos, sig)
+    if start:  # the file's rest pose is no part of the motion: hold the first real frame in its place
+        ps[0] = ps[1]
     if F >= 3:
         vel = np.gradient(ps, axis=0) * fps
         acc = np.gradient(vel, axis=0) * fps
@@ -217,6 +225,8 @@ def signals(motion: Motion, parts: tuple[BodyPart, ...] | None = None, *,
         f = caps[:, names.index(f"{side}_foot")]  # (F, 2, 3)
         heights.append(f[..., 1].min(-1))
         fs = smooth(f, sig)
+        if start:
+            fs[0] = fs[1]
         fv = np.linalg.norm(np.gradient(fs, axis=0) * fps, axis=-1) if F >= 3 else np.zeros((F, 2))
         slow.append(fv.min(-1))
     low = np.minimum(heights[0], heights[1])
@@ -240,7 +250,6 @@ def signals(motion: Motion, parts: tuple[BodyPart, ...] | None = None, *,
     head = _floor_heading(hf)
     head = trunk + _wrap(head - trunk) if F else head
     head = smooth(head, 6.0 * fps / 60.0)
-    start = 1 if motion.meta.get("rest_pose_first_frame") and F > 2 else 0
     return Signals(motion, tuple(parts), size, pos, glob, caps, floor, stand, speed, accel, planted,
                    foot_height, trunk, head, start)
 
@@ -262,9 +271,11 @@ def _rest_forward(sk, lh: int, rh: int, ls: int, rs: int) -> np.ndarray:  # type
 # --------------------------------------------------------------------------- segmentation
 
 
-def segment(sig: Signals, *, thresholds: Thresholds = THRESHOLDS) -> list[tuple[int, int]]:
+def segment(sig: Signals, *, cycles: bool = False, thresholds: Thresholds = THRESHOLDS) -> list[tuple[int, int]]:
     """Cut a session into actions: ``[(start, end)]``, end exclusive, contiguous, covering
-    ``sig.start .. frames``.  The rules are in the module docstring."""
+    ``sig.start .. frames``.  The rules are in the module docstring; with ``cycles`` (the running
+    vocabulary, whose locomotion actions are gait cycles) a stretch of locomotion is also cut at every
+    touchdown of the left foot."""
     th = thresholds
     fps = sig.fps
     F = sig.frames
@@ -296,7 +307,17 @@ def segment(sig: Signals, *, thresholds: Thresholds = THRESHOLDS) -> list[tuple[
     ok[max(F - min_len, 0):] = False
     cands = np.flatnonzero(ok)
     still = th.rest_factor * v_floor
+    # a held stillness (lying after a fall) is cut at both of its ends; the merge below gives it to the
+    # action before it, so that the next action starts as the body starts to move
+    quiet = np.r_[False, (v <= still) & sig.double_support, False]
+    run_starts = np.flatnonzero(quiet[1:] & ~quiet[:-1])
+    run_ends = np.flatnonzero(quiet[:-1] & ~quiet[1:]) - 1
+    held = [(a, b) for a, b in zip(run_starts, run_ends) if b - a + 1 >= min_len]
+    plateau = [int(x) for a, b in held for x in (a, b) if first + min_len <= x <= F - min_len]
     cuts: list[int] = []
+    for c in plateau:
+        if all(abs(c - k) >= min_len for k in cuts):
+            cuts.append(c)
     for c in cands[np.argsort(v[cands], kind="stable")]:
         c = int(c)
         if all(abs(c - k) >= min_len for k in cuts):
@@ -308,7 +329,11 @@ def segment(sig: Signals, *, thresholds: Thresholds = THRESHOLDS) -> list[tuple[
         if s != first and float(v[s + 1:e].max(initial=0.0)) <= still:
             merged.pop()  # the cut at ``s``: the piece before runs on to ``e``
         merged.append(e)
+    if len(merged) > 2 and float(v[first + 1:merged[1]].max(initial=0.0)) <= still:
+        merged.pop(1)  # a still start joins the first action
     bounds = merged
+    if cycles:
+        bounds = _cycle_cuts(sig, bounds, min_len, th)
 
     # split pieces that are too long at their stillest (double-support) frame
     out: list[int] = [bounds[0]]
@@ -326,6 +351,27 @@ def segment(sig: Signals, *, thresholds: Thresholds = THRESHOLDS) -> list[tuple[
     return list(zip(out[:-1], out[1:]))
 
 
+def _cycle_cuts(sig: Signals, bounds: list[int], min_len: int, th: Thresholds) -> list[int]:
+    """``bounds`` with the left foot's touchdowns during locomotion added (a gait cycle runs from one
+    left touchdown to the next)."""
+    fps = sig.fps
+    root = sig.positions[:, 0]
+    floor_v = np.gradient(root[:, [0, 2]], axis=0) * fps if sig.frames >= 3 else np.zeros((sig.frames, 2))
+    k = max(1, int(round(0.1 * fps)))
+    speed = np.convolve(np.linalg.norm(floor_v, axis=1), np.ones(k) / k, mode="same") / sig.size
+    w = max(1, int(round(th.cycle_window * fps)))
+    sustained = np.lib.stride_tricks.sliding_window_view(np.pad(speed, w, mode="edge"), 2 * w + 1).min(-1)
+    left = sig.planted[:, 0]
+    down = np.flatnonzero(left[1:] & ~left[:-1]) + 1
+    cuts = sorted(set(bounds))
+    for t in down:
+        t = int(t)
+        if sustained[t] >= th.cycle_speed and all(abs(t - c) >= min_len for c in cuts):
+            cuts.append(t)
+            cuts.sort()
+    return cuts
+
+
 # --------------------------------------------------------------------------- the whole analysis
 
 
@@ -340,7 +386,7 @@ def analyze(motion: Motion, *, vocabulary: str = "boxing", parts: tuple[BodyPart
 
     if sig is None:
         sig = signals(motion, parts, thresholds=thresholds)
-    return classify(sig, segment(sig, thresholds=thresholds), vocabulary)
+    return classify(sig, segment(sig, cycles=vocabulary == "running", thresholds=thresholds), vocabulary)
 
 
 # --------------------------------------------------------------------------- scores

@@ -1,30 +1,73 @@
 """The catalog of motion libraries a story may name: built-in ones and imported ones.
 
-Implements ``compiler.libraries.LibraryCatalog``.  Tags come from the library's
-vocabulary; the top speed is measured from the compiled library when it exists
-in the cache, else the documented defaults (3 m/s walking, 6 m/s running).
+Implements ``compiler.libraries.LibraryCatalog``.  A built-in library's tags
+are its vocabulary's (``runtime.motion.vocabulary``); an imported library's
+are the tags its actions carry.  The top speed is always the one *measured*
+on the compiled library (``MotionLibrary.top_speed``), so that a story gets
+the same reachability warnings whatever the state of the cache:
+
+* when an up-to-date compiled library is cached, ``info`` reads only its
+  json summary (no arrays; milliseconds);
+* otherwise it builds the library now, as ``stagefight motions build`` would
+  (a built-in one is generated and compiled in a few seconds, with progress
+  on stderr), and caches it for the next call.
+
+``Catalog(build=False)`` never builds: it answers from the cache and falls
+back to the documented defaults of ``compiler.libraries`` (3 m/s walking,
+6 m/s running) for a library that is not compiled yet.  A library measured
+to have no locomotion (speed 0) also gets the walking default.
 """
 
 from __future__ import annotations
+
+import os
+from collections.abc import Callable
 
 from compiler.libraries import DEFAULT_RUN_SPEED, DEFAULT_WALK_SPEED, LibraryInfo
 
 from . import vocabulary
 
+__all__ = ["Catalog", "default_catalog"]
+
 
 class Catalog:
+    def __init__(self, *, cache_dir: str | os.PathLike[str] | None = None, build: bool = True,
+                 progress: Callable[[str], None] | None = None) -> None:
+        self.cache_dir = cache_dir
+        self.build = build
+        self.progress = progress
+        self._infos: dict[str, LibraryInfo | None] = {}
+
     def names(self) -> list[str]:
-        return sorted(vocabulary.BUILTIN)
+        from .store import library_names
+
+        return library_names(self.cache_dir)
 
     def role_words(self) -> dict[str, str]:
         return dict(vocabulary.ROLE_WORDS)
 
     def info(self, name: str) -> LibraryInfo | None:
-        base = vocabulary.BUILTIN.get(name)
-        if base is None:
+        if name not in self._infos:
+            self._infos[name] = self._info(name)
+        return self._infos[name]
+
+    def _info(self, name: str) -> LibraryInfo | None:
+        from .store import cached_summary, load_library, summary
+
+        if name not in self.names():
             return None
-        speed = DEFAULT_RUN_SPEED if name == "running" else DEFAULT_WALK_SPEED
-        return LibraryInfo(name=name, tags=vocabulary.library_tags(base), top_speed=speed, categories=dict(base))
+        summ = cached_summary(name, cache_dir=self.cache_dir)
+        if summ is None and self.build:
+            summ = summary(load_library(name, cache_dir=self.cache_dir, progress=self.progress))
+        default = DEFAULT_RUN_SPEED if name == "running" else DEFAULT_WALK_SPEED
+        speed = float(summ["top_speed"]) if summ and summ.get("top_speed") else default
+        base = vocabulary.BUILTIN.get(name)
+        if base is not None:
+            return LibraryInfo(name=name, tags=vocabulary.library_tags(base), top_speed=speed, categories=dict(base))
+        if summ is None:
+            return LibraryInfo(name=name, tags=frozenset(vocabulary.CATEGORIES), top_speed=speed)
+        return LibraryInfo(name=name, tags=frozenset(summ["tags"]) | frozenset(vocabulary.CATEGORIES),
+                           top_speed=speed, categories=dict(summ["categories"]))
 
 
 def default_catalog() -> Catalog:

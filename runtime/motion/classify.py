@@ -109,6 +109,48 @@ class Rules:
     """... while the other fist stays (slower than this, m/s)."""
     high: float = 1.06
     """A block or parry above this fist height (over shoulder height) is high."""
+    lunge_foot: float = 0.42
+    """A lunge shoots the front foot this far forward, metres ..."""
+    thrust_reach: float = 0.22
+    """... and a thrust (or lunge) drives the blade's point this far forward ..."""
+    thrust_extension: float = 0.87
+    """... the arm and blade stretched to this fraction of their length."""
+    slash_path: float = 5.0
+    """A cut sweeps the blade's point along a path this long, metres ..."""
+    slash_speed: float = 12.0
+    """... this fast, m/s."""
+    blade_excursion: float = 0.3
+    """A block or parry moves the point this far away and back (ending within half of it)."""
+    dodge_lean: float = 0.10
+    """A dodge is a step with the trunk leaning this far (rad) away from the blow."""
+    hand_for_blade: float = 0.37
+    """Without a sword joint the sword hand stands for the blade's point: its distances are about this
+    fraction of the point's (a 0.55 m arm and a 0.95 m blade turning about the shoulder) ..."""
+    hand_speed_for_blade: float = 0.25
+    """... and its speeds this fraction (the wrist turns the blade too)."""
+    moving: float = 0.4
+    """Running vocabulary: the body is on the move when the root's floor speed at either end of the
+    segment is at least this, m/s ..."""
+    still_speed: float = 0.2
+    """... and has stopped when it ends slower than this."""
+    turn_in_place: float = 0.45
+    """A turn from standing changes the heading this much, rad."""
+    grab_reach: float = 0.45
+    """A catch holds both fists this far in front of the chest, metres."""
+    stumble_pitch: float = 0.11
+    """A stumble pitches the trunk forward this far (rad) and slows down."""
+    running_turn: float = 0.27
+    """A turn on the run changes the heading this much over one gait cycle, rad."""
+    dodge_side: float = 0.33
+    """A dodge on the run cuts this far sideways ..."""
+    dodge_roll: float = 0.18
+    """... leaning this far (rad) ..."""
+    dodge_turn: float = 0.12
+    """... and carries on the same way, turning less than this (rad); drifting off while turning is no dodge."""
+    run: float = 2.3
+    """A gait cycle that ends faster than this is running (m/s) ..."""
+    sprint: float = 4.6
+    """... and faster than this sprinting; slower is walking."""
 
 
 RULES = Rules()
@@ -241,27 +283,37 @@ def _sword(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
     got = _common_start(f, r)
     if got:
         return got
-    tip = f.blade or max(f.hands, key=lambda h: h.speed)
     du, dv = f.displacement
-    if tip.speed >= 2 * r.punch_speed and tip.reach >= r.punch_reach:
-        if du >= 2 * r.step:
-            return "lunge", []
-        if abs(tip.sweep) < 0.15 and tip.fall < 0.15:
-            return "thrust", []
-        kind = "vertical" if tip.fall >= 2 * abs(tip.sweep) else ("horizontal" if tip.fall < 0.5 * abs(tip.sweep) else "diagonal")
-        return "slash", [kind]
+    # without a sword joint (a real capture of a swordsman holding nothing) the sword hand stands in for the
+    # blade's point, which travels about half as far
+    tip = f.blade or max(f.hands, key=lambda h: h.path)
+    k = 1.0 if f.blade is not None else r.hand_for_blade
+    ks = 1.0 if f.blade is not None else r.hand_speed_for_blade
+    front_foot = max(f.feet, key=lambda h: h.reach)
+    if front_foot.reach >= r.lunge_foot and tip.reach >= r.thrust_reach * k and f.flight < r.flight:
+        return "lunge", []
     if du <= -r.stagger and f.lifts >= 3:
         return "stagger", []
+    if f.lifts >= 3 and f.trunk_roll >= r.lose_balance_roll + 0.05:
+        return "lose_balance", [_side(dv)]
     if f.head_snap >= r.snap and f.head_back >= r.hit_back:
         return "hit_head", []
+    if f.head_snap >= r.snap * 0.66 and f.head_drop >= r.fold_drop and f.trunk_pitch >= r.fold_pitch:
+        return "hit_body", []
+    if tip.path >= r.slash_path * k and tip.speed >= r.slash_speed * ks:
+        rise_fall = max(tip.fall, tip.lift, tip.drop)
+        kind = ("vertical" if abs(tip.sweep) < 0.5 * rise_fall else
+                "horizontal" if rise_fall < 0.5 * max(abs(tip.sweep), tip.across) else "diagonal")
+        return "slash", [kind]
     if abs(f.turn) >= r.turn and f.lifts <= 2:
         return "turn", [_side(f.turn)]
-    if f.head_side >= r.slip_side or f.head_drop >= r.duck_drop:
-        return "dodge", []
     got = _step(f, r, {"forward": "step_forward", "back": "step_back", "left": "step_left", "right": "step_right"})
     if got:
-        return got
-    if f.still >= r.active:
+        leaning = f.trunk_roll >= r.dodge_lean or f.trunk_back >= r.dodge_lean
+        return ("dodge", [got[1][1]]) if leaning and got[1][1] != "forward" else got
+    if tip.reach >= r.thrust_reach * k and tip.extension >= r.thrust_extension:
+        return "thrust", []
+    if tip.excursion >= r.blade_excursion * k and tip.away <= 0.5 * tip.excursion:
         return ("parry" if f.duration < r.min_attack_time else "block"), []
     return "guard", []
 
@@ -270,23 +322,29 @@ def _running(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
     got = _common_start(f, r)
     if got:
         return got
-    hand = _punch_hand(f, r)
-    if hand is not None:
-        return "catch", [hand.side]
-    if abs(f.turn) >= 2 * r.turn:
+    du, dv = f.displacement
+    moving = f.speed_start >= r.moving or f.speed_end >= r.moving
+    if not moving:
+        if abs(f.turn) >= r.turn_in_place:
+            return "turn", [_side(f.turn)]
+        if f.lifts >= 1 and abs(dv) >= 2 * r.step and abs(dv) > abs(du):
+            return "side_step", [_side(dv)]
+        return "stand", []
+    if f.speed_start >= r.moving and f.speed_end < r.still_speed:
+        return "stop", []
+    if f.trunk_pitch >= r.stumble_pitch and f.speed_end < f.speed_start:
+        return "stumble", []
+    if abs(f.turn) >= r.running_turn:
         return "turn", [_side(f.turn)]
-    speed = f.speed_mean
-    if speed >= 4.5:
+    if abs(dv) >= r.dodge_side and f.trunk_roll >= r.dodge_roll and abs(f.turn) < r.dodge_turn:
+        return "dodge", [_side(dv)]
+    if f.hands_forward >= r.grab_reach:
+        return "catch", []
+    if f.speed_end >= r.sprint:
         return "sprint", []
-    if speed >= 2.2 or f.flight >= r.flight:
+    if f.speed_end >= r.run:
         return "run", []
-    if speed >= 0.5:
-        return "walk", []
-    if f.head_side >= r.slip_side:
-        return "dodge", []
-    if f.lifts >= 1 and abs(f.displacement[1]) >= r.step:
-        return "side_step", [_side(f.displacement[1])]
-    return "stand", []
+    return "walk", []
 
 
 _CLASSIFIERS: dict[str, Callable[[SegmentFeatures, Rules], tuple[str, list[str]]]] = {

@@ -60,6 +60,12 @@ class Hand:
     """Largest height gained by the tip from any earlier low point, metres / size."""
     up_speed: float
     """Peak upward speed of the tip, m/s / size."""
+    excursion: float
+    """Farthest the tip gets from where it started, relative to the chest, metres / size."""
+    away: float
+    """How far from where it started the tip ends, relative to the chest, metres / size."""
+    path: float
+    """Length of the tip's path, metres / size."""
 
 
 @dataclass(frozen=True)
@@ -111,6 +117,9 @@ class SegmentFeatures:
     """Largest sideways distance of a fist from the body's centre line, metres / size."""
     hands_close: float
     """Largest forward distance of both fists together (the smaller of their reaches from the chest), metres / size."""
+    hands_forward: float
+    """Largest forward distance from the chest that both fists hold at the same moment, both at chest
+    height or above, in the middle 60 % of the segment (a grab), metres / size."""
     trunk_pitch: float
     """Largest forward bend of the trunk (neck over pelvis), rad; negative bends back."""
     trunk_back: float
@@ -121,6 +130,10 @@ class SegmentFeatures:
     """Mean floor speed of the root, m/s / size."""
     speed_max: float
     """Peak floor speed of the root, m/s / size (smoothed over 0.1 s)."""
+    speed_start: float
+    """Mean floor speed of the root over the first 15 % of the segment, m/s / size."""
+    speed_end: float
+    """... and over the last 15 %."""
     still: float
     """Peak mean joint speed over the segment, m/s / size."""
 
@@ -147,7 +160,29 @@ def _tip_track(tips: np.ndarray, anchor: np.ndarray, length: float, chest_h: flo
         fall=float((pre[:, 2].max() - tips[k, 2]) / size),
         lift=float((tips[:, 2] - np.minimum.accumulate(tips[:, 2])).max() / size),
         up_speed=float(vel[:, 2].max() / size),
+        excursion=float(np.linalg.norm((tips - chest) - (tips[0] - chest[0]), axis=-1).max() / size),
+        away=float(np.linalg.norm((tips[-1] - chest[-1]) - (tips[0] - chest[0])) / size),
+        path=float(np.linalg.norm(np.diff(tips, axis=0), axis=-1).sum() / size),
     )
+
+
+def _forward_of(points: np.ndarray, ref: np.ndarray, heading: np.ndarray) -> np.ndarray:
+    """How far ``points`` are in front of ``ref`` along the body's current heading (per frame)."""
+    d = points[:, :2] - ref[:, :2]
+    return d[:, 0] * np.cos(heading) + d[:, 1] * np.sin(heading)
+
+
+def _reach_out(left: np.ndarray, right: np.ndarray, neck: np.ndarray, heading: np.ndarray, chest_h: float) -> float:
+    n = len(left)
+    mid = slice(int(0.2 * n), max(int(0.8 * n) + 1, int(0.2 * n) + 1))
+    both = np.minimum(_forward_of(left, neck, heading), _forward_of(right, neck, heading))
+    high = np.minimum(left[:, 2], right[:, 2]) >= REACH_HEIGHT * chest_h
+    vals = np.where(high, both, -1.0)[mid]
+    return float(vals.max()) if vals.size else -1.0
+
+
+REACH_HEIGHT = 0.83
+"""A grab holds both fists at this fraction of the standing shoulder height or above."""
 
 
 def measure(sig: Signals, start: int, end: int) -> SegmentFeatures:
@@ -247,10 +282,13 @@ def measure(sig: Signals, start: int, end: int) -> SegmentFeatures:
         hands_high=float(min(cap(f"{s}_hand", 1)[:, 2].max() for s in ("left", "right")) / chest_h),
         hands_out=float(max(np.abs(cap(f"{s}_hand", 1)[:, 1] - neck[:, 1]).max() for s in ("left", "right")) / size),
         hands_close=float(min((cap(f"{s}_hand", 1)[:, 0] - chest_u).max() for s in ("left", "right")) / size),
+        hands_forward=_reach_out(cap("left_hand", 1), cap("right_hand", 1), neck, heading - theta0, chest_h) / size,
         trunk_pitch=float((pitch - pitch[0]).max()),
         trunk_back=float(-(pitch - pitch[0]).min()),
         trunk_roll=float(np.abs(roll - roll[0]).max()) if horiz.size else 0.0,
         speed_mean=float(np.linalg.norm(d, axis=-1).sum() / size / max((n - 1) / fps, 1e-6)),
         speed_max=float(fsp_s.max() / size),
+        speed_start=float(fsp[:max(3, int(0.15 * n))].mean() / size),
+        speed_end=float(fsp[-max(3, int(0.15 * n)):].mean() / size),
         still=float(sig.speed[sl].max()),
     )

@@ -159,3 +159,38 @@ class MotionLibrary:
     def out_actions(self, node: int) -> list[int]:
         """Indices of the actions that start at a graph node, ascending."""
         return sorted(a.index for a in self.actions if a.start_node == node)
+
+
+# --------------------------------------------------------------------------- building, storing, loading
+# (the work is done in ``runtime.motion.build`` and ``runtime.motion.store``; imported lazily so this
+# contract module stays light)
+
+
+def build_library(name: str, motions, annotations, *, parts=None, progress=None, **options) -> "MotionLibrary":  # type: ignore[no-untyped-def]
+    """Compile sessions (``Motion``s, each with its ``ActionAnnotation`` list or ``None`` for the
+    analyzer) into a library; see ``runtime.motion.build.build_library`` for the options."""
+    from .build import build_library as build
+
+    return build(name, motions, annotations, parts=parts, progress=progress, **options)
+
+
+def save_library(lib: "MotionLibrary", path, *, key: str = ""):  # type: ignore[no-untyped-def]
+    """Write ``<path>.npz`` + ``<path>.json`` (versioned; ``key`` names the inputs it was built from)."""
+    from .store import save_library as save
+
+    return save(lib, path, key=key)
+
+
+def read_library(path, *, key: str | None = None) -> "MotionLibrary | None":  # type: ignore[no-untyped-def]
+    """The library stored at ``path``, or None when missing, of another version or ``key``, or corrupt."""
+    from .store import read_library as read
+
+    return read(path, key=key)
+
+
+def load_library(name: str, *, cache_dir=None, progress=None) -> "MotionLibrary":  # type: ignore[no-untyped-def]
+    """The front door: library ``name`` (``boxing``, ``sword``, ``running`` or an imported one), from the
+    cache when its inputs have not changed, else built now (progress on stderr by default)."""
+    from .store import load_library as load
+
+    return load(name, cache_dir=cache_dir, progress=progress)

@@ -1,0 +1,291 @@
+"""Compile sessions into a ``MotionLibrary``: cut the actions, express them in their action frames,
+annotate them, tabulate their combinations and link them into the action-level motion graph.
+
+``build_library(name, motions, annotations)`` is the whole compile for
+sessions already in memory; ``runtime.motion.store`` reads files, caches the
+result and is what the rest of the program calls (``library.load_library``).
+
+Where the actions come from, per session: with no annotation file, the
+analyzer's segmentation and labels; with a file covering the whole session,
+the file (as the paper's animators validated the analyzer's cut); with a
+file covering a stretch, the file there and the analyzer elsewhere (the
+analyzer's pieces overlapping the stretch are trimmed and relabelled).
+Annotation lines without ``part``/``targets``/... get them from the motion
+and the per-tag defaults (``runtime.motion.annotate``).
+
+Action ``a`` keeps the session frames ``start .. end`` *inclusive*: its last
+row is the first frame of the action after it, as ``library`` requires.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from runtime.errors import LibraryError
+
+from . import rotations as R
+from .analyzer import Signals, segment, signals
+from .annotate import attack_info, defence_info, striking_part
+from .annotations import ActionAnnotation
+from .bodyparts import map_body_parts
+from .classify import classify
+from .combination import combination_table
+from .features import to_action_frame
+from .graph import FORCED_ONLY, pose_features, plan_graph, to_networkx
+from .library import ActionInfo, BodyPart, MotionLibrary
+from .skeleton import Motion, resample
+from .vocabulary import BUILTIN
+
+__all__ = ["FPS", "Progress", "amend", "build_library", "guess_vocabulary", "top_speed"]
+
+FPS = 60.0
+"""Every library runs at the paper's 60 frames per second."""
+BOXING_RANGE = 1.0
+"""NOTES.md pruning rule 3: no attack from farther than 1 m (boxing)."""
+WEAPON_MARGIN = 0.3
+"""With a weapon the attack range is the 90th percentile of the attacks' reach plus this, metres."""
+DEFENCE_RANGE = 3.0
+LOCOMOTION_MIN = 0.10
+"""A transition counts as locomotion for ``top_speed`` when it travels at least this far, metres."""
+
+Progress = Callable[[str], None]
+
+
+def guess_vocabulary(name: str, motions: Sequence[Motion], parts: Sequence[BodyPart], words: Sequence[str] = ()) -> str:
+    """Which built-in vocabulary an imported library's actions are labelled with.
+
+    A sword part means ``sword``; else a word in the library's or its files' names
+    (``sword``/``fenc``/``saber`` -> sword, ``run``/``walk``/``jog``/``chase`` ->
+    running, ``box``/``punch``/``fight`` -> boxing); else ``running`` when the root
+    moves faster than 1 m/s on average, ``boxing`` otherwise.
+    """
+    if name in BUILTIN:
+        return name
+    if any(p.name == "sword" for p in parts):
+        return "sword"
+    text = " ".join([name, *words]).lower()
+    for keys, voc in ((("sword", "fenc", "saber", "sabre", "katana"), "sword"),
+                      (("run", "walk", "jog", "chase", "sprint"), "running"),
+                      (("box", "punch", "fight", "kick"), "boxing")):
+        if any(k in text for k in keys):
+            return voc
+    dist = sum(float(np.linalg.norm(np.diff(m.root_positions[:, [0, 2]], axis=0), axis=1).sum()) for m in motions)
+    secs = sum(m.duration for m in motions)
+    return "running" if secs > 0 and dist / secs > 1.0 else "boxing"
+
+
+def amend(analyzed: Sequence[ActionAnnotation], manual: Sequence[ActionAnnotation]) -> list[ActionAnnotation]:
+    """The analyzer's actions with ``manual`` laid over the stretch of frames it covers.
+
+    Analyzed actions overlapping the stretch's edges are trimmed to the part
+    outside it (dropped when less than 2 frames remain); the caller relabels
+    trimmed pieces.
+    """
+    if not manual:
+        return list(analyzed)
+    lo, hi = manual[0].start, manual[-1].end
+    out: list[ActionAnnotation] = []
+    for a in analyzed:
+        if a.end <= lo or a.start >= hi:
+            out.append(a)
+            continue
+        if a.start < lo and lo - a.start >= 2:
+            out.append(_trimmed(a, a.start, lo))
+        if a.end > hi and a.end - hi >= 2:
+            out.append(_trimmed(a, hi, a.end))
+    out.extend(manual)
+    return sorted(out, key=lambda a: a.start)
+
+
+def _trimmed(a: ActionAnnotation, start: int, end: int) -> ActionAnnotation:
+    return ActionAnnotation(start, end, a.base, a.category, a.modifiers)
+
+
+def _actions_of(sig: Signals, manual: Sequence[ActionAnnotation] | None, vocabulary: str) -> list[ActionAnnotation]:
+    F = sig.frames
+    if manual:
+        manual = [m for m in manual if m.start < F]
+    if manual and manual[0].start <= sig.start + 1 and manual[-1].end >= F - 1:
+        return list(manual)
+    analyzed = classify(sig, segment(sig, cycles=vocabulary == "running"), vocabulary)
+    if not manual:
+        return analyzed
+    merged = amend(analyzed, manual)
+    manual_ids = {id(m) for m in manual}
+    trimmed = [(a.start, a.end) for a in merged if id(a) not in manual_ids and a not in analyzed]
+    if trimmed:
+        relabelled = {(r.start, r.end): r for r in classify(sig, trimmed, vocabulary)}
+        merged = [relabelled.get((a.start, a.end), a) if id(a) not in manual_ids else a for a in merged]
+    return merged
+
+
+def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Sequence[ActionAnnotation] | None],
+                  *, parts: Sequence[BodyPart] | None = None, progress: Progress | None = None,
+                  vocabulary: str | None = None, sources: Sequence[str] | None = None) -> MotionLibrary:
+    """Compile sessions (``motions``, each with its annotations or ``None``) into a library (module docstring).
+
+    ``parts`` default to ``bodyparts.map_body_parts`` of the sessions' shared
+    skeleton; ``vocabulary`` (boxing, sword, running) to the library's name or
+    ``guess_vocabulary``; ``sources`` name the sessions in ``ActionInfo.source``.
+    """
+    say = progress or (lambda _m: None)
+    started = time.perf_counter()
+    if not motions:
+        raise LibraryError(f"library {name!r}: no motion sessions to build it from")
+    if len(annotations) != len(motions):
+        raise ValueError("one annotation list (or None) per motion")
+    sk = motions[0].skeleton
+    for m in motions[1:]:
+        if not m.skeleton.same_as(sk):
+            raise LibraryError(f"library {name!r}: all sessions of a library must share one skeleton "
+                               f"({m.name or 'a session'} differs from {motions[0].name or 'the first'})")
+    parts = tuple(parts) if parts is not None else map_body_parts(sk)
+    names = tuple(p.name for p in parts)
+    sources = list(sources) if sources is not None else [m.name or f"session{k + 1}" for k, m in enumerate(motions)]
+    voc = vocabulary or guess_vocabulary(name, motions, parts, sources)
+    if voc not in BUILTIN:
+        raise LibraryError(f"unknown vocabulary {voc!r} (known: {', '.join(BUILTIN)})")
+
+    infos: list[dict] = []
+    rows: dict[str, list[np.ndarray]] = {k: [] for k in ("root", "capsules", "joints", "rotations", "root_height")}
+    starts, ends, keys = [], [], []
+    anchor_of = _anchors(sk, parts)
+    for k, m in enumerate(motions):
+        say(f"building {name}: analysing session {k + 1}/{len(motions)} ({m.frame_count} frames)")
+        if abs(m.fps - FPS) > 1e-9:
+            m = resample(m, FPS)
+        sig = signals(m, parts)
+        for ann in _actions_of(sig, annotations[k], voc):
+            got = _cut(sig, ann, parts, anchor_of, sources[k])
+            if got is None:
+                continue
+            info, arrays = got
+            infos.append(info)
+            for key in rows:
+                rows[key].append(arrays[key])
+            starts.append(pose_features(arrays["joints"], arrays["root"], 0, FPS))
+            ends.append(pose_features(arrays["joints"], arrays["root"], -1, FPS))
+            keys.append(((k, ann.start), (k, min(ann.end, sig.frames - 1))))
+    if not infos:
+        raise LibraryError(f"library {name!r}: the sessions hold no action of 2 frames or more")
+
+    say(f"building {name}: linking {len(infos)} actions into the motion graph")
+    choosable = [i["tags"][0] not in FORCED_ONLY for i in infos]
+    size = float(np.median([i["size"] for i in infos]))
+    plan = plan_graph(np.stack(starts), np.stack(ends), choosable, pose_keys=keys, size=size)
+    kept = np.flatnonzero(plan.keep)
+    actions: list[ActionInfo] = []
+    counters: dict[str, int] = {}
+    for new, old in enumerate(kept):
+        i = infos[old]
+        label = "_".join([i["tags"][0]] + [t for t in i["tags"][2:] if t in ("left", "right")][:1])
+        counters[label] = counters.get(label, 0) + 1
+        actions.append(ActionInfo(
+            index=new, name=f"{label}_{counters[label]:03d}", tags=i["tags"], category=i["category"],
+            start_node=int(plan.start[old]), end_node=int(plan.end[old]), frames=i["frames"],
+            displacement=i["displacement"], turn=i["turn"], source=i["source"], attack=i["attack"],
+            defence=i["defence"]))
+    lengths = np.array([infos[o]["frames"] for o in kept], np.int64)
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+
+    def pool(key: str, dtype: type = np.float32) -> np.ndarray:
+        return np.concatenate([rows[key][o] for o in kept]).astype(dtype)
+
+    reaches = [a.attack.reach for a in actions if a.attack is not None]
+    attack_range = BOXING_RANGE
+    if "sword" in names and reaches:
+        attack_range = max(BOXING_RANGE, float(np.percentile(reaches, 90)) + WEAPON_MARGIN)
+    lib = MotionLibrary(
+        name=name, fps=FPS, skeleton=sk, parts=parts, actions=tuple(actions), offsets=offsets,
+        root=pool("root"), capsules=pool("capsules"), joints=pool("joints"), rotations=pool("rotations"),
+        root_height=pool("root_height"), attack_range=round(attack_range, 4), defence_range=DEFENCE_RANGE,
+    )
+    lib.table = combination_table(lib.actions)
+    lib.top_speed = round(top_speed(lib), 4)
+    lib.graph = to_networkx(lib)
+    lib.meta.update(
+        vocabulary=voc, sessions=list(sources), analysed_actions=len(infos), graph_groups=plan.groups,
+        components=[list(c) for c in plan.components[:10]], joined=[list(j) for j in plan.joined],
+        dropped={infos[a]["source"]: why for a, why in plan.dropped.items()}, warnings=list(plan.warnings),
+        build_seconds=round(time.perf_counter() - started, 3),
+    )
+    for w in plan.warnings:
+        say(f"building {name}: warning: {w}")
+    return lib
+
+
+def top_speed(lib: MotionLibrary) -> float:
+    """The fastest net root speed |displacement| / duration of any locomotion (transition) action, m/s."""
+    best = 0.0
+    for a in lib.actions:
+        dist = float(np.hypot(*a.displacement))
+        if a.category == "transition" and dist >= LOCOMOTION_MIN and a.frames > 1:
+            best = max(best, dist / ((a.frames - 1) / lib.fps))
+    return best
+
+
+def _anchors(sk, parts: Sequence[BodyPart]) -> dict[str, int]:  # type: ignore[no-untyped-def]
+    """The joint each striking part's extension is measured from: shoulders for hands, hips for feet,
+    the sword arm's shoulder for the sword."""
+    by = {p.name: p for p in parts}
+    out = {}
+    for side in ("left", "right"):
+        out[f"{side}_hand"] = by[f"{side}_upper_arm"].joint_a
+        out[f"{side}_foot"] = by[f"{side}_thigh"].joint_a
+    if "sword" in by:
+        j = by["sword"].joint_a
+        chain = set()
+        while j >= 0:
+            chain.add(j)
+            j = sk.parents[j]
+        out["sword"] = next((by[f"{s}_upper_arm"].joint_a for s in ("right", "left")
+                             if by[f"{s}_upper_arm"].joint_a in chain), by["right_upper_arm"].joint_a)
+    return out
+
+
+def _cut(sig: Signals, ann: ActionAnnotation, parts: Sequence[BodyPart], anchor_of: dict[str, int],
+         source: str) -> tuple[dict, dict[str, np.ndarray]] | None:
+    """One action's metadata and per-frame arrays in its action frame, or None if it has < 2 frames."""
+    F = sig.frames
+    s = max(0, ann.start)
+    last = min(ann.end, F - 1)
+    if last - s + 1 < 2:
+        return None
+    sl = slice(s, last + 1)
+    heading = sig.heading(s, last)
+    theta0 = float(heading[0])
+    pos = sig.positions[sl]
+    origin = np.array([pos[0, 0, 0], -pos[0, 0, 2]])
+    joints = to_action_frame(pos, origin, theta0, sig.floor)
+    caps = to_action_frame(sig.capsules[sl], origin, theta0, sig.floor)
+    root = np.concatenate([joints[:, 0, :2], (heading - theta0)[:, None]], axis=1)
+    rot = np.array(sig.motion.rotations[sl], dtype=float)
+    rot[:, 0] = R.qmul(R.yaw(np.full(len(rot), -theta0)), rot[:, 0])
+    names = tuple(p.name for p in parts)
+    tags = tuple(dict.fromkeys((ann.base, ann.category) + tuple(ann.modifiers)))
+    attack = defence = None
+    if ann.category == "attack":
+        tips = {p: caps[:, names.index(p), 1] for p in names
+                if p.endswith("_hand") or p.endswith("_foot") or p == "sword"}
+        part = striking_part(ann, names, tips)
+        if part in names:
+            anchor = to_action_frame(pos[:, anchor_of.get(part, 0)], origin, theta0, sig.floor)
+            neck = caps[0, names.index("upper_torso"), 1, 2]
+            hips = caps[0, names.index("lower_torso"), 0, 2]
+            zones = (neck - 0.05 * sig.size, 0.5 * (neck + hips), hips)
+            attack = attack_info(ann, part, tips[part] if part in tips else caps[:, names.index(part), 1],
+                                 anchor, sig.fps, zones)
+    elif ann.category == "defence":
+        defence = defence_info(ann)
+    info = dict(
+        tags=tags, category=ann.category, frames=last - s + 1,
+        displacement=(round(float(root[-1, 0]), 5), round(float(root[-1, 1]), 5)),
+        turn=round(float(root[-1, 2]), 5), source=f"{source}:{ann.start}-{ann.end}", attack=attack,
+        defence=defence, size=sig.size,
+    )
+    arrays = dict(root=root, capsules=caps, joints=joints, rotations=rot,
+                  root_height=sig.root_height[sl])
+    return info, arrays

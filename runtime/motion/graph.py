@@ -1,0 +1,275 @@
+"""The action-level motion graph: nodes are groups of similar start/end poses, edges are actions.
+
+NOTES.md, pipeline step 3.  Every action has a start pose (its first frame)
+and an end pose (its last frame, which is the next action's first frame in
+the session).  A pose is described *relative to the root*: joint positions
+with the root's floor point at the origin, turned to the body's heading, and
+joint velocities in the same axes (so a standing guard and the same guard
+while stepping differ).  The distance of two poses is
+
+    d = rms_j |x_j - x'_j| + VELOCITY_WEIGHT * rms_j |v_j - v'_j|
+
+(metres; rms over joints; divided by the body's size).  Poses are grouped by
+average-linkage clustering: two groups merge while their mean pairwise
+distance is at most ``POSE_THRESHOLD``.  Each group is a node; each action an
+edge from the node of its start pose to the node of its end pose.
+
+The planner never chooses the forced reactions (``FORCED_ONLY``: they follow a
+hit), so every node an action ends at must have a *choosable* action leaving
+it.  Pruning, repeated until nothing changes:
+
+1. a dead end (a node with no choosable action out) joins the nearest node
+   that has one, if their groups are within ``JOIN_FACTOR`` x the threshold
+   (the planner's cross-fade hides the step); otherwise the actions ending
+   there are dropped;
+2. only the largest strongly connected component (over all edges, forced
+   ones included: a fall leads to the lying node, getting up leads back) is
+   kept; actions outside it are dropped and reported.
+
+When that would drop more than half of a (small, imported) library, dead
+ends join their nearest node whatever the distance, with a warning.  Nodes
+are numbered by the number of choosable actions leaving them, most first
+(node 0 is the guard).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import networkx as nx
+import numpy as np
+
+__all__ = ["FORCED_ONLY", "GraphPlan", "JOIN_FACTOR", "POSE_THRESHOLD", "VELOCITY_WEIGHT", "group_poses",
+           "plan_graph", "pose_distances", "pose_features", "to_networkx"]
+
+POSE_THRESHOLD = 0.05
+"""Metres (body size 1): poses whose groups' mean distance is at most this share a node."""
+VELOCITY_WEIGHT = 0.1
+"""Seconds: a joint velocity difference of 1 m/s counts as a position difference of 0.1 m."""
+JOIN_FACTOR = 2.5
+"""A dead-end node joins the nearest node with a way out when within this many thresholds."""
+MIN_KEEP = 0.5
+"""Pruning that would keep less than this fraction of the actions joins dead ends at any distance."""
+
+FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fall", "stumble"})
+"""Reactions the planner never chooses (they follow a hit or a collision); ``get_up`` is chosen."""
+
+
+def pose_features(joints: np.ndarray, root: np.ndarray, frame: int, fps: float) -> np.ndarray:
+    """(2, J, 3) root-relative joint positions and velocities of one frame of an action.
+
+    ``joints`` (n, J, 3) and ``root`` (n, 3) are the action's rows in its action
+    frame; ``frame`` is 0 (start pose) or -1 (end pose).
+    """
+    n = len(joints)
+    k = frame % n
+    u, v, phi = root[k]
+    c, s = np.cos(phi), np.sin(phi)
+
+    def turn(x: np.ndarray) -> np.ndarray:
+        return np.stack([c * x[..., 0] + s * x[..., 1], -s * x[..., 0] + c * x[..., 1], x[..., 2]], axis=-1)
+
+    pos = joints[k] - np.array([u, v, 0.0])
+    if n >= 2:
+        a, b = (k, k + 1) if k + 1 < n else (k - 1, k)
+        vel = (joints[b] - joints[a]) * fps
+    else:
+        vel = np.zeros_like(pos)
+    return np.stack([turn(pos), turn(vel)])
+
+
+def pose_distances(features: np.ndarray, size: float = 1.0) -> np.ndarray:
+    """(n, n) pose distances (module docstring) of ``features`` (n, 2, J, 3), divided by ``size``."""
+    pos = features[:, 0].reshape(len(features), -1, 3)
+    vel = features[:, 1].reshape(len(features), -1, 3)
+
+    def rms(x: np.ndarray) -> np.ndarray:
+        # |a - b|^2 summed over joints, via the Gram matrix, without an (n, n, J, 3) array
+        flat = x.reshape(len(x), -1)
+        sq = (flat ** 2).sum(1)
+        d2 = np.maximum(sq[:, None] + sq[None, :] - 2 * flat @ flat.T, 0.0)
+        return np.sqrt(d2 / max(x.shape[1], 1))
+
+    return (rms(pos) + VELOCITY_WEIGHT * rms(vel)) / size
+
+
+def group_poses(dist: np.ndarray, threshold: float = POSE_THRESHOLD) -> np.ndarray:
+    """(n,) group labels by average-linkage clustering of a distance matrix (deterministic)."""
+    n = len(dist)
+    if n == 0:
+        return np.zeros(0, np.int64)
+    D = np.array(dist, dtype=float)
+    np.fill_diagonal(D, np.inf)
+    size = np.ones(n)
+    label = np.arange(n)
+    alive = np.ones(n, bool)
+    while True:
+        flat = int(np.argmin(D))
+        i, j = divmod(flat, n)
+        if not np.isfinite(D[i, j]) or D[i, j] > threshold:
+            break
+        i, j = min(i, j), max(i, j)
+        row = (size[i] * D[i] + size[j] * D[j]) / (size[i] + size[j])  # Lance-Williams, average linkage
+        D[i], D[:, i] = row, row
+        D[i, i] = np.inf
+        D[j], D[:, j] = np.inf, np.inf
+        size[i] += size[j]
+        alive[j] = False
+        label[label == j] = i
+    _, out = np.unique(label, return_inverse=True)
+    return out.astype(np.int64)
+
+
+@dataclass
+class GraphPlan:
+    """What ``plan_graph`` decided: node of each action's start and end, which actions stay, and why."""
+
+    start: np.ndarray
+    """(A,) node of each action's first frame (renumbered, -1 for dropped actions)."""
+    end: np.ndarray
+    keep: np.ndarray
+    """(A,) bool."""
+    nodes: int
+    groups: int
+    """Pose groups before pruning."""
+    components: list[tuple[int, int]] = field(default_factory=list)
+    """(nodes, actions) of each strongly connected component before pruning, largest first."""
+    joined: list[tuple[int, int, float]] = field(default_factory=list)
+    """(group, into group, distance / threshold) of each dead end joined to another node."""
+    dropped: dict[int, str] = field(default_factory=dict)
+    """Action index -> why it was dropped."""
+    warnings: list[str] = field(default_factory=list)
+
+
+def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: Sequence[bool],
+               *, pose_keys: Sequence[tuple[object, object]] | None = None, size: float = 1.0,
+               threshold: float = POSE_THRESHOLD) -> GraphPlan:
+    """Group the start and end poses of A actions into nodes and prune dead ends (module docstring).
+
+    ``start_features``/``end_features``: (A, 2, J, 3) from ``pose_features``.
+    ``pose_keys`` (optional): per action, hashable names of its start and end
+    frames (session, frame); poses with the same name are the same pose.
+    """
+    A = len(start_features)
+    choosable = np.asarray(choosable, bool)
+    if A == 0:
+        return GraphPlan(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, bool), 0, 0)
+    # one feature row per distinct pose
+    keys: list[object] = []
+    index: dict[object, int] = {}
+    feats = []
+    ref = np.zeros((A, 2), np.int64)
+    for a in range(A):
+        for side, f in ((0, start_features[a]), (1, end_features[a])):
+            key = pose_keys[a][side] if pose_keys is not None else (a, side)
+            if key not in index:
+                index[key] = len(keys)
+                keys.append(key)
+                feats.append(f)
+            ref[a, side] = index[key]
+    dist = pose_distances(np.stack(feats), size)
+    group = group_poses(dist, threshold)
+    G = int(group.max()) + 1
+    node = group[ref]  # (A, 2)
+    members = [np.flatnonzero(group == g) for g in range(G)]
+    plan = GraphPlan(np.zeros(A, np.int64), np.zeros(A, np.int64), np.ones(A, bool), 0, G)
+
+    def group_distance(g: int, h: int) -> float:
+        return float(dist[np.ix_(members[g], members[h])].mean())
+
+    graph0 = _multigraph(node, np.ones(A, bool))
+    plan.components = sorted(((len(c), sum(1 for a in range(A) if node[a, 0] in c and node[a, 1] in c))
+                              for c in nx.strongly_connected_components(graph0)), reverse=True)
+
+    def prune(join_any: bool) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int, float]], dict[int, str]]:
+        nd = node.copy()
+        keep = np.ones(A, bool)
+        joined: list[tuple[int, int, float]] = []
+        dropped: dict[int, str] = {}
+        alias = np.arange(G)
+        for _ in range(4 * G + 4):
+            changed = False
+            out = np.bincount(nd[keep & choosable, 0], minlength=G)
+            dead = sorted(set(int(x) for x in nd[keep, 1]) - set(np.flatnonzero(out > 0).tolist()))
+            for g in dead:
+                exits = [h for h in np.flatnonzero(out > 0) if h != g]
+                if not exits:
+                    continue
+                best = min(exits, key=lambda h: (group_distance(g, h), h))
+                d = group_distance(g, best) / threshold
+                if d <= JOIN_FACTOR or join_any:
+                    nd[nd == g] = best
+                    alias[alias == g] = best
+                    joined.append((g, int(best), d))
+                    out = np.bincount(nd[keep & choosable, 0], minlength=G)
+                else:
+                    for a in np.flatnonzero(keep & (nd[:, 1] == g)):
+                        keep[a] = False
+                        dropped[int(a)] = "it ends in a pose no choosable action starts from"
+                changed = True
+            if not (keep & choosable).any():
+                break
+            gr = _multigraph(nd, keep)
+            comps = sorted(nx.strongly_connected_components(gr), key=lambda c: (-len(c), min(c)))
+            main = comps[0] if comps else set()
+            for a in np.flatnonzero(keep):
+                if nd[a, 0] not in main or nd[a, 1] not in main:
+                    keep[a] = False
+                    dropped[int(a)] = "it is outside the graph's main strongly connected component"
+                    changed = True
+            if not changed:
+                break
+        return nd, keep, joined, dropped
+
+    nd, keep, joined, dropped = prune(False)
+    if keep.sum() < MIN_KEEP * A:
+        nd2, keep2, joined2, dropped2 = prune(True)
+        if keep2.sum() > keep.sum():
+            far = [j for j in joined2 if j[2] > JOIN_FACTOR]
+            plan.warnings.append(
+                f"the poses of this library seldom recur: {len(far)} dead end(s) joined to poses up to "
+                f"{max([j[2] for j in far] or [0]):.1f} x the pose threshold away to keep {int(keep2.sum())} of {A} actions")
+            nd, keep, joined, dropped = nd2, keep2, joined2, dropped2
+    # renumber: most choosable actions out first
+    used = sorted(set(int(x) for x in nd[keep].ravel()))
+    counts = {g: int(np.sum(keep & choosable & (nd[:, 0] == g))) for g in used}
+    order = sorted(used, key=lambda g: (-counts[g], g))
+    new = {g: i for i, g in enumerate(order)}
+    plan.start = np.array([new[int(nd[a, 0])] if keep[a] else -1 for a in range(A)], np.int64)
+    plan.end = np.array([new[int(nd[a, 1])] if keep[a] else -1 for a in range(A)], np.int64)
+    plan.keep = keep
+    plan.nodes = len(order)
+    plan.joined = joined
+    plan.dropped = dropped
+    if dropped:
+        plan.warnings.append(f"{len(dropped)} of {A} actions dropped from the motion graph "
+                             f"({', '.join(sorted(set(dropped.values())))})")
+    return plan
+
+
+def _multigraph(node: np.ndarray, keep: np.ndarray) -> nx.MultiDiGraph:
+    g = nx.MultiDiGraph()
+    g.add_nodes_from(int(x) for x in np.unique(node[keep]))
+    for a in np.flatnonzero(keep):
+        g.add_edge(int(node[a, 0]), int(node[a, 1]), key=int(a))
+    return g
+
+
+def to_networkx(lib) -> nx.MultiDiGraph:  # type: ignore[no-untyped-def]
+    """The library's graph: nodes are pose groups, edges (key = action index) carry the action's metadata
+    and views (not copies) of its per-frame arrays."""
+    g = nx.MultiDiGraph()
+    n_nodes = 1 + max([max(a.start_node, a.end_node) for a in lib.actions] or [-1])
+    for n in range(n_nodes):
+        g.add_node(n, actions_out=0, choosable_out=0)
+    for a in lib.actions:
+        rows = lib.rows(a.index)
+        choosable = a.base not in FORCED_ONLY
+        g.add_edge(a.start_node, a.end_node, key=a.index, name=a.name, tags=a.tags, category=a.category,
+                   frames=a.frames, duration=(a.frames - 1) / lib.fps, displacement=a.displacement, turn=a.turn,
+                   choosable=choosable, attack=a.attack, defence=a.defence, rows=rows,
+                   root=lib.root[rows], capsules=lib.capsules[rows])
+        g.nodes[a.start_node]["actions_out"] += 1
+        g.nodes[a.start_node]["choosable_out"] += int(choosable)
+    return g
