@@ -13,13 +13,14 @@ Segmentation, as in the paper: candidate cuts are the frames of
 ``contact_speed``) where the body pauses: a local minimum of the mean joint
 speed ``v`` within ``window``.  A pause is a cut when
 
-* the body is nearly still there: ``v <= rest_factor * v_floor``, where
-  ``v_floor`` is the session's own floor of stillness (its 2nd percentile of
-  ``v``; mocap jitter and sway raise it on real data, exact rests lower it on
-  generated data), and ``v <= prominence * (the higher of the speed peaks
-  within peak_window on either side)``;
+* the body is nearly still there: ``v <= max(rest_factor * v_floor,
+  rest_min)``, where ``v_floor`` is the session's own floor of stillness (its
+  2nd percentile of ``v``; mocap jitter and sway raise it on real data, exact
+  rests lower it on generated data), and ``v <= prominence * (the higher of
+  the speed peaks within peak_window on either side)``;
 * the paper's merge rule does not apply: the mean squared joint acceleration
-  there is not above ``accel_factor`` times the session's median (above it,
+  there is not above ``accel_factor`` times its median over the session's
+  moving frames (above it,
   the body is mid-attack or mid-defence, e.g. a fist reversing at full
   extension, so the two sides are merged into one action);
 * something happens on one side at least: a speed peak of ``significant``
@@ -71,11 +72,15 @@ class Thresholds:
     rest_factor: float = 3.0
     """A pause is still when its speed is at most this times the session's floor of stillness."""
     floor_percentile: float = 2.0
-    """The floor of stillness: this percentile of the mean joint speed over the session."""
+    """The floor of stillness: this percentile of the mean joint speed over the session ..."""
+    rest_min: float = 0.005
+    """... and a pause at most this fast (m/s) is still whatever the floor (noise-free data, or a session
+    with a long, stiller stretch, such as lying after a fall)."""
     prominence: float = 0.35
     """... and at most this fraction of the higher speed peak beside it."""
     accel_factor: float = 4.0
-    """The merge rule: no cut where the mean squared acceleration exceeds this times the session median."""
+    """The merge rule: no cut where the mean squared acceleration exceeds this times its median over the
+    frames where the body moves."""
     significant: float = 0.08
     """A cut needs a speed peak of at least this (m/s, mean over joints) on one side."""
     peak_window: float = 0.6
@@ -289,7 +294,9 @@ def segment(sig: Signals, *, cycles: bool = False, thresholds: Thresholds = THRE
     max_len = max(min_len * 2, int(round(th.max_length * fps)))
     body = slice(first, F)
     v_floor = float(np.percentile(v[body], th.floor_percentile))
-    a_merge = th.accel_factor * float(np.median(a[body]))
+    still = max(th.rest_factor * v_floor, th.rest_min)
+    moving = v[body] > still
+    a_merge = th.accel_factor * float(np.median(a[body][moving] if moving.any() else a[body]))
 
     pad = np.pad(v, w, mode="edge")
     local_min = v <= np.lib.stride_tricks.sliding_window_view(pad, 2 * w + 1).min(-1)
@@ -301,12 +308,11 @@ def segment(sig: Signals, *, cycles: bool = False, thresholds: Thresholds = THRE
     # the acceleration at a pause: the least of the frame and its neighbours (a fast action may start with a
     # jolt one frame after a rest; the rest is still a rest)
     a_near = np.minimum(a, np.minimum(np.r_[a[1:], a[-1]], np.r_[a[0], a[:-1]]))
-    ok = (sig.double_support & local_min & (v <= th.rest_factor * v_floor) & (v <= th.prominence * peak)
+    ok = (sig.double_support & local_min & (v <= still) & (v <= th.prominence * peak)
           & (a_near <= a_merge) & (peak >= th.significant))
     ok[:first + min_len] = False
     ok[max(F - min_len, 0):] = False
     cands = np.flatnonzero(ok)
-    still = th.rest_factor * v_floor
     # a held stillness (lying after a fall) is cut at both of its ends; the merge below gives it to the
     # action before it, so that the next action starts as the body starts to move
     quiet = np.r_[False, (v <= still) & sig.double_support, False]
@@ -329,8 +335,8 @@ def segment(sig: Signals, *, cycles: bool = False, thresholds: Thresholds = THRE
         if s != first and float(v[s + 1:e].max(initial=0.0)) <= still:
             merged.pop()  # the cut at ``s``: the piece before runs on to ``e``
         merged.append(e)
-    if len(merged) > 2 and float(v[first + 1:merged[1]].max(initial=0.0)) <= still:
-        merged.pop(1)  # a still start joins the first action
+    if len(merged) > 2 and merged[1] - first < 2 * min_len and float(v[first + 1:merged[1]].max(initial=0.0)) <= still:
+        merged.pop(1)  # a short still start joins the first action
     bounds = merged
     if cycles:
         bounds = _cycle_cuts(sig, bounds, min_len, th)
@@ -343,6 +349,7 @@ def segment(sig: Signals, *, cycles: bool = False, thresholds: Thresholds = THRE
         if e - s > max_len and e - s >= 2 * min_len:
             inner = np.arange(s + min_len, e - min_len + 1)
             cost = v[inner] + np.where(sig.double_support[inner], 0.0, 10.0 * (v.max() + 1.0))
+            cost = cost + 1e-6 * np.abs(inner - 0.5 * (s + e)) / (e - s)  # ties: nearest the middle
             k = int(inner[int(np.argmin(cost))])
             stack.append((k, e))
             stack.append((s, k))

@@ -22,9 +22,10 @@ it.  Pruning, repeated until nothing changes:
    that has one, if their groups are within ``JOIN_FACTOR`` x the threshold
    (the planner's cross-fade hides the step); otherwise the actions ending
    there are dropped;
-2. only the largest strongly connected component (over all edges, forced
-   ones included: a fall leads to the lying node, getting up leads back) is
-   kept; actions outside it are dropped and reported.
+2. only the largest strongly connected component (the one holding the most
+   actions; over all edges, forced ones included: a fall leads to the lying
+   node, getting up leads back) is kept; actions outside it are dropped and
+   reported.
 
 When that would drop more than half of a (small, imported) library, dead
 ends join their nearest node whatever the distance, with a warning.  Nodes
@@ -211,8 +212,10 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
             if not (keep & choosable).any():
                 break
             gr = _multigraph(nd, keep)
-            comps = sorted(nx.strongly_connected_components(gr), key=lambda c: (-len(c), min(c)))
-            main = comps[0] if comps else set()
+            comps = list(nx.strongly_connected_components(gr))
+            inside = [int(np.sum(keep & np.isin(nd[:, 0], list(c)) & np.isin(nd[:, 1], list(c)))) for c in comps]
+            main = comps[min(range(len(comps)), key=lambda k: (-inside[k], -len(comps[k]), min(comps[k])))] \
+                if comps else set()
             for a in np.flatnonzero(keep):
                 if nd[a, 0] not in main or nd[a, 1] not in main:
                     keep[a] = False

@@ -120,7 +120,9 @@ class Inputs:
 
 
 def _r(x: float) -> float:
-    return round(float(x), 6)
+    """Floats are stored exactly (json writes the shortest repr that reads back the same), so a library
+    read from the cache equals the one just built."""
+    return float(x)
 
 
 def _action_json(a: ActionInfo) -> dict:
