@@ -7,6 +7,7 @@ import numpy as np
 
 from runtime.motion.graph import (
     POSE_THRESHOLD,
+    VELOCITY_WEIGHT,
     group_poses,
     plan_graph,
     pose_distances,
@@ -43,7 +44,7 @@ def test_pose_distance_counts_velocity() -> None:
     b = _pose(0.0)
     b[1, :, 0] = 1.0  # every joint moving at 1 m/s
     d = pose_distances(np.stack([a, b]))
-    assert np.isclose(d[0, 1], 0.1) and d[0, 0] == 0
+    assert np.isclose(d[0, 1], VELOCITY_WEIGHT) and d[0, 0] == 0
 
 
 def test_average_linkage_groups() -> None:
@@ -60,13 +61,14 @@ def test_a_dead_end_joins_a_near_node_or_is_dropped() -> None:
     starts = np.stack([_pose(0.0), _pose(0.0), _pose(0.3)])
     ends = np.stack([_pose(0.0), _pose(0.3), _pose(0.0)])
     choosable = [True, False, True]
-    plan = plan_graph(starts, ends, choosable)
+    plan = plan_graph(starts, ends, choosable, threshold=0.05)
     assert plan.keep.all() and plan.nodes == 2 and not plan.dropped
     # without the get-up the fall ends in a dead end far from anything: dropped
-    plan = plan_graph(starts[:2], ends[:2], choosable[:2])
+    plan = plan_graph(starts[:2], ends[:2], choosable[:2], threshold=0.05)
     assert plan.keep.tolist() == [True, False] and 1 in plan.dropped
     # a dead end close to a node with a way out joins it
-    plan = plan_graph(np.stack([_pose(0.0), _pose(0.0)]), np.stack([_pose(0.0), _pose(0.1)]), [True, True])
+    plan = plan_graph(np.stack([_pose(0.0), _pose(0.0)]), np.stack([_pose(0.0), _pose(0.07)]), [True, True],
+                      threshold=0.05)
     assert plan.keep.all() and plan.nodes == 1 and plan.joined
 
 
@@ -74,7 +76,7 @@ def test_unreachable_actions_are_reported_and_dropped() -> None:
     # a main loop 0 <-> 1 of three actions and a detached loop 5 <-> 6 of two: the small one is dropped
     s = [5.0, 6.0, 0.0, 1.0, 0.0]
     e = [6.0, 5.0, 1.0, 0.0, 1.0]
-    plan = plan_graph(np.stack([_pose(x) for x in s]), np.stack([_pose(x) for x in e]), [True] * 5)
+    plan = plan_graph(np.stack([_pose(x) for x in s]), np.stack([_pose(x) for x in e]), [True] * 5, threshold=0.05)
     assert plan.keep.tolist() == [False, False, True, True, True]
     assert plan.components == [(2, 3), (2, 2)]
     assert any("dropped" in w for w in plan.warnings)
@@ -82,7 +84,7 @@ def test_unreachable_actions_are_reported_and_dropped() -> None:
 
 def test_tiny_libraries_join_dead_ends_at_any_distance() -> None:
     # one action, its end far from its start: keep it by joining, with a warning
-    plan = plan_graph(np.stack([_pose(0.0)]), np.stack([_pose(1.0)]), [True])
+    plan = plan_graph(np.stack([_pose(0.0)]), np.stack([_pose(1.0)]), [True], threshold=0.05)
     assert plan.keep.all() and plan.nodes == 1
     assert any("seldom recur" in w for w in plan.warnings)
 
@@ -106,4 +108,4 @@ def test_library_graph_is_one_component_with_metadata() -> None:
 
 
 def test_threshold_is_documented_in_metres() -> None:
-    assert 0.01 < POSE_THRESHOLD < 0.2
+    assert 0.01 < POSE_THRESHOLD <= 0.2

@@ -89,7 +89,7 @@ def _score(name: str, cache: str | None) -> None:
     if not pairs:
         raise LibraryError(f"library {name!r} has no annotation files to score the analyzer against")
     total = None
-    print(f"analyzer scores (boundaries within 5 frames; labels = base tags):")
+    print("analyzer scores (boundaries within 5 frames; labels = base tags):")
     print(f"  {'session':24s} {'actions':>7s} {'found':>6s} {'precision':>9s} {'recall':>7s} {'labels':>7s} {'category':>8s}")
     voc = None
     for b, a in pairs:
@@ -134,7 +134,8 @@ def _info(args: argparse.Namespace) -> int:
     dur = [(a.frames - 1) / fps for a in lib.actions]
     total = sum(dur)
     out = sys.stdout
-    out.write(f"{lib.name}: {len(lib.actions)} actions, {total / 60:.1f} min of motion at {fps:g} fps "
+    length = f"{total / 60:.1f} min" if total >= 120 else f"{total:.1f} s"
+    out.write(f"{lib.name}: {len(lib.actions)} actions, {length} of motion at {fps:g} fps "
               f"(vocabulary {lib.meta.get('vocabulary')}, sessions: {', '.join(lib.meta.get('sessions', []))})\n")
     out.write(f"  skeleton: {lib.skeleton.joint_count} joints; body parts: {', '.join(lib.part_names)}\n")
     cats = Counter(a.category for a in lib.actions)

@@ -10,27 +10,37 @@ both; ``score`` compares a result with ground truth.
 Segmentation, as in the paper: candidate cuts are the frames of
 *double support* (both feet planted: the foot's lowest point within
 ``contact_height`` of the floor and its slower end slower than
-``contact_speed``) where the body pauses: a local minimum of the mean joint
-speed ``v`` within ``window``.  A pause is a cut when
+``contact_speed``; or the body down on the floor, root below
+``LYING_FRACTION`` of its standing height) where the body pauses: a local
+minimum of the mean joint speed ``v`` within ``window``.  A pause is a cut
+when
 
-* the body is nearly still there: ``v <= max(rest_factor * v_floor,
+* the body is nearly still there: ``v <= still = max(rest_factor * v_floor,
   rest_min)``, where ``v_floor`` is the session's own floor of stillness (its
   2nd percentile of ``v``; mocap jitter and sway raise it on real data, exact
   rests lower it on generated data), and ``v <= prominence * (the higher of
   the speed peaks within peak_window on either side)``;
 * the paper's merge rule does not apply: the mean squared joint acceleration
-  there is not above ``accel_factor`` times its median over the session's
-  moving frames (above it,
-  the body is mid-attack or mid-defence, e.g. a fist reversing at full
+  there (the least of the frame and its two neighbours) is not above
+  ``accel_factor`` times its median over the session's moving frames (above
+  it, the body is mid-attack or mid-defence, e.g. a fist reversing at full
   extension, so the two sides are merged into one action);
 * something happens on one side at least: a speed peak of ``significant``
   m/s (body size 1) within ``peak_window``, so a still guard is not chopped
   into pieces by its own sway.
 
-Cuts closer than ``min_length`` keep the stiller one; a piece longer than
-``max_length`` is split at its stillest double-support frame.  Lengths and
-speeds scale with the body's size (``bodyparts.body_size``: hip height /
-0.95 m).  All thresholds live in ``Thresholds``.
+A held stillness (``v <= still`` in support for ``min_length`` or more, such
+as lying after a fall) is cut at both ends and then given to the action
+before it, so the next action starts when the body starts to move; a short
+still start joins the first action.  Cuts closer than ``min_length`` keep
+the stiller one; a piece longer than ``max_length`` is split at its
+stillest double-support frame (nearest the middle on ties).  With
+``cycles`` (the running vocabulary, whose locomotion actions are gait
+cycles, as the generator performs them) a stretch of sustained locomotion
+(root faster than ``cycle_speed`` for ``cycle_window`` either side) is also
+cut at every touchdown of the left foot.  Lengths and speeds scale with the
+body's size (``bodyparts.body_size``: hip height / 0.95 m).  All thresholds
+live in ``Thresholds``.
 
 Scores (``score``): a boundary is a frame where one action ends and the next
 begins; a predicted boundary matches a true one within ``tolerance`` frames

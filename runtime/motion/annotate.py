@@ -9,11 +9,12 @@ frame:
   foot, every attack of a library with a sword the ``sword``, a ``catch`` the
   hand that reaches farther forward;
 * active frames: the annotation's ``active=`` (session frames, made relative
-  to the action); else from the motion: the tip is *extended* when its
-  distance from its anchor (shoulder, hip; the sword arm's shoulder for the
-  blade) is at its largest, frame k*; the active frames run from where the
-  tip, coming in, first reaches ``ACTIVE_SPEED`` of its approach's peak speed,
-  through k* and ``ACTIVE_AFTER`` seconds past it;
+  to the action); else from the motion: the blow is the tip's fastest frame
+  while it moves away from its anchor (shoulder, hip; the sword arm's
+  shoulder for the blade); the active frames run from where the tip, coming
+  in, first reaches ``ACTIVE_SPEED`` of that speed, through full extension
+  (the farthest from the anchor within 0.25 s after the blow) and
+  ``ACTIVE_AFTER`` seconds past it;
 * impact speed: the annotation's ``impact=``; else the tip's peak speed
   within the active frames (m/s);
 * reach: the farthest forward (u) the tip gets within the active frames;
@@ -37,7 +38,7 @@ from __future__ import annotations
 import numpy as np
 
 from .annotations import ActionAnnotation
-from .library import AttackInfo, BodyPart, DefenceInfo
+from .library import AttackInfo, DefenceInfo
 
 __all__ = ["ACTIVE_AFTER", "ACTIVE_SPEED", "DEFENCE_DEFAULTS", "DIRECTION_SHARE", "attack_info", "defence_info",
            "striking_part"]
@@ -123,13 +124,16 @@ def attack_info(ann: ActionAnnotation, part: str, tip: np.ndarray, anchor: np.nd
 def _active_frames(tip: np.ndarray, anchor: np.ndarray, speed: np.ndarray, fps: float) -> tuple[int, int]:
     n = len(tip)
     ext = np.linalg.norm(tip - anchor, axis=-1)
-    k = int(np.argmax(ext))
-    approach = speed[:k + 1]
-    peak = int(np.argmax(approach))
+    outward = np.gradient(ext) > 0 if n >= 3 else np.ones(n, bool)
+    # the blow: the tip's fastest frame while it moves away from its anchor (not the way back)
+    peak = int(np.argmax(np.where(outward, speed, -1.0))) if outward.any() else int(np.argmax(speed))
     lo = peak
-    while lo > 0 and approach[lo - 1] >= ACTIVE_SPEED * approach[peak]:
+    while lo > 0 and speed[lo - 1] >= ACTIVE_SPEED * speed[peak]:
         lo -= 1
-    hi = min(n, k + 1 + max(1, int(round(ACTIVE_AFTER * fps))))
+    after = max(1, int(round(ACTIVE_AFTER * fps)))
+    span = slice(peak, min(n, peak + int(round(0.25 * fps)) + 1))
+    k = peak + int(np.argmax(ext[span]))  # full extension, soon after the fastest frame
+    hi = min(n, k + 1 + after)
     return lo, max(hi, lo + 1)
 
 

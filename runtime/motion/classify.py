@@ -12,10 +12,20 @@ uppercut, lead hand = jab, rear hand = straight)?  Does the head snap back
 travel (a step, which way) or turn?  Is it moving at all (block, parry) or
 holding guard?
 
+Sword: the blade's point (or, on a skeleton without a sword joint, the
+sword hand standing in for it) sweeping a long path fast is a slash
+(vertical, horizontal or diagonal by how it travels), driving forward with
+the arm stretched a thrust, with the front foot shooting out a lunge; moving
+away and back a block or, quicker, a parry; a step leaning away a dodge.
+Running: a gait cycle is walk, run or sprint by its speed at the end (the
+speed it ran into), a turn when the heading changes, a dodge when it cuts
+sideways leaning, a catch when both fists reach out in front, a stumble when
+the trunk pitches forward and slows; from standing: stand, turn, side step;
+a stop ends still.
+
 Every threshold is a named constant in ``RULES`` (lengths in metres and
 speeds in m/s for a body of size 1; heights of fists relative to the
-standing shoulder height).  The sword and running vocabularies have their own
-rule lists with the same structure.
+standing shoulder height).
 """
 
 from __future__ import annotations
@@ -215,7 +225,6 @@ def _boxing(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
     if got:
         return got
     du, dv = f.displacement
-    foot = max(f.feet, key=lambda h: h.speed)
     lifted = max(range(2), key=lambda k: f.foot_lift[k])
     if f.foot_lift[lifted] >= r.kick_lift and f.feet[lifted].speed >= r.kick_speed:
         side = ("left", "right")[lifted]

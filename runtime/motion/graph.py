@@ -44,11 +44,14 @@ import numpy as np
 __all__ = ["FORCED_ONLY", "GraphPlan", "JOIN_FACTOR", "POSE_THRESHOLD", "VELOCITY_WEIGHT", "group_poses",
            "plan_graph", "pose_distances", "pose_features", "to_networkx"]
 
-POSE_THRESHOLD = 0.05
-"""Metres (body size 1): poses whose groups' mean distance is at most this share a node."""
-VELOCITY_WEIGHT = 0.1
-"""Seconds: a joint velocity difference of 1 m/s counts as a position difference of 0.1 m."""
-JOIN_FACTOR = 2.5
+POSE_THRESHOLD = 0.15
+"""Metres (body size 1): poses whose groups' mean distance is at most this share a node.  Coarse, as the
+paper's graphs are (about a hundred actions a node): a boxer's or fencer's stances stay apart (the feet
+differ), high and low guards of one stance share a node (the planner's cross-fade blends the fists), and a
+runner's touchdowns group by speed."""
+VELOCITY_WEIGHT = 0.05
+"""Seconds: a joint velocity difference of 1 m/s counts as a position difference of 0.05 m."""
+JOIN_FACTOR = 1.5
 """A dead-end node joins the nearest node with a way out when within this many thresholds."""
 MIN_KEEP = 0.5
 """Pruning that would keep less than this fraction of the actions joins dead ends at any distance."""
