@@ -77,8 +77,10 @@ class Rules:
     """A punch lower than this (fist height / standing shoulder height) is a body shot."""
     hook_across: float = 0.17
     """A hook sweeps the fist across the body this far, metres ..."""
-    hook_extension: float = 0.58
-    """... with the arm bent, stretched to at least this fraction of its length."""
+    hook_extension: float = 0.45
+    """... with the arm bent, stretched to at least this fraction of its length ..."""
+    hook_speed: float = 6.0
+    """... the fist this fast, m/s."""
     uppercut_lift: float = 0.22
     """An uppercut drives the fist up this far ..."""
     uppercut_up_speed: float = 1.8
@@ -129,6 +131,8 @@ class Rules:
     """A cut sweeps the blade's point along a path this long, metres ..."""
     slash_speed: float = 12.0
     """... this fast, m/s."""
+    beat_time: float = 0.52
+    """Seconds: a sword parry (a beat) is quicker than this, a block slower."""
     blade_excursion: float = 0.3
     """A block or parry moves the point this far away and back (ending within half of it)."""
     dodge_lean: float = 0.10
@@ -149,7 +153,7 @@ class Rules:
     """A catch holds both fists this far in front of the chest, metres."""
     stumble_pitch: float = 0.11
     """A stumble pitches the trunk forward this far (rad) and slows down."""
-    running_turn: float = 0.27
+    running_turn: float = 0.42
     """A turn on the run changes the heading this much over one gait cycle, rad."""
     dodge_side: float = 0.33
     """A dodge on the run cuts this far sideways ..."""
@@ -254,8 +258,8 @@ def _boxing(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
             mods += ["step", "forward"]
         return ("jab" if hand.side == f.lead else "straight"), mods
     hooker = max(f.hands, key=lambda h: h.speed)
-    if (hooker.speed >= r.punch_speed + 1.0 and hooker.across >= r.hook_across and hooker.reach >= 0.2
-            and hooker.extension >= r.hook_extension and f.duration >= r.min_attack_time):
+    if (hooker.speed >= r.hook_speed and hooker.across >= r.hook_across
+            and hooker.extension >= r.hook_extension and f.duration >= r.min_attack_time - 0.05):
         mods = [hooker.side, "punch"]
         if hooker.height < r.body_height:
             return "body_shot", mods + ["hook"]
@@ -299,7 +303,8 @@ def _sword(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
     k = 1.0 if f.blade is not None else r.hand_for_blade
     ks = 1.0 if f.blade is not None else r.hand_speed_for_blade
     front_foot = max(f.feet, key=lambda h: h.reach)
-    if front_foot.reach >= r.lunge_foot and tip.reach >= r.thrust_reach * k and f.flight < r.flight:
+    if (front_foot.reach >= r.lunge_foot and tip.reach >= r.thrust_reach * k and f.flight < r.flight
+            and (tip.extension >= r.thrust_extension or f.blade is None)):
         return "lunge", []
     if du <= -r.stagger and f.lifts >= 3:
         return "stagger", []
@@ -323,7 +328,7 @@ def _sword(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
     if tip.reach >= r.thrust_reach * k and tip.extension >= r.thrust_extension:
         return "thrust", []
     if tip.excursion >= r.blade_excursion * k and tip.away <= 0.5 * tip.excursion:
-        return ("parry" if f.duration < r.min_attack_time else "block"), []
+        return ("parry" if f.duration < r.beat_time else "block"), []
     return "guard", []
 
 
