@@ -32,7 +32,7 @@ import sys
 import time
 import zipfile
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -105,7 +105,6 @@ class Inputs:
     scale: float | None = None
     overrides: Path | None = None
     """A body-part override file."""
-    extra: dict = field(default_factory=dict)
 
     def key(self) -> str:
         files = [[p.name, _sha(p)] for p in self.bvh]
