@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from .catalogs import default_speeds
 from compiler import compile_source
 from dsl.errors import StoryErrors
 
@@ -69,7 +70,7 @@ CASES: list[tuple[str, str, str, list[Problem]]] = [
 
 def problems(text: str) -> list[Problem]:
     try:
-        result = compile_source(text, "s.story")
+        result = compile_source(text, "s.story", default_speeds())  # type: ignore[arg-type]
     except StoryErrors as e:
         return [(f"{x.span.line}:{x.span.column}" if x.span else "", x.message, x.hint) for x in e.errors]
     return [(f"{w.span.line}:{w.span.column}" if w.span else "", "warning: " + w.message, w.hint)

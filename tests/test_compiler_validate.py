@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from .catalogs import default_speeds
 from compiler import compile_source
 from compiler.libraries import LibraryInfo
 from compiler.validate import clock
@@ -22,6 +23,8 @@ FIRST_BEAT = 8
 
 
 def problems(beats: str, catalog: object = None) -> list[tuple[int, int, str]]:
+    if catalog is None:
+        catalog = default_speeds()
     try:
         result = compile_source(HEAD + beats, "t.story", catalog)  # type: ignore[arg-type]
     except StoryErrors as e:
