@@ -147,6 +147,29 @@ def import_pyrender() -> Any:
     return pyrender
 
 
+_SAMPLES = {"msaa": 4}
+
+
+def set_antialiasing(samples: int) -> None:
+    """Multisamples per pixel for frames drawn from now on (4: pyrender's default; 0: off, a third faster)."""
+    if samples == _SAMPLES["msaa"]:
+        return
+    _SAMPLES["msaa"] = samples
+    if _OFFSCREEN is not None:  # make the framebuffer again at the next frame
+        _OFFSCREEN._platform.make_current()
+        _OFFSCREEN._renderer._delete_main_framebuffer()
+
+
+def _patch_multisampling() -> None:
+    import pyrender.renderer as module
+    from OpenGL import GL
+
+    def storage(target: int, samples: int, fmt: int, width: int, height: int) -> None:
+        GL.glRenderbufferStorageMultisample(target, _SAMPLES["msaa"], fmt, width, height)
+
+    module.glRenderbufferStorageMultisample = storage  # pyrender star-imports GL: its global is the one used
+
+
 def offscreen(width: int, height: int) -> Any:
     """This process's one ``pyrender.OffscreenRenderer``, resized to ``width`` x ``height``."""
     global _OFFSCREEN
@@ -160,6 +183,7 @@ def offscreen(width: int, height: int) -> Any:
                 hint=PACKAGES_HINT,
             ) from e
         _install_fast_paths(_OFFSCREEN)
+        _patch_multisampling()
     _OFFSCREEN.viewport_width, _OFFSCREEN.viewport_height = width, height
     return _OFFSCREEN
 
@@ -191,7 +215,12 @@ void main()
     gl_Position = P * V * world;
     frag_position = world.xyz;
 #ifdef NORMAL_LOC
-    frag_normal = transpose(inverse(mat3(W))) * normal;
+    // every instance matrix is a rotation times a scale along its own axes, so the inverse
+    // transpose is each column over its squared length: no per-vertex matrix inverse
+    mat3 A = mat3(W);
+    frag_normal = A[0] * (normal.x / max(dot(A[0], A[0]), 1e-12))
+                + A[1] * (normal.y / max(dot(A[1], A[1]), 1e-12))
+                + A[2] * (normal.z / max(dot(A[2], A[2]), 1e-12));
 #else
     frag_normal = vec3(0.0, 1.0, 0.0);
 #endif
