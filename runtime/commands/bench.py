@@ -1,9 +1,88 @@
-"""`stagefight bench`: not built yet (see the issues)."""
+"""`stagefight bench`: measurements of the stages on synthetic inputs (``bench render``: frames per second)."""
 
 from __future__ import annotations
 
 import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
-    pass
+    p = sub.add_parser("bench", help="measure the stages on synthetic inputs")
+    stages = p.add_subparsers(dest="stage", metavar="STAGE")
+    r = stages.add_parser("render", help="frames per second of the renderer for 2 and 40 characters",
+                          description="Renders synthetic timelines (walking, jabbing capsule figures) to an MP4 "
+                                      "in a temporary folder and reports the speed, start-up excluded.")
+    r.add_argument("--characters", type=int, nargs="+", default=[2, 40], metavar="N")
+    r.add_argument("--sizes", nargs="+", default=["960x540"], metavar="WxH")
+    r.add_argument("--jobs", type=int, nargs="+", default=[1], metavar="N", help="worker processes to compare")
+    r.add_argument("--frames", type=int, default=90, metavar="N", help="frames per measurement (default 90)")
+    r.add_argument("--no-video", action="store_true", help="draw frames only, no H.264 encoding")
+    r.add_argument("--json", action="store_true", help="print the results as JSON")
+    r.set_defaults(run=run_render)
+    p.set_defaults(run=lambda args: (p.print_help(), 2)[1])
+
+
+def measure(characters: int, size: tuple[int, int], jobs: int, frames: int, video: bool = True) -> dict[str, Any]:
+    """One measurement: seconds to the first frame, then frames per second over the rest."""
+    import numpy as np
+
+    from runtime.render.camera import CameraPlanner
+    from runtime.render.frames import FrameJob, iter_frames
+    from runtime.render.sample import crowd_timeline, sample_timeline
+    from runtime.render.video import VideoWriter
+
+    seconds = frames / 30.0
+    tl = sample_timeline(seconds) if characters == 2 else crowd_timeline(characters, seconds)
+    index = np.arange(tl.frame_count)
+    job = FrameJob(tl, index, CameraPlanner(tl, size[0] / size[1]).poses(index), size)
+    with tempfile.TemporaryDirectory(prefix="stagefight-bench-") as tmp:
+        start = time.perf_counter()
+        first = None
+        writer = VideoWriter(Path(tmp) / "bench.mp4", size, tl.fps) if video else None
+        try:
+            for image in iter_frames(job, jobs):
+                if writer is not None:
+                    writer.write(image)
+                if first is None:
+                    first = time.perf_counter()
+            if writer is not None:
+                writer.close()
+        finally:
+            if writer is not None:
+                writer.abort()
+        end = time.perf_counter()
+    steady = (len(index) - 1) / (end - first) if first is not None and end > first else 0.0
+    return {"characters": characters, "size": f"{size[0]}x{size[1]}", "jobs": jobs, "frames": len(index),
+            "video": video, "startup_seconds": round((first or end) - start, 3),
+            "ms_per_frame": round(1000.0 / steady, 1) if steady else None, "frames_per_second": round(steady, 1)}
+
+
+def run_render(args: argparse.Namespace) -> int:
+    from runtime.render import parse_size
+
+    sizes = [parse_size(s) for s in args.sizes]
+    results = []
+    for size in sizes:
+        for n in args.characters:
+            for jobs in args.jobs:
+                row = measure(n, size, jobs, max(2, args.frames), video=not args.no_video)
+                results.append(row)
+                if not args.json:
+                    print(f"  measured {n} characters at {row['size']}, {jobs} job(s)", file=sys.stderr)
+    if args.json:
+        print(json.dumps(results, indent=1))
+        return 0
+    head = f"{'characters':>10} {'size':>10} {'jobs':>4} {'frames':>6} {'start-up s':>10} {'ms/frame':>8} {'fps':>6}"
+    print(head)
+    print("-" * len(head))
+    for r in results:
+        print(f"{r['characters']:>10} {r['size']:>10} {r['jobs']:>4} {r['frames']:>6} {r['startup_seconds']:>10.2f} "
+              f"{r['ms_per_frame'] or 0:>8.1f} {r['frames_per_second']:>6.1f}")
+    print("(frames drawn and encoded to H.264 per second, start-up excluded)" if not args.no_video
+          else "(frames drawn per second, start-up excluded)")
+    return 0

@@ -1,9 +1,76 @@
-"""`stagefight render`: not built yet (see the issues)."""
+"""`stagefight render`: draw a planned timeline to video, report and exports (``--from DIR/timeline.json``).
+
+Rendering a ``.story`` directly (compile, plan, render) arrives with the
+planner; until then ``--from`` re-renders a timeline without planning.
+"""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
+
+from runtime.errors import RuntimeFailure
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
-    pass
+    p = sub.add_parser("render", help="render a planned timeline to video, report, BVH and glTF",
+                       description="Render a planned scene: DIR gets the MP4, poster, contact sheet, report.html, "
+                                   "timeline.json, one BVH per character and scene.glb.")
+    p.add_argument("story", nargs="?", metavar="FILE", help="a .story file (compile, plan and render; needs the planner)")
+    p.add_argument("--from", dest="timeline", metavar="TIMELINE", help="re-render DIR/timeline.json without planning")
+    p.add_argument("-o", "--out", metavar="DIR", help="output folder (default: out/, or the timeline's folder with --from)")
+    p.add_argument("--size", default="960x540", metavar="WxH", help="video size (default 960x540)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N", help="worker processes (default: fastest here)")
+    p.add_argument("--preview", action="store_true", help="half size, at most 15 fps, no antialiasing: a quick look")
+    p.add_argument("--no-glb", action="store_true", help="skip the glTF export")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=run)
+
+
+def load_timeline(path: Path):  # type: ignore[no-untyped-def]
+    from runtime.timeline import Timeline
+
+    if not path.is_file():
+        raise RuntimeFailure(f"{path}: no such timeline")
+    if not path.with_suffix(".npz").is_file():
+        raise RuntimeFailure(f"{path}: its arrays ({path.with_suffix('.npz').name}) are missing beside it")
+    try:
+        return Timeline.load(path)
+    except (ValueError, KeyError, OSError) as e:
+        raise RuntimeFailure(f"{path}: cannot read the timeline: {e}") from e
+
+
+def load_story_beside(path: Path):  # type: ignore[no-untyped-def]
+    """The compiled story in ``story.json`` beside a timeline, or None (with a warning if unreadable)."""
+    from compiler.compiled import CompiledStory
+
+    candidate = path.parent / "story.json"
+    if not candidate.is_file():
+        return None
+    try:
+        return CompiledStory.from_json(candidate.read_text(encoding="utf-8"))
+    except (ValueError, KeyError, TypeError) as e:
+        print(f"warning: {candidate}: not used ({e})", file=sys.stderr)
+        return None
+
+
+def run(args: argparse.Namespace) -> int:
+    from runtime.render import parse_size, render_timeline
+
+    if args.timeline is None:
+        if args.story:
+            raise RuntimeFailure(f"{args.story}: rendering a story needs the planner, which is not built yet",
+                                 hint="render a planned timeline with: stagefight render --from DIR/timeline.json -o DIR")
+        raise RuntimeFailure("nothing to render", hint="usage: stagefight render --from DIR/timeline.json -o DIR")
+    size = parse_size(args.size)
+    source = Path(args.timeline)
+    timeline = load_timeline(source)
+    story = load_story_beside(source)
+    out = Path(args.out) if args.out else source.parent
+    result = render_timeline(timeline, out, size=size, jobs=args.jobs, progress=not args.quiet, story=story,
+                             preview=args.preview, glb=not args.no_glb)
+    print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
+          f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")
+    print(f"report: {result.report}")
+    return 0

@@ -103,8 +103,7 @@ class Caption:
         right, rb = self.text.mask(clock, self.px)
         left, lb = self.text.mask(heading, self.px)
         room = W - right.shape[1] - 3 * margin
-        if left.shape[1] > room > 0:
-            left = left[:, :room]
-        composite(frame, left, margin, baseline - lb, (1.0, 1.0, 1.0))
+        if room > 0:  # the heading gives way to the time code on narrow frames
+            composite(frame, left[:, :room], margin, baseline - lb, (1.0, 1.0, 1.0))
         composite(frame, right, W - margin - right.shape[1], baseline - rb, (0.85, 0.88, 0.95))
         return frame

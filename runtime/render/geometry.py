@@ -132,7 +132,7 @@ def line_list(segments: np.ndarray) -> Shape:
     return Shape(p, np.tile(np.float32([0, 1, 0]), (len(p), 1)), None, lines=True)
 
 
-SHAPES = {"capsule": unit_capsule, "box": unit_box, "disc": unit_disc, "ring": lambda: unit_disc(inner=0.72)}
+SHAPES = {"capsule": unit_capsule, "capsule-low": lambda: unit_capsule(10, 3), "box": unit_box, "disc": unit_disc, "ring": lambda: unit_disc(inner=0.72)}
 
 # ---- instance matrices -----------------------------------------------------------
 
@@ -218,6 +218,8 @@ BACKGROUND = (0.5, 0.54, 0.6)
 """Display colour of the sky (the others are linear)."""
 SHADOW = (0.045, 0.047, 0.052)
 STEEL = (0.85, 0.88, 0.95)
+LOW_DETAIL_CROWD = 8
+"""More characters than this get coarser capsules."""
 HEIGHT_PATH, HEIGHT_SHADOW, HEIGHT_RING, HEIGHT_DISC = 0.004, 0.007, 0.010, 0.012
 
 
@@ -301,6 +303,8 @@ class SceneLayout:
     # -- dynamic: bodies by colour, highlights, shadows, reached check points, props
     def _dynamic(self, tl: Timeline) -> None:
         self._chars = [c for c in tl.characters if c.capsules.size]
+        # crowds are small on screen and vertex-bound on llvmpipe: coarser capsules (docs/rendering.md)
+        capsule = "capsule-low" if len(self._chars) > LOW_DETAIL_CROWD else "capsule"
         groups: dict[tuple[str, Colour, float], list[int]] = {}
         offset = 0
         radii = []
@@ -308,11 +312,11 @@ class SceneLayout:
             hi = set(c.highlight_parts)
             for k, part in enumerate(c.part_names):
                 if part == "sword":
-                    key = ("capsule", STEEL, 0.35)
+                    key = (capsule, STEEL, 0.35)
                 elif part in hi:
-                    key = ("capsule", tint(c.colour, 0.55), 0.25)
+                    key = (capsule, tint(c.colour, 0.55), 0.25)
                 else:
-                    key = ("capsule", tuple(c.colour), 0.0)  # type: ignore[assignment]
+                    key = (capsule, tuple(c.colour), 0.0)  # type: ignore[assignment]
                 groups.setdefault(key, []).append(offset + k)
             radii.extend(c.part_radii)
             offset += len(c.part_names)

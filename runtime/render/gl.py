@@ -363,7 +363,7 @@ class GLScene:
                 shape = shapes.setdefault(layer.shape, SHAPES[layer.shape]())
             colour = np.array([*layer.colour, 1.0])
             material = pr.MetallicRoughnessMaterial(
-                baseColorFactor=colour, metallicFactor=0.0, roughnessFactor=0.55 if layer.shape == "capsule" else 0.95,
+                baseColorFactor=colour, metallicFactor=0.0, roughnessFactor=0.55 if layer.shape.startswith("capsule") else 0.95,
                 emissiveFactor=np.array(layer.colour) ** 2.2 * layer.glow,
             )
             prim = pr.Primitive(

@@ -45,7 +45,7 @@ from runtime.timeline import (
 # ---- the figure --------------------------------------------------------------
 
 JOINTS: tuple[tuple[str, int, tuple[float, float, float]], ...] = (
-    ("Hips", -1, (0.0, 0.95, 0.0)),
+    ("Hips", -1, (0.0, 0.0, 0.0)),
     ("Spine", 0, (0.0, 0.12, 0.0)),
     ("Chest", 1, (0.0, 0.22, 0.0)),
     ("Neck", 2, (0.0, 0.20, 0.0)),
