@@ -154,10 +154,8 @@ def test_workers_draw_the_same_frames(gl: None) -> None:
     here = list(iter_frames(job, 1))
     there = list(iter_frames(job, 2))
     assert len(there) == len(here) == tl.frame_count
-    for a, b in zip(here, there):
-        # llvmpipe's rasteriser threads may settle a few pixels differently between processes
-        diff = np.abs(a.astype(int) - b.astype(int))
-        assert diff.mean() < 0.05 and (diff.max(-1) > 0).sum() < 0.01 * diff[..., 0].size
+    # the same pixels from any process: the draw order is fixed (runtime.render.gl.DRAW_ORDER)
+    assert all(np.array_equal(a, b) for a, b in zip(here, there))
 
 
 def test_golden_frame(gl: None) -> None:

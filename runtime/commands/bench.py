@@ -21,6 +21,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     r.add_argument("--sizes", nargs="+", default=["960x540"], metavar="WxH")
     r.add_argument("--jobs", type=int, nargs="+", default=[1], metavar="N", help="worker processes to compare")
     r.add_argument("--frames", type=int, default=90, metavar="N", help="frames per measurement (default 90)")
+    r.add_argument("--repeat", type=int, default=1, metavar="N",
+                   help="measure N times and keep the fastest (robust to other load on the machine)")
     r.add_argument("--no-video", action="store_true", help="draw frames only, no H.264 encoding")
     r.add_argument("--json", action="store_true", help="print the results as JSON")
     r.set_defaults(run=run_render)
@@ -70,7 +72,9 @@ def run_render(args: argparse.Namespace) -> int:
     for size in sizes:
         for n in args.characters:
             for jobs in args.jobs:
-                row = measure(n, size, jobs, max(2, args.frames), video=not args.no_video)
+                runs = [measure(n, size, jobs, max(2, args.frames), video=not args.no_video)
+                        for _ in range(max(1, args.repeat))]
+                row = max(runs, key=lambda r: r["frames_per_second"])
                 results.append(row)
                 if not args.json:
                     print(f"  measured {n} characters at {row['size']}, {jobs} job(s)", file=sys.stderr)

@@ -330,6 +330,15 @@ def _install_fast_paths(renderer: Any) -> None:
         return _read_pixels(width, height), None
 
     inner._read_main_framebuffer = types.MethodType(read_colour, inner)
+    original_order = inner._sorted_mesh_nodes
+
+    def draw_order(self: Any, scene: Any) -> list:
+        # pyrender sorts far to near by node origin, which is the same for all our instanced meshes,
+        # so the order fell to set iteration: different per process (a few z-fighting pixels differed).
+        order = getattr(scene, "stagefight_order", None)
+        return order if order is not None else original_order(scene)
+
+    inner._sorted_mesh_nodes = types.MethodType(draw_order, inner)
 
 
 def _read_pixels(width: int, height: int) -> np.ndarray:
@@ -354,6 +363,7 @@ class GLScene:
         self.scene = pr.Scene(bg_color=[*BACKGROUND, 1.0], ambient_light=[0.42, 0.44, 0.5])
         shapes: dict[str, Shape] = {}
         self._dynamic: dict[str, Any] = {}
+        nodes: list[tuple[int, int, Any]] = []
         for layer in layers:
             if layer.shape == "lines":
                 shape = line_list(layer.lines if layer.lines is not None else np.zeros((0, 2, 3)))
@@ -372,9 +382,10 @@ class GLScene:
                 mode=pr.constants.GLTF.LINES if shape.lines else pr.constants.GLTF.TRIANGLES,
                 poses=None if shape.lines else layer.poses,
             )
-            self.scene.add(pr.Mesh([prim], name=layer.key))
+            nodes.append((draw_priority(layer.key), len(nodes), self.scene.add(pr.Mesh([prim], name=layer.key))))
             if layer.dynamic:
                 self._dynamic[layer.key] = prim
+        self.scene.stagefight_order = [n for _, _, n in sorted(nodes, key=lambda t: t[:2])]
         key = pr.DirectionalLight(color=[1.0, 0.97, 0.92], intensity=1.05)
         fill = pr.DirectionalLight(color=[0.75, 0.8, 1.0], intensity=0.3)
         self.scene.add(key, pose=_light_pose(np.array([-0.45, -0.8, -0.4])))
@@ -418,6 +429,18 @@ class GLScene:
         else:  # OSMesa draws into its own buffer
             colour = _read_pixels(self.width, self.height)
         return np.ascontiguousarray(colour)
+
+
+DRAW_ORDER = ("body", "props", "reached", "ring", "shadows", "path", "grid-major", "grid", "floor")
+"""Near things first (early depth rejection spares the floor behind them), then the floor's
+overlays from the highest down, so an overlay wins a depth tie with what lies under it."""
+
+
+def draw_priority(key: str) -> int:
+    for i, prefix in enumerate(DRAW_ORDER):
+        if key.startswith(prefix):
+            return i
+    return 0
 
 
 def _light_pose(direction: np.ndarray) -> np.ndarray:

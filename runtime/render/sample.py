@@ -332,3 +332,27 @@ def crowd_timeline(count: int, seconds: float = 2.0, fps: float = 30.0) -> Timel
     return Timeline(title=f"Crowd of {count}", source="crowd.story", seed=1, fps=fps, frame_count=frames,
                     length=frames / fps, scenes=(Scene("EXT. SQUARE - DAY", 0.0),),
                     camera=(CameraDirective(0.0, "whole"),), characters=tracks)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m runtime.render.sample DIR [SECONDS]``: write the sample timeline and story to DIR,
+    ready for ``stagefight render --from DIR/timeline.json``."""
+    import sys
+
+    args = sys.argv[1:] if argv is None else argv
+    if not args:
+        print("usage: python -m runtime.render.sample DIR [SECONDS]", file=sys.stderr)
+        return 2
+    from pathlib import Path
+
+    from runtime.timeline import atomic_write_text
+
+    tl = sample_timeline(float(args[1]) if len(args) > 1 else 4.0)
+    json_path, _ = tl.save(args[0])
+    atomic_write_text(Path(args[0]) / "story.json", sample_story(tl).to_json())
+    print(json_path)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
