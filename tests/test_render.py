@@ -205,3 +205,20 @@ def test_no_gl_names_the_packages(monkeypatch: pytest.MonkeyPatch) -> None:
         render_gl.choose_platform()
     text = e.value.format()
     assert "egl: libEGL not found" in text and "libegl1" in text and "libgl1" in text
+
+
+def test_bench_render_reports_frames_per_second(gl: None, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "render", "--characters", "2", "3", "--sizes", "64x36", "--frames", "4", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["characters"] for r in rows] == [2, 3]
+    assert all(r["frames_per_second"] > 0 and r["size"] == "64x36" and r["jobs"] == 1 for r in rows)
+
+
+def test_glb_loads_in_trimesh_at_the_first_frame(rendered) -> None:  # type: ignore[no-untyped-def]
+    import trimesh
+
+    tl, result = rendered
+    scene = trimesh.load(result.glb)
+    assert len(scene.geometry) == 2 * 15 + 1
+    hero_top = tl.characters[0].capsules[0, :, :, 1].max()
+    assert scene.bounds[1][1] == pytest.approx(max(hero_top + 0.1, 1.5), abs=0.1)  # standing, not piled at 0

@@ -140,11 +140,14 @@ def export_glb(timeline: Timeline, path: str | os.PathLike[str]) -> Path:
             pos[:, 1] += np.sign(pos[:, 1]) * half / r
             mat = steel if part == "sword" else glove if part in c.highlight_parts else body
             m = mesh(pos * r, cap.normals, cap.indices, mat, f"{c.name} {part}")  # type: ignore[arg-type]
-            nodes.append({"name": f"{c.name}.{part}", "mesh": m})
+            centres, turns = (caps[:, k, 0] + caps[:, k, 1]) / 2, _quat_y_to(seg)
+            # the first frame as the rest pose, for viewers that do not play the animation
+            nodes.append({"name": f"{c.name}.{part}", "mesh": m, "translation": [float(v) for v in centres[0]],
+                          "rotation": [float(v) for v in turns[0]]})
             node = len(nodes) - 1
             children.append(node)
-            animate(node, "translation", (caps[:, k, 0] + caps[:, k, 1]) / 2, "VEC3")
-            animate(node, "rotation", _quat_y_to(seg), "VEC4")
+            animate(node, "translation", centres, "VEC3")
+            animate(node, "rotation", turns, "VEC4")
             if not visible.all():
                 animate(node, "scale", np.repeat(visible[:, None].astype(float), 3, axis=1), "VEC3", step=True)
         nodes.append({"name": c.name, "children": children})
@@ -153,13 +156,16 @@ def export_glb(timeline: Timeline, path: str | os.PathLike[str]) -> Path:
         if not len(p.centres):
             continue
         m = mesh(box.positions, box.normals, box.indices, material(p.colour, p.name), p.name)  # type: ignore[arg-type]
-        nodes.append({"name": p.name, "mesh": m, "scale": [float(p.size[0]), float(p.size[2]), float(p.size[1])]})
+        cen = np.asarray(p.centres[:frames], float)
+        where = np.stack([cen[:, 0], np.full(len(cen), p.size[2] / 2), -cen[:, 1]], 1)
+        h = np.radians(np.asarray(p.headings[:frames], float)) / 2
+        turn = np.stack([np.zeros_like(h), np.sin(h), np.zeros_like(h), np.cos(h)], 1)
+        nodes.append({"name": p.name, "mesh": m, "scale": [float(p.size[0]), float(p.size[2]), float(p.size[1])],
+                      "translation": [float(v) for v in where[0]], "rotation": [float(v) for v in turn[0]]})
         node = len(nodes) - 1
         roots.append(node)
-        cen = np.asarray(p.centres[:frames], float)
-        animate(node, "translation", np.stack([cen[:, 0], np.full(len(cen), p.size[2] / 2), -cen[:, 1]], 1), "VEC3")
-        h = np.radians(np.asarray(p.headings[:frames], float)) / 2
-        animate(node, "rotation", np.stack([np.zeros_like(h), np.sin(h), np.zeros_like(h), np.cos(h)], 1), "VEC4")
+        animate(node, "translation", where, "VEC3")
+        animate(node, "rotation", turn, "VEC4")
     while len(b.blob) % 4:
         b.blob.append(0)
     doc: dict = {

@@ -115,7 +115,9 @@ def render_timeline(
     """Render ``timeline`` into ``out_dir``: video, poster, contact sheet, report and exports.
 
     ``preview`` halves the size and renders at most 15 frames per second without antialiasing;
-    ``jobs`` is the number of worker processes (None: the fastest for this machine).
+    ``jobs`` is the number of worker processes (None: the fastest for this machine).  Workers
+    are spawned, so a script calling this with ``jobs`` > 1 needs the ``if __name__ == "__main__":``
+    guard (the ``stagefight`` command has it).
     """
     t_start = time.perf_counter()
     out = Path(out_dir)
