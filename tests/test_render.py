@@ -222,3 +222,33 @@ def test_glb_loads_in_trimesh_at_the_first_frame(rendered) -> None:  # type: ign
     assert len(scene.geometry) == 2 * 15 + 1
     hero_top = tl.characters[0].capsules[0, :, :, 1].max()
     assert scene.bounds[1][1] == pytest.approx(max(hero_top + 0.1, 1.5), abs=0.1)  # standing, not piled at 0
+
+
+def test_a_bare_timeline_renders(gl: None, tmp_path: Path) -> None:
+    """One character, no path, props, events, camera, metrics or skeleton: still a video and a report."""
+    from runtime.timeline import SkeletonData
+
+    tl = sample_timeline(0.5, 10.0)
+    tl.characters = tl.characters[:1]
+    c = tl.characters[0]
+    c.path, c.actions = (), ()
+    c.skeleton = SkeletonData((), (), (), ())
+    c.rotations = np.zeros((0, 0, 4), np.float32)
+    tl.props, tl.events, tl.camera, tl.metrics, tl.scenes = [], [], (), {}, ()
+    result = render_timeline(tl, tmp_path, size=(64, 36), progress=False)
+    assert result.video.is_file() and result.report.is_file() and result.bvh == ()
+    _, frames = read_video(result.video)
+    assert len(frames) == tl.frame_count and hue_pixels(frames[0], 2) > 3
+
+
+def test_an_interrupted_render_leaves_no_video(gl: None, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import runtime.render.pipeline as pipeline
+
+    def broken(job, jobs):  # type: ignore[no-untyped-def]
+        yield np.zeros((36, 64, 3), np.uint8)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pipeline, "iter_frames", broken)
+    with pytest.raises(KeyboardInterrupt):
+        render_timeline(sample_timeline(0.5, 10.0), tmp_path, size=(64, 36), progress=False)
+    assert list(tmp_path.iterdir()) == []

@@ -153,3 +153,16 @@ def test_caption_draws_text_on_the_band_only() -> None:
     assert (frame[:140] == 128).all()  # above the band: untouched
     band = frame[-12:]
     assert band.max() > 200 and band.min() < 80  # white text on a darkened band
+
+
+def test_sword_is_drawn_in_steel() -> None:
+    from runtime.render.geometry import STEEL
+    from runtime.render.sample import make_track
+
+    tl = sample_timeline(0.5, 10.0)
+    tl.characters[1] = make_track("ENEMY", (0.1, 0.6, 0.2), [(1.2, 0.0), (2.0, 0.0)], tl.fps, tl.frame_count, sword=True)
+    layout = SceneLayout(tl)
+    steel = [layer for layer in layout.layers if layer.colour == STEEL]
+    assert len(steel) == 1 and len(steel[0].poses) == 1
+    blade = tl.characters[1].capsules[0, -1]
+    assert np.linalg.norm(blade[1] - blade[0]) == pytest.approx(0.9, abs=0.01)

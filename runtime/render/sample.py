@@ -169,14 +169,21 @@ def _walker(
     return hips, R.normalize(rot)
 
 
-def _capsules(sk: Skeleton, root: np.ndarray, rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+SWORD_PART = ("sword", 10, "blade", 0.025)
+"""A blade from the right hand, 0.9 m along the hand's End Site direction (no joint: the BVH is unchanged)."""
+
+
+def _capsules(sk: Skeleton, root: np.ndarray, rot: np.ndarray,
+              parts: tuple[tuple[str, int | str, int | str, float], ...] = PARTS) -> tuple[np.ndarray, np.ndarray]:
     joints, grot = fk(sk, root, rot)
     ends = end_site_positions(sk, joints, grot)
 
     def point(ref: int | str) -> np.ndarray:
+        if ref == "blade":
+            return joints[:, 10] + 9.0 * (ends[:, 2] - joints[:, 10])
         return ends[:, int(ref[1:])] if isinstance(ref, str) else joints[:, ref]
 
-    caps = np.stack([np.stack([point(a), point(b)], axis=1) for _, a, b, _ in PARTS], axis=1)
+    caps = np.stack([np.stack([point(a), point(b)], axis=1) for _, a, b, _ in parts], axis=1)
     return joints.astype(np.float32), caps.astype(np.float32)
 
 
@@ -192,14 +199,17 @@ def make_track(
     jabs: tuple[tuple[float, float], ...] = (),
     enters: float = 0.0,
     checkpoint_times: tuple[float | None, ...] | None = None,
+    sword: bool = False,
 ) -> CharacterTrack:
-    """A character walking ``waypoints`` (floor metres) from the first, jabbing at the ``jabs`` windows."""
+    """A character walking ``waypoints`` (floor metres) from the first, jabbing at the ``jabs`` windows
+    (with a sword in the right hand when ``sword``)."""
     sk = sample_skeleton()
     pts = np.asarray(waypoints, float)
     floor, heading = _polyline(pts, speed, fps, frames)
     moving = np.r_[np.linalg.norm(np.diff(floor, axis=0), axis=1) > 1e-6, False]
     root, rot = _walker(sk, floor, heading, fps, phase=phase, jabs=list(jabs), walking=moving)
-    joints, caps = _capsules(sk, root, rot)
+    parts = PARTS + (SWORD_PART,) if sword else PARTS
+    joints, caps = _capsules(sk, root, rot, parts)
     t = np.arange(frames) / fps
     # the path: every waypoint after the start is a check point, reached when first within 0.3 m
     records = []
@@ -224,9 +234,9 @@ def make_track(
                                         root=(float(floor[i, 0]), float(floor[i, 1]), float(np.degrees(heading[i])))))
         cursor = b
     return CharacterTrack(
-        name=name, colour=colour, library="boxing", skeleton=skeleton_data(sk),
-        part_names=tuple(p[0] for p in PARTS), part_radii=tuple(p[3] for p in PARTS),
-        highlight_parts=("left_hand", "right_hand"), actions=tuple(actions), path=tuple(records),
+        name=name, colour=colour, library="sword" if sword else "boxing", skeleton=skeleton_data(sk),
+        part_names=tuple(p[0] for p in parts), part_radii=tuple(p[3] for p in parts),
+        highlight_parts=("sword",) if sword else ("left_hand", "right_hand"), actions=tuple(actions), path=tuple(records),
         joints=joints, capsules=caps, root_positions=root.astype(np.float32),
         rotations=rot.astype(np.float32), visible=t >= enters,
     )
