@@ -36,9 +36,8 @@ class Shape:
     """(vertices, 3) float32."""
     normals: np.ndarray
     """(vertices, 3) float32."""
-    indices: np.ndarray | None
-    """(triangles, 3) uint32, or None for line lists."""
-    lines: bool = False
+    indices: np.ndarray
+    """(triangles, 3) uint32."""
 
 
 def unit_capsule(segments: int = 16, rings: int = 6) -> Shape:
@@ -126,12 +125,6 @@ def unit_disc(segments: int = 32, inner: float = 0.0) -> Shape:
     return Shape(p, np.tile(np.float32([0, 1, 0]), (len(p), 1)), t)
 
 
-def line_list(segments: np.ndarray) -> Shape:
-    """Lines from (n, 2, 3) end points, lit as if lying on the floor."""
-    p = np.asarray(segments, np.float32).reshape(-1, 3)
-    return Shape(p, np.tile(np.float32([0, 1, 0]), (len(p), 1)), None, lines=True)
-
-
 SHAPES = {"capsule": unit_capsule, "capsule-low": lambda: unit_capsule(10, 3), "box": unit_box, "disc": unit_disc, "ring": lambda: unit_disc(inner=0.72)}
 
 # ---- instance matrices -----------------------------------------------------------
@@ -200,15 +193,13 @@ def flat_matrices(centres: np.ndarray, radius: float | np.ndarray, height: float
 class Layer:
     key: str
     shape: str
-    """``capsule``, ``box``, ``disc``, ``ring`` or ``lines``."""
+    """A key of ``SHAPES``: ``capsule``, ``capsule-low``, ``box``, ``disc``, ``ring``."""
     colour: Colour
     glow: float = 0.0
     """Emissive share of the colour (highlights read even in shade)."""
     poses: np.ndarray = field(default_factory=lambda: np.eye(4, dtype=np.float32)[None])
     """(n, 4, 4) instance matrices: fixed for static layers, the first frame's for dynamic ones."""
     dynamic: bool = False
-    lines: np.ndarray | None = None
-    """(n, 2, 3) world end points for ``lines`` layers."""
 
 
 FLOOR = (0.11, 0.115, 0.125)

@@ -17,7 +17,11 @@ pyrender 0.1.45 pitfalls handled here:
 * its PBR shader is most of the frame time on llvmpipe, and every frame it
   also reads back and linearises the depth buffer: we install a small
   Blinn-Phong shader (with the capsule stretch, ``runtime.render.geometry``)
-  and read colour only.
+  and read colour only;
+* it draws meshes far to near by node origin, the same for all our instanced
+  meshes, so the order fell to set iteration and changed between processes:
+  ``DRAW_ORDER`` fixes it (same pixels from any process);
+* its framebuffer always has 4x multisampling: ``set_antialiasing`` chooses.
 
 Instance matrices of dynamic layers are re-uploaded with ``glBufferSubData``
 into the buffers pyrender made, instead of rebuilding meshes every frame.
@@ -38,7 +42,7 @@ import numpy as np
 
 from runtime.errors import RenderUnavailable
 
-from .geometry import BACKGROUND, SHAPES, Layer, Shape, line_list
+from .geometry import BACKGROUND, SHAPES, Layer, Shape
 
 PACKAGES_HINT = (
     "install Debian's EGL and Mesa packages: apt-get install libegl1 libgl1 libgl1-mesa-dri "
@@ -365,12 +369,7 @@ class GLScene:
         self._dynamic: dict[str, Any] = {}
         nodes: list[tuple[int, int, Any]] = []
         for layer in layers:
-            if layer.shape == "lines":
-                shape = line_list(layer.lines if layer.lines is not None else np.zeros((0, 2, 3)))
-                if not len(shape.positions):
-                    continue
-            else:
-                shape = shapes.setdefault(layer.shape, SHAPES[layer.shape]())
+            shape = shapes.setdefault(layer.shape, SHAPES[layer.shape]())
             colour = np.array([*layer.colour, 1.0])
             material = pr.MetallicRoughnessMaterial(
                 baseColorFactor=colour, metallicFactor=0.0, roughnessFactor=0.55 if layer.shape.startswith("capsule") else 0.95,
@@ -378,9 +377,7 @@ class GLScene:
             )
             prim = pr.Primitive(
                 positions=shape.positions, normals=shape.normals,
-                indices=shape.indices, material=material,
-                mode=pr.constants.GLTF.LINES if shape.lines else pr.constants.GLTF.TRIANGLES,
-                poses=None if shape.lines else layer.poses,
+                indices=shape.indices, material=material, mode=pr.constants.GLTF.TRIANGLES, poses=layer.poses,
             )
             nodes.append((draw_priority(layer.key), len(nodes), self.scene.add(pr.Mesh([prim], name=layer.key))))
             if layer.dynamic:
