@@ -161,6 +161,9 @@ def test_workers_draw_the_same_frames(gl: None) -> None:
 def test_golden_frame(gl: None) -> None:
     import imageio.v3 as iio
 
+    if render_gl.choose_platform() != "egl":
+        pytest.skip("the golden frame is drawn with EGL and 4x multisampling; OSMesa draws without")
+
     tl = sample_timeline(2.0, 15.0)
     frame = 12
     pose = CameraPlanner(tl, SIZE[0] / SIZE[1]).poses(np.arange(tl.frame_count))[frame]

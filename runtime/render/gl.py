@@ -189,6 +189,14 @@ def offscreen(width: int, height: int) -> Any:
         _install_fast_paths(_OFFSCREEN)
         _patch_multisampling()
     _OFFSCREEN.viewport_width, _OFFSCREEN.viewport_height = width, height
+    platform = _OFFSCREEN._platform
+    if not platform.supports_framebuffers() and (platform.viewport_width, platform.viewport_height) != (width, height):
+        # OSMesa draws into a client buffer of the context's size: give it a new buffer, keeping the
+        # context (pyrender would make a new context, losing every shader and buffer)
+        from OpenGL import arrays
+
+        platform.viewport_width, platform.viewport_height = width, height
+        platform._buffer = arrays.GLubyteArray.zeros((height, width, 4))
     return _OFFSCREEN
 
 
