@@ -126,9 +126,15 @@ def export_glb(timeline: Timeline, path: str | os.PathLike[str]) -> Path:
     for c in timeline.characters:
         if not c.capsules.size:
             continue
-        body = material(c.colour, f"{c.name} body")
-        glove = material(tint(c.colour, 0.55), f"{c.name} highlight")
-        steel = material(STEEL, f"{c.name} blade")
+        looks = {"body": (c.colour, "body"), "highlight": (tint(c.colour, 0.55), "highlight"), "sword": (STEEL, "blade")}
+        made: dict[str, int] = {}
+
+        def look(kind: str) -> int:  # materials made when first used: no unused objects in the file
+            if kind not in made:
+                colour, label = looks[kind]
+                made[kind] = material(colour, f"{c.name} {label}")
+            return made[kind]
+
         caps = np.asarray(c.capsules[:frames], float)
         visible = np.asarray(c.visible[:frames], bool) if len(c.visible) else np.ones(len(caps), bool)
         children = []
@@ -138,7 +144,7 @@ def export_glb(timeline: Timeline, path: str | os.PathLike[str]) -> Path:
             half = 0.5 * float(np.median(np.linalg.norm(seg[visible] if visible.any() else seg, axis=1)))
             pos = cap.positions.astype(float).copy()
             pos[:, 1] += np.sign(pos[:, 1]) * half / r
-            mat = steel if part == "sword" else glove if part in c.highlight_parts else body
+            mat = look("sword" if part == "sword" else "highlight" if part in c.highlight_parts else "body")
             m = mesh(pos * r, cap.normals, cap.indices, mat, f"{c.name} {part}")  # type: ignore[arg-type]
             centres, turns = (caps[:, k, 0] + caps[:, k, 1]) / 2, _quat_y_to(seg)
             # the first frame as the rest pose, for viewers that do not play the animation
