@@ -21,6 +21,7 @@ COMMAND_MODULES = (
     "runtime.commands.motions",
     "runtime.commands.plan",
     "runtime.commands.render",
+    "runtime.commands.watch",
     "runtime.commands.bench",
     "runtime.commands.experiment",
 )

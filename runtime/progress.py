@@ -1,59 +1,73 @@
-"""A small progress bar on stderr for long work (library builds, planning, rendering).
+"""One progress bar on stderr for long work: library builds, planning, rendering.
 
-It draws only when stderr is a terminal, or when ``STAGEFIGHT_PROGRESS=1``;
-otherwise it prints nothing, so logs and tests stay clean.
+On a terminal it redraws one line; otherwise (logs, CI) it writes a line at
+each quarter, so the log shows progress without flooding.  ``enabled=False``
+silences it.  Use ``update(n)`` to count work done, or call the bar with
+``(done, total)`` as a progress callback.
 """
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from typing import TextIO
 
 
 class ProgressBar:
-    def __init__(self, label: str, total: float, *, stream: TextIO | None = None, enabled: bool | None = None,
-                 unit: str = "") -> None:
-        self.label = label
+    def __init__(self, total: float, label: str, *, unit: str = "", enabled: bool = True,
+                 stream: TextIO | None = None) -> None:
         self.total = max(float(total), 1e-9)
-        self.stream = stream or sys.stderr
-        if enabled is None:
-            enabled = os.environ.get("STAGEFIGHT_PROGRESS") == "1" or getattr(self.stream, "isatty", lambda: False)()
-        self.enabled = enabled
+        self.label = label
         self.unit = unit
+        self.enabled = enabled
+        self.stream = stream or sys.stderr
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.done = 0.0
         self.start = time.perf_counter()
         self._last = 0.0
-        self._done = 0.0
+        self._quarter = 0
 
-    def update(self, done: float, total: float | None = None) -> None:
+    def update(self, n: float = 1) -> None:
+        """Count ``n`` more units of work done."""
+        self.set(self.done + n)
+
+    def set(self, done: float, total: float | None = None) -> None:
         if total is not None:
             self.total = max(float(total), 1e-9)
-        self._done = done
-        now = time.perf_counter()
-        if not self.enabled or (now - self._last < 0.1 and done < self.total):
+        self.done = done
+        if not self.enabled:
             return
-        self._last = now
-        frac = min(1.0, done / self.total)
-        width = 28
-        fill = int(frac * width)
-        elapsed = now - self.start
-        eta = elapsed / frac - elapsed if frac > 0 else 0.0
-        self.stream.write(f"\r{self.label:<12} [{'#' * fill}{'.' * (width - fill)}] {frac * 100:5.1f}%  "
-                          f"{elapsed:6.1f}s elapsed, {eta:5.1f}s left ")
-        self.stream.flush()
+        now = time.perf_counter()
+        if self.tty:
+            if now - self._last >= 0.1 or self.done >= self.total:
+                self._last = now
+                self.stream.write("\r" + self.line())
+                self.stream.flush()
+        else:
+            quarter = int(4 * self.done // self.total)
+            if quarter > self._quarter:
+                self._quarter = quarter
+                self.stream.write(self.line() + "\n")
+                self.stream.flush()
 
-    def __call__(self, done: float, total: float | None = None) -> None:
-        self.update(done, total)
+    __call__ = set
+
+    def line(self) -> str:
+        elapsed = time.perf_counter() - self.start
+        frac = min(1.0, self.done / self.total)
+        rate = self.done / elapsed if elapsed > 0 else 0.0
+        eta = (self.total - self.done) / rate if rate > 0 else 0.0
+        width = 28
+        fill = int(width * frac)
+        counts = f" {self.done:.0f}/{self.total:.0f} {self.unit}, {rate:.1f} {self.unit}/s," if self.unit else ""
+        return f"{self.label} [{'#' * fill}{'.' * (width - fill)}] {100 * frac:5.1f}%{counts} {eta:.0f}s left "
 
     def close(self) -> float:
-        """Finish the line; returns the elapsed seconds."""
-        elapsed = time.perf_counter() - self.start
-        if self.enabled:
-            self.update(self.total)
+        """Finish the line; returns the seconds since the bar was made."""
+        if self.enabled and self.tty:
             self.stream.write("\n")
             self.stream.flush()
-        return elapsed
+        return time.perf_counter() - self.start
 
     def __enter__(self) -> "ProgressBar":
         return self

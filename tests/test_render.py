@@ -112,7 +112,8 @@ def test_exports(rendered) -> None:  # type: ignore[no-untyped-def]
     hips = np.array([float(v) for v in rows[0].split()[:3]])
     assert hips == pytest.approx(tl.characters[0].root_positions[0], abs=1e-4)  # metres, not centimetres
     back = Timeline.load(result.timeline)
-    assert back.metrics["rendering_seconds"] > 0
+    assert "rendering_seconds" not in back.metrics  # timings never enter the timeline: its bytes stay the same
+    assert json.loads((result.out_dir / "timings.json").read_text())["rendering_seconds"] > 0
     assert np.array_equal(back.characters[0].capsules, tl.characters[0].capsules)
     assert json.loads((result.out_dir / "story.json").read_text())["title"] == tl.title
     assert result.report.is_file()

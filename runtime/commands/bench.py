@@ -26,6 +26,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     r.add_argument("--no-video", action="store_true", help="draw frames only, no H.264 encoding")
     r.add_argument("--json", action="store_true", help="print the results as JSON")
     r.set_defaults(run=run_render)
+    pl = stages.add_parser("plan", help="nodes per second and the real-time factor of planning at several depths",
+                           description="Plans a story (default stories/knockout.story) with every character at "
+                                       "each depth and reports nodes evaluated per second and planning seconds per "
+                                       "second of animation.")
+    pl.add_argument("--story", default=None, metavar="FILE", help="the story to plan (default: stories/knockout.story)")
+    pl.add_argument("--depths", type=int, nargs="+", default=[2, 3, 4], metavar="N")
+    pl.add_argument("--seconds", type=float, default=None, metavar="S",
+                    help="plan only the first S seconds of the story (default: all of it)")
+    pl.add_argument("--json", action="store_true", help="print the results as JSON")
+    pl.set_defaults(run=run_plan)
     p.set_defaults(run=lambda args: (p.print_help(), 2)[1])
 
 
@@ -89,4 +99,24 @@ def run_render(args: argparse.Namespace) -> int:
               f"{r['ms_per_frame'] or 0:>8.1f} {r['frames_per_second']:>6.1f}")
     print("(frames drawn and encoded to H.264 per second, start-up excluded)" if not args.no_video
           else "(frames drawn per second, start-up excluded)")
+    return 0
+
+
+def run_plan(args: argparse.Namespace) -> int:
+    from runtime.planner.bench import bench_plan, format_table
+
+    from .common import compile_story, load_libraries
+
+    path = args.story or str(Path(__file__).resolve().parents[2] / "stories" / "knockout.story")
+    story = compile_story(path, quiet=True)
+    libs = load_libraries(story)
+    rows = []
+    for depth in args.depths:
+        if not args.json:
+            print(f"  planning {Path(path).name} at depth {depth}...", file=sys.stderr)
+        rows.extend(bench_plan(story, libs, [depth], seconds=args.seconds))
+    if args.json:
+        print(json.dumps(rows, indent=1))
+        return 0
+    print(format_table(rows))
     return 0

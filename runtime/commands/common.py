@@ -8,10 +8,8 @@ import time
 from pathlib import Path
 
 from compiler.compiled import CompiledStory
-from runtime.motion import bvh
-from runtime.motion.skeleton import Motion
-from runtime.progress import ProgressBar
-from runtime.timeline import CharacterTrack, Timeline, atomic_write_text
+from runtime.render.export import export_bvh
+from runtime.timeline import Timeline, atomic_write_text
 
 
 def compile_story(path: str, *, quiet: bool = False) -> CompiledStory:
@@ -30,19 +28,7 @@ def load_libraries(story: CompiledStory) -> dict:
     """Every motion library the story's cast uses, built on first use (with progress)."""
     from runtime.motion.library import load_library
 
-    libs = {}
-    for name in sorted({c.library for c in story.characters}):
-        bar = ProgressBar(f"library {name}", 1.0)
-        libs[name] = load_library(name, progress=bar)
-        bar.close()
-    return libs
-
-
-def track_motion(track: CharacterTrack, fps: float) -> Motion:
-    """The BVH motion of a planned character."""
-    sk = track.skeleton
-    skeleton = bvh.skeleton_from_data(sk.names, sk.parents, sk.offsets, sk.rotation_orders, sk.end_sites)
-    return Motion(skeleton, fps, track.root_positions.astype(float), track.rotations.astype(float), name=track.name)
+    return {name: load_library(name) for name in sorted({c.library for c in story.characters})}
 
 
 def write_plan(timeline: Timeline, story: CompiledStory, out: Path, *, timings: dict | None = None) -> list[Path]:
@@ -51,10 +37,7 @@ def write_plan(timeline: Timeline, story: CompiledStory, out: Path, *, timings: 
     paths = list(timeline.save(out))
     atomic_write_text(out / "story.json", story.to_json())
     paths.append(out / "story.json")
-    for track in timeline.characters:
-        p = out / f"{track.name}.bvh"
-        bvh.save(p, track_motion(track, timeline.fps))
-        paths.append(p)
+    paths.extend(export_bvh(timeline, out))
     if timings is not None:
         atomic_write_text(out / "timings.json", json.dumps(timings, indent=1, sort_keys=True) + "\n")
     return paths

@@ -26,7 +26,7 @@ def run(args: argparse.Namespace) -> int:
     story = compile_story(args.file)
     libs = load_libraries(story)
     t0 = timer()
-    bar = ProgressBar("planning", story.length * 60)
+    bar = ProgressBar(story.length * 60, "planning", unit="ticks")
     timeline = plan_story(story, libs, jobs=args.jobs or None, progress=bar, depth=args.depth, folded=args.folded)
     bar.close()
     seconds = timer() - t0

@@ -1,8 +1,4 @@
-"""`stagefight render`: draw a planned timeline to video, report and exports (``--from DIR/timeline.json``).
-
-Rendering a ``.story`` directly (compile, plan, render) arrives with the
-planner; until then ``--from`` re-renders a timeline without planning.
-"""
+"""`stagefight render FILE -o DIR`: compile, plan and render a story; `--from` re-renders a planned timeline."""
 
 from __future__ import annotations
 
@@ -14,15 +10,18 @@ from runtime.errors import RuntimeFailure
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
-    p = sub.add_parser("render", help="render a planned timeline to video, report, BVH and glTF",
-                       description="Render a planned scene: DIR gets the MP4, poster, contact sheet, report.html, "
-                                   "timeline.json, one BVH per character and scene.glb.")
-    p.add_argument("story", nargs="?", metavar="FILE", help="a .story file (compile, plan and render; needs the planner)")
+    p = sub.add_parser("render", help="compile, plan and render a story: video, report, BVH, glTF",
+                       description="Compile, plan and render a story (or re-render a planned timeline with --from): "
+                                   "DIR gets the MP4, poster, contact sheet, report.html, timeline.json, story.json, "
+                                   "one BVH per character and scene.glb.")
+    p.add_argument("story", nargs="?", metavar="FILE", help="a .story file: compile, plan and render it")
     p.add_argument("--from", dest="timeline", metavar="TIMELINE", help="re-render DIR/timeline.json without planning")
     p.add_argument("-o", "--out", metavar="DIR", help="output folder (default: out/, or the timeline's folder with --from)")
     p.add_argument("--size", default="960x540", metavar="WxH", help="video size (default 960x540)")
     p.add_argument("--jobs", type=int, default=None, metavar="N", help="worker processes (default: fastest here)")
     p.add_argument("--preview", action="store_true", help="half size, at most 15 fps, no antialiasing: a quick look")
+    p.add_argument("--depth", type=int, default=None, metavar="N",
+                   help="plan every character at this depth instead of its intelligence (faster when smaller)")
     p.add_argument("--no-glb", action="store_true", help="skip the glTF export")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
@@ -58,12 +57,14 @@ def load_story_beside(path: Path):  # type: ignore[no-untyped-def]
 def run(args: argparse.Namespace) -> int:
     from runtime.render import parse_size, render_timeline
 
-    if args.timeline is None:
-        if args.story:
-            raise RuntimeFailure(f"{args.story}: rendering a story needs the planner, which is not built yet",
-                                 hint="render a planned timeline with: stagefight render --from DIR/timeline.json -o DIR")
-        raise RuntimeFailure("nothing to render", hint="usage: stagefight render --from DIR/timeline.json -o DIR")
     size = parse_size(args.size)
+    if args.timeline is None:
+        if not args.story:
+            raise RuntimeFailure("nothing to render", hint="usage: stagefight render FILE.story -o DIR, "
+                                                           "or stagefight render --from DIR/timeline.json")
+        render_story(args.story, Path(args.out or "out"), size=size, jobs=args.jobs, preview=args.preview,
+                     depth=args.depth, progress=not args.quiet, glb=not args.no_glb)
+        return 0
     source = Path(args.timeline)
     timeline = load_timeline(source)
     story = load_story_beside(source)
@@ -74,3 +75,29 @@ def run(args: argparse.Namespace) -> int:
           f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")
     print(f"report: {result.report}")
     return 0
+
+
+def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | None, preview: bool,
+                 depth: int | None, progress: bool, glb: bool = True, live_report: bool = False):  # type: ignore[no-untyped-def]
+    """Compile, plan and render one story into ``out``; returns the render result."""
+    from runtime.planner import plan_story
+    from runtime.progress import ProgressBar
+    from runtime.render import render_timeline
+
+    from .common import compile_story, load_libraries, summary, timer
+
+    story = compile_story(path)
+    libs = load_libraries(story)
+    bar = ProgressBar(story.length * 60, "planning", unit="ticks", enabled=progress)
+    start = timer()
+    timeline = plan_story(story, libs, jobs=jobs, progress=bar, depth=depth)
+    bar.close()
+    planning = timer() - start
+    timings = {"planning_seconds": round(planning, 3), "real_time_factor": round(planning / max(story.length, 1e-9), 4)}
+    result = render_timeline(timeline, out, size=size, jobs=jobs, progress=progress, story=story, preview=preview,
+                             glb=glb, live_report=live_report, timings=timings)
+    print(summary(timeline, planning))
+    print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
+          f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")
+    print(f"report: {result.report}")
+    return result

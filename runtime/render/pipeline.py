@@ -10,6 +10,7 @@ per character and ``scene.glb``.
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
 import time
 from dataclasses import dataclass, field
@@ -26,7 +27,9 @@ from .export import export_bvh, export_glb, safe_name
 from .frames import FrameJob, iter_frames
 from .plots import action_plot, path_plot
 from .report import ReportFiles, write_report
-from .video import ProgressBar, VideoWriter, contact_sheet, write_png
+from runtime.progress import ProgressBar
+
+from .video import VideoWriter, contact_sheet, write_png
 
 DEFAULT_SIZE = (960, 540)
 PREVIEW_FPS = 15.0
@@ -111,13 +114,16 @@ def render_timeline(
     preview: bool = False,
     glb: bool = True,
     live_report: bool = False,
+    timings: dict | None = None,
 ) -> RenderResult:
     """Render ``timeline`` into ``out_dir``: video, poster, contact sheet, report and exports.
 
     ``preview`` halves the size and renders at most 15 frames per second without antialiasing;
     ``jobs`` is the number of worker processes (None: the fastest for this machine).  Workers
     are spawned, so a script calling this with ``jobs`` > 1 needs the ``if __name__ == "__main__":``
-    guard (the ``stagefight`` command has it).
+    guard (the ``stagefight`` command has it).  ``timings`` (e.g. ``planning_seconds``) go to the
+    report and to ``timings.json``; the saved timeline never holds timings, so its bytes depend on
+    the story and seed alone.
     """
     t_start = time.perf_counter()
     out = Path(out_dir)
@@ -135,7 +141,7 @@ def render_timeline(
     keep = set(np.linspace(0, len(frames) - 1, min(CONTACT_FRAMES, len(frames))).round().astype(int).tolist())
     poster_k = _poster_index(timeline, frames)
     kept: dict[int, np.ndarray] = {}
-    bar = ProgressBar(len(frames), f"rendering {video_path.name}", enabled=progress)
+    bar = ProgressBar(len(frames), f"rendering {video_path.name}", unit="frames", enabled=progress)
     t_video = time.perf_counter()
     with VideoWriter(video_path, size, fps) as writer:
         for k, image in enumerate(iter_frames(job, jobs)):
@@ -152,28 +158,28 @@ def render_timeline(
     rendering = time.perf_counter() - t_video
 
     t_exports = time.perf_counter()
-    metrics = dict(timeline.metrics)
-    metrics["rendering_seconds"] = round(rendering, 3)
-    saved = dataclasses.replace(timeline, metrics=metrics)
-    timeline_json, _ = saved.save(out)
+    timeline_json, _ = timeline.save(out)
     story_path = None
     if story is not None:
         story_path = out / "story.json"
         atomic_write_text(story_path, story.to_json())
-    bvh_paths = export_bvh(saved, out)
-    glb_path = export_glb(saved, out / "scene.glb") if glb else None
+    bvh_paths = export_bvh(timeline, out)
+    glb_path = export_glb(timeline, out / "scene.glb") if glb else None
     exports = time.perf_counter() - t_exports
 
     t_report = time.perf_counter()
-    plot_paths = path_plot(saved, out / "paths.png")
-    plot_actions = action_plot(saved, out / "actions.png")
+    spent = {**(timings or {}), "rendering_seconds": round(rendering, 3)}
+    atomic_write_text(out / "timings.json", json.dumps(spent, indent=1, sort_keys=True) + "\n")
+    shown = dataclasses.replace(timeline, metrics={**timeline.metrics, **spent})
+    plot_paths = path_plot(timeline, out / "paths.png")
+    plot_actions = action_plot(timeline, out / "actions.png")
     files = ReportFiles(
         video=video_path.name, poster=poster.name, contact_sheet=sheet.name, path_plot=plot_paths.name,
         action_plot=plot_actions.name, timeline=timeline_json.name, story=story_path.name if story_path else None,
         glb=glb_path.name if glb_path else None,
         bvh={p.stem: p.name for p in bvh_paths},
     )
-    report = write_report(out / "report.html", saved, files, story=story, size=size, video_fps=fps, live=live_report)
+    report = write_report(out / "report.html", shown, files, story=story, size=size, video_fps=fps, live=live_report)
     report_seconds = time.perf_counter() - t_report
     return RenderResult(
         out_dir=out, video=video_path, poster=poster, contact_sheet=sheet, report=report, timeline=timeline_json,

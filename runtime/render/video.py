@@ -12,11 +12,9 @@ from __future__ import annotations
 
 import io
 import os
-import sys
-import time
 from pathlib import Path
 from types import TracebackType
-from typing import Any, TextIO
+from typing import Any
 
 import numpy as np
 
@@ -113,48 +111,3 @@ def contact_sheet(frames: list[tuple[float, np.ndarray]], columns: int = 4, thum
         composite(sheet, mask, x + 2, y + th + int(label * 0.85) - base, (0.9, 0.9, 0.9))
     return sheet
 
-
-class ProgressBar:
-    """A one-line progress bar on stderr (redrawn on a terminal, a few lines otherwise)."""
-
-    def __init__(self, total: int, label: str, *, enabled: bool = True, stream: TextIO | None = None) -> None:
-        self.total = max(total, 1)
-        self.label = label
-        self.enabled = enabled
-        self.stream = stream or sys.stderr
-        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
-        self.done = 0
-        self.start = time.perf_counter()
-        self._last = 0.0
-        self._quarter = 0
-
-    def update(self, n: int = 1) -> None:
-        self.done += n
-        if not self.enabled:
-            return
-        now = time.perf_counter()
-        if self.tty:
-            if now - self._last >= 0.1 or self.done >= self.total:
-                self._last = now
-                self.stream.write("\r" + self.line())
-                self.stream.flush()
-        else:
-            quarter = 4 * self.done // self.total
-            if quarter > self._quarter:
-                self._quarter = quarter
-                self.stream.write(self.line() + "\n")
-                self.stream.flush()
-
-    def line(self) -> str:
-        elapsed = time.perf_counter() - self.start
-        rate = self.done / elapsed if elapsed > 0 else 0.0
-        width = 28
-        fill = int(width * self.done / self.total)
-        eta = (self.total - self.done) / rate if rate > 0 else 0.0
-        return (f"{self.label} [{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total} frames, "
-                f"{rate:.1f} fps, {eta:.0f}s left ")
-
-    def close(self) -> None:
-        if self.enabled and self.tty:
-            self.stream.write("\n")
-            self.stream.flush()
