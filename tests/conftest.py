@@ -17,3 +17,17 @@ def cmu_dir() -> Path:
     if not d.is_dir():
         pytest.skip(f"real CMU motion capture not present at {d} (only in the developers' workspace)")
     return d
+
+
+@pytest.fixture(scope="session", autouse=True)
+def built_in_libraries() -> None:
+    """Build (or load from the cache) the built-in motion libraries once, before any test runs.
+
+    On a fresh clone the first use of a library generates its sessions and compiles it (a few
+    seconds each, with progress on stderr); doing it here keeps that out of the tests that
+    compare a command's exact output.
+    """
+    from runtime.motion.library import load_library
+
+    for name in ("boxing", "sword", "running"):
+        load_library(name)

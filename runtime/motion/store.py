@@ -72,8 +72,11 @@ def cache_root(override: str | os.PathLike[str] | None = None) -> Path:
 
 
 def stderr_progress(message: str) -> None:
-    """One progress line on stderr, rewritten in place."""
-    sys.stderr.write(f"\r{message}\033[K")
+    """One progress line on stderr, rewritten in place on a terminal (plain lines in a log)."""
+    if sys.stderr.isatty():
+        sys.stderr.write(f"\r{message}\033[K")
+    else:
+        sys.stderr.write(message.rstrip() + "\n")
     sys.stderr.flush()
 
 
