@@ -81,3 +81,21 @@ def test_the_car_knocks_down_whoever_is_in_its_way() -> None:
     victim = tl.character(hits[0].who)
     forced = [a for a in victim.actions if a.forced and a.start >= hits[0].time - 1e-9]
     assert forced and "fall" in forced[0].tags
+
+
+def test_parallel_subtrees_change_nothing(tmp_path: Path) -> None:
+    """One pair (one component) planned with a pool of two workers gives the same bytes as alone."""
+    import dataclasses
+
+    lib = {"toy": build_toy_library()}
+    story = crowd(1, length=3.0)
+    story = dataclasses.replace(story, characters=tuple(
+        dataclasses.replace(c, phases=tuple(dataclasses.replace(p, intelligence=3) for p in c.phases))
+        for c in story.characters))
+    outs = []
+    for jobs in (1, 2):
+        tl = plan_story(story, lib, jobs=jobs)
+        d = tmp_path / f"jobs{jobs}"
+        write_plan(tl, story, d)
+        outs.append({p.name: p.read_bytes() for p in sorted(d.iterdir())})
+    assert outs[0] == outs[1]

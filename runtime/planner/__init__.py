@@ -82,14 +82,22 @@ def plan_story(story: CompiledStory, libraries: Mapping[str, MotionLibrary], *, 
             for a in o.actors:
                 a.view = views[a.char.library]
     else:
+        from .parallel import SearchPool
+
         total = end_tick * len(groups)
-        for k, names in enumerate(groups):
-            def part(t: int, _n: int, k: int = k) -> None:
-                if progress:
-                    progress(k * end_tick + t, total)
-            sim = Simulation(story, names, views, depth_override=depth, progress=part, folded=folded)
-            res = sim.run()
-            outcomes.append(_Outcome(res.names, res.actors, res.events, res.requirement_status))
+        threads = jobs if jobs and jobs > 0 else (os.cpu_count() or 1)
+        pool = SearchPool(views, threads) if threads > 1 and SearchPool.available() else None
+        try:
+            for k, names in enumerate(groups):
+                def part(t: int, _n: int, k: int = k) -> None:
+                    if progress:
+                        progress(k * end_tick + t, total)
+                sim = Simulation(story, names, views, depth_override=depth, progress=part, folded=folded, pool=pool)
+                res = sim.run()
+                outcomes.append(_Outcome(res.names, res.actors, res.events, res.requirement_status))
+        finally:
+            if pool is not None:
+                pool.close()
     return assemble(story, outcomes, end_tick)
 
 

@@ -13,7 +13,7 @@ from . import plan_story
 
 
 def bench_plan(story: CompiledStory, libraries: Mapping[str, MotionLibrary], depths: list[int], *,
-               seconds: float | None = None, jobs: int = 1) -> list[dict]:
+               seconds: float | None = None, jobs: int | None = None) -> list[dict]:
     """Plan ``story`` (its first ``seconds``) with every character at each depth; one row per depth."""
     if seconds is not None:
         story = dataclasses.replace(story, length=min(story.length, seconds))

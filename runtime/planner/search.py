@@ -59,14 +59,24 @@ ROW_CHUNK = 1024
 """Nodes expanded together: enough to keep numpy busy, few enough to bound memory at any depth."""
 
 
-def search(game: Game, depth: int) -> SearchResult:
-    """Choose the root mover's action by a depth-``depth`` tree (depth >= 1)."""
+PARALLEL_DEPTH = 3
+"""Subtrees go to a worker pool only from this depth on: shallower searches are too quick to share."""
+
+
+def search(game: Game, depth: int, pool=None) -> SearchResult:  # type: ignore[no-untyped-def]
+    """Choose the root mover's action by a depth-``depth`` tree (depth >= 1).
+
+    With a ``parallel.SearchPool`` the root's subtrees are evaluated by its workers; the result is
+    the same either way."""
     stats = SearchStats(nodes=1)
     root = root_batch(game)
     child, parent, action, mover = expand(game, root, stats)
     if child.n == 0:
         raise RuntimeError("the root has no actions to choose from")
-    sc, so = evaluate(game, child, depth - 1, stats)
+    if pool is not None and depth >= PARALLEL_DEPTH and child.n > 1:
+        sc, so = pool.evaluate(game, child, depth - 1, stats)
+    else:
+        sc, so = evaluate(game, child, depth - 1, stats)
     idx, _ = backup(game, mover, parent, sc, so)
     best = int(idx[0])
     root_children = [(int(a), float(c), float(o)) for a, c, o in zip(action, sc, so)]
