@@ -130,7 +130,6 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
             # striking part's few points are moved (distances do not change under a rigid motion)
             rz = rr[nz]
             fj = np.clip(tf[nz] - b.t0[rz, j], 0, b.dur[rz, j])
-            vcaps = pj.view.caps[b.act[rz, j], fj]  # (m, P, 2, 3)
             thj = b.th[rz, j]
             cj, sj, pxj, pyj = np.cos(thj), np.sin(thj), b.px[rz, j], b.py[rz, j]
 
@@ -146,19 +145,23 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
             lt, ltp = local(tip[nz]), local(tip_prev[nz])
             reach_p = r_s[nz, None] + pj.view.radii[None, :]  # (m, P)
             # per part, a sphere around each segment bounds the exact distance from below
-            mid = 0.5 * (vcaps[:, :, 0] + vcaps[:, :, 1])
-            half = 0.5 * np.linalg.norm(vcaps[:, :, 1] - vcaps[:, :, 0], axis=-1)
+            mid = pj.view.cap_mid[b.act[rz, j], fj]      # (m, P, 3)
+            half = pj.view.cap_half[b.act[rz, j], fj]    # (m, P)
 
-            def bound(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+            def close_enough(p: np.ndarray, q: np.ndarray) -> np.ndarray:
                 m = 0.5 * (p + q)
-                h = 0.5 * np.linalg.norm(q - p, axis=-1)
-                return np.linalg.norm(mid - m[:, None], axis=-1) - half - h[:, None]
+                d = q - p
+                h = 0.5 * np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
+                e = mid - m[:, None]
+                lim = reach_p + half + h[:, None]
+                return e[..., 0] * e[..., 0] + e[..., 1] * e[..., 1] + e[..., 2] * e[..., 2] < lim * lim
 
-            near = np.minimum(bound(lc[:, 0], lc[:, 1]), bound(ltp, lt)) < reach_p
+            near = close_enough(lc[:, 0], lc[:, 1]) | close_enough(ltp, lt)
             mi, pi_ = np.nonzero(near)
             contact_nz = np.zeros(near.shape, bool)
             if mi.size:
-                e0, e1 = vcaps[mi, pi_, 0], vcaps[mi, pi_, 1]
+                cap_ij = pj.view.caps[b.act[rz[mi], j], fj[mi], pi_]  # (k, 2, 3): only the parts that may touch
+                e0, e1 = cap_ij[:, 0], cap_ij[:, 1]
                 d = np.minimum(segment_distance(lc[mi, 0], lc[mi, 1], e0, e1), segment_distance(ltp[mi], lt[mi], e0, e1))
                 contact_nz[mi, pi_] = d < reach_p[mi, pi_]
             contact = np.zeros((rr.size, pj.view.radii.size), bool)

@@ -71,6 +71,14 @@ class LibView:
     defence_range: float
     start_pose: np.ndarray
     """(A, J, 3) root-relative joint positions of each action's first frame (response matching)."""
+    cap_mid: np.ndarray
+    """(A, F, P, 3) capsule midpoints, for the blows' per-part bounding spheres."""
+    cap_half: np.ndarray
+    """(A, F, P) capsule half-lengths."""
+    pen_root: np.ndarray
+    """(A, S, 2) the root's (u, v) at the penetration samples PENETRATION_STEP * (k + 1) (clamped)."""
+    pen_extent: np.ndarray
+    """(A, S) core_extent at the same samples."""
     body_extent: np.ndarray
     """(A, F) the same reach for every part: nothing of the body lies farther from the root."""
     core_extent: np.ndarray
@@ -193,6 +201,13 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     bx = caps[..., 0] - root[:, :, None, None, 0]
     by = caps[..., 1] - root[:, :, None, None, 1]
     body_extent = (np.sqrt(bx * bx + by * by) + radii[None, None, :, None]).max(axis=(2, 3))
+    cap_mid = 0.5 * (caps[:, :, :, 0] + caps[:, :, :, 1])
+    cap_half = 0.5 * np.linalg.norm(caps[:, :, :, 1] - caps[:, :, :, 0], axis=-1)
+    dur_a = frames - 1
+    samples = max(int((dur_a.max() - 1) // K.PENETRATION_STEP), 1)
+    grid = np.minimum((np.arange(samples)[None, :] + 1) * K.PENETRATION_STEP, dur_a[:, None])
+    pen_root = root[np.arange(A)[:, None], grid, :2]
+    pen_extent = core_extent[np.arange(A)[:, None], grid]
     base_ids = {b: i for i, b in enumerate(sorted(set(base)))}
     repeat_key = np.array([base_ids[base[a]] if category[a] in (ATTACK, DEFENCE) else len(base_ids) + a
                            for a in range(A)], np.int64)
@@ -204,5 +219,6 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
         attack_range=attack_range, defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
-        start_pose=start_pose, body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
+        start_pose=start_pose, cap_mid=cap_mid, cap_half=cap_half, pen_root=pen_root, pen_extent=pen_extent,
+        body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
     )

@@ -120,20 +120,14 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
     group = np.cumsum(np.r_[True, parent[1:] != parent[:-1]]) - 1
     first_rows = starts  # one representative child per parent: the opponents are the same for all
     cs, sn = np.cos(b.th[:, c]), np.sin(b.th[:, c])
-
-    def mover_xy(f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        r = pv.root[act[:, None] if f.ndim == 2 else act, f]
-        u, v = r[..., 0], r[..., 1]
-        c2 = cs[:, None] if f.ndim == 2 else cs
-        s2 = sn[:, None] if f.ndim == 2 else sn
-        px = b.px[:, c][:, None] if f.ndim == 2 else b.px[:, c]
-        py = b.py[:, c][:, None] if f.ndim == 2 else b.py[:, c]
-        return px + c2 * u - s2 * v, py + s2 * u + c2 * v
-
-    fgrid = np.minimum(np.broadcast_to(ks[None, :], (n, S)), dur[:, None])
-    mgx, mgy = mover_xy(fgrid)                                  # (n, S)
-    mex, mey = mover_xy(dur)                                    # (n,)
-    ext_g = pv.core_extent[act[:, None], fgrid]
+    px, py = b.px[:, c], b.py[:, c]
+    g = pv.pen_root[act, :S]                                     # (n, S, 2), precomputed per action
+    mgx = px[:, None] + cs[:, None] * g[..., 0] - sn[:, None] * g[..., 1]
+    mgy = py[:, None] + sn[:, None] * g[..., 0] + cs[:, None] * g[..., 1]
+    re = pv.root[act, dur]
+    mex = px + cs * re[:, 0] - sn * re[:, 1]
+    mey = py + sn * re[:, 0] + cs * re[:, 1]
+    ext_g = pv.pen_extent[act, :S]
     ext_e = pv.core_extent[act, dur]
     bad_g = np.zeros((n, S), bool)
     bad_e = np.zeros(n, bool)
@@ -145,8 +139,12 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
         og = _xy_ext(b, players, o, tg, rp)
         ogx, ogy, oge = (a[group] for a in og)
         oex, oey, oee = _xy_ext(b, players, o, te, np.arange(n))
-        near_g = inside & (np.hypot(ogx - mgx, ogy - mgy) < ext_g + oge - K.PENETRATION_DEPTH)
-        near_e = np.hypot(oex - mex, oey - mey) < ext_e + oee - K.PENETRATION_DEPTH
+        reach_g = ext_g + oge - K.PENETRATION_DEPTH
+        reach_e = ext_e + oee - K.PENETRATION_DEPTH
+        dxg, dyg = ogx - mgx, ogy - mgy
+        dxe, dye = oex - mex, oey - mey
+        near_g = inside & (reach_g > 0) & (dxg * dxg + dyg * dyg < reach_g * reach_g)
+        near_e = (reach_e > 0) & (dxe * dxe + dye * dye < reach_e * reach_e)
         rows_g, k_g = np.nonzero(near_g)
         if rows_g.size:
             bad_g[rows_g, k_g] |= _overlap(b, players, c, o, rows_g, T[rows_g] + ks[k_g])
