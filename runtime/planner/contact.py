@@ -239,3 +239,21 @@ def relative_pose(view: LibView, act: int, frame: int) -> np.ndarray:
     du = caps[..., 0] - u
     dv = caps[..., 1] - v
     return np.stack([c * du - s * dv, s * du + c * dv, caps[..., 2]], axis=-1)
+
+
+def relative_poses(view: LibView, acts: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """``relative_pose`` for many (action, frame) pairs at once: (n, P, 2, 3)."""
+    caps = view.caps[acts, frames]
+    r = view.root[acts, frames]
+    c, s = np.cos(-r[:, 2])[:, None, None], np.sin(-r[:, 2])[:, None, None]
+    du = caps[..., 0] - r[:, 0, None, None]
+    dv = caps[..., 1] - r[:, 1, None, None]
+    return np.stack([c * du - s * dv, s * du + c * dv, caps[..., 2]], axis=-1)
+
+
+def nearest_clips(view: LibView, tag: str, poses: np.ndarray) -> np.ndarray:
+    """``nearest_clip`` for many poses (n, P, 2, 3) at once."""
+    clips = view.with_tag(tag)
+    first = view.caps[clips, 0]  # (k, P, 2, 3)
+    d = ((poses[:, None] - first[None]) ** 2).sum(axis=(2, 3, 4))
+    return clips[np.argmin(d, axis=1)]

@@ -113,44 +113,44 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
     pv = players[c].view
     act = b.act[:, c]
     dur = b.dur[:, c]
-    S = max(int((dur.max() - 1) // step), 0)  # grid samples strictly inside the action
-    ks = (np.arange(S) + 1) * step
-    inside = ks[None, :] < dur[:, None]  # (n, S)
+    # grid samples strictly inside each action, flattened: row r has (dur_r - 1) // step of them
+    counts = np.maximum((dur - 1) // step, 0)
+    rows_g = np.repeat(np.arange(n), counts)
+    k_g = np.arange(rows_g.size) - np.repeat(np.cumsum(counts) - counts, counts)
     starts = np.flatnonzero(np.r_[True, parent[1:] != parent[:-1]])
     group = np.cumsum(np.r_[True, parent[1:] != parent[:-1]]) - 1
-    first_rows = starts  # one representative child per parent: the opponents are the same for all
     cs, sn = np.cos(b.th[:, c]), np.sin(b.th[:, c])
     px, py = b.px[:, c], b.py[:, c]
-    g = pv.pen_root[act, :S]                                     # (n, S, 2), precomputed per action
-    mgx = px[:, None] + cs[:, None] * g[..., 0] - sn[:, None] * g[..., 1]
-    mgy = py[:, None] + sn[:, None] * g[..., 0] + cs[:, None] * g[..., 1]
+    g = pv.pen_root[act[rows_g], k_g]                            # (m, 2), precomputed per action
+    cg, sg = cs[rows_g], sn[rows_g]
+    mgx = px[rows_g] + cg * g[:, 0] - sg * g[:, 1]
+    mgy = py[rows_g] + sg * g[:, 0] + cg * g[:, 1]
     re = pv.root[act, dur]
     mex = px + cs * re[:, 0] - sn * re[:, 1]
     mey = py + sn * re[:, 0] + cs * re[:, 1]
-    ext_g = pv.pen_extent[act, :S]
+    ext_g = pv.pen_extent[act[rows_g], k_g]
     ext_e = pv.core_extent[act, dur]
-    bad_g = np.zeros((n, S), bool)
+    tick_g = T[rows_g] + (k_g + 1) * step
+    bad_g = np.zeros(rows_g.size, bool)
     bad_e = np.zeros(n, bool)
+    S = int(counts.max()) if n else 0
+    ks = (np.arange(S) + 1) * step
     for o in others:
-        ov = players[o].view
-        # the opponent at the grid ticks, once per parent
-        rp = first_rows
-        tg = T[rp][:, None] + ks[None, :]
-        og = _xy_ext(b, players, o, tg, rp)
-        ogx, ogy, oge = (a[group] for a in og)
+        # the opponent at the grid ticks, once per parent (siblings share their opponents)
+        og = _xy_ext(b, players, o, T[starts][:, None] + ks[None, :], starts)
+        gi = group[rows_g]
+        ogx, ogy, oge = og[0][gi, k_g], og[1][gi, k_g], og[2][gi, k_g]
         oex, oey, oee = _xy_ext(b, players, o, te, np.arange(n))
         reach_g = ext_g + oge - K.PENETRATION_DEPTH
         reach_e = ext_e + oee - K.PENETRATION_DEPTH
         dxg, dyg = ogx - mgx, ogy - mgy
         dxe, dye = oex - mex, oey - mey
-        near_g = inside & (reach_g > 0) & (dxg * dxg + dyg * dyg < reach_g * reach_g)
-        near_e = (reach_e > 0) & (dxe * dxe + dye * dye < reach_e * reach_e)
-        rows_g, k_g = np.nonzero(near_g)
-        if rows_g.size:
-            bad_g[rows_g, k_g] |= _overlap(b, players, c, o, rows_g, T[rows_g] + ks[k_g])
-        rows_e = np.flatnonzero(near_e)
-        if rows_e.size:
-            bad_e[rows_e] |= _overlap(b, players, c, o, rows_e, te[rows_e])
+        near_g = np.flatnonzero((reach_g > 0) & (dxg * dxg + dyg * dyg < reach_g * reach_g))
+        near_e = np.flatnonzero((reach_e > 0) & (dxe * dxe + dye * dye < reach_e * reach_e))
+        if near_g.size:
+            bad_g[near_g] |= _overlap(b, players, c, o, rows_g[near_g], tick_g[near_g])
+        if near_e.size:
+            bad_e[near_e] |= _overlap(b, players, c, o, near_e, te[near_e])
     for cx, cy, hl, hw, hd in game.standing_props:
         ca, sa = math.cos(hd), math.sin(hd)
 
@@ -159,9 +159,11 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
             dv = -(x - cx) * sa + (y - cy) * ca
             return (np.abs(du) < hl + 0.25) & (np.abs(dv) < hw + 0.25)
 
-        bad_g |= inside & in_box(mgx, mgy)
+        bad_g |= in_box(mgx, mgy)
         bad_e |= in_box(mex, mey)
-    full = ~(bad_g.any(axis=1) | bad_e)
+    bad_any = np.zeros(n, bool)
+    np.logical_or.at(bad_any, rows_g, bad_g)
+    full = ~(bad_any | bad_e)
     last = ~bad_e
     return full, last
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .batch import Batch, root_batch
-from .contact import Hits, first_hits, nearest_clip, relative_pose, response_tag
+from .contact import Hits, first_hits, nearest_clips, relative_poses, response_tag
 from .evaluate import close_edge, start_edge
 from .game import NEVER, Game
 from .pruning import prune
@@ -236,9 +236,11 @@ def apply_hits(game: Game, b: Batch, h: Hits, *, respond: bool) -> None:
             b.dur[rows, j] = np.minimum(ticks - b.t0[rows, j], b.dur[rows, j])
             continue
         clips = np.empty(rows.size, np.int64)
-        for k, (r, t, tag) in enumerate(zip(rows, ticks, [tags[i] for i in np.flatnonzero(cut)])):
-            f = int(np.clip(t - b.t0[r, j], 0, b.dur[r, j]))
-            clips[k] = nearest_clip(view, tag, relative_pose(view, int(b.act[r, j]), f))
+        chosen = [tags[i] for i in np.flatnonzero(cut)]
+        frames = np.clip(ticks - b.t0[rows, j], 0, b.dur[rows, j])
+        for tag in sorted(set(chosen)):  # type: ignore[type-var]
+            m_t = np.array([t == tag for t in chosen])
+            clips[m_t] = nearest_clips(view, tag, relative_poses(view, b.act[rows[m_t], j], frames[m_t]))
         for i in np.unique(h.attacker[mk]):
             s = h.attacker[mk] == i
             start_edge(game, b, rows[s], j, clips[s], ticks[s], forced=True, cause=int(i))
