@@ -11,7 +11,7 @@ library's grab) counts any contact.
 
 The response a blow forces is chosen from its speed and the part hit
 (``response_tag``) and, among the library's clips of that kind, the one whose
-first pose is nearest the victim's pose (``nearest_clip``).  The scene
+first pose is nearest the victim's pose (``nearest_clips``).  The scene
 refines this with Jakobsen's method (``physics``).
 """
 
@@ -222,27 +222,8 @@ def response_tag(view: LibView, part: str, speed: float, catch: bool) -> str | N
     return None
 
 
-def nearest_clip(view: LibView, tag: str, pose_caps: np.ndarray) -> int:
-    """Of the clips tagged ``tag``, the one whose first pose is nearest ``pose_caps`` (P, 2, 3),
-    given root-relative in the victim's heading frame; ties go to the lower index."""
-    clips = view.with_tag(tag)
-    first = view.caps[clips, 0]  # (n, P, 2, 3)
-    d = ((first - pose_caps[None]) ** 2).sum(axis=(1, 2, 3))
-    return int(clips[int(np.argmin(d))])
-
-
-def relative_pose(view: LibView, act: int, frame: int) -> np.ndarray:
-    """Capsules (P, 2, 3) of an action's frame relative to the root's floor position and heading then."""
-    caps = view.caps[act, frame]
-    u, v, phi = view.root[act, frame]
-    c, s = np.cos(-phi), np.sin(-phi)
-    du = caps[..., 0] - u
-    dv = caps[..., 1] - v
-    return np.stack([c * du - s * dv, s * du + c * dv, caps[..., 2]], axis=-1)
-
-
 def relative_poses(view: LibView, acts: np.ndarray, frames: np.ndarray) -> np.ndarray:
-    """``relative_pose`` for many (action, frame) pairs at once: (n, P, 2, 3)."""
+    """Capsules (n, P, 2, 3) of actions' frames relative to the root's floor position and heading then."""
     caps = view.caps[acts, frames]
     r = view.root[acts, frames]
     c, s = np.cos(-r[:, 2])[:, None, None], np.sin(-r[:, 2])[:, None, None]
@@ -252,7 +233,8 @@ def relative_poses(view: LibView, acts: np.ndarray, frames: np.ndarray) -> np.nd
 
 
 def nearest_clips(view: LibView, tag: str, poses: np.ndarray) -> np.ndarray:
-    """``nearest_clip`` for many poses (n, P, 2, 3) at once."""
+    """Of the clips tagged ``tag``, the one whose first pose is nearest each pose (n, P, 2, 3), given
+    root-relative in the victim's heading frame; ties go to the lower index."""
     clips = view.with_tag(tag)
     first = view.caps[clips, 0]  # (k, P, 2, 3)
     d = ((poses[:, None] - first[None]) ** 2).sum(axis=(2, 3, 4))
