@@ -38,9 +38,9 @@ def path(*points: tuple[float, float]) -> dict:
 
 def duel(distance: float = 1.0, *, heading_a: float = 0.0, heading_b: float = math.pi, b_action: str | None = None,
          b_start: int = 0, goal: tuple[float, float] | None = (5.0, 0.0), rules_b: tuple[Rule, ...] = (),
-         folded: bool = False) -> Game:
+         folded: bool = False, lib_view: LibView | None = None) -> Game:
     """A facing B along +x; both follow a path to ``goal``."""
-    v = view()
+    v = lib_view or view()
     kw = path(goal) if goal is not None else {}
     a = Player("A", +1, v, BOXER, PATH, opponents=(1,), **kw)
     b = Player("B", -1, v, BOXER, PATH, opponents=(0,), rules=rules_b, **kw)

@@ -396,7 +396,7 @@ class Reference:
         return False
 
     # ---- the tree --------------------------------------------------------
-    def value(self, n: Node, remaining: int) -> tuple[float, float, int, list]:
+    def value(self, n: Node, remaining: int, fine: int = 1 << 30) -> tuple[float, float, int, list]:
         if remaining == 0:
             sc, so = self.closure(n)
             return sc, so, -1, []
@@ -408,8 +408,19 @@ class Reference:
         view = self.pl[c].view
         s = n.ps[c]
         node = int(view.start_node[s.act]) if s.dur == 0 else int(view.end_node[s.act])
-        cands = [a for a in range(view.count) if view.start_node[a] == node and view.choosable[a]
-                 and view.variant_of[a] == a]
+        if fine >= 1:
+            cands = [a for a in range(view.count) if view.start_node[a] == node and view.choosable[a]
+                     and view.variant_of[a] == a]
+        else:  # beyond the first plies: one clip per kind (same tags and nodes), the median-length one
+            kinds: dict = {}
+            for a in range(view.count):
+                if view.start_node[a] == node and view.choosable[a]:
+                    kinds.setdefault((int(view.end_node[a]), view.tags[a]), []).append(a)
+            cands = []
+            for members in kinds.values():
+                med = float(np.median([view.dur[m] + 1 for m in members]))
+                cands.append(min(members, key=lambda m: (abs(float(view.dur[m] + 1) - med), m)))
+            cands.sort()
         children = []
         for a in cands:
             ch = copy.deepcopy(n)
@@ -435,7 +446,7 @@ class Reference:
             a, ch, _ = children[k]
             self.nodes += 1
             self.advance(ch, T + 1)
-            sc, so, _, _ = self.value(ch, remaining - 1)
+            sc, so, _, _ = self.value(ch, remaining - 1, fine - 1)
             scored.append((a, sc, so))
             key = sc + so if self.pl[c].side > 0 else so - sc
             if best is None or key > best[0]:
@@ -444,7 +455,7 @@ class Reference:
         return best[1], best[2], best[3], scored
 
 
-def reference_search(game: Game, depth: int) -> tuple[int, float, float, list, Reference]:
+def reference_search(game: Game, depth: int, *, exact: bool = False) -> tuple[int, float, float, list, Reference]:
     ref = Reference(game)
     ps = []
     for c, st in enumerate(game.root):
@@ -452,5 +463,5 @@ def reference_search(game: Game, depth: int) -> tuple[int, float, float, list, R
         ps.append(P(st.action, st.start, 0 if st.zero_length else int(view.dur[st.action]), st.x, st.y, st.heading,
                     forced=st.forced, cause=st.cause, landed=st.landed, ck=st.checkpoint, arrived=st.arrived,
                     req_done=st.req_done, hist=list(st.history)[-K.RECENT_ACTIONS:]))
-    sc, so, a, scored = ref.value(Node(ps), depth)
+    sc, so, a, scored = ref.value(Node(ps), depth, depth if exact else K.FINE_PLIES)
     return a, sc, so, scored, ref

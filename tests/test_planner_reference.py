@@ -32,3 +32,21 @@ def test_duels_match_reference(depth: int, scene: int) -> None:
 def test_two_chasers_match_reference(depth: int) -> None:
     game = chase()
     _same(search(game, depth), reference_search(game, depth))
+
+
+@pytest.mark.parametrize("depth, exact", [(3, False), (3, True)])
+def test_narrow_far_plies_match_reference(depth: int, exact: bool) -> None:
+    """A library with several clips of one kind: beyond the first plies one clip per kind is searched."""
+    from runtime.planner.libview import build_view
+
+    from .planner_scenes import duel
+    from .toylib import build_toy_library
+
+    v = build_view(build_toy_library(extra_steps=4))
+    game = duel(0.9, lib_view=v)
+    fast = search(game, depth, exact=exact)
+    ref = reference_search(game, depth, exact=exact)
+    _same(fast, ref)
+    if not exact:
+        assert fast.stats.nodes < search(game, depth, exact=True).stats.nodes
+    del v

@@ -61,6 +61,9 @@ class LibView:
     node_idx: np.ndarray
     variant_of: np.ndarray
     """(A,) the representative searched in this clip's place (itself when variants are off)."""
+    kind_ptr: np.ndarray
+    """CSR like node_ptr, over one clip per kind of action (see constants.FINE_PLIES)."""
+    kind_idx: np.ndarray
     table: np.ndarray
     """(A, A) suitability S[defence, attack] (0 where no record)."""
     tags: tuple[frozenset[str], ...]
@@ -105,6 +108,10 @@ class LibView:
         """The choices searched at a graph node (one per variant group), ascending."""
         return self.node_idx[self.node_ptr[node]:self.node_ptr[node + 1]]
 
+    def kind_actions(self, node: int) -> np.ndarray:
+        """The choices searched at a graph node beyond the first plies: one clip per kind, ascending."""
+        return self.kind_idx[self.kind_ptr[node]:self.kind_ptr[node + 1]]
+
     def variants(self, action: int) -> np.ndarray:
         """Every clip searched as ``action`` (its variant group), ascending."""
         return np.flatnonzero(self.variant_of == self.variant_of[action])
@@ -128,6 +135,22 @@ def variant_groups(lib: MotionLibrary, frames: np.ndarray) -> np.ndarray:
             key += (a.attack.striking_part, frozenset(a.attack.targets), int(round(a.attack.reach / (K.VARIANT_METRES / 2))))
         out[a.index] = rep.setdefault(key, a.index)
     return out
+
+
+def kind_representatives(lib: MotionLibrary, frames: np.ndarray, choosable: np.ndarray) -> np.ndarray:
+    """(A,) True for one clip per kind of choosable action (same tags and graph nodes): the clip
+    whose length is nearest the kind's median (the lower index on ties)."""
+    groups: dict[tuple, list[int]] = {}
+    for a in lib.actions:
+        if choosable[a.index]:
+            groups.setdefault((a.start_node, a.end_node, frozenset(a.tags)), []).append(a.index)
+    keep = np.zeros(len(lib.actions), bool)
+    for members in groups.values():
+        lengths = frames[members]
+        median = float(np.median(lengths))
+        best = min(members, key=lambda m: (abs(float(frames[m]) - median), m))
+        keep[best] = True
+    return keep
 
 
 def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), *, variants: bool = True) -> LibView:
@@ -174,6 +197,12 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     counts = np.bincount(start[order], minlength=n_nodes)
     node_ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
     node_idx = order.astype(np.int64)
+    kinds = kind_representatives(lib, frames, choosable)
+    korder = np.lexsort((np.arange(A), start))
+    korder = korder[kinds[korder]]
+    kcounts = np.bincount(start[korder], minlength=n_nodes)
+    kind_ptr = np.concatenate([[0], np.cumsum(kcounts)]).astype(np.int64)
+    kind_idx = korder.astype(np.int64)
 
     table = np.zeros((A, A))
     for (d, a), s in lib.table.items():
@@ -216,7 +245,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         category=category, choosable=choosable, short_range=short, is_catch=is_catch,
         root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
         strike_part=strike, active=active, tip=tip, impact_speed=impact,
-        node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, table=table, tags=tags, base=base,
+        node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, kind_ptr=kind_ptr, kind_idx=kind_idx, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
         attack_range=attack_range, defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
         start_pose=start_pose, cap_mid=cap_mid, cap_half=cap_half, pen_root=pen_root, pen_extent=pen_extent,

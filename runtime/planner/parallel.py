@@ -36,12 +36,12 @@ def _restore(game: Game, views: list | None = None) -> None:
         p.view = views[k] if views is not None else _VIEWS[p.view]  # type: ignore[index]
 
 
-def _work(game: Game, batch: Batch, remaining: int) -> tuple[np.ndarray, np.ndarray, tuple[int, int, int, int]]:
+def _work(game: Game, batch: Batch, remaining: int, fine: int) -> tuple[np.ndarray, np.ndarray, tuple[int, int, int, int]]:
     from .search import SearchStats, evaluate
 
     _restore(game)
     stats = SearchStats()
-    sc, so = evaluate(game, batch, remaining, stats)
+    sc, so = evaluate(game, batch, remaining, stats, fine)
     return sc, so, (stats.nodes, stats.expanded, stats.before, stats.after)
 
 
@@ -58,12 +58,12 @@ class SearchPool:
     def available() -> bool:
         return "fork" in mp.get_all_start_methods() and (os.cpu_count() or 1) > 1
 
-    def evaluate(self, game: Game, batch: Batch, remaining: int, stats) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+    def evaluate(self, game: Game, batch: Batch, remaining: int, stats, fine: int) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
         """Like ``search.evaluate``, with the rows split between the workers."""
         parts = np.array_split(np.arange(batch.n), min(self.workers, batch.n))
         stripped, views = _strip(game)
         try:
-            futures = [self.pool.submit(_work, stripped, batch.take(rows), remaining) for rows in parts if rows.size]
+            futures = [self.pool.submit(_work, stripped, batch.take(rows), remaining, fine) for rows in parts if rows.size]
             results = [f.result() for f in futures]
         finally:
             _restore(game, views)

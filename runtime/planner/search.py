@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import constants as K
 from .batch import Batch, root_batch
 from .contact import Hits, first_hits, nearest_clips, relative_poses, response_tag
 from .evaluate import close_edge, start_edge
@@ -63,35 +64,37 @@ PARALLEL_DEPTH = 3
 """Subtrees go to a worker pool only from this depth on: shallower searches are too quick to share."""
 
 
-def search(game: Game, depth: int, pool=None) -> SearchResult:  # type: ignore[no-untyped-def]
+def search(game: Game, depth: int, pool=None, *, exact: bool = False) -> SearchResult:  # type: ignore[no-untyped-def]
     """Choose the root mover's action by a depth-``depth`` tree (depth >= 1).
 
     With a ``parallel.SearchPool`` the root's subtrees are evaluated by its workers; the result is
     the same either way."""
     stats = SearchStats(nodes=1)
     root = root_batch(game)
-    child, parent, action, mover = expand(game, root, stats)
+    fine = depth if exact else K.FINE_PLIES
+    child, parent, action, mover = expand(game, root, stats, coarse=fine < 1)
     if child.n == 0:
         raise RuntimeError("the root has no actions to choose from")
     if pool is not None and depth >= PARALLEL_DEPTH and child.n > 1:
-        sc, so = pool.evaluate(game, child, depth - 1, stats)
+        sc, so = pool.evaluate(game, child, depth - 1, stats, fine - 1)
     else:
-        sc, so = evaluate(game, child, depth - 1, stats)
+        sc, so = evaluate(game, child, depth - 1, stats, fine - 1)
     idx, _ = backup(game, mover, parent, sc, so)
     best = int(idx[0])
     root_children = [(int(a), float(c), float(o)) for a, c, o in zip(action, sc, so)]
     return SearchResult(int(action[best]), float(sc[best]), float(so[best]), stats, root_children)
 
 
-def evaluate(game: Game, b: Batch, remaining: int, stats: SearchStats) -> tuple[np.ndarray, np.ndarray]:
-    """Backed-up (S_comp, S_coop) of every row of ``b`` with ``remaining`` decisions still to expand."""
+def evaluate(game: Game, b: Batch, remaining: int, stats: SearchStats, fine: int = 1 << 30) -> tuple[np.ndarray, np.ndarray]:
+    """Backed-up (S_comp, S_coop) of every row of ``b`` with ``remaining`` decisions still to expand;
+    the next ``fine`` of them consider every variant, the rest one clip per kind of action."""
     if remaining == 0 or b.n == 0:
         return closure(game, b)
     if b.n > ROW_CHUNK:
-        parts = [evaluate(game, b.take(np.arange(lo, min(b.n, lo + ROW_CHUNK))), remaining, stats)
+        parts = [evaluate(game, b.take(np.arange(lo, min(b.n, lo + ROW_CHUNK))), remaining, stats, fine)
                  for lo in range(0, b.n, ROW_CHUNK)]
         return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
-    child, parent, _, mover = expand(game, b, stats)
+    child, parent, _, mover = expand(game, b, stats, coarse=fine < 1)
     sc = np.empty(b.n)
     so = np.empty(b.n)
     has = np.zeros(b.n, bool)
@@ -100,7 +103,7 @@ def evaluate(game: Game, b: Batch, remaining: int, stats: SearchStats) -> tuple[
     if leaf.size:  # a node without actions is scored where it stands
         sc[leaf], so[leaf] = closure(game, b.take(leaf))
     if child.n:
-        csc, cso = evaluate(game, child, remaining - 1, stats)
+        csc, cso = evaluate(game, child, remaining - 1, stats, fine - 1)
         idx, par = backup(game, mover, parent, csc, cso)
         sc[par] = csc[idx]
         so[par] = cso[idx]
@@ -121,8 +124,9 @@ def backup(game: Game, mover: np.ndarray, parent: np.ndarray, sc: np.ndarray, so
     return idx, parent[starts]
 
 
-def expand(game: Game, b: Batch, stats: SearchStats) -> tuple[Batch, np.ndarray, np.ndarray, np.ndarray]:
-    """Children of every row of ``b``: (children, parent row, action, mover of each row of b)."""
+def expand(game: Game, b: Batch, stats: SearchStats, *, coarse: bool = False) -> tuple[Batch, np.ndarray, np.ndarray, np.ndarray]:
+    """Children of every row of ``b``: (children, parent row, action, mover of each row of b).
+    ``coarse``: one clip per kind of action instead of every variant."""
     players = game.players
     n = b.n
     ends = b.t0 + b.dur
@@ -137,11 +141,12 @@ def expand(game: Game, b: Batch, stats: SearchStats) -> tuple[Batch, np.ndarray,
         view = players[c].view
         act = b.act[rows, c]
         node = np.where(b.dur[rows, c] == 0, view.start_node[act], view.end_node[act])
-        lo = view.node_ptr[node]
-        cnt = view.node_ptr[node + 1] - lo
+        ptr, idx = (view.kind_ptr, view.kind_idx) if coarse else (view.node_ptr, view.node_idx)
+        lo = ptr[node]
+        cnt = ptr[node + 1] - lo
         parent = np.repeat(rows, cnt)
         first = np.repeat(lo - np.cumsum(np.r_[0, cnt[:-1]]), cnt)
-        acts = view.node_idx[first + np.arange(parent.size)]
+        acts = idx[first + np.arange(parent.size)]
         child = b.take(parent)
         start_edge(game, child, np.arange(child.n), c, acts, T[parent])
         keep = prune(game, child, c, T[parent], parent)
