@@ -35,6 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     pl.add_argument("--seconds", type=float, default=None, metavar="S",
                     help="plan only the first S seconds of the story (default: all of it)")
     pl.add_argument("--jobs", type=int, default=0, metavar="N", help="worker processes (default: all cores)")
+    pl.add_argument("--exact", action="store_true", help="every variant at every ply (see stagefight plan --exact)")
     pl.add_argument("--json", action="store_true", help="print the results as JSON")
     pl.set_defaults(run=run_plan)
     p.set_defaults(run=lambda args: (p.print_help(), 2)[1])
@@ -115,7 +116,7 @@ def run_plan(args: argparse.Namespace) -> int:
     for depth in args.depths:
         if not args.json:
             print(f"  planning {Path(path).name} at depth {depth}...", file=sys.stderr)
-        rows.extend(bench_plan(story, libs, [depth], seconds=args.seconds, jobs=args.jobs or None))
+        rows.extend(bench_plan(story, libs, [depth], seconds=args.seconds, jobs=args.jobs or None, exact=args.exact))
     if args.json:
         print(json.dumps(rows, indent=1))
         return 0

@@ -14,6 +14,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--jobs", type=int, default=0, help="worker processes for independent groups (default: all cores)")
     p.add_argument("--depth", type=int, default=None, help="override every character's intelligence (tree depth)")
     p.add_argument("--folded", action="store_true", help="plan with the baseline objective of [1] (for comparisons)")
+    p.add_argument("--exact", action="store_true",
+                   help="search every variant at every ply (slower; by default far plies take one clip per kind)")
     p.set_defaults(run=run)
 
 
@@ -27,7 +29,8 @@ def run(args: argparse.Namespace) -> int:
     libs = load_libraries(story)
     t0 = timer()
     bar = ProgressBar(story.length * 60, "planning", unit="ticks")
-    timeline = plan_story(story, libs, jobs=args.jobs or None, progress=bar, depth=args.depth, folded=args.folded)
+    timeline = plan_story(story, libs, jobs=args.jobs or None, progress=bar, depth=args.depth, folded=args.folded,
+                          exact=args.exact)
     bar.close()
     seconds = timer() - t0
     out = Path(args.out)

@@ -43,7 +43,7 @@ _SHARED: dict = {}
 
 def _run_component(k: int) -> _Outcome:
     story, groups, views, depth = _SHARED["story"], _SHARED["groups"], _SHARED["views"], _SHARED["depth"]
-    sim = Simulation(story, groups[k], views, depth_override=depth, folded=_SHARED["folded"])
+    sim = Simulation(story, groups[k], views, depth_override=depth, folded=_SHARED["folded"], exact=_SHARED["exact"])
     res = sim.run()
     for a in res.actors:  # the parent has the views; do not ship them back
         a.view = None  # type: ignore[assignment]
@@ -51,11 +51,13 @@ def _run_component(k: int) -> _Outcome:
 
 
 def plan_story(story: CompiledStory, libraries: Mapping[str, MotionLibrary], *, jobs: int | None = 1,
-               progress: Progress | None = None, depth: int | None = None, folded: bool = False) -> Timeline:
+               progress: Progress | None = None, depth: int | None = None, folded: bool = False,
+               exact: bool = False) -> Timeline:
     """Plan every character of ``story`` with the given motion libraries (by name).
 
     ``depth`` overrides every character's intelligence; ``folded`` plans with the baseline
-    objective of [1] (cooperative terms folded into min-max) for comparisons."""
+    objective of [1] (cooperative terms folded into min-max) for comparisons; ``exact`` searches
+    every variant at every ply (see ``constants.FINE_PLIES``)."""
     views: dict[str, LibView] = {}
     for c in story.characters:
         if c.library not in views:
@@ -66,7 +68,7 @@ def plan_story(story: CompiledStory, libraries: Mapping[str, MotionLibrary], *, 
     workers = jobs if jobs and jobs > 0 else (os.cpu_count() or 1)
     workers = min(workers, len(groups))
     if workers > 1 and "fork" in mp.get_all_start_methods():
-        _SHARED.update(story=story, groups=groups, views=views, depth=depth, folded=folded)
+        _SHARED.update(story=story, groups=groups, views=views, depth=depth, folded=folded, exact=exact)
         try:
             with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
                 done = 0
@@ -92,7 +94,8 @@ def plan_story(story: CompiledStory, libraries: Mapping[str, MotionLibrary], *, 
                 def part(t: int, _n: int, k: int = k) -> None:
                     if progress:
                         progress(k * end_tick + t, total)
-                sim = Simulation(story, names, views, depth_override=depth, progress=part, folded=folded, pool=pool)
+                sim = Simulation(story, names, views, depth_override=depth, progress=part, folded=folded, pool=pool,
+                                 exact=exact)
                 res = sim.run()
                 outcomes.append(_Outcome(res.names, res.actors, res.events, res.requirement_status))
         finally:

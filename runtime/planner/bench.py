@@ -13,14 +13,14 @@ from . import plan_story
 
 
 def bench_plan(story: CompiledStory, libraries: Mapping[str, MotionLibrary], depths: list[int], *,
-               seconds: float | None = None, jobs: int | None = None) -> list[dict]:
+               seconds: float | None = None, jobs: int | None = None, exact: bool = False) -> list[dict]:
     """Plan ``story`` (its first ``seconds``) with every character at each depth; one row per depth."""
     if seconds is not None:
         story = dataclasses.replace(story, length=min(story.length, seconds))
     rows = []
     for depth in depths:
         start = time.perf_counter()
-        tl = plan_story(story, libraries, depth=depth, jobs=jobs)
+        tl = plan_story(story, libraries, depth=depth, jobs=jobs, exact=exact)
         elapsed = time.perf_counter() - start
         chars = tl.metrics["characters"].values()
         nodes = sum(c["nodes"] for c in chars)

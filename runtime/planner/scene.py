@@ -100,12 +100,13 @@ def jitters(story: CompiledStory) -> dict[str, tuple[float, float, float]]:
 class Simulation:
     def __init__(self, story: CompiledStory, names: list[str], views: dict[str, LibView], *,
                  depth_override: int | None = None, progress: Progress | None = None, folded: bool = False,
-                 pool=None) -> None:  # type: ignore[no-untyped-def]
+                 pool=None, exact: bool = False) -> None:  # type: ignore[no-untyped-def]
         self.story = story
         self.end_tick = ticks(story.length)
         self.depth_override = depth_override
         self.folded = folded
         self.pool = pool
+        self.exact = exact
         self.progress = progress
         jit = jitters(story)
         self.actors: dict[str, Actor] = {}
@@ -168,7 +169,7 @@ class Simulation:
         game.folded = self.folded
         phase = a.char.phase_at(t / K.TICKS_PER_SECOND)
         depth = self.depth_override or phase.intelligence
-        result = search(game, depth, self.pool)
+        result = search(game, depth, self.pool, exact=self.exact)
         a.nodes += result.stats.nodes
         a.expanded += result.stats.expanded
         a.before += result.stats.before
