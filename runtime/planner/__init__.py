@@ -145,8 +145,8 @@ def metrics_of(story, by_name, events, outcomes, tracks) -> dict:  # type: ignor
             "falls": sum(1 for r in a.records if r.forced and "fall" in a.view.tags[r.act]),
             "decisions": a.decisions,
             "nodes": a.nodes,
-            "actions_before_pruning": round(a.before / a.expanded, 3) if a.expanded else 0.0,
-            "actions_after_pruning": round(a.after / a.expanded, 3) if a.expanded else 0.0,
+            "actions_before_pruning": round(a.before / a.fine, 3) if a.fine else 0.0,
+            "actions_after_pruning": round(a.after / a.fine, 3) if a.fine else 0.0,
             "penetration_frames": 0,
         }
     _penetration_frames(story, tracks, by_name, chars)

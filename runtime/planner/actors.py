@@ -72,6 +72,7 @@ class Actor:
     struck_by_props: set[str] = field(default_factory=set)
     nodes: int = 0
     expanded: int = 0
+    fine: int = 0
     before: int = 0
     after: int = 0
     decisions: int = 0

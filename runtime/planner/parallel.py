@@ -36,13 +36,13 @@ def _restore(game: Game, views: list | None = None) -> None:
         p.view = views[k] if views is not None else _VIEWS[p.view]  # type: ignore[index]
 
 
-def _work(game: Game, batch: Batch, remaining: int, fine: int) -> tuple[np.ndarray, np.ndarray, tuple[int, int, int, int]]:
+def _work(game: Game, batch: Batch, remaining: int, fine: int) -> tuple[np.ndarray, np.ndarray, tuple[int, int, int, int, int]]:
     from .search import SearchStats, evaluate
 
     _restore(game)
     stats = SearchStats()
     sc, so = evaluate(game, batch, remaining, stats, fine)
-    return sc, so, (stats.nodes, stats.expanded, stats.before, stats.after)
+    return sc, so, (stats.nodes, stats.expanded, stats.before, stats.after, stats.fine)
 
 
 class SearchPool:
@@ -67,11 +67,12 @@ class SearchPool:
             results = [f.result() for f in futures]
         finally:
             _restore(game, views)
-        for _, _, (n, e, b, a) in results:
+        for _, _, (n, e, b, a, f) in results:
             stats.nodes += n
             stats.expanded += e
             stats.before += b
             stats.after += a
+            stats.fine += f
         return np.concatenate([r[0] for r in results]), np.concatenate([r[1] for r in results])
 
     def close(self) -> None:

@@ -172,6 +172,7 @@ class Simulation:
         result = search(game, depth, self.pool, exact=self.exact)
         a.nodes += result.stats.nodes
         a.expanded += result.stats.expanded
+        a.fine += result.stats.fine
         a.before += result.stats.before
         a.after += result.stats.after
         a.decisions += 1

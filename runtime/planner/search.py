@@ -35,15 +35,11 @@ class SearchStats:
     expanded: int = 0
     """Nodes whose children were generated."""
     before: int = 0
-    """Actions available summed over expanded nodes, before pruning."""
+    """Actions available summed over nodes expanded with every variant, before pruning."""
     after: int = 0
     """... after pruning."""
-
-    def add(self, other: "SearchStats") -> None:
-        self.nodes += other.nodes
-        self.expanded += other.expanded
-        self.before += other.before
-        self.after += other.after
+    fine: int = 0
+    """Nodes expanded with every variant (the ones ``before``/``after`` count)."""
 
 
 @dataclass
@@ -151,8 +147,10 @@ def expand(game: Game, b: Batch, stats: SearchStats, *, coarse: bool = False) ->
         start_edge(game, child, np.arange(child.n), c, acts, T[parent])
         keep = prune(game, child, c, T[parent], parent)
         stats.expanded += rows.size
-        stats.before += int(parent.size)
-        stats.after += int(keep.sum())
+        if not coarse:
+            stats.fine += rows.size
+            stats.before += int(parent.size)
+            stats.after += int(keep.sum())
         parts.append((parent[keep], acts[keep], child.take(np.flatnonzero(keep))))
     if not parts:
         return b.take(np.zeros(0, np.int64)), np.zeros(0, np.int64), np.zeros(0, np.int64), mover
