@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STORY  ?= stories/knockout.story
 OUT    ?= out
 
-.PHONY: demo test golden install clean
+.PHONY: demo test golden install system-deps clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -21,14 +21,27 @@ $(VENV)/.test-installed: $(VENV)/.installed
 
 install: $(VENV)/.installed
 
-# The main job on the default story.
+# Offscreen GL (Mesa's EGL) and Chromium for the report's browser test, from Debian's packages.
+# Installed only when missing and when we may (root with apt-get); otherwise the tests that need
+# them skip and say which packages to install.
+system-deps:
+	@missing=""; \
+	[ -e /usr/lib/x86_64-linux-gnu/libEGL.so.1 ] || [ -e /usr/lib/aarch64-linux-gnu/libEGL.so.1 ] || missing="$$missing libegl1 libgl1 libgl1-mesa-dri"; \
+	command -v chromium >/dev/null 2>&1 || missing="$$missing chromium"; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing Debian packages:$$missing"; \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null) \
+	      || echo "could not install$$missing; the tests that need them will skip"; \
+	  else echo "missing Debian packages:$$missing (tests that need them will skip)"; fi; \
+	fi
+
+# The main job on the default story: compile, plan, render into $(OUT)/.
 demo: $(VENV)/.installed
-	mkdir -p $(OUT)
-	$(BIN)/stagefight compile $(STORY) -o $(OUT)/knockout.json
-	@echo "compiled story: $(OUT)/knockout.json"
+	$(BIN)/stagefight render $(STORY) -o $(OUT)
 
 # The whole suite.
-test: $(VENV)/.test-installed
+test: $(VENV)/.test-installed system-deps
 	$(BIN)/python -m pytest
 
 # Regenerate the golden files on purpose (then review `git diff tests/golden`).
