@@ -65,11 +65,14 @@ def catch(p: Runner) -> None:
     T = p.at_frame(t0 + 2.0 / g.cadence) - t0
     reach = {"lhand_body": (0.16, 1.25, 0.62), "rhand_body": (-0.16, 1.25, 0.62), "lhand_w": [1.0], "rhand_w": [1.0],
              "lpole": (0.6, -1.0, -0.4), "rpole": (-0.6, -1.0, -0.4)}
-    p.rest(t0, lhand_body=reach["lhand_body"], rhand_body=reach["rhand_body"])
+    # the reach starts from the running carriage (weights held at 0 until now: a weight key left to
+    # interpolate from the last catch would drift the fists forward over every stride in between) and
+    # is back in it before the stride ends
+    p.rest(t0, lhand_body=reach["lhand_body"], rhand_body=reach["rhand_body"], lhand_w=[0.0], rhand_w=[0.0])
     t = cycle(p, p.speed * 0.85, 0.0, upper=reach, upper_at=0.5)
     for s in ("l", "r"):
         p.key(t0 + 0.62 * T, **{f"{s}hand_w": [0.9]})
-        p.key(t0 + 0.95 * T, **{f"{s}hand_w": [0.0]})
+        p.rest(t0 + 0.95 * T, **{f"{s}hand_w": [0.0]})
     p.finish(t, "catch", "attack", (), still=False, part="right_hand", targets=("upper_torso",),
              directions=("front",), active=(t0 + 0.38 * T, t0 + 0.62 * T))
 
@@ -203,7 +206,9 @@ def fall(p: Runner) -> None:
                None, g, lift=0.06, toe_off=0.9)
         p.feet[s] = kneel
         p.tracks[f"{s}foot"].rest(t_knee + 0.04 + (0.04 if s == "r" else 0.0), kneel)
-        p.rest(t_l, **{f"{s}hand_body": (x * 2.3, 0.35, 0.45)})
+        # the fists leave the running carriage only now (a weight left to interpolate from an earlier
+        # catch would drift them forward over every stride since)
+        p.rest(t_l, **{f"{s}hand_body": (x * 2.3, 0.35, 0.45), f"{s}hand_w": [0.0]})
         p.key(t_knee - 0.1, **{f"{s}hand_w": [1.0], f"{s}hand_body": (x * 2.3, 0.05, 0.48)})
     p.key(t_knee, pelvis=(0.0, 0.55, -0.02), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.35, 0.0, 0.0), head=(-0.5, 0, 0, 0.5))
     # flat on the front, head turned, hands by the head, legs out behind
