@@ -17,6 +17,18 @@ KNOCKOUT = ROOT / "stories" / "knockout.story"
 ALLEY = ROOT / "stories" / "alley.story"
 
 
+@pytest.fixture(scope="module", autouse=True)
+def built_libraries() -> None:
+    """The built-in libraries compiled in the cache these commands use, so that their output is the
+    story's alone (on a cold cache, or after the generator changes, the first check builds them and
+    says so on stderr)."""
+    from runtime.motion.catalog import Catalog
+
+    catalog = Catalog(progress=lambda _message: None)
+    for name in ("boxing", "sword", "running"):
+        catalog.info(name)
+
+
 def run(*args: str) -> subprocess.CompletedProcess[str]:
     """The real command line, in a fresh interpreter (so tracebacks would show)."""
     return subprocess.run([sys.executable, "-m", "runtime.cli", *args], cwd=ROOT, capture_output=True, text=True)

@@ -30,6 +30,7 @@ standing shoulder height).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -109,6 +110,19 @@ class Rules:
     """A slip takes the head aside this far, metres."""
     step: float = 0.12
     """A step travels this far, metres."""
+    walk: float = 0.40
+    """A walk in guard travels this far, metres ..."""
+    walk_lifts: int = 3
+    """... lifting the feet this many times or more (several steps) ..."""
+    walk_turn: float = 0.5
+    """... facing the same way (turning less than this, rad) ..."""
+    walk_curve: float = 0.3
+    """... in boxing, where circling curves round an opponent 1.2 m ahead (about 0.8 rad a metre),
+    curving less than this (rad per metre) ..."""
+    walk_snap: float = 9.0
+    """... the head never snapped this hard (m/s^2; a stagger is pushed) ..."""
+    walk_roll: float = 0.22
+    """... and the trunk leaning aside less than this (rad; a loss of balance leans more)."""
     active: float = 0.8
     """Something happens: the mean joint speed peaks above this, m/s."""
     parry_speed: float = 2.0
@@ -123,6 +137,9 @@ class Rules:
     """A block or parry above this fist height (over shoulder height) is high."""
     lunge_foot: float = 0.42
     """A lunge shoots the front foot this far forward, metres ..."""
+    lunge_extension: float = 0.92
+    """... the arm and blade stretched to this fraction of their length (a long step in guard, the point
+    carried forward, is not a lunge) ..."""
     thrust_reach: float = 0.22
     """... and a thrust (or lunge) drives the blade's point this far forward ..."""
     thrust_extension: float = 0.87
@@ -215,6 +232,24 @@ def _step(f: SegmentFeatures, r: Rules, names: dict[str, str]) -> tuple[str, lis
     return names[way], ["step", way]
 
 
+_WAYS = ("forward", "forward_left", "left", "back_left", "back", "back_right", "right", "forward_right")
+"""The eight ways a walk goes, counter-clockwise from forward in 45 degree sectors."""
+
+
+def _walk(f: SegmentFeatures, r: Rules, *, circling: bool) -> tuple[str, list[str]] | None:
+    """Several steps that carry the body a good way, facing the front, guard kept: ``walk`` and its way.
+
+    With ``circling`` (a vocabulary that has it) the path must also be nearly straight."""
+    du, dv = f.displacement
+    dist = math.hypot(du, dv)
+    if (dist < r.walk or f.lifts < r.walk_lifts or abs(f.turn) >= r.walk_turn
+            or (circling and abs(f.turn) >= r.walk_curve * dist)
+            or f.head_snap >= r.walk_snap or f.trunk_roll >= r.walk_roll or f.flight >= r.flight):
+        return None
+    sector = round(math.atan2(dv, du) / (math.pi / 4)) % 8
+    return "walk", _WAYS[sector].split("_")
+
+
 def _punch_hand(f: SegmentFeatures, r: Rules) -> Hand | None:
     cands = [h for h in f.hands if h.extension >= r.punch_extension and h.speed >= r.punch_speed
              and h.reach >= r.punch_reach]
@@ -236,6 +271,9 @@ def _boxing(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
         return "kick", [side] + (["low"] if low else [])
     if f.flight >= r.flight and du < -r.jump_back:
         return "jump_back", []
+    got = _walk(f, r, circling=True)
+    if got:
+        return got
     if du <= -r.stagger and f.lifts >= 3:
         return "stagger", []
     if f.lifts >= 3 and abs(dv) >= r.lose_balance_side and f.trunk_roll >= r.lose_balance_roll:
@@ -302,9 +340,12 @@ def _sword(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
     tip = f.blade or max(f.hands, key=lambda h: h.path)
     k = 1.0 if f.blade is not None else r.hand_for_blade
     ks = 1.0 if f.blade is not None else r.hand_speed_for_blade
+    got = _walk(f, r, circling=False)
+    if got:
+        return got
     front_foot = max(f.feet, key=lambda h: h.reach)
     if (front_foot.reach >= r.lunge_foot and tip.reach >= r.thrust_reach * k and f.flight < r.flight
-            and (tip.extension >= r.thrust_extension or f.blade is None)):
+            and (tip.extension >= r.lunge_extension or f.blade is None)):
         return "lunge", []
     if du <= -r.stagger and f.lifts >= 3:
         return "stagger", []

@@ -26,7 +26,8 @@ BOXING: dict[str, str] = {
     "duck": "defence", "sway_back": "defence", "slip": "defence", "block": "defence",
     "parry": "defence", "jump_back": "defence",
     "step_forward": "transition", "step_back": "transition", "step_left": "transition",
-    "step_right": "transition", "turn": "transition", "circle": "transition", "guard": "transition",
+    "step_right": "transition", "walk": "transition", "turn": "transition", "circle": "transition",
+    "guard": "transition",
     "hit_head": "reaction", "hit_body": "reaction", "stagger": "reaction",
     "lose_balance": "reaction", "fall": "reaction", "get_up": "reaction",
 }
@@ -35,7 +36,7 @@ SWORD: dict[str, str] = {
     "slash": "attack", "thrust": "attack", "lunge": "attack",
     "block": "defence", "parry": "defence", "dodge": "defence",
     "step_forward": "transition", "step_back": "transition", "step_left": "transition",
-    "step_right": "transition", "turn": "transition", "guard": "transition",
+    "step_right": "transition", "walk": "transition", "turn": "transition", "guard": "transition",
     "hit_head": "reaction", "hit_body": "reaction", "stagger": "reaction",
     "lose_balance": "reaction", "fall": "reaction", "get_up": "reaction",
 }

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import footwork as fw
+from . import guardwalk as gw
 from . import reactions as rx
 from .performer import Performer
 from .poses import BOXING_GUARDS, Pose, shoulder_in_body
@@ -363,7 +364,7 @@ def jump_back(p: Performer) -> None:
 DECK: dict[str, int] = {
     "jab": 8, "step_jab": 3, "straight": 8, "hook": 7, "uppercut": 5, "body_shot": 5, "kick": 3,
     "duck": 5, "sway_back": 4, "slip": 5, "block": 5, "parry": 4, "jump_back": 3,
-    "step_forward": 4, "step_back": 4, "step_left": 3, "step_right": 3, "turn": 3, "circle": 3,
+    "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2, "walk": 10, "turn": 3, "circle": 3,
     "hit_head": 3, "hit_body": 3, "stagger": 2, "lose_balance": 2, "fall": 1,
 }
 """How many of each the actor performs in one take (about 100 actions and 25 guard holds)."""
@@ -375,10 +376,13 @@ def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
     deck = [name for name, n in DECK.items() for _ in range(max(1, round(n * scale)))]
     order = [deck[i] for i in rng.permutation(len(deck))]
     fw.guard_hold(p, rng.uniform(0.6, 1.2))
+    stance = p.guard.split("_")[0]
     prev = "guard"
     for k, name in enumerate(order):
         attack = name in ("jab", "step_jab", "straight", "hook", "uppercut", "body_shot")
-        if prev != "guard" and (rng.random() < (0.2 if attack and prev == "attack" else 0.35) or prev == "reaction"):
+        walked = p.records[-1].base == "walk"  # a fighter walks in to act, or away, seldom to stand
+        chance = 0.2 if attack and prev == "attack" else (0.15 if walked else 0.35)
+        if prev != "guard" and (rng.random() < chance or prev == "reaction"):
             _hold(p)
         _ACTIONS[name](p)
         prev = p.records[-1].category
@@ -386,13 +390,15 @@ def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
             rx.get_up(p)
         if callable(progress):
             progress(k + 1, len(order))
+    if p.guard.split("_")[0] != stance:  # back to the stance the take began in: both ways between stances
+        _step(p, "forward" if rng.random() < 0.5 else "back", switch=True)
     _hold(p)
 
 
 def _hold(p: Performer, short: bool = False) -> None:
     rng = p.rng
     u = rng.random()
-    dur = rng.uniform(0.25, 0.45) if (short or u < 0.3) else (rng.uniform(0.45, 1.2) if u < 0.85 else rng.uniform(1.2, 2.4))
+    dur = rng.uniform(0.25, 0.45) if (short or u < 0.3) else (rng.uniform(0.45, 1.2) if u < 0.9 else rng.uniform(1.2, 2.4))
     to = None
     if rng.random() < 0.2:
         stance = p.guard.split("_")[0]
@@ -404,15 +410,21 @@ def _lead(p: Performer) -> str:
     return fw.lead_side(p.pose)
 
 
-def _step(p: Performer, direction: str) -> None:
-    """A step ``direction``; forward and back are sometimes a switch step (orthodox <-> southpaw)."""
+def _step(p: Performer, direction: str, *, switch: bool = False) -> None:
+    """A step ``direction``; forward and back are sometimes (``switch``: always) a switch step
+    (orthodox <-> southpaw)."""
     rng = p.rng
     to = None
-    if direction in ("forward", "back") and rng.random() < 0.3:
-        stance, level = p.guard.split("_")
-        to = f"{'southpaw' if stance == 'orthodox' else 'orthodox'}_{level}"
-    dist = rng.uniform(0.2, 0.42) if to is None else rng.uniform(0.15, 0.3)
+    if direction in ("forward", "back") and (switch or rng.random() < 0.3):
+        to = _switched(p)
+    dist = rng.uniform(0.2, 0.55) if to is None else rng.uniform(0.15, 0.3)
     fw.step(p, direction, dist, to=to)
+
+
+def _switched(p: Performer) -> str:
+    """The guard at the same height with the other foot in front."""
+    stance, level = p.guard.split("_")
+    return f"{'southpaw' if stance == 'orthodox' else 'orthodox'}_{level}"
 
 
 def _turn_home(p: Performer) -> float:
@@ -448,6 +460,7 @@ _ACTIONS = {
     "step_back": lambda p: _step(p, "back"),
     "step_left": lambda p: _step(p, "left"),
     "step_right": lambda p: _step(p, "right"),
+    "walk": lambda p: gw.random_walk(p, _switched(p)),
     "turn": lambda p: fw.turn(p, _turn_home(p)),
     "circle": lambda p: fw.circle(p, "left" if p.rng.random() < 0.5 else "right", int(p.rng.integers(2, 4))),
     "hit_head": lambda p: rx.hit_head(p, [None, "left", "right"][int(p.rng.integers(3))]),

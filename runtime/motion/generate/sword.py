@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import footwork as fw
+from . import guardwalk as gw
 from . import reactions as rx
 from .performer import Performer
 from .poses import SWORD_GUARDS
@@ -221,7 +222,7 @@ def dodge(p: Performer, side: str) -> None:
 DECK: dict[str, int] = {
     "slash_horizontal": 9, "slash_vertical": 6, "slash_diagonal": 8, "thrust": 7, "lunge": 4,
     "block": 10, "parry": 7, "dodge": 7,
-    "step_forward": 4, "step_back": 4, "step_left": 3, "step_right": 3, "turn": 3,
+    "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2, "walk": 10, "turn": 3,
     "hit_head": 3, "hit_body": 3, "stagger": 2, "lose_balance": 2, "fall": 1,
 }
 """One take (about 90 actions and 25 guard holds)."""
@@ -233,9 +234,11 @@ def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
     deck = [name for name, n in DECK.items() for _ in range(max(1, round(n * scale)))]
     order = [deck[i] for i in rng.permutation(len(deck))]
     fw.guard_hold(p, rng.uniform(0.6, 1.2))
+    stance = _stance(p)
     prev = "guard"
     for k, name in enumerate(order):
-        if prev != "guard" and (rng.random() < 0.35 or prev == "reaction"):
+        chance = 0.15 if p.records[-1].base == "walk" else 0.35  # walking in to act, or away
+        if prev != "guard" and (rng.random() < chance or prev == "reaction"):
             _hold(p)
         _ACTIONS[name](p)
         prev = p.records[-1].category
@@ -243,6 +246,8 @@ def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
             rx.get_up(p)
         if callable(progress):
             progress(k + 1, len(order))
+    if _stance(p) != stance:  # back to the lead foot the take began with: both ways between stances
+        _step(p, "forward" if rng.random() < 0.5 else "back", switch=True)
     _hold(p)
 
 
@@ -253,7 +258,7 @@ def _stance(p: Performer) -> str:
 def _hold(p: Performer) -> None:
     rng = p.rng
     u = rng.random()
-    dur = rng.uniform(0.25, 0.45) if u < 0.3 else (rng.uniform(0.45, 1.2) if u < 0.85 else rng.uniform(1.2, 2.4))
+    dur = rng.uniform(0.25, 0.45) if u < 0.3 else (rng.uniform(0.45, 1.2) if u < 0.9 else rng.uniform(1.2, 2.4))
     to = None
     if rng.random() < 0.3:
         options = [n for n in SWORD_GUARDS if n.startswith(_stance(p)) and n != p.guard]
@@ -261,13 +266,21 @@ def _hold(p: Performer) -> None:
     fw.guard_hold(p, dur, to=to)
 
 
-def _step(p: Performer, direction: str) -> None:
-    """A step ``direction``; forward and back are sometimes a passing step that changes the lead foot."""
+def _step(p: Performer, direction: str, *, switch: bool = False) -> None:
+    """A step ``direction``; forward and back are sometimes (``switch``: always) a passing step that
+    changes the lead foot."""
     rng = p.rng
     to = None
-    if direction in ("forward", "back") and rng.random() < 0.3:
+    if direction in ("forward", "back") and (switch or rng.random() < 0.3):
         to = "left_middle" if _stance(p) == "right" else "right_middle"
-    fw.step(p, direction, rng.uniform(0.2, 0.45) if to is None else rng.uniform(0.2, 0.35), to=to)
+    fw.step(p, direction, rng.uniform(0.2, 0.55) if to is None else rng.uniform(0.2, 0.35), to=to)
+
+
+def _switched(p: Performer) -> str:
+    """The guard with the other foot in front, at the same height where there is one."""
+    height = p.guard.split("_")[1]
+    other = "left" if _stance(p) == "right" else "right"
+    return f"{other}_{height}" if f"{other}_{height}" in SWORD_GUARDS else f"{other}_middle"
 
 
 def _turn(p: Performer) -> None:
@@ -293,6 +306,7 @@ _ACTIONS = {
     "step_back": lambda p: _step(p, "back"),
     "step_left": lambda p: _step(p, "left"),
     "step_right": lambda p: _step(p, "right"),
+    "walk": lambda p: gw.random_walk(p, _switched(p)),
     "turn": _turn,
     "hit_head": lambda p: rx.hit_head(p, [None, "left", "right"][int(p.rng.integers(3))]),
     "hit_body": lambda p: rx.hit_body(p, [None, "left", "right"][int(p.rng.integers(3))]),

@@ -1,0 +1,282 @@
+"""Footwork over several steps in guard: advances, retreats, side shuffles, diagonals, walking in guard.
+
+A fighter in a capture session does not only take single steps: he advances
+and retreats with two to five quick steps, shuffles sideways, walks in guard
+to a new spot.  Every action here is one such run of steps, recorded as the
+base tag ``walk`` with the way it goes (``forward``, ``back``, ``left``,
+``right``, or two of them for a diagonal).  The body keeps its heading (the
+fighter faces the front whichever way he moves), the guard stays up, and the
+action starts and ends, like every fighting action, in a recurring guard
+with a still moment on both feet.
+
+Two kinds of footwork:
+
+* ``advance``: the step-and-drag of boxers and fencers, repeated.  The foot
+  nearer the way of travel steps, the other follows, the stance never
+  changes and the feet never cross.  Short quick steps are a shuffle; long
+  ones cover ground fast.
+* ``walk_in_guard``: alternating (passing) steps forward or back, the gloves
+  or the blade held in front in a squarer guard while walking, the last step
+  closing into the stance.  An odd number of steps changes the lead foot
+  (orthodox <-> southpaw, right <-> left foot forward).
+
+Feet move only while lifted (single support); while down a foot is still,
+its heel rising before it leaves the floor and turning on its ball where the
+stance asks.  The body moves without stopping between the first lift and the
+last landing, so the analyzer finds no still moment inside a walk.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..annotations import ActionAnnotation
+from .footwork import moved_body, other
+from .performer import Performer, body_to_world
+from .poses import Pose
+from .skeleton import BALL_HEIGHT
+
+_D = float(np.sqrt(0.5))
+WAYS: dict[str, tuple[float, float]] = {
+    "forward": (0.0, 1.0), "back": (0.0, -1.0), "left": (1.0, 0.0), "right": (-1.0, 0.0),
+    "forward_left": (_D, _D), "forward_right": (-_D, _D), "back_left": (_D, -_D), "back_right": (-_D, -_D),
+}
+"""Ways a walk goes, as body-frame floor directions (x left, z forward)."""
+
+_DOUBLE = 0.04
+"""Seconds: the shortest moment on both feet between two swings (no flight, however quick)."""
+_ANKLE = 0.13
+"""The ball of a flat foot is this far in front of its ankle, metres."""
+_AUTO = float("nan")
+_PLANTED = (0.0, 0.0, 0.0, _AUTO, _AUTO)
+"""Velocity and acceleration of a foot key whose ball is still on the floor (yaw and heel free)."""
+
+
+def modifiers(way: str) -> tuple[str, ...]:
+    """The tags of a way: ``forward_left`` -> (``forward``, ``left``)."""
+    return tuple(way.split("_"))
+
+
+def _foot_at(body: np.ndarray, x: float, z: float, yaw: float, heel: float) -> np.ndarray:
+    p = body_to_world(body, (x, BALL_HEIGHT, z))
+    return np.array([p[0], p[1], p[2], body[2] + yaw, heel])
+
+
+def _stride(p: Performer, side: str, t_lift: float, t_land: float, target: np.ndarray, *, height: float,
+            toe_off: float = 0.45, heel_from: float | None = None) -> None:
+    """Lift a planted foot (heel first, from ``heel_from``) at ``t_lift`` and put it down flat at ``target``."""
+    tr = p.tracks[f"{side}foot"]
+    start = p.feet[side].copy()
+    if heel_from is not None and heel_from > tr.last_time + 1e-3 and heel_from < t_lift - 0.02:
+        tr.rest(heel_from, start)
+    up = start.copy()
+    up[4] = max(start[4], toe_off)
+    tr.key(t_lift, up, vel=_PLANTED, acc=_PLANTED)
+    span = t_land - t_lift
+    for frac, along, rise, pitch in ((0.3, 0.22, 0.75, 0.55), (0.65, 0.7, 0.8, 0.1)):
+        pos = start + along * (target - start)
+        pos[1] = max(start[1], target[1]) + rise * height
+        pos[4] = pitch if frac < 0.5 else 0.5 * pitch + 0.5 * target[4]
+        tr.key(t_lift + frac * span, pos)
+    tr.rest(t_land, target)
+    p.feet[side] = np.asarray(target, float).copy()
+
+
+def _pivot_planted(p: Performer, side: str, t0: float, t1: float, yaw: float, heel: float) -> None:
+    """Turn a planted foot on its ball to ``yaw`` and set its heel lift, from ``t0`` to ``t1``."""
+    tr = p.tracks[f"{side}foot"]
+    start = p.feet[side].copy()
+    end = start.copy()
+    end[3], end[4] = yaw, heel
+    if t0 > tr.last_time + 1e-3:
+        tr.rest(t0, start)
+    tr.rest(t1, end)
+    p.feet[side] = end
+
+
+def _pelvis(p: Performer, t: float, pose: Pose, support: str | None, *, shift: float, drop: float) -> None:
+    """The pelvis over the ``support`` foot (or centred, ``None``) and ``drop`` lower."""
+    px, py, pz = pose.pelvis
+    if support is not None:
+        fx, fz = (pose.lfoot if support == "l" else pose.rfoot)[:2]
+        px, pz = px + shift * (fx - px), pz + 0.5 * shift * (fz - pz)
+    p.key(t, pelvis=(px, py - drop, pz))
+
+
+def _lean(pose: Pose, ux: float, uz: float, amount: float) -> tuple[float, float, float]:
+    """The guard's spine leaning a little into the way of travel (pitch forward, roll aside)."""
+    return (pose.spine[0] + amount * uz, pose.spine[1] - 0.6 * amount * ux, pose.spine[2])
+
+
+def advance(p: Performer, way: str, steps: int, length: float, *, speed: float | None = None) -> ActionAnnotation:
+    """Step-and-drag ``steps`` times, ``length`` metres each, the way ``way`` goes; the stance is kept."""
+    sp = speed or p.tempo()
+    t0 = p.begin()
+    g0 = p.pose
+    g1 = p.take_guard()
+    ux, uz = WAYS[way]
+    proj = {s: ux * f[0] + uz * f[1] for s, f in (("l", g0.lfoot), ("r", g0.rfoot))}
+    first = max(proj, key=proj.__getitem__)
+    second = other(first)
+    b0 = p.body.copy()
+    lengths = length * p.rng.uniform(0.9, 1.1, steps)
+    along = np.cumsum(lengths)
+    t = t0 + 0.03 / sp
+    prev = b0
+    end_of_swing = t
+    for k in range(steps):
+        d = float(lengths[k])
+        bk = moved_body(b0, ux * along[k], uz * along[k])
+        a = (0.10 + 0.13 * d) / sp
+        b = (0.09 + 0.10 * d) / sp
+        gap = max(0.035 / sp, _DOUBLE)
+        t_a1 = t + a
+        t_b0 = t_a1 + gap
+        t_b1 = t_b0 + b
+        _pelvis(p, 0.5 * (t + t_a1), g0, second, shift=0.18, drop=0.004)
+        _stride(p, first, t, t_a1, p.stance_foot(first, bk, g0), height=0.04 + 0.05 * d, toe_off=0.2)
+        p.body_key(t_a1, prev + 0.5 * (bk - prev))
+        _pelvis(p, 0.5 * (t_b0 + t_b1), g0, first, shift=0.12, drop=0.012)
+        _stride(p, second, t_b0, t_b1, p.stance_foot(second, bk, g1 if k == steps - 1 else g0),
+                height=0.03 + 0.04 * d, toe_off=0.25)
+        if k < steps - 1:
+            p.body_key(t_b1, prev + 0.97 * (bk - prev))
+        p.key(t_b1, spine=_lean(g0, ux, uz, 0.04))
+        prev = bk
+        end_of_swing = t_b1
+        t = t_b1 + max(0.04 / sp, _DOUBLE)
+    t_end = end_of_swing + 0.08 / sp
+    p.body_key(t_end, prev, rest=True)
+    p.body = prev
+    p.set_pose(t_end, g1)
+    p.pose = g1
+    return p.finish(t_end, "walk", "transition", modifiers(way))
+
+
+def _square(a: Pose, b: Pose) -> dict[str, np.ndarray]:
+    """The upper body halfway between two guards (the gloves or blade in front, the trunk squarer)."""
+    va, vb = a.values(), b.values()
+    return {k: 0.5 * (va[k] + vb[k]) for k in ("pelvis_rot", "spine", "clav", "lhand", "rhand", "lpole", "rpole",
+                                                 "lwrist", "rwrist", "blade")}
+
+
+def walk_in_guard(p: Performer, way: str, steps: int, length: float, *, switch_to: str,
+                  speed: float | None = None) -> ActionAnnotation:
+    """Walk ``steps`` (2 or more) alternating steps ``forward`` or ``back``, ``length`` metres apart.
+
+    ``switch_to`` names the guard with the other foot in front: the stance an odd
+    number of steps ends in.  The last step closes into the stance.
+    """
+    sp = speed or p.tempo()
+    t0 = p.begin()
+    g0 = p.pose
+    square = _square(p.guards[p.guard], p.guards[switch_to])
+    if steps % 2:
+        p.guard = switch_to
+    g1 = p.take_guard()
+    sign = 1.0 if WAYS[way][1] > 0 else -1.0
+    b0 = p.body.copy()
+    feet0 = {"l": g0.lfoot, "r": g0.rfoot}
+    feet1 = {"l": g1.lfoot, "r": g1.rfoot}
+    # the foot ahead in the way of travel stays; the one behind passes it first
+    ahead = "l" if sign * feet0["l"][1] > sign * feet0["r"][1] else "r"
+    order = [other(ahead) if k % 2 == 0 else ahead for k in range(steps)]
+    end_ahead, end_behind = order[-1], order[-2]
+    gap1 = abs(feet1["l"][1] - feet1["r"][1])  # the length of the stance it ends in
+    # footfalls along the way of travel (s = sign * z in the starting body frame)
+    s_ahead = sign * feet0[ahead][1]
+    falls = []
+    for k in range(steps):
+        step = gap1 if k == steps - 1 else length * (0.85 if k == 0 else 1.0) * float(p.rng.uniform(0.93, 1.07))
+        falls.append((falls[-1] if falls else s_ahead) + step)
+    b_end = moved_body(b0, 0.0, sign * falls[-1] - feet1[end_ahead][1])
+    T = (0.28 + 0.22 * length) / sp  # one step: a swing and a double support
+    swing = 0.74 * T
+    first = 1.15 * swing  # from standing the first swing is a little slower
+    lifts, lands = [], []
+    t = t0 + 0.03 / sp
+    for k in range(steps):
+        lifts.append(t)
+        lands.append(t + (first if k == 0 else swing))
+        t = lands[-1] + (T - swing)
+    walk_yaw = {"l": 0.12, "r": -0.12}
+    for k, foot in enumerate(order):
+        stay = other(foot)
+        if k >= steps - 2:  # the last two footfalls make the stance it ends in
+            fx, fz, fyaw, heel = feet1[foot]
+            target = _foot_at(b_end, fx, fz, fyaw if foot == end_ahead else walk_yaw[foot],
+                              heel if foot == end_ahead else 0.0)
+        else:
+            target = _foot_at(b0, (1.0 if foot == "l" else -1.0) * 0.105, sign * falls[k], walk_yaw[foot], 0.0)
+        if k == 0:  # the foot that stays turns from its stance to walking
+            _pivot_planted(p, stay, lifts[0], lands[0], float(b0[2] + walk_yaw[stay]), 0.0)
+        if k == steps - 1:  # and the foot left behind turns into the stance as the other closes
+            _, _, fyaw, heel = feet1[end_behind]
+            _pivot_planted(p, stay, lifts[k], lands[k] + 0.05 / sp, float(b_end[2] + fyaw), heel)
+        _stride(p, foot, lifts[k], lands[k], target, height=0.06 + 0.03 * length, toe_off=0.5,
+                heel_from=lifts[k] - 0.6 * (T - swing) if k else None)
+    # at every landing but the last the hips are a little short of the middle of the ankles (13 cm behind
+    # the balls), so that they pass over it in the double support; the body moves on all the time and
+    # settles at the end
+    on_floor = [s_ahead] + falls
+    for k in range(steps - 1):
+        ankles = sign * 0.5 * (on_floor[k] + on_floor[k + 1]) - _ANKLE
+        p.body_key(lands[k], moved_body(b0, 0.0, ankles - g0.pelvis[2] - 0.05 * sign))
+    t_end = lands[-1] + 0.09 / sp
+    p.body_key(lands[-1], b0 + 0.96 * (b_end - b0))
+    p.body_key(t_end, b_end, rest=True)
+    # the upper body: a squarer guard while walking; the pelvis bobs and sways over the stance foot
+    px, py, pz = g0.pelvis
+    for k in range(steps - 1):
+        sx = 1.0 if order[k] == "r" else -1.0  # the stance foot's side
+        twist = 0.06 * sx * sign
+        keys = dict(square, pelvis=np.array([sx * 0.025, py + 0.006, pz]),
+                    pelvis_rot=square["pelvis_rot"] + (twist, 0.0, 0.0), spine=square["spine"] + (0.03 * sign, 0.0, -twist))
+        p.key(0.5 * (lifts[k] + lands[k]), **keys)
+        p.key(lands[k], pelvis=(0.0, py - 0.014, pz))
+    p.body = b_end
+    p.set_pose(t_end, g1)
+    p.pose = g1
+    return p.finish(t_end, "walk", "transition", modifiers(way))
+
+
+# ---- choosing a walk --------------------------------------------------------------------
+
+_WAY_WEIGHTS = {"forward": 0.24, "back": 0.24, "left": 0.12, "right": 0.12,
+                "forward_left": 0.07, "forward_right": 0.07, "back_left": 0.07, "back_right": 0.07}
+HOME = 2.0
+"""Metres from the middle of the floor beyond which walks mostly head back towards it."""
+
+
+def homeward(p: Performer) -> str:
+    """The way that points most nearly at the middle of the floor."""
+    x, z, psi = p.body
+    dx, dz = -x, -z
+    c, s = np.cos(psi), np.sin(psi)
+    bx, bz = c * dx - s * dz, s * dx + c * dz  # the world direction in the body frame
+    return max(WAYS, key=lambda w: WAYS[w][0] * bx + WAYS[w][1] * bz)
+
+
+def random_walk(p: Performer, switch_to: str) -> ActionAnnotation:
+    """A walk of the fighter's repertoire: its way, kind, length and tempo drawn at random.
+
+    Far from the middle of the floor it mostly heads back.  ``switch_to`` is the
+    guard with the other foot in front (for walks that change the lead).
+    """
+    rng = p.rng
+    if np.hypot(*p.body[:2]) > HOME and rng.random() < 0.75:
+        way = homeward(p)
+    else:
+        names = list(_WAY_WEIGHTS)
+        way = names[int(rng.choice(len(names), p=np.array(list(_WAY_WEIGHTS.values()))))]
+    u = rng.random()
+    if way in ("forward", "back") and u < 0.45:  # walking in guard, the feet passing
+        return walk_in_guard(p, way, int(rng.integers(3, 6)), rng.uniform(0.55, 0.7), switch_to=switch_to,
+                             speed=rng.uniform(1.0, 1.3))
+    v = rng.random()
+    longest = 0.38 if way in ("forward", "back") else 0.34  # shorter steps sideways
+    if v < 0.25:  # a quick shuffle of short steps
+        return advance(p, way, int(rng.integers(3, 6)), rng.uniform(0.2, 0.28), speed=rng.uniform(1.3, 1.6))
+    if v < 0.85:  # advancing or retreating, covering ground
+        return advance(p, way, int(rng.integers(2, 6)), rng.uniform(0.28, longest), speed=rng.uniform(1.1, 1.5))
+    return advance(p, way, int(rng.integers(2, 4)), rng.uniform(0.28, 0.36), speed=rng.uniform(0.85, 1.0))
