@@ -70,6 +70,30 @@ def test_boxing_classification_names_every_kind() -> None:
     assert punches and all(("left" in a.modifiers) != ("right" in a.modifiers) for a in punches)
     steps = [a for a in pred if a.base.startswith("step_")]
     assert all(a.base == f"step_{a.modifiers[1]}" for a in steps)
+    walks = [a for a in pred if a.base == "walk"]
+    assert walks and all(set(a.modifiers) <= {"forward", "back", "left", "right"} for a in walks)
+
+
+def _most_overlapping(actions, a):  # type: ignore[no-untyped-def]
+    return max(actions, key=lambda b: min(a.end, b.end) - max(a.start, b.start))
+
+
+@pytest.mark.parametrize("library", ["boxing", "sword"])
+@pytest.mark.parametrize("seed", [7, 11])
+def test_walks_in_guard_are_found_with_their_way(library: str, seed: int) -> None:
+    """Several steps in guard are one walk, labelled with the way it goes; nothing else (a stagger
+    back, circling round the opponent, a single step) is taken for one."""
+    motion, truth = short_session(library, seed=seed)
+    pred = analyze(motion, vocabulary=library)
+    walks = [t for t in truth if t.base == "walk"]
+    assert len(walks) >= 4
+    for t in walks:
+        got = _most_overlapping(pred, t)
+        assert (got.base, set(got.modifiers)) == ("walk", set(t.modifiers)), (t, got)
+        assert abs(got.start - t.start) <= 5 and abs(got.end - t.end) <= 5, (t, got)
+    for a in pred:
+        if a.base == "walk":
+            assert _most_overlapping(truth, a).base == "walk", a
 
 
 def test_signals_of_a_generated_session() -> None:

@@ -154,6 +154,94 @@ def test_poses_read_right(short) -> None:  # type: ignore[no-untyped-def]
             assert tip > 0.8, r
 
 
+WAYS = {("forward",): (0.0, 1.0), ("back",): (0.0, -1.0), ("left",): (1.0, 0.0), ("right",): (-1.0, 0.0),
+        ("forward", "left"): (0.7071, 0.7071), ("forward", "right"): (-0.7071, 0.7071),
+        ("back", "left"): (0.7071, -0.7071), ("back", "right"): (-0.7071, -0.7071)}
+"""The ways a walk in guard goes, as body-frame floor directions (x left, z forward)."""
+
+
+@pytest.fixture(scope="module", params=("boxing", "sword"))
+def full_take(request: pytest.FixtureRequest) -> tuple[str, Motion, list, np.ndarray, np.ndarray]:
+    """The first take of a fighting library's default session (about 140 actions)."""
+    lib = request.param
+    motion, records = generate_session(lib, np.random.default_rng([LIBRARIES[lib].seed, 0]))
+    pos, glob = forward_kinematics(motion)
+    return lib, motion, records, pos, end_site_positions(motion.skeleton, pos, glob)
+
+
+def test_fighters_walk_in_guard_every_way_and_fast_enough(full_take) -> None:  # type: ignore[no-untyped-def]
+    """Walks of several steps, forward, back, sideways and diagonally, at fighting-footwork speeds: the
+    stories need about 0.75 m/s sustained while fighting, so the fastest walks pass 1.3 m/s."""
+    _, motion, records, pos, _ = full_take
+    walks = [r for r in records if r.base == "walk"]
+    assert len(walks) >= 8 and all(r.category == "transition" for r in walks)
+    assert {r.modifiers for r in walks} <= set(WAYS)
+    assert {("forward",), ("back",)} <= {r.modifiers for r in walks} and len({r.modifiers for r in walks}) >= 4
+    body = motion.meta["body"]
+    speeds = []
+    for r in walks:
+        last = min(r.end, motion.frame_count - 1)
+        d = pos[last, 0, [0, 2]] - pos[r.start, 0, [0, 2]]
+        speeds.append(float(np.hypot(*d)) / ((last - r.start) / motion.fps))  # as the library measures it
+        psi = body[r.start, 2]
+        local = np.array([np.cos(psi) * d[0] - np.sin(psi) * d[1], np.sin(psi) * d[0] + np.cos(psi) * d[1]])
+        assert np.hypot(*local) > 0.5 and local @ WAYS[r.modifiers] > 0.95 * np.hypot(*local), (r, local)
+        assert np.ptp(body[r.start:last + 1, 2]) < 1e-9, r  # facing the front whichever way it goes
+    assert max(speeds) >= 1.3 and 0.5 < min(speeds) and max(speeds) < 2.0, sorted(speeds)
+    assert np.median(speeds) > 0.8, sorted(speeds)
+
+
+def test_walks_are_steps_on_planted_feet_with_the_guard_up(full_take) -> None:  # type: ignore[no-untyped-def]
+    lib, motion, records, _, ends = full_take
+    contacts = motion.meta["contacts"]
+    sk = motion.skeleton
+    end_of = {sk.names[j]: k for k, (j, _) in enumerate(sk.end_sites)}
+    for r in (r for r in records if r.base == "walk"):
+        c = contacts[r.start:r.end]
+        assert c.any(axis=1).all(), r  # never both feet off the floor: steps, not hops
+        lifts = int(np.sum(c[:-1] & ~c[1:]))
+        assert lifts >= 3, (r, lifts)  # several steps
+        assert np.sum(~c.any(axis=1)) == 0 and c[0].all() and contacts[r.end].all(), r
+        for f in range(r.start, r.end, 4):
+            if lib == "boxing":  # both gloves up in front of the face
+                for hand in ("LeftHand", "RightHand"):
+                    fist = _body_frame(motion, f, ends[f, end_of[hand]])
+                    assert fist[1] > 1.05 and fist[2] > 0.05, (r, f, hand, fist)
+            else:  # the blade held out in front
+                tip = _body_frame(motion, f, ends[f, end_of["Sword"]])
+                assert tip[2] > 0.6 and tip[1] > 0.4, (r, f, tip)
+
+
+def test_single_steps_some_long_and_walks_longer(full_take) -> None:  # type: ignore[no-untyped-def]
+    _, motion, records, pos, _ = full_take
+    def travel(r) -> float:  # type: ignore[no-untyped-def]
+        return float(np.hypot(*(pos[min(r.end, motion.frame_count - 1), 0, [0, 2]] - pos[r.start, 0, [0, 2]])))
+    steps = [travel(r) for r in records if r.base.startswith("step_")]
+    walks = [travel(r) for r in records if r.base == "walk"]
+    assert max(steps) > 0.42 and max(steps) < 0.6 < np.median(walks), (steps, walks)
+
+
+def test_running_arms_back_in_their_carriage_after_a_catch() -> None:
+    """Only a catch (and a fall or getting up) holds both fists out in front; the catch itself ends
+    with the arms swinging again."""
+    motion, records = generate_session("running", np.random.default_rng([LIBRARIES["running"].seed, 0]))
+    pos, glob = forward_kinematics(motion)
+    ends = end_site_positions(motion.skeleton, pos, glob)
+    sk = motion.skeleton
+    end_of = {sk.names[j]: k for k, (j, _) in enumerate(sk.end_sites)}
+    neck = pos[:, sk.index("Neck")][:, [0, 2]]
+    psi = motion.meta["body"][:, 2]
+    ahead = np.stack([np.sin(psi), np.cos(psi)], axis=1)
+    both = np.minimum(*[np.sum((ends[:, end_of[h]][:, [0, 2]] - neck) * ahead, axis=1) for h in ("LeftHand", "RightHand")])
+    catches = [r for r in records if r.base == "catch"]
+    assert catches
+    for r in catches:
+        assert both[r.start:r.end].max() > 0.45 and both[r.end] < 0.15, r
+    for r in records:
+        if r.base not in ("catch", "fall", "get_up"):
+            assert both[r.start:r.end].max() < 0.15, (r, both[r.start:r.end].max())
+
+
 def test_running_speeds() -> None:
     _, records = generate_session("running", np.random.default_rng(12))
     # a cycle's speed is its mean: only cycles between two of the same gait are steady

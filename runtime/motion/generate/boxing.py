@@ -364,7 +364,8 @@ def jump_back(p: Performer) -> None:
 DECK: dict[str, int] = {
     "jab": 8, "step_jab": 3, "straight": 8, "hook": 7, "uppercut": 5, "body_shot": 5, "kick": 3,
     "duck": 5, "sway_back": 4, "slip": 5, "block": 5, "parry": 4, "jump_back": 3,
-    "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2, "walk": 10, "turn": 3, "circle": 3,
+    "walk_forward": 3, "walk_back": 3, "walk_sideways": 2, "walk_diagonal": 2,
+    "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2, "turn": 3, "circle": 3,
     "hit_head": 3, "hit_body": 3, "stagger": 2, "lose_balance": 2, "fall": 1,
 }
 """How many of each the actor performs in one take (about 100 actions and 25 guard holds)."""
@@ -460,7 +461,10 @@ _ACTIONS = {
     "step_back": lambda p: _step(p, "back"),
     "step_left": lambda p: _step(p, "left"),
     "step_right": lambda p: _step(p, "right"),
-    "walk": lambda p: gw.random_walk(p, _switched(p)),
+    "walk_forward": lambda p: gw.random_walk(p, "forward", _switched(p)),
+    "walk_back": lambda p: gw.random_walk(p, "back", _switched(p)),
+    "walk_sideways": lambda p: gw.random_walk(p, "sideways", _switched(p)),
+    "walk_diagonal": lambda p: gw.random_walk(p, "diagonal", _switched(p)),
     "turn": lambda p: fw.turn(p, _turn_home(p)),
     "circle": lambda p: fw.circle(p, "left" if p.rng.random() < 0.5 else "right", int(p.rng.integers(2, 4))),
     "hit_head": lambda p: rx.hit_head(p, [None, "left", "right"][int(p.rng.integers(3))]),

@@ -94,13 +94,11 @@ def _pivot_planted(p: Performer, side: str, t0: float, t1: float, yaw: float, he
     p.feet[side] = end
 
 
-def _pelvis(p: Performer, t: float, pose: Pose, support: str | None, *, shift: float, drop: float) -> None:
-    """The pelvis over the ``support`` foot (or centred, ``None``) and ``drop`` lower."""
+def _pelvis(p: Performer, t: float, pose: Pose, support: str, *, shift: float, drop: float) -> None:
+    """The pelvis moved ``shift`` of the way over the ``support`` foot (half that along) and ``drop`` lower."""
     px, py, pz = pose.pelvis
-    if support is not None:
-        fx, fz = (pose.lfoot if support == "l" else pose.rfoot)[:2]
-        px, pz = px + shift * (fx - px), pz + 0.5 * shift * (fz - pz)
-    p.key(t, pelvis=(px, py - drop, pz))
+    fx, fz = (pose.lfoot if support == "l" else pose.rfoot)[:2]
+    p.key(t, pelvis=(px + shift * (fx - px), py - drop, pz + 0.5 * shift * (fz - pz)))
 
 
 def _lean(pose: Pose, ux: float, uz: float, amount: float) -> tuple[float, float, float]:
@@ -162,7 +160,7 @@ def _square(a: Pose, b: Pose) -> dict[str, np.ndarray]:
 
 def walk_in_guard(p: Performer, way: str, steps: int, length: float, *, switch_to: str,
                   speed: float | None = None) -> ActionAnnotation:
-    """Walk ``steps`` (2 or more) alternating steps ``forward`` or ``back``, ``length`` metres apart.
+    """Walk ``steps`` (2 or more) alternating steps ``forward`` or ``back``, footfalls ``length`` metres apart.
 
     ``switch_to`` names the guard with the other foot in front: the stance an odd
     number of steps ends in.  The last step closes into the stance.
@@ -185,7 +183,7 @@ def walk_in_guard(p: Performer, way: str, steps: int, length: float, *, switch_t
     gap1 = abs(feet1["l"][1] - feet1["r"][1])  # the length of the stance it ends in
     # footfalls along the way of travel (s = sign * z in the starting body frame)
     s_ahead = sign * feet0[ahead][1]
-    falls = []
+    falls: list[float] = []
     for k in range(steps):
         step = gap1 if k == steps - 1 else length * (0.85 if k == 0 else 1.0) * float(p.rng.uniform(0.93, 1.07))
         falls.append((falls[-1] if falls else s_ahead) + step)
@@ -193,7 +191,8 @@ def walk_in_guard(p: Performer, way: str, steps: int, length: float, *, switch_t
     T = (0.28 + 0.22 * length) / sp  # one step: a swing and a double support
     swing = 0.74 * T
     first = 1.15 * swing  # from standing the first swing is a little slower
-    lifts, lands = [], []
+    lifts: list[float] = []
+    lands: list[float] = []
     t = t0 + 0.03 / sp
     for k in range(steps):
         lifts.append(t)
@@ -230,10 +229,10 @@ def walk_in_guard(p: Performer, way: str, steps: int, length: float, *, switch_t
     for k in range(steps - 1):
         sx = 1.0 if order[k] == "r" else -1.0  # the stance foot's side
         twist = 0.06 * sx * sign
-        keys = dict(square, pelvis=np.array([sx * 0.025, py + 0.006, pz]),
+        keys = dict(square, pelvis=np.array([px + sx * 0.025, py + 0.006, pz]),
                     pelvis_rot=square["pelvis_rot"] + (twist, 0.0, 0.0), spine=square["spine"] + (0.03 * sign, 0.0, -twist))
         p.key(0.5 * (lifts[k] + lands[k]), **keys)
-        p.key(lands[k], pelvis=(0.0, py - 0.014, pz))
+        p.key(lands[k], pelvis=(px, py - 0.014, pz))
     p.body = b_end
     p.set_pose(t_end, g1)
     p.pose = g1
@@ -242,37 +241,40 @@ def walk_in_guard(p: Performer, way: str, steps: int, length: float, *, switch_t
 
 # ---- choosing a walk --------------------------------------------------------------------
 
-_WAY_WEIGHTS = {"forward": 0.24, "back": 0.24, "left": 0.12, "right": 0.12,
-                "forward_left": 0.07, "forward_right": 0.07, "back_left": 0.07, "back_right": 0.07}
+KINDS: dict[str, tuple[str, ...]] = {
+    "forward": ("forward",), "back": ("back",), "sideways": ("left", "right"),
+    "diagonal": ("forward_left", "forward_right", "back_left", "back_right"),
+}
+"""The kinds of walk a programme asks for, and the ways each may go."""
 HOME = 2.0
-"""Metres from the middle of the floor beyond which walks mostly head back towards it."""
+"""Metres from the middle of the floor beyond which a walk that would head away turns the other way."""
 
 
-def homeward(p: Performer) -> str:
-    """The way that points most nearly at the middle of the floor."""
-    x, z, psi = p.body
-    dx, dz = -x, -z
-    c, s = np.cos(psi), np.sin(psi)
-    bx, bz = c * dx - s * dz, s * dx + c * dz  # the world direction in the body frame
-    return max(WAYS, key=lambda w: WAYS[w][0] * bx + WAYS[w][1] * bz)
+def _reversed(way: str) -> str:
+    flip = {"forward": "back", "back": "forward", "left": "right", "right": "left"}
+    return "_".join(flip[w] for w in way.split("_"))
 
 
-def random_walk(p: Performer, switch_to: str) -> ActionAnnotation:
-    """A walk of the fighter's repertoire: its way, kind, length and tempo drawn at random.
+def random_walk(p: Performer, kind: str, switch_to: str) -> ActionAnnotation:
+    """A walk of ``kind`` (``KINDS``): its way, footwork, length and tempo drawn at random.
 
-    Far from the middle of the floor it mostly heads back.  ``switch_to`` is the
-    guard with the other foot in front (for walks that change the lead).
+    Far from the middle of the floor a walk that would head farther away goes
+    the other way instead.  ``switch_to`` is the guard with the other foot in
+    front (for walks that change the lead).
     """
     rng = p.rng
-    if np.hypot(*p.body[:2]) > HOME and rng.random() < 0.75:
-        way = homeward(p)
-    else:
-        names = list(_WAY_WEIGHTS)
-        way = names[int(rng.choice(len(names), p=np.array(list(_WAY_WEIGHTS.values()))))]
+    ways = KINDS[kind]
+    way = ways[int(rng.integers(len(ways)))]
+    x, z, psi = p.body
+    if np.hypot(x, z) > HOME:
+        ux, uz = WAYS[way]
+        c, s_ = np.cos(psi), np.sin(psi)
+        if (c * ux + s_ * uz) * -x + (-s_ * ux + c * uz) * -z < 0:  # the way, in the world, points away
+            way = _reversed(way)
     u = rng.random()
     if way in ("forward", "back") and u < 0.45:  # walking in guard, the feet passing
-        return walk_in_guard(p, way, int(rng.integers(3, 6)), rng.uniform(0.55, 0.7), switch_to=switch_to,
-                             speed=rng.uniform(1.0, 1.3))
+        return walk_in_guard(p, way, int(rng.integers(3, 6)), rng.uniform(0.55, 0.68), switch_to=switch_to,
+                             speed=rng.uniform(1.0, 1.25))
     v = rng.random()
     longest = 0.38 if way in ("forward", "back") else 0.34  # shorter steps sideways
     if v < 0.25:  # a quick shuffle of short steps

@@ -222,7 +222,8 @@ def dodge(p: Performer, side: str) -> None:
 DECK: dict[str, int] = {
     "slash_horizontal": 9, "slash_vertical": 6, "slash_diagonal": 8, "thrust": 7, "lunge": 4,
     "block": 10, "parry": 7, "dodge": 7,
-    "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2, "walk": 10, "turn": 3,
+    "walk_forward": 3, "walk_back": 3, "walk_sideways": 2, "walk_diagonal": 2,
+    "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2, "turn": 3,
     "hit_head": 3, "hit_body": 3, "stagger": 2, "lose_balance": 2, "fall": 1,
 }
 """One take (about 90 actions and 25 guard holds)."""
@@ -306,7 +307,10 @@ _ACTIONS = {
     "step_back": lambda p: _step(p, "back"),
     "step_left": lambda p: _step(p, "left"),
     "step_right": lambda p: _step(p, "right"),
-    "walk": lambda p: gw.random_walk(p, _switched(p)),
+    "walk_forward": lambda p: gw.random_walk(p, "forward", _switched(p)),
+    "walk_back": lambda p: gw.random_walk(p, "back", _switched(p)),
+    "walk_sideways": lambda p: gw.random_walk(p, "sideways", _switched(p)),
+    "walk_diagonal": lambda p: gw.random_walk(p, "diagonal", _switched(p)),
     "turn": _turn,
     "hit_head": lambda p: rx.hit_head(p, [None, "left", "right"][int(p.rng.integers(3))]),
     "hit_body": lambda p: rx.hit_body(p, [None, "left", "right"][int(p.rng.integers(3))]),
