@@ -202,8 +202,10 @@ def fall(p: Runner) -> None:
     # knees down: shins along the floor behind, toes tucked; hands take the floor ahead
     for s, x in (("l", 0.11), ("r", -0.11)):
         kneel = _ball_for_ankle(end, x, _KNEEL_ANKLE, -0.46, x * 0.5, 1.3)
-        _place(p, s, t_knee - 0.02 + (0.04 if s == "r" else 0.0), kneel[:3], float(kneel[3]),
-               None, g, lift=0.06, toe_off=0.9)
+        t_down = t_knee - 0.02 + (0.04 if s == "r" else 0.0)
+        last = p.last[s]  # the foot leaves in time to kneel, even when its stride's contact is long (slow)
+        _place(p, s, t_down, kneel[:3], float(kneel[3]), min(last.t + last.contact, t_down - 0.12), g,
+               lift=0.06, toe_off=0.9)
         p.feet[s] = kneel
         p.tracks[f"{s}foot"].rest(t_knee + 0.04 + (0.04 if s == "r" else 0.0), kneel)
         # the fists leave the running carriage only now (a weight left to interpolate from an earlier
