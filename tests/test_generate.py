@@ -242,6 +242,12 @@ def test_running_arms_back_in_their_carriage_after_a_catch() -> None:
             assert both[r.start:r.end].max() < 0.15, (r, both[r.start:r.end].max())
 
 
+def test_running_falls_at_slow_run_speeds() -> None:
+    """A take whose fall came at a slow run once could not be planned (a swing too short)."""
+    _, records = generate_session("running", np.random.default_rng([11, 1]))
+    assert any(r.base == "fall" for r in records)
+
+
 def test_running_speeds() -> None:
     _, records = generate_session("running", np.random.default_rng(12))
     # a cycle's speed is its mean: only cycles between two of the same gait are steady

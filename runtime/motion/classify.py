@@ -10,13 +10,15 @@ Do both feet leave the floor (a jump)?  Does a fist shoot out fast and far
 uppercut, lead hand = jab, rear hand = straight)?  Does the head snap back
 (hit), drop (duck), lean back (sway back) or aside (slip)?  Does the body
 travel (a step, which way) or turn?  Is it moving at all (block, parry) or
-holding guard?
+holding guard?  Before all that (after a kick or a jump): do several steps carry
+the body a good way, facing the front, guard kept (a walk, and which way)?
 
 Sword: the blade's point (or, on a skeleton without a sword joint, the
 sword hand standing in for it) sweeping a long path fast is a slash
 (vertical, horizontal or diagonal by how it travels), driving forward with
 the arm stretched a thrust, with the front foot shooting out a lunge; moving
-away and back a block or, quicker, a parry; a step leaning away a dodge.
+away and back a block or, quicker, a parry; a step leaning away a dodge;
+several steps in guard a walk, as in boxing.
 Running: a gait cycle is walk, run or sprint by its speed at the end (the
 speed it ran into), a turn when the heading changes, a dodge when it cuts
 sideways leaning, a catch when both fists reach out in front, a stumble when

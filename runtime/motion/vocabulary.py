@@ -8,6 +8,13 @@ the limb or direction, ``high``/``low``, ``horizontal``/``vertical``/
 names an action by one or more tags, all of which must be present
 (``right jab`` = {right, jab}).
 
+Footwork of the fighting libraries: ``step_forward`` ... ``step_right`` is
+one step (family tag ``step``, and its direction); ``walk`` is several steps
+in guard, tagged with the way it goes (``forward``, ``back``, ``left``,
+``right``, or two of them for a diagonal: ``walk back left``); ``circle``
+curves round the opponent; ``turn`` changes the facing.  In running, ``walk``
+is a gait cycle at walking speed.
+
 The generator (``runtime.motion.generate``) performs exactly these actions;
 the analyzer classifies segments into them; the compiler checks a story's
 action words against them.

@@ -4,8 +4,8 @@ There is no capture studio, so the project makes its own long sessions of one
 actor: a procedural performer (``performer``, ``rig``) animates a humanoid
 (``skeleton``) through continuous takes of actions built from key poses
 (``poses``) with minimum-jerk transitions and IK, each library with its own
-repertoire (``boxing``, ``sword``, ``running``; ``footwork`` and
-``reactions`` are shared), and writes beside every take the ground-truth
+repertoire (``boxing``, ``sword``, ``running``; ``footwork``, ``guardwalk``
+and ``reactions`` are shared), and writes beside every take the ground-truth
 action boundaries and labels (``runtime.motion.annotations``).  See
 docs/motion-generator.md.
 
