@@ -226,7 +226,7 @@ DECK: dict[str, int] = {
     "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2, "turn": 3,
     "hit_head": 3, "hit_body": 3, "stagger": 2, "lose_balance": 2, "fall": 1,
 }
-"""One take (about 90 actions and 25 guard holds)."""
+"""One take (about 95 actions and 40 guard holds)."""
 
 
 def perform(p: Performer, scale: float = 1.0, progress: object = None) -> None:
