@@ -8,6 +8,13 @@ the limb or direction, ``high``/``low``, ``horizontal``/``vertical``/
 names an action by one or more tags, all of which must be present
 (``right jab`` = {right, jab}).
 
+Footwork of the fighting libraries: ``step_forward`` ... ``step_right`` is
+one step (family tag ``step``, and its direction); ``walk`` is several steps
+in guard, tagged with the way it goes (``forward``, ``back``, ``left``,
+``right``, or two of them for a diagonal: ``walk back left``); ``circle``
+curves round the opponent; ``turn`` changes the facing.  In running, ``walk``
+is a gait cycle at walking speed.
+
 The generator (``runtime.motion.generate``) performs exactly these actions;
 the analyzer classifies segments into them; the compiler checks a story's
 action words against them.
@@ -26,7 +33,8 @@ BOXING: dict[str, str] = {
     "duck": "defence", "sway_back": "defence", "slip": "defence", "block": "defence",
     "parry": "defence", "jump_back": "defence",
     "step_forward": "transition", "step_back": "transition", "step_left": "transition",
-    "step_right": "transition", "turn": "transition", "circle": "transition", "guard": "transition",
+    "step_right": "transition", "walk": "transition", "turn": "transition", "circle": "transition",
+    "guard": "transition",
     "hit_head": "reaction", "hit_body": "reaction", "stagger": "reaction",
     "lose_balance": "reaction", "fall": "reaction", "get_up": "reaction",
 }
@@ -35,7 +43,7 @@ SWORD: dict[str, str] = {
     "slash": "attack", "thrust": "attack", "lunge": "attack",
     "block": "defence", "parry": "defence", "dodge": "defence",
     "step_forward": "transition", "step_back": "transition", "step_left": "transition",
-    "step_right": "transition", "turn": "transition", "guard": "transition",
+    "step_right": "transition", "walk": "transition", "turn": "transition", "guard": "transition",
     "hit_head": "reaction", "hit_body": "reaction", "stagger": "reaction",
     "lose_balance": "reaction", "fall": "reaction", "get_up": "reaction",
 }
