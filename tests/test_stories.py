@@ -1,0 +1,46 @@
+"""The paper's scenes as stories: each names the figure it recreates, checks clean, and the crowd scenes
+keep their pairs apart as the figures show (Fig. 10 right: chasing pairs that never collide; Fig. 11 b:
+sword pairs whose trajectories cross apart in time).
+
+Pairs of a crowd are planned independently (the planner's components never see one another), so it is the
+story's layout and timing that must keep them apart; these tests plan the two scenes whole, at their own
+depths (about 10 s of planning on 2 cores), and measure the closest two characters of different pairs come.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from compiler import compile_file
+from runtime.experiments.common import closest_between_groups, load_libraries, load_story
+from runtime.motion.catalog import default_catalog
+from runtime.planner import plan_story
+from runtime.planner.scene import components
+
+ROOT = Path(__file__).resolve().parent.parent
+STORIES = sorted((ROOT / "stories").glob("*.story"))
+KEPT_AS_WRITTEN = {"knockout", "alley"}
+"""The two stories of LANGUAGE.md (Fig. 11 c and d), kept exactly as they were written (no header)."""
+APART = 1.0
+"""Metres: closer than this, two characters' bodies (about 0.25 m in radius, arms out) may touch."""
+
+
+@pytest.mark.parametrize("story", STORIES, ids=[s.stem for s in STORIES])
+def test_each_story_names_its_figure_and_checks_clean(story: Path) -> None:
+    result = compile_file(story, catalog=default_catalog())
+    assert result.warnings == []
+    if story.stem not in KEPT_AS_WRITTEN:
+        first = story.read_text(encoding="utf-8").splitlines()[0]
+        assert first.startswith("# Fig. "), f"{story.name} should open with a comment naming its figure"
+
+
+@pytest.mark.parametrize("stem", ["chase-lanes", "crossing-swords"])
+def test_crowd_pairs_never_meet(stem: str) -> None:
+    story = load_story(stem)
+    groups = components(story)
+    assert len(groups) >= 4 and all(len(g) == 2 for g in groups)
+    timeline = plan_story(story, load_libraries(story), jobs=2)
+    distance, a, b, when = closest_between_groups(timeline, groups)
+    assert distance > APART, f"{a} and {b} come within {distance:.2f} m at {when:.1f} s"
