@@ -44,7 +44,7 @@ demo: $(VENV)/.installed
 test: $(VENV)/.test-installed system-deps
 	$(BIN)/python -m pytest
 
-# Regenerate the golden files on purpose (then review `git diff tests/golden`).
+# Regenerate the golden files on purpose: compiled stories and plan summaries (then review `git diff tests/golden`).
 golden: $(VENV)/.test-installed
 	$(BIN)/python -m tests.regenerate_golden
 
