@@ -1,0 +1,156 @@
+"""Experiment ``chase``: time to catch a depth-2 runaway for chasers of depth 2, 3, 4 (and 5).
+
+The paper (Section VIII-B, Fig. 9 left): "When we increase the intelligence
+level of the chaser to four and lower that of the escaper to two, the chaser
+can catch the escaper quickly.  Further increasing the intelligence level
+generates similar results."  We plan ``stories/the-catch.story`` (running
+library; HOUND chases RABBIT in an open park, 3 m apart, RABBIT facing away)
+for the first ``length`` seconds with seeds 0..N-1 and each chaser depth,
+the runaway at depth 2.
+
+**Caught**: a ``catch`` event whose catcher is the chaser and whose target is
+the runaway (the running library's catch: a reach with both hands that lands
+on the runaway's body).  **Time to catch**: the first such event.  Runs without
+a catch are reported as not caught (their time is not averaged); the mean and
+closest distance between the two roots, and the share of frames within 1 m,
+show how near the chaser got.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from compiler.compiled import CompiledStory
+
+from .common import (
+    Column,
+    Progress,
+    Result,
+    floor_track,
+    load_libraries,
+    load_story,
+    mean,
+    parallel_map,
+    rounded,
+    variant,
+    with_intelligence,
+)
+
+STORY = "the-catch"
+REACH = 1.0
+"""Metres: "within reach" for the share of frames reported (the planner's attack range)."""
+
+
+@dataclass(frozen=True)
+class Config:
+    seeds: int = 10
+    length: float = 20.0
+    chaser_depths: tuple[int, ...] = (2, 3, 4, 5)
+    runaway_depth: int = 2
+    story: str = STORY
+
+    @classmethod
+    def full(cls) -> Config:
+        return cls()
+
+    @classmethod
+    def quick(cls) -> Config:
+        return cls(seeds=3, length=12.0, chaser_depths=(2, 3, 4))
+
+
+COLUMNS = [
+    Column("chaser_depth", "chaser depth"),
+    Column("runaway_depth", "runaway depth"),
+    Column("runs", "runs"),
+    Column("caught", "caught"),
+    Column("catch_rate", "catch rate", "{:.2f}"),
+    Column("mean_time_to_catch_s", "mean time to catch (s)", "{:.2f}"),
+    Column("mean_distance_m", "mean distance (m)", "{:.2f}"),
+    Column("closest_m", "closest (m)", "{:.2f}"),
+    Column("within_reach", f"share within {REACH:g} m", "{:.3f}"),
+]
+
+
+def chase_run(story: CompiledStory, config: Config, depth: int, seed: int, libraries: dict) -> dict[str, Any]:
+    """Plan one chase; its catch time (None: never) and distances."""
+    from runtime.planner import plan_story
+
+    chaser, runaway = _roles(story)
+    s = variant(story, seed=seed, length=config.length)
+    s = with_intelligence(with_intelligence(s, chaser, depth), runaway, config.runaway_depth)
+    tl = plan_story(s, libraries, jobs=1)
+    times = [e.time for e in tl.events if e.kind == "catch" and e.who == chaser and e.other == runaway]
+    a, b = tl.character(chaser), tl.character(runaway)
+    seen = a.visible & b.visible
+    d = np.hypot(*(floor_track(a) - floor_track(b))[seen].T)
+    return {"depth": depth, "seed": seed, "catch_s": min(times) if times else None,
+            "mean_m": float(d.mean()), "closest_m": float(d.min()), "within": float((d <= REACH).mean())}
+
+
+def _roles(story: CompiledStory) -> tuple[str, str]:
+    """The first character who chases someone, and that one."""
+    for c in story.characters:
+        for o in c.opponents:
+            if o.role == "chases":
+                return c.name, o.name
+    raise ValueError(f"{story.source}: nobody chases anybody")
+
+
+def run(config: Config, *, jobs: int | None = None, progress: Progress | None = None) -> Result:
+    story = load_story(config.story)
+    libraries = load_libraries(story)
+    # the costliest runs first, so that the workers finish together
+    tasks = sorted(((d, s) for d in config.chaser_depths for s in range(config.seeds)), key=lambda t: (-t[0], t[1]))
+    runs = parallel_map(lambda t: chase_run(story, config, t[0], t[1], libraries), tasks, jobs=jobs,
+                        progress=progress, label=lambda t: f"chaser depth {t[0]}, seed {t[1]}")
+    rows: list[dict[str, Any]] = []
+    for depth in config.chaser_depths:
+        mine = [r for r in runs if r["depth"] == depth]
+        caught = [r["catch_s"] for r in mine if r["catch_s"] is not None]
+        rows.append({
+            "chaser_depth": depth, "runaway_depth": config.runaway_depth, "runs": len(mine), "caught": len(caught),
+            "catch_rate": round(len(caught) / len(mine), 4) if mine else None,
+            "mean_time_to_catch_s": rounded(mean(caught)),
+            "mean_distance_m": rounded(mean(r["mean_m"] for r in mine)),
+            "closest_m": rounded(min((r["closest_m"] for r in mine), default=None)),
+            "within_reach": rounded(mean(r["within"] for r in mine), 4),
+            "catch_times_s": [rounded(r["catch_s"]) for r in sorted(mine, key=lambda r: r["seed"])],
+            "mean_distance_by_seed_m": [rounded(r["mean_m"]) for r in sorted(mine, key=lambda r: r["seed"])],
+        })
+    total = sum(r["caught"] for r in rows)
+    if total == 0:
+        finding = (f"No chaser caught the runaway in any of the {len(runs)} runs of {config.length:g} s. "
+                   "The claim does not reproduce; the distances show how near each chaser got.")
+    else:
+        parts = [f"depth {r['chaser_depth']}: {r['caught']}/{r['runs']} caught" +
+                 (f" in {r['mean_time_to_catch_s']:.1f} s on average" if r["mean_time_to_catch_s"] is not None else "")
+                 for r in rows]
+        finding = "; ".join(parts) + "."
+    setup = (f"stories/{config.story}.story, first {config.length:g} s, seeds 0..{config.seeds - 1}; chaser depth "
+             f"{', '.join(map(str, config.chaser_depths))} against a runaway of depth {config.runaway_depth}; styles "
+             "chaser and runaway (running library).")
+    return Result(
+        name="chase", title="Time to catch a depth-2 runaway",
+        claim="A chaser two levels deeper than its runaway catches it quickly; deeper still gives similar results "
+              "(Section VIII-B, Fig. 9 left).",
+        setup=setup, columns=COLUMNS, rows=rows, finding=finding, config=asdict(config))
+
+
+def plot(result: Result, ax: Any) -> None:
+    """Mean distance by chaser depth (one dot per seed), with the catch rate written above."""
+    rows = result.rows
+    for r in rows:
+        ys = [y for y in r["mean_distance_by_seed_m"] if y is not None]
+        ax.scatter([r["chaser_depth"]] * len(ys), ys, color="#7d5ba6", alpha=0.6, s=18)
+        ax.annotate(f"caught {r['caught']}/{r['runs']}", (r["chaser_depth"], max(ys, default=0)),
+                    textcoords="offset points", xytext=(0, 8), ha="center", fontsize=8)
+    ax.plot([r["chaser_depth"] for r in rows], [r["mean_distance_m"] for r in rows], "o-", color="#d1495b",
+            label="mean over seeds")
+    ax.set_xticks([r["chaser_depth"] for r in rows])
+    ax.set_xlabel(f"chaser depth (runaway depth {rows[0]['runaway_depth'] if rows else '-'})")
+    ax.set_ylabel("mean chaser-runaway distance (m)")
+    ax.set_title("chase: distance kept and catches")
+    ax.legend()

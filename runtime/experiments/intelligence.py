@@ -1,0 +1,135 @@
+"""Experiment ``intelligence``: a depth-4 boxer against a depth-2 boxer, over many seeds.
+
+The paper (Section VIII-B, Fig. 8 middle): "the intelligent fighter always
+wins the match as its decision is based on greater expansion of the game
+tree".  We plan ``stories/deep-vs-shallow.story`` (two boxers of the same
+style, ``boxer``) for the first ``length`` seconds with seeds 0..N-1.  The seed
+moves the start poses a little (up to 3 cm and 3 degrees), so every bout
+differs.  On odd seeds the two characters swap intelligences, so the deeper
+one is listed first (and decides first on ties) in half the bouts and starts
+on the other mark in the other half.
+
+**Win**: the deeper boxer wins a bout when it dealt more damage than it took
+(damage D = |V| / V0 * w_part summed over the blows that landed); equal damage
+(usually none at all) is a draw.  The win rate counts draws as not won.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from compiler.compiled import CompiledStory
+
+from .common import (
+    Column,
+    Progress,
+    Result,
+    load_libraries,
+    load_story,
+    mean,
+    parallel_map,
+    rounded,
+    variant,
+    with_intelligence,
+)
+
+STORY = "deep-vs-shallow"
+
+
+@dataclass(frozen=True)
+class Config:
+    seeds: int = 20
+    length: float = 6.0
+    """Seconds of each bout (the story's first seconds)."""
+    deep: int = 4
+    shallow: int = 2
+    story: str = STORY
+
+    @classmethod
+    def full(cls) -> Config:
+        return cls()
+
+    @classmethod
+    def quick(cls) -> Config:
+        return cls(seeds=4, length=4.0)
+
+
+COLUMNS = [
+    Column("seed", "seed"),
+    Column("deeper", "deeper boxer"),
+    Column("damage_deeper", "damage by deeper", "{:.3f}"),
+    Column("damage_shallower", "damage by shallower", "{:.3f}"),
+    Column("hits_deeper", "hits by deeper"),
+    Column("hits_shallower", "hits by shallower"),
+    Column("falls_deeper", "falls of deeper"),
+    Column("falls_shallower", "falls of shallower"),
+    Column("winner", "winner"),
+]
+
+
+def bout(story: CompiledStory, config: Config, seed: int, libraries: dict) -> dict[str, Any]:
+    """Plan one bout of ``story`` and reduce it to the row of the table."""
+    from runtime.planner import plan_story
+
+    story = variant(story, seed=seed, length=config.length)
+    first, second = (c.name for c in story.characters[:2])
+    deep, shallow = (first, second) if seed % 2 == 0 else (second, first)
+    story = with_intelligence(with_intelligence(story, deep, config.deep), shallow, config.shallow)
+    m = plan_story(story, libraries, jobs=1).metrics["characters"]
+    d, s = m[deep], m[shallow]
+    dealt, taken = d["damage_dealt"], d["damage_taken"]
+    winner = "deeper" if dealt > taken else "shallower" if dealt < taken else "draw"
+    return {
+        "seed": seed, "deeper": deep, "shallower": shallow,
+        "damage_deeper": round(dealt, 4), "damage_shallower": round(s["damage_dealt"], 4),
+        "hits_deeper": d["hits_landed"], "hits_shallower": s["hits_landed"],
+        "falls_deeper": d["falls"], "falls_shallower": s["falls"], "winner": winner,
+    }
+
+
+def run(config: Config, *, jobs: int | None = None, progress: Progress | None = None) -> Result:
+    story = load_story(config.story)
+    libraries = load_libraries(story)
+    rows = parallel_map(lambda seed: bout(story, config, seed, libraries), list(range(config.seeds)), jobs=jobs,
+                        progress=progress, label=lambda seed: f"seed {seed}")
+    wins = sum(r["winner"] == "deeper" for r in rows)
+    losses = sum(r["winner"] == "shallower" for r in rows)
+    draws = len(rows) - wins - losses
+    summary = {
+        "win_rate_deeper": round(wins / len(rows), 4) if rows else None,
+        "wins": wins, "draws": draws, "losses": losses, "seeds": len(rows),
+        "deep": config.deep, "shallow": config.shallow, "bout_seconds": config.length,
+        "mean_damage_deeper": rounded(mean(r["damage_deeper"] for r in rows), 4),
+        "mean_damage_shallower": rounded(mean(r["damage_shallower"] for r in rows), 4),
+    }
+    always = wins == len(rows)
+    finding = (f"The depth-{config.deep} boxer won {wins} of {len(rows)} bouts ({draws} drawn, {losses} lost): "
+               f"mean damage {summary['mean_damage_deeper']} dealt against {summary['mean_damage_shallower']} taken. "
+               + ("As in the paper, the deeper one always wins." if always else
+                  "The paper's \"always wins\" does not hold here." if wins < len(rows) else ""))
+    setup = (f"stories/{config.story}.story, first {config.length:g} s, seeds 0..{config.seeds - 1}; one boxer at "
+             f"depth {config.deep}, the other at depth {config.shallow} (swapped on odd seeds); style boxer for both. "
+             "Win: more damage dealt than taken.")
+    return Result(
+        name="intelligence", title=f"Depth {config.deep} against depth {config.shallow} (boxing)",
+        claim="The deeper (depth 4) boxer always beats the depth-2 boxer (Section VIII-B, Fig. 8 middle).",
+        setup=setup, columns=COLUMNS, rows=rows, summary=summary, finding=finding, config=asdict(config))
+
+
+def plot(result: Result, ax: Any) -> None:
+    """Damage dealt by each boxer, bout by bout."""
+    import numpy as np
+
+    rows = result.rows
+    x = np.arange(len(rows))
+    ax.bar(x - 0.2, [r["damage_deeper"] for r in rows], 0.4, label=f"depth {result.summary['deep']}",
+           color="#d1495b")
+    ax.bar(x + 0.2, [r["damage_shallower"] for r in rows], 0.4, label=f"depth {result.summary['shallow']}",
+           color="#2e86ab")
+    ax.set_xticks(x, [str(r["seed"]) for r in rows])
+    ax.set_xlabel("seed")
+    ax.set_ylabel("damage dealt")
+    ax.set_title(f"win rate of the deeper boxer: {result.summary['win_rate_deeper']:.2f} "
+                 f"({result.summary['wins']} won, {result.summary['draws']} drawn, {result.summary['losses']} lost)")
+    ax.legend()
