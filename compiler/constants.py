@@ -35,12 +35,17 @@ def _coop(w_q: float, w_p: float, w_a: float) -> CooperativeTerms:
     return CooperativeTerms(w_q=float(w_q), w_p=float(w_p), w_a=float(w_a))
 
 
-BOXING_COOPERATIVE = _coop(0, 10, 100000)
-"""Table IV, boxer on a path.  *Reconstructed* exponent of w_a."""
-SWORD_COOPERATIVE = _coop(0, 10, 1000)
-"""Table IV, sword fighter on a path.  *Reconstructed* exponent of w_a."""
-CHASE_COOPERATIVE = _coop(0, 10, 0)
-"""Table IV, chaser and runaway on a path."""
+BOXING_COOPERATIVE = _coop(0, 100, 100000)
+"""Table IV, boxer on a path: w_q 0, w_p 10^2, w_a 10^5.  *Reconstructed* exponents (the extraction
+lost both).  w_p = 10^2 is measured, not guessed: with our units (metres, V in m/s over V0 = 100)
+w_p = 10 let the fight drown the path (knockout.story reached its second check point 10 s late and
+never its last), 10^2 keeps both boxers on schedule while they still exchange blows."""
+SWORD_COOPERATIVE = _coop(0, 1000, 1000)
+"""Table IV, sword fighter on a path: w_q 0, w_p 10^3, w_a 10^3.  *Reconstructed* exponents.  Sword
+fighters score more per blow and barely avoid damage (w_d = 1), so the path needs 10^3 to hold:
+measured on alley.story (10^2: the first check point 16 s late; 10^3: every one on time)."""
+CHASE_COOPERATIVE = _coop(0, 100, 0)
+"""Table IV, chaser and runaway on a path: w_q 0, w_p 10^2 (*reconstructed* exponent), w_a 0."""
 
 BUILTIN_STYLES: dict[str, tuple[CompetitiveTerms, CooperativeTerms]] = {
     # name: (w_q, w_r, q_d, r_d, w_b short, w_b long, w_d, w_s)
@@ -55,10 +60,10 @@ BUILTIN_STYLES: dict[str, tuple[CompetitiveTerms, CooperativeTerms]] = {
 
 BASE_STYLE: tuple[CompetitiveTerms, CooperativeTerms] = (
     _comp(10, 10, 0, 1.0, 0, 0, 0, 0),
-    _coop(0, 10, 1000),
+    _coop(0, 100, 1000),
 )
 """Where a STYLE without ``like`` starts.  *Ours*: the facing and distance weights every
-paper style shares (10, 10), a neutral 1 m distance, no scoring, the sword fighter's w_a."""
+paper style shares (10, 10), a neutral 1 m distance, no scoring, w_p 10^2 and the sword fighter's w_a."""
 
 LIBRARY_DEFAULT_STYLES: dict[str, str] = {"boxing": "boxer", "sword": "swordsman"}
 """The style of a character whose CAST line names none.  *Ours*."""
