@@ -56,9 +56,10 @@ def test_counts_like_perft() -> None:
     """Exact node counts of a fixed scene: any change to expansion or pruning shows here."""
     counts = [(r.stats.nodes, r.stats.before, r.stats.after) for r in (search(duel(0.9), d, exact=True) for d in (1, 2, 3))]
     assert counts == [(12, 14, 11), (143, 168, 142), (1377, 2002, 1376)]
-    # the default narrows the third ply: the same nodes here (the toy has one clip per kind), fewer counted
+    # the default narrows the plies after the first: the same nodes here (the toy has one clip per kind),
+    # fewer counted (only fully expanded plies count)
     narrow = search(duel(0.9), 3)
-    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1377, 168, 142)
+    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1377, 14, 11)
 
 
 def test_a_must_not_requirement_costs_w_a() -> None:

@@ -73,10 +73,10 @@ of 400 clips from branching 200 ways at every node without losing any kind of ac
 VARIANT_METRES = 0.25
 VARIANT_DEGREES = 20.0
 
-FINE_PLIES = 2
-"""Search width: the first this many decisions of a tree consider every variant group; deeper
-decisions consider one clip per kind of action (same tags, same graph nodes: its median-length
-clip).  An exact min-max over ~37 actions per node costs 37**4 = 1.9 million nodes per decision
+FINE_PLIES = 1
+"""Search width: the first this many decisions of a tree (the decider's own choice) consider every
+variant group; deeper decisions consider one clip per kind of action (same tags, same graph nodes:
+its median-length clip).  An exact min-max over ~37 actions per node costs 37**4 = 1.9 million nodes per decision
 at depth 4, and this backup rule (two scores, different selections at max and min nodes) admits
 no alpha-beta cut-off; narrowing the far plies, as game programs do, keeps depth 4 within a few
 times real time.  ``exact=True`` (``stagefight plan --exact``) searches every variant at every ply."""
