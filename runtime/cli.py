@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from dsl.errors import StagefightError
@@ -55,6 +56,12 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except Exception as e:  # a bug of ours, not the user's: one line, and the traceback on request
+        if os.environ.get("STAGEFIGHT_DEBUG") == "1":
+            raise
+        print(f"stagefight: internal error: {type(e).__name__}: {e} (this is a bug in stagefight; "
+              "run again with STAGEFIGHT_DEBUG=1 for the traceback)", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":  # pragma: no cover
