@@ -126,6 +126,16 @@ def test_whole_fits_everyone_and_cuts_at_its_start() -> None:
         assert in_view(poses[f], pts, 16 / 9).all()
 
 
+def test_before_the_first_directive_the_camera_follows_everyone() -> None:
+    """A story whose first CAMERA beat comes in a later scene still shows its fighters before then."""
+    tl = crowd_timeline(4, 1.0)
+    tl.camera = (CameraDirective(0.5, "whole"),)
+    poses = CameraPlanner(tl, 16 / 9).poses(np.arange(tl.frame_count))
+    for f in range(0, int(0.5 * tl.fps), 3):
+        pts = np.concatenate([c.capsules[f, :, 1] for c in tl.characters])
+        assert in_view(poses[f], pts, 16 / 9).all(), f
+
+
 def test_orbit_circles_at_its_radius_and_default_follows_everyone() -> None:
     tl = sample_timeline(2.0, 15.0)
     tl.camera = (CameraDirective(0.0, "orbit", center=(1.0, 2.0), distance=5.0),)

@@ -108,7 +108,10 @@ class CameraPlanner:
     def __init__(self, timeline: Timeline, aspect: float) -> None:
         self.tl = timeline
         self.aspect = aspect
-        self.directives = tuple(sorted(timeline.camera, key=lambda d: d.start)) or (CameraDirective(0.0, "follow"),)
+        directives = sorted(timeline.camera, key=lambda d: d.start)
+        if not directives or directives[0].start > 1e-9:  # before the story's first word: follow everyone
+            directives.insert(0, CameraDirective(0.0, "follow"))
+        self.directives = tuple(directives)
         self.names = [c.name for c in timeline.characters]
         frames = max(timeline.frame_count, 1)
         roots, vis = [], []
