@@ -412,10 +412,14 @@ class Reference:
             cands = [a for a in range(view.count) if view.start_node[a] == node and view.choosable[a]
                      and view.variant_of[a] == a]
         else:  # beyond the first plies: one clip per kind (same tags and nodes), the median-length one
+            from runtime.planner.libview import KIND_REACH
+
             kinds: dict = {}
             for a in range(view.count):
                 if view.start_node[a] == node and view.choosable[a]:
-                    kinds.setdefault((int(view.end_node[a]), view.tags[a]), []).append(a)
+                    info = view.lib.actions[a]
+                    reach = None if info.attack is None else int(round(info.attack.reach / KIND_REACH))
+                    kinds.setdefault((int(view.end_node[a]), view.tags[a], reach), []).append(a)
             cands = []
             for members in kinds.values():
                 med = float(np.median([view.dur[m] + 1 for m in members]))

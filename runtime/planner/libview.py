@@ -137,13 +137,20 @@ def variant_groups(lib: MotionLibrary, frames: np.ndarray) -> np.ndarray:
     return out
 
 
+KIND_REACH = 0.15
+"""Attacks of one kind whose reaches differ by more than this (metres) stay separate kinds."""
+
+
 def kind_representatives(lib: MotionLibrary, frames: np.ndarray, choosable: np.ndarray) -> np.ndarray:
     """(A,) True for one clip per kind of choosable action (same tags and graph nodes): the clip
     whose length is nearest the kind's median (the lower index on ties)."""
     groups: dict[tuple, list[int]] = {}
     for a in lib.actions:
         if choosable[a.index]:
-            groups.setdefault((a.start_node, a.end_node, frozenset(a.tags)), []).append(a.index)
+            key: tuple = (a.start_node, a.end_node, frozenset(a.tags))
+            if a.attack is not None:  # whether a blow lands depends on its reach: keep reaches apart
+                key += (int(round(a.attack.reach / KIND_REACH)),)
+            groups.setdefault(key, []).append(a.index)
     keep = np.zeros(len(lib.actions), bool)
     for members in groups.values():
         lengths = frames[members]
