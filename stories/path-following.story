@@ -4,9 +4,7 @@
 # check points with times. They compete as usual (each scores the blows it
 # lands and fears the blows it takes) but share the cooperative score of
 # keeping to the path, so they trade blows on the move instead of blocking
-# each other off it. Their style weighs the path three times more than a
-# plain boxer does: with a boxer's own weight the fight wins and they hardly
-# leave the first check point. `stagefight experiment path` plans this scene
+# each other off it. `stagefight experiment path` plans this scene
 # with the paper's separate cooperative score and with the folded objective
 # of its earlier work [1], where opponents block each other from the path.
 Title: On the Move
@@ -14,12 +12,9 @@ Seed: 6
 Length: 16s
 Motions: boxing
 
-STYLE traveller, like boxer:
-    follows paths 30
-
 CAST:
-    MARCO: boxer, traveller, intelligence 3, at (0, 0), facing LUIS, red.
-    LUIS: boxer, traveller, intelligence 3, at (0.9, 0), blue.
+    MARCO: boxer, intelligence 3, at (0, 0), facing LUIS, red.
+    LUIS: boxer, intelligence 3, at (0.9, 0), blue.
 
 EXT. CAR PARK - NIGHT
 

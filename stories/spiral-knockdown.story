@@ -6,25 +6,20 @@
 # each. Every pair fights its way 4 m inward along its spiral, arriving by
 # 0:12. The red fighters think three moves ahead, the blue ones two; the blue
 # fighters must stay on their feet until 0:12, and then each red fighter must
-# knock his own opponent down at their last check point. Both sides march
-# under a style that weighs the path ten times more than a plain boxer does,
-# so that they keep moving while they trade blows.
+# knock his own opponent down at their last check point.
 Title: The Spirals
 Seed: 11
 Length: 18s
 Motions: boxing
 
-STYLE marcher, like boxer:
-    follows paths 100
-
 CROWD LEFT:
-    6 pairs of boxers, marcher, intelligence 3 against 2
+    6 pairs of boxers, intelligence 3 against 2
     on a spiral around (-10, 0) from 3 m to 9 m
     each pair moves along the spiral inward, 4 m by 0:12.
     the red side knocks down the blue side at the last check point.
 
 CROWD RIGHT:
-    6 pairs of boxers, marcher, intelligence 3 against 2
+    6 pairs of boxers, intelligence 3 against 2
     on a spiral around (10, 0) from 3 m to 9 m
     each pair moves along the spiral inward, 4 m by 0:12.
     the red side knocks down the blue side at the last check point.
