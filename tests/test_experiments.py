@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from runtime.cli import main
+from runtime.commands.experiment import project_story
 from runtime.experiments import NAMES, chase, cost, intelligence, module, path, pruning
 from runtime.experiments.common import Column, Result, polyline_distance
 from runtime.experiments.runner import (
@@ -37,7 +38,7 @@ TINY: dict[str, Any] = {
 
 @pytest.fixture(scope="module")
 def results() -> dict[str, Result]:
-    return {name: run_experiment(name, config=TINY[name], jobs=2) for name in NAMES}
+    return {name: run_experiment(name, stories=project_story, config=TINY[name], jobs=2) for name in NAMES}
 
 
 def test_intelligence_shape(results: dict[str, Result]) -> None:
@@ -92,9 +93,9 @@ def test_cost_shape(results: dict[str, Result]) -> None:
 
 
 def test_results_are_the_same_for_any_number_of_workers(results: dict[str, Result]) -> None:
-    again = run_experiment("intelligence", config=TINY["intelligence"], jobs=1)
+    again = run_experiment("intelligence", stories=project_story, config=TINY["intelligence"], jobs=1)
     assert again.rows == results["intelligence"].rows
-    again = run_experiment("path", config=TINY["path"], jobs=1)
+    again = run_experiment("path", stories=project_story, config=TINY["path"], jobs=1)
     assert again.rows == results["path"].rows
 
 

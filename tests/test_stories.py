@@ -14,7 +14,8 @@ from pathlib import Path
 import pytest
 
 from compiler import compile_file
-from runtime.experiments.common import closest_between_groups, load_libraries, load_story
+from runtime.commands.experiment import project_story
+from runtime.experiments.common import closest_between_groups, load_libraries
 from runtime.motion.catalog import default_catalog
 from runtime.planner import plan_story
 from runtime.planner.scene import components
@@ -38,7 +39,7 @@ def test_each_story_names_its_figure_and_checks_clean(story: Path) -> None:
 
 @pytest.mark.parametrize("stem", ["chase-lanes", "crossing-swords"])
 def test_crowd_pairs_never_meet(stem: str) -> None:
-    story = load_story(stem)
+    story = project_story(stem)
     groups = components(story)
     assert len(groups) >= 4 and all(len(g) == 2 for g in groups)
     timeline = plan_story(story, load_libraries(story), jobs=2)

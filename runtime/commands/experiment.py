@@ -12,8 +12,19 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
+from pathlib import Path
+
+from compiler.compiled import CompiledStory
 
 CHOICES = ("intelligence", "chase", "path", "pruning", "cost", "all")
+STORIES = Path(__file__).resolve().parents[2] / "stories"
+
+
+def project_story(stem: str) -> CompiledStory:
+    """The compiled ``stories/STEM.story`` (the experiments plan the project's own stories)."""
+    from .common import compile_story
+
+    return compile_story(str(STORIES / f"{stem}.story"), quiet=True)
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -44,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     jobs = args.jobs or None
     if args.name == "all":
         progress = None if args.quiet else stderr_progress("all")
-        results = run_all(args.out, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress,
+        results = run_all(args.out, stories=project_story, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress,
                           command=command_line(args))
         if args.json:
             print(json.dumps({r.name: r.payload() for r in results}, indent=1))
@@ -56,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     assert args.name in NAMES
     progress = None if args.quiet else stderr_progress(args.name)
-    result = run_experiment(args.name, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress)
+    result = run_experiment(args.name, stories=project_story, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress)
     paths = write_result(result, args.out)
     if args.json:
         print(json.dumps(result.payload(), indent=1))

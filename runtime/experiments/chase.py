@@ -29,9 +29,9 @@ from .common import (
     Column,
     Progress,
     Result,
+    StoryLoader,
     floor_track,
     load_libraries,
-    load_story,
     mean,
     parallel_map,
     rounded,
@@ -46,8 +46,8 @@ REACH = 1.0
 
 @dataclass(frozen=True)
 class Config:
-    seeds: int = 10
-    length: float = 20.0
+    seeds: int = 20
+    length: float = 30.0
     chaser_depths: tuple[int, ...] = (2, 3, 4, 5)
     runaway_depth: int = 2
     story: str = STORY
@@ -58,7 +58,7 @@ class Config:
 
     @classmethod
     def quick(cls) -> Config:
-        return cls(seeds=3, length=12.0, chaser_depths=(2, 3, 4))
+        return cls(seeds=5, length=20.0, chaser_depths=(2, 3, 4))
 
 
 COLUMNS = [
@@ -99,8 +99,9 @@ def _roles(story: CompiledStory) -> tuple[str, str]:
     raise ValueError(f"{story.source}: nobody chases anybody")
 
 
-def run(config: Config, *, jobs: int | None = None, progress: Progress | None = None) -> Result:
-    story = load_story(config.story)
+def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
+        progress: Progress | None = None) -> Result:
+    story = stories(config.story)
     libraries = load_libraries(story)
     # the costliest runs first, so that the workers finish together
     tasks = sorted(((d, s) for d in config.chaser_depths for s in range(config.seeds)), key=lambda t: (-t[0], t[1]))

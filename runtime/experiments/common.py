@@ -24,16 +24,12 @@ import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
 
 from compiler.compiled import CompiledStory
 from runtime.timeline import CharacterTrack, Timeline
-
-ROOT = Path(__file__).resolve().parents[2]
-STORIES = ROOT / "stories"
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -88,12 +84,9 @@ class Result:
 
 # ---- stories -----------------------------------------------------------------
 
-def load_story(stem: str) -> CompiledStory:
-    """Compile ``stories/STEM.story`` with the built-in catalog (warnings are not printed)."""
-    from compiler import compile_file
-    from runtime.motion.catalog import default_catalog
-
-    return compile_file(STORIES / f"{stem}.story", catalog=default_catalog()).story
+StoryLoader = Callable[[str], CompiledStory]
+"""Gives the compiled story of ``stories/STEM.story`` for a stem.  The command layer provides it (it is
+the runtime's only code that calls the compiler); the experiments never see story text."""
 
 
 def load_libraries(story: CompiledStory) -> dict:

@@ -25,7 +25,7 @@ from typing import Any
 
 from compiler.compiled import CompiledStory
 
-from .common import Column, Progress, Result, load_libraries, load_story, mean, rounded, variant
+from .common import Column, Progress, Result, StoryLoader, load_libraries, mean, rounded, variant
 
 STORY = "deep-vs-shallow"
 
@@ -95,10 +95,11 @@ def measure(story: CompiledStory, libraries: dict, depth: int, seconds: float | 
     return row
 
 
-def run(config: Config, *, jobs: int | None = None, progress: Progress | None = None) -> Result:
+def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
+        progress: Progress | None = None) -> Result:
     """``jobs`` is ignored: the measurement always uses one process."""
     del jobs
-    story = load_story(config.story)
+    story = stories(config.story)
     libraries = load_libraries(story)
     rows: list[dict[str, Any]] = []
     load_before = _load()

@@ -25,8 +25,8 @@ from .common import (
     Column,
     Progress,
     Result,
+    StoryLoader,
     load_libraries,
-    load_story,
     mean,
     parallel_map,
     rounded,
@@ -88,8 +88,9 @@ def bout(story: CompiledStory, config: Config, seed: int, libraries: dict) -> di
     }
 
 
-def run(config: Config, *, jobs: int | None = None, progress: Progress | None = None) -> Result:
-    story = load_story(config.story)
+def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
+        progress: Progress | None = None) -> Result:
+    story = stories(config.story)
     libraries = load_libraries(story)
     rows = parallel_map(lambda seed: bout(story, config, seed, libraries), list(range(config.seeds)), jobs=jobs,
                         progress=progress, label=lambda seed: f"seed {seed}")

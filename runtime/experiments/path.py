@@ -41,9 +41,9 @@ from .common import (
     Column,
     Progress,
     Result,
+    StoryLoader,
     floor_track,
     load_libraries,
-    load_story,
     mean,
     parallel_map,
     polyline_distance,
@@ -139,8 +139,9 @@ def path_run(story: CompiledStory, config: Config, depth: int, mode: str, seed: 
     return {"depth": depth, "mode": mode, "seed": seed, **path_measures(s, tl)}
 
 
-def run(config: Config, *, jobs: int | None = None, progress: Progress | None = None) -> Result:
-    story = load_story(config.story)
+def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
+        progress: Progress | None = None) -> Result:
+    story = stories(config.story)
     libraries = load_libraries(story)
     tasks = sorted(((d, m, s) for d in config.depths for m in MODES for s in range(config.seeds)),
                    key=lambda t: (-t[0], t[1], t[2]))

@@ -24,7 +24,7 @@ from typing import Any
 
 from compiler.compiled import CompiledStory
 
-from .common import Column, Progress, Result, load_libraries, load_story, parallel_map, variant
+from .common import Column, Progress, Result, StoryLoader, load_libraries, parallel_map, variant
 
 PAPER = {"boxing": (120.0, 35.5), "sword": (94.3, 68.2), "running": (95.8, 40.3)}
 """Table V: actions per node before and after pruning."""
@@ -75,14 +75,15 @@ def pruning_run(story: CompiledStory, config: Config, seed: int, exact: bool, li
             "after": sum(c["actions_after_pruning"] * c["decisions"] for c in chars)}
 
 
-def run(config: Config, *, jobs: int | None = None, progress: Progress | None = None) -> Result:
-    stories = {lib: load_story(STORIES[lib]) for lib in config.libraries}
+def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
+        progress: Progress | None = None) -> Result:
+    duels = {lib: stories(STORIES[lib]) for lib in config.libraries}
     libraries: dict = {}
-    for s in stories.values():
+    for s in duels.values():
         libraries.update(load_libraries(s))
     modes = (False, True) if config.exact else (False,)
     tasks = [(lib, seed, exact) for exact in reversed(modes) for lib in config.libraries for seed in range(config.seeds)]
-    runs = parallel_map(lambda t: pruning_run(stories[t[0]], config, t[1], t[2], libraries), tasks, jobs=jobs,
+    runs = parallel_map(lambda t: pruning_run(duels[t[0]], config, t[1], t[2], libraries), tasks, jobs=jobs,
                         progress=progress, label=lambda t: f"{t[0]}, seed {t[1]}{', exact' if t[2] else ''}")
     rows = []
     for lib in config.libraries:

@@ -1,7 +1,8 @@
 """Running experiments by name and writing what they found: tables (CSV, Markdown, text), plots, an HTML page.
 
-``run_experiment(name, seeds=, quick=)`` builds the experiment's ``Config``
-(full or quick sizes, the seed count overridden) and runs it.
+``run_experiment(name, stories=, seeds=, quick=)`` builds the experiment's
+``Config`` (full or quick sizes, the seed count overridden) and runs it on the
+compiled stories ``stories`` gives (the command compiles them).
 ``write_result(result, out_dir)`` writes ``NAME.csv``, ``NAME.md``,
 ``NAME.json`` and ``NAME.png``; ``write_index(results, out_dir)`` writes
 ``index.html`` linking and showing all of them (jinja2, autoescaped: no
@@ -25,7 +26,7 @@ from typing import Any
 from runtime.timeline import atomic_write_bytes, atomic_write_text
 
 from . import NAMES, module
-from .common import Column, Progress, Result
+from .common import Column, Progress, Result, StoryLoader
 
 
 def make_config(name: str, *, seeds: int | None = None, quick: bool = False) -> Any:
@@ -39,12 +40,12 @@ def make_config(name: str, *, seeds: int | None = None, quick: bool = False) -> 
     return config
 
 
-def run_experiment(name: str, *, seeds: int | None = None, quick: bool = False, jobs: int | None = None,
-                   progress: Progress | None = None, config: Any = None) -> Result:
-    """Run experiment ``name`` and time it (wall clock)."""
+def run_experiment(name: str, *, stories: StoryLoader, seeds: int | None = None, quick: bool = False,
+                   jobs: int | None = None, progress: Progress | None = None, config: Any = None) -> Result:
+    """Run experiment ``name`` on the stories ``stories`` gives, and time it (wall clock)."""
     config = config if config is not None else make_config(name, seeds=seeds, quick=quick)
     start = time.perf_counter()
-    result: Result = module(name).run(config, jobs=jobs, progress=progress)
+    result: Result = module(name).run(config, stories=stories, jobs=jobs, progress=progress)
     result.seconds = round(time.perf_counter() - start, 1)
     result.config = {**result.config, "quick": quick}
     return result
@@ -176,7 +177,7 @@ def write_index(results: Sequence[Result], out_dir: str | os.PathLike[str], *, c
     return path
 
 
-def run_all(out_dir: str | os.PathLike[str], *, seeds: int | None = None, quick: bool = False,
+def run_all(out_dir: str | os.PathLike[str], *, stories: StoryLoader, seeds: int | None = None, quick: bool = False,
             jobs: int | None = None, progress: Progress | None = None, names: Sequence[str] = NAMES,
             command: str = "") -> list[Result]:
     """Every experiment in turn, each written as soon as it is done; then the page."""
@@ -184,7 +185,7 @@ def run_all(out_dir: str | os.PathLike[str], *, seeds: int | None = None, quick:
     for name in names:
         if progress:
             progress(f"running {name}")
-        result = run_experiment(name, seeds=seeds, quick=quick, jobs=jobs, progress=progress)
+        result = run_experiment(name, stories=stories, seeds=seeds, quick=quick, jobs=jobs, progress=progress)
         write_result(result, out_dir)
         results.append(result)
         write_index(results, out_dir, command=command)
