@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import html
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -41,3 +43,29 @@ def test_render_a_story_end_to_end(tmp_path: Path) -> None:
         assert np.isfinite(m.root_positions).all()
     assert (out / "report.html").read_text().count("<table") >= 2
     assert json.loads((out / "timings.json").read_text())["planning_seconds"] >= 0
+
+    import imageio.v3 as iio
+
+    from .test_render import hue_pixels
+
+    poster = iio.imread(out / "poster.png")
+    assert hue_pixels(poster, 0) > 20 and hue_pixels(poster, 2) > 20  # RED and BLUE, in their colours
+
+    # the planned report in a real browser: video decodes, plots load, tables filled
+    from .test_render_report import HARNESS, chromium
+
+    browser = chromium()
+    (out / "harness.html").write_text(HARNESS)
+    profile = tmp_path / "profile"
+    profile.mkdir()
+    cmd = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync",
+           f"--user-data-dir={profile}", "--allow-file-access-from-files", "--virtual-time-budget=10000",
+           "--dump-dom", (out / "harness.html").as_uri()]
+    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=90).stdout
+    found = re.search(r'<pre id="result">([^<]*)</pre>', dom)
+    assert found and found.group(1) != "pending", dom[-2000:]
+    r = json.loads(html.unescape(found.group(1)))
+    assert all(r["images"].values()), r
+    assert r["tables"]["cast"] == 3 and r["tables"]["checkpoints"] >= 3 and r["tables"]["stats"] == 3
+    assert r["video"]["error"] is None and r["video"]["duration"] == pytest.approx(2.0, abs=0.05)
