@@ -32,8 +32,9 @@ the character's heading (reconstructed: the paper says only "face their opponent
 PENETRATION_DEPTH = 0.06
 """Pruning rule 1: two bodies "brutally overlap" when core capsules (head, torso) interpenetrate
 deeper than this, metres (reconstructed)."""
-PENETRATION_STEP = 6
-"""Penetration is tested every this many ticks (10 Hz) and at the last frame."""
+PENETRATION_STEP = 10
+"""Penetration is tested every this many ticks (6 Hz) and at the last frame: bodies move slowly,
+and a brutal overlap lasts longer than a sixth of a second."""
 
 HIT_STEP = 3
 """Striking parts are swept between samples this many ticks apart (20 Hz, swept segments: a fist at

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import constants as K
-from .batch import Batch, root_batch
+from .batch import Batch, pose2d, root_batch
 from .contact import Hits, first_hits, nearest_clips, relative_poses, response_tag
 from .evaluate import close_edge, start_edge
 from .game import NEVER, Game
@@ -143,25 +143,57 @@ def expand(game: Game, b: Batch, stats: SearchStats, *, coarse: bool = False) ->
         parent = np.repeat(rows, cnt)
         first = np.repeat(lo - np.cumsum(np.r_[0, cnt[:-1]]), cnt)
         acts = idx[first + np.arange(parent.size)]
-        child = b.take(parent)
-        start_edge(game, child, np.arange(child.n), c, acts, T[parent])
-        keep = prune(game, child, c, T[parent], parent)
+        # prune on the poses alone, then build full children only for the actions kept
+        keep = prune(game, candidates(game, b, parent, c, acts, T[parent]), c, T[parent], parent)
         stats.expanded += rows.size
         if not coarse:
             stats.fine += rows.size
             stats.before += int(parent.size)
             stats.after += int(keep.sum())
-        parts.append((parent[keep], acts[keep], child.take(np.flatnonzero(keep))))
+        parts.append((parent[keep], acts[keep]))
     if not parts:
         return b.take(np.zeros(0, np.int64)), np.zeros(0, np.int64), np.zeros(0, np.int64), mover
     parent = np.concatenate([p[0] for p in parts])
     acts = np.concatenate([p[1] for p in parts])
-    child = Batch.concat([p[2] for p in parts])
-    order = np.argsort(parent, kind="stable")
-    parent, acts, child = parent[order], acts[order], child.take(order)
+    if len(parts) > 1:
+        order = np.argsort(parent, kind="stable")
+        parent, acts = parent[order], acts[order]
+    child = b.take(parent)
+    movers = mover[parent]
+    for c in range(game.size):
+        rows = np.flatnonzero(movers == c)
+        if rows.size:
+            start_edge(game, child, rows, c, acts[rows], T[parent[rows]])
     stats.nodes += child.n
     advance(game, child, T[parent] + 1)
     return child, parent, acts, mover
+
+
+@dataclass
+class Candidates:
+    """What pruning reads of candidate children: every player's action and placement."""
+
+    act: np.ndarray
+    t0: np.ndarray
+    dur: np.ndarray
+    px: np.ndarray
+    py: np.ndarray
+    th: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.act.shape[0]
+
+
+def candidates(game: Game, b: Batch, parent: np.ndarray, c: int, acts: np.ndarray, T: np.ndarray) -> Candidates:
+    """The poses of ``b``'s rows ``parent`` with player c beginning ``acts`` at ticks T (as ``start_edge`` places them)."""
+    x, y, h = pose2d(b, game.players, c, T, parent)
+    k = Candidates(b.act[parent], b.t0[parent], b.dur[parent], b.px[parent], b.py[parent], b.th[parent])
+    k.act[:, c] = acts
+    k.t0[:, c] = T
+    k.dur[:, c] = game.players[c].view.dur[acts]
+    k.px[:, c], k.py[:, c], k.th[:, c] = x, y, h
+    return k
 
 
 def advance(game: Game, b: Batch, lo: np.ndarray) -> None:
