@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import constants as K
-from .batch import Batch, capsules_at, pose2d
+from .batch import Batch, pose2d
 from .game import NEVER, Game
 from .geometry import segment_distance
 from .libview import ATTACK, LibView

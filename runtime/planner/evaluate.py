@@ -26,9 +26,6 @@ from .game import Game
 from .geometry import wrap_angle
 from .libview import ATTACK, DEFENCE
 
-TICK_SECONDS = 1.0 / K.TICKS_PER_SECOND
-
-
 def close_edge(game: Game, b: Batch, rows: np.ndarray, c: int, t: np.ndarray) -> None:
     """Score player c's open edge on ``rows`` at ticks ``t`` (one per row) and fold it into S, in place."""
     t = np.broadcast_to(np.asarray(t), rows.shape)

@@ -29,7 +29,7 @@ from . import constants as K
 from .actors import Actor, build_game, requirement_rules, ticks
 from .batch import root_batch
 from .contact import Hits, first_hits, response_tag
-from .game import Game
+from .game import Game, Player, PlayerState
 from .libview import LibView
 from .physics import heading_frame, match_response, simulate
 from .search import search
@@ -127,6 +127,8 @@ class Simulation:
         )
         self.events: list[Event] = []
         self.req_state: dict[tuple[str, int], str] = {}
+        self.last_contact = 0
+        """The tick of the latest blow or collision applied (contacts are searched from there on)."""
 
     # ---- the loop --------------------------------------------------------
     def run(self) -> ComponentResult:
@@ -202,8 +204,6 @@ class Simulation:
     # ---- blows and props ---------------------------------------------------
     def exec_game(self) -> tuple[Game, list[Actor]]:
         present = [a for a in self.order if a.entered]
-        from .game import Player, PlayerState  # local: only the execution needs these together
-
         players, root = [], []
         for a in present:
             phase = a.char.phase_at(0)
