@@ -165,3 +165,9 @@ def test_command_all_writes_every_table_plot_and_the_page(monkeypatch: pytest.Mo
 def test_bad_seeds_is_an_error(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["experiment", "chase", "--seeds", "0"]) == 2
     assert "--seeds" in capsys.readouterr().err
+
+
+def test_intelligence_gap_moves_the_second_boxer() -> None:
+    story = intelligence.with_gap(project_story("deep-vs-shallow"), 1.5)
+    a, b = story.characters
+    assert a.start == (0.0, 0.0) and np.allclose(b.start, (1.5, 0.0))

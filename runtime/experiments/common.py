@@ -1,8 +1,9 @@
 """What every experiment shares: its result, the stories it plans, a seeded parallel map, path geometry.
 
-An experiment plans one of the project's stories (``stories/*.story``) many
-times, varying one thing (the seed, a character's intelligence, the
-objective), and reduces each planned ``Timeline`` to a few numbers.  Runs are
+An experiment plans one of the project's stories (``stories/*.story``,
+compiled by the command layer and handed in as a ``StoryLoader``) many times,
+varying one thing (the seed, a character's intelligence, the objective), and
+reduces each planned ``Timeline`` to a few numbers.  Runs are
 independent, so they go to forked worker processes (the motion libraries are
 loaded once, before the fork, and inherited); each run plans with
 ``jobs=1`` and its result depends only on its own arguments, so any number of
@@ -22,7 +23,7 @@ import os
 import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
@@ -147,8 +148,6 @@ def parallel_map(fn: Callable[[T], R], items: Sequence[T], *, jobs: int | None =
     try:
         with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
             futures = {pool.submit(_call, k): k for k in range(len(items))}
-            from concurrent.futures import as_completed
-
             for f in as_completed(futures):
                 k = futures[f]
                 results[k] = f.result()

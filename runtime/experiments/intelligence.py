@@ -11,11 +11,16 @@ on the other mark in the other half.
 
 **Win**: the deeper boxer wins a bout when it dealt more damage than it took
 (damage D = |V| / V0 * w_part summed over the blows that landed); equal damage
-(usually none at all) is a draw.  The win rate counts draws as not won.
+(usually none at all) is a draw.  The win rate counts draws as not won.  The
+table also says who landed the first damaging blow, and the summary how
+often that one won and how the deeper boxer did first and second in the cast
+(the first of the cast decides first when both must choose at once).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -45,6 +50,8 @@ class Config:
     deep: int = 4
     shallow: int = 2
     story: str = STORY
+    gap: float | None = None
+    """Metres between the two boxers at the start (None: as the story places them, 0.8 m)."""
 
     @classmethod
     def full(cls) -> Config:
@@ -64,6 +71,7 @@ COLUMNS = [
     Column("hits_shallower", "hits by shallower"),
     Column("falls_deeper", "falls of deeper"),
     Column("falls_shallower", "falls of shallower"),
+    Column("first_blow", "first blow by"),
     Column("winner", "winner"),
 ]
 
@@ -73,19 +81,34 @@ def bout(story: CompiledStory, config: Config, seed: int, libraries: dict) -> di
     from runtime.planner import plan_story
 
     story = variant(story, seed=seed, length=config.length)
+    if config.gap is not None:
+        story = with_gap(story, config.gap)
     first, second = (c.name for c in story.characters[:2])
     deep, shallow = (first, second) if seed % 2 == 0 else (second, first)
     story = with_intelligence(with_intelligence(story, deep, config.deep), shallow, config.shallow)
-    m = plan_story(story, libraries, jobs=1).metrics["characters"]
+    timeline = plan_story(story, libraries, jobs=1)
+    m = timeline.metrics["characters"]
     d, s = m[deep], m[shallow]
+    first_hit = next((e.who for e in timeline.events if e.kind == "hit" and e.detail.get("damage", 0) > 0), None)
     dealt, taken = d["damage_dealt"], d["damage_taken"]
     winner = "deeper" if dealt > taken else "shallower" if dealt < taken else "draw"
     return {
         "seed": seed, "deeper": deep, "shallower": shallow,
         "damage_deeper": round(dealt, 4), "damage_shallower": round(s["damage_dealt"], 4),
         "hits_deeper": d["hits_landed"], "hits_shallower": s["hits_landed"],
-        "falls_deeper": d["falls"], "falls_shallower": s["falls"], "winner": winner,
+        "falls_deeper": d["falls"], "falls_shallower": s["falls"],
+        "first_blow": None if first_hit is None else "deeper" if first_hit == deep else "shallower",
+        "deeper_listed_first": deep == first, "winner": winner,
     }
+
+
+def with_gap(story: CompiledStory, gap: float) -> CompiledStory:
+    """The story with its second character moved along the line from the first to ``gap`` metres from it."""
+    a, b = story.characters[:2]
+    dx, dy = b.start[0] - a.start[0], b.start[1] - a.start[1]
+    norm = math.hypot(dx, dy) or 1.0
+    moved = dataclasses.replace(b, start=(a.start[0] + gap * dx / norm, a.start[1] + gap * dy / norm))
+    return dataclasses.replace(story, characters=(a, moved, *story.characters[2:]))
 
 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
@@ -103,13 +126,21 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
         "deep": config.deep, "shallow": config.shallow, "bout_seconds": config.length,
         "mean_damage_deeper": rounded(mean(r["damage_deeper"] for r in rows), 4),
         "mean_damage_shallower": rounded(mean(r["damage_shallower"] for r in rows), 4),
+        # diagnostics: who else wins (the first to land a blow, the first in cast order)
+        "first_blow_won": sum(r["first_blow"] is not None and r["first_blow"] == r["winner"] for r in rows),
+        "wins_listed_first": sum(r["winner"] == "deeper" for r in rows if r["deeper_listed_first"]),
+        "wins_listed_second": sum(r["winner"] == "deeper" for r in rows if not r["deeper_listed_first"]),
     }
     always = wins == len(rows)
     finding = (f"The depth-{config.deep} boxer won {wins} of {len(rows)} bouts ({draws} drawn, {losses} lost): "
                f"mean damage {summary['mean_damage_deeper']} dealt against {summary['mean_damage_shallower']} taken. "
                + ("As in the paper, the deeper one always wins." if always else
-                  "The paper's \"always wins\" does not hold here." if wins < len(rows) else ""))
-    setup = (f"stories/{config.story}.story, first {config.length:g} s, seeds 0..{config.seeds - 1}; one boxer at "
+                  "The paper's \"always wins\" does not hold here." if wins < len(rows) else "")
+               + f" Whoever landed the first damaging blow won {summary['first_blow_won']} of {len(rows)} bouts; "
+               f"the deeper boxer won {summary['wins_listed_first']} of its bouts as the first of the cast and "
+               f"{summary['wins_listed_second']} as the second.")
+    where = "" if config.gap is None else f", starting {config.gap:g} m apart"
+    setup = (f"stories/{config.story}.story{where}, first {config.length:g} s, seeds 0..{config.seeds - 1}; one boxer at "
              f"depth {config.deep}, the other at depth {config.shallow} (swapped on odd seeds); style boxer for both. "
              "Win: more damage dealt than taken.")
     return Result(

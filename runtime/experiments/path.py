@@ -191,14 +191,17 @@ def _finding(rows: list[dict[str, Any]]) -> str:
 
 
 def plot(result: Result, ax: Any) -> None:
-    """Mean distance to the path by depth, both schemes."""
+    """Mean distance to the path (solid) and to its schedule (dotted) by depth, both schemes."""
     rows = result.rows
     depths = [r["depth"] for r in rows]
-    ax.plot(depths, [r["separate_mean_m"] for r in rows], "o-", color="#2e86ab", label="separate (paper)")
-    ax.plot(depths, [r["folded_mean_m"] for r in rows], "s--", color="#d1495b", label="folded ([1])")
+    for mode, colour, marker, label in (("separate", "#2e86ab", "o", "separate (paper)"),
+                                        ("folded", "#d1495b", "s", "folded ([1])")):
+        ax.plot(depths, [r[f"{mode}_mean_m"] for r in rows], marker + "-", color=colour, label=f"{label}: to the path")
+        ax.plot(depths, [r[f"{mode}_schedule_m"] for r in rows], marker + ":", color=colour, alpha=0.8,
+                label=f"{label}: off schedule")
     ax.set_xticks(depths)
     ax.set_xlabel("depth of both fighters' trees")
-    ax.set_ylabel("mean distance to the path (m)")
+    ax.set_ylabel("mean distance (m)")
     ax.set_ylim(bottom=0)
     ax.set_title("path following")
-    ax.legend()
+    ax.legend(fontsize=8)
