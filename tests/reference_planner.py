@@ -359,7 +359,11 @@ class Reference:
                 de = math.sqrt((oxe - xe) ** 2 + (oye - ye) ** 2)
                 if de < best_e:
                     best_e, ang = de, abs(wrap(math.atan2(oye - ye, oxe - xe) - he))
-            out["range"] = not (cat == ATTACK and r_min > view.attack_range) and not (cat == DEFENCE and r_min > view.defence_range)
+            reach = view.attack_range
+            info = view.lib.actions[s.act]
+            if info.attack is not None:
+                reach = max(reach, info.attack.reach)
+            out["range"] = not (cat == ATTACK and r_min > reach) and not (cat == DEFENCE and r_min > view.defence_range)
             out["logic"] = not (cat == DEFENCE and not attacking)
             if p.role != "flees":
                 out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)

@@ -71,6 +71,9 @@ class LibView:
     fall_speed: float
     stagger_speed: float
     attack_range: float
+    action_range: np.ndarray
+    """(A,) how far away an opponent may be for this attack to be launched: the library's attack
+    range, or the attack's own reach when it reaches farther (a catch made at a run covers 2 m)."""
     defence_range: float
     start_pose: np.ndarray
     """(A, J, 3) root-relative joint positions of each action's first frame (response matching)."""
@@ -244,6 +247,10 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     grid = np.minimum((np.arange(samples)[None, :] + 1) * K.PENETRATION_STEP, dur_a[:, None])
     pen_root = root[np.arange(A)[:, None], grid, :2]
     pen_extent = core_extent[np.arange(A)[:, None], grid]
+    action_range = np.full(A, attack_range)
+    for a in lib.actions:
+        if a.attack is not None:
+            action_range[a.index] = max(attack_range, a.attack.reach)
     base_ids = {b: i for i, b in enumerate(sorted(set(base)))}
     repeat_key = np.array([base_ids[base[a]] if category[a] in (ATTACK, DEFENCE) else len(base_ids) + a
                            for a in range(A)], np.int64)
@@ -254,7 +261,8 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         strike_part=strike, active=active, tip=tip, impact_speed=impact,
         node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, kind_ptr=kind_ptr, kind_idx=kind_idx, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
-        attack_range=attack_range, defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
+        attack_range=attack_range, action_range=action_range,
+        defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
         start_pose=start_pose, cap_mid=cap_mid, cap_half=cap_half, pen_root=pen_root, pen_extent=pen_extent,
         body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
     )

@@ -7,7 +7,8 @@
 2. Facing: at the action's last frame the nearest opponent must be within
    ``FACING_LIMIT_DEG`` of the heading (not asked of a runaway).
 3. Out of range: no attack when the nearest opponent is farther than the
-   library's attack range (1 m for fists), no defence farther than 3 m.
+   library's attack range (1 m for fists) or, if it reaches farther, the attack's own reach (a
+   catch made at a run), no defence farther than 3 m.
 4. Illogical combinations: defend only while an opponent attacks.
 
 If no action satisfies a rule, that rule is dropped for the node, and the
@@ -60,7 +61,7 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
             nearer = de < best_e
             best_e = np.where(nearer, de, best_e)
             ang = np.where(nearer, a, ang)
-        out["range"] = ~((cat == ATTACK) & (r_min > view.attack_range)) & ~((cat == DEFENCE) & (r_min > view.defence_range))
+        out["range"] = ~((cat == ATTACK) & (r_min > view.action_range[act])) & ~((cat == DEFENCE) & (r_min > view.defence_range))
         out["logic"] = ~((cat == DEFENCE) & ~attacking)
         if p.role != "flees":
             out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
