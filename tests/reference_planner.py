@@ -219,7 +219,7 @@ class Reference:
             if a0 > a1:
                 continue
             for j, pj in enumerate(self.pl):
-                if not self.g.is_enemy(i, j):
+                if not self.g.is_enemy(i, j) or pj.view.base[n.ps[j].act] in K.DOWNED:
                     continue
                 ticks = []
                 k = 0

@@ -75,7 +75,7 @@ def test_a_must_not_requirement_costs_w_a() -> None:
 
 def _story(folded_depth: int) -> CompiledStory:
     comp = CompetitiveTerms(10, 0, 10, 0.8, 1000, 1000, 1000, 10, 0, 0, 5)
-    coop = CooperativeTerms(0, 10, 100000)
+    coop = CooperativeTerms(0, 100, 100000)  # the built-in boxing cooperative terms
     path = (CheckPoint((0.0, 2.0), None), CheckPoint((0.0, 4.0), None), CheckPoint((0.0, 6.0), None))
 
     def ch(name: str, x: float, opp: str) -> Character:
@@ -89,11 +89,16 @@ def _story(folded_depth: int) -> CompiledStory:
 
 
 def test_cooperative_scheme_follows_the_path_where_folded_min_max_blocks_it() -> None:
+    """Two fighters on one path, depth 3, over several seeds: the paper's separate cooperative score
+    reaches more check points than the baseline that folds it into min-max (which blocks the path)."""
+    import dataclasses
+
     lib = {"toy": build_toy_library()}
-    reached = {}
-    for folded in (False, True):
-        tl = plan_story(_story(3), lib, folded=folded)
-        reached[folded] = sum(cp.reached is not None for c in tl.characters for cp in c.path)
+    reached = {False: 0, True: 0}
+    for seed in (1, 2, 3, 4):
+        for folded in (False, True):
+            tl = plan_story(dataclasses.replace(_story(3), seed=seed), lib, folded=folded)
+            reached[folded] += sum(cp.reached is not None for c in tl.characters for cp in c.path)
     assert reached[False] > reached[True]
 
 

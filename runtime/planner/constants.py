@@ -54,6 +54,11 @@ down when it lands on the head (reconstructed response rule)."""
 STAGGER_QUANTILE = 0.5
 """A blow faster than this quantile makes the victim stagger or lose balance."""
 
+DOWNED = frozenset({"fall", "get_up"})
+"""A character falling or getting up cannot be struck: the blow passes (no damage, nothing
+forced).  Boxers do not hit a man who is down, and a falling body is out of the way; without
+this a knock-down chains into blow after blow on the way down (ours: the paper is silent)."""
+
 FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fall", "stumble"})
 """Reactions are never chosen: they only follow a hit or a collision (get_up is chosen)."""
 

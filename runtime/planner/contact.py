@@ -1,7 +1,8 @@
 """Blows: when an attack's striking part reaches an opponent, and what response it forces.
 
 During its active frames an attack's striking part is tested against every
-capsule of each player on the other side, every ``HIT_STEP`` ticks: the
+capsule of each player on the other side (unless that player is falling or
+getting up: ``constants.DOWNED``), every ``HIT_STEP`` ticks: the
 striking capsule at that tick and the tip's path since the previous sample
 (a swept segment, so a fast glove cannot pass through a head between
 samples).  The first contact decides: touching an arm, a hand or a sword is a
@@ -96,9 +97,9 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
         for j, pj in enumerate(players):
             if not game.is_enemy(i, j):
                 continue
-            sel = np.flatnonzero(cand)
+            sel = np.flatnonzero(cand & ~pj.view.downed[b.act[rows, j]])
             if sel.size == 0:
-                break
+                continue
             r = rows[sel]
             a0, a1, ws = s0[sel], s1[sel], w0[sel]
             S = int(((a1 - a0).max() + step - 1) // step) + 1

@@ -38,6 +38,8 @@ class LibView:
     short_range: np.ndarray
     """(A,) attacks scored with w_b_short."""
     is_catch: np.ndarray
+    downed: np.ndarray
+    """(A,) falling or getting up: cannot be struck (constants.DOWNED)."""
     root: np.ndarray
     """(A, F, 3) root (u, v, heading) padded."""
     caps: np.ndarray
@@ -182,6 +184,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     choosable = np.array([b not in K.FORCED_ONLY for b in base], bool)
     short = np.array([b in SHORT_RANGE_ATTACKS for b in base], bool)
     is_catch = np.array([b == "catch" for b in base], bool)
+    downed = np.array([b in K.DOWNED for b in base], bool)
     strike = np.full(A, -1, np.int64)
     active = np.zeros((A, 2), np.int64)
     impact = np.zeros(A)
@@ -256,7 +259,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
                            for a in range(A)], np.int64)
     return LibView(
         lib=lib, count=A, dur=(frames - 1).astype(np.int64), start_node=start, end_node=end,
-        category=category, choosable=choosable, short_range=short, is_catch=is_catch,
+        category=category, choosable=choosable, short_range=short, is_catch=is_catch, downed=downed,
         root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
         strike_part=strike, active=active, tip=tip, impact_speed=impact,
         node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, kind_ptr=kind_ptr, kind_idx=kind_idx, table=table, tags=tags, base=base,
