@@ -38,6 +38,8 @@ class LibView:
     short_range: np.ndarray
     """(A,) attacks scored with w_b_short."""
     is_catch: np.ndarray
+    downed: np.ndarray
+    """(A,) falling or getting up: cannot be struck (constants.DOWNED)."""
     root: np.ndarray
     """(A, F, 3) root (u, v, heading) padded."""
     caps: np.ndarray
@@ -71,6 +73,9 @@ class LibView:
     fall_speed: float
     stagger_speed: float
     attack_range: float
+    action_range: np.ndarray
+    """(A,) how far away an opponent may be for this attack to be launched: the library's attack
+    range, or the attack's own reach when it reaches farther (a catch made at a run covers 2 m)."""
     defence_range: float
     start_pose: np.ndarray
     """(A, J, 3) root-relative joint positions of each action's first frame (response matching)."""
@@ -179,6 +184,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     choosable = np.array([b not in K.FORCED_ONLY for b in base], bool)
     short = np.array([b in SHORT_RANGE_ATTACKS for b in base], bool)
     is_catch = np.array([b == "catch" for b in base], bool)
+    downed = np.array([b in K.DOWNED for b in base], bool)
     strike = np.full(A, -1, np.int64)
     active = np.zeros((A, 2), np.int64)
     impact = np.zeros(A)
@@ -244,17 +250,22 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     grid = np.minimum((np.arange(samples)[None, :] + 1) * K.PENETRATION_STEP, dur_a[:, None])
     pen_root = root[np.arange(A)[:, None], grid, :2]
     pen_extent = core_extent[np.arange(A)[:, None], grid]
+    action_range = np.full(A, attack_range)
+    for a in lib.actions:
+        if a.attack is not None:
+            action_range[a.index] = max(attack_range, a.attack.reach)
     base_ids = {b: i for i, b in enumerate(sorted(set(base)))}
     repeat_key = np.array([base_ids[base[a]] if category[a] in (ATTACK, DEFENCE) else len(base_ids) + a
                            for a in range(A)], np.int64)
     return LibView(
         lib=lib, count=A, dur=(frames - 1).astype(np.int64), start_node=start, end_node=end,
-        category=category, choosable=choosable, short_range=short, is_catch=is_catch,
+        category=category, choosable=choosable, short_range=short, is_catch=is_catch, downed=downed,
         root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
         strike_part=strike, active=active, tip=tip, impact_speed=impact,
         node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, kind_ptr=kind_ptr, kind_idx=kind_idx, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
-        attack_range=attack_range, defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
+        attack_range=attack_range, action_range=action_range,
+        defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
         start_pose=start_pose, cap_mid=cap_mid, cap_half=cap_half, pen_root=pen_root, pen_extent=pen_extent,
         body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
     )
