@@ -102,7 +102,7 @@ class Thresholds:
     cycle_speed: float = 0.6
     """Gait cycles (running vocabulary): a left touchdown starts one when the root moves at least this
     fast (m/s) ..."""
-    cycle_window: float = 0.25
+    cycle_window: float = 0.35
     """... all through this many seconds either side of it (locomotion, not a single step)."""
 
 

@@ -22,8 +22,10 @@ several steps in guard a walk, as in boxing.
 Running: a gait cycle is walk, run or sprint by its speed at the end (the
 speed it ran into), a turn when the heading changes, a dodge when it cuts
 sideways leaning, a catch when both fists reach out in front, a stumble when
-the trunk pitches forward and slows; from standing: stand, turn, side step;
-a stop ends still.
+the trunk pitches forward and slows; from standing: turn, catch (both fists
+out in front), side step (aside, leaning out and back), a step (which way the
+root went), stand; a stop ends still (or, with both fists out, is a catch
+from a walk).
 
 Every threshold is a named constant in ``RULES`` (lengths in metres and
 speeds in m/s for a body of size 1; heights of fists relative to the
@@ -164,10 +166,13 @@ class Rules:
     moving: float = 0.4
     """Running vocabulary: the body is on the move when the root's floor speed at either end of the
     segment is at least this, m/s ..."""
-    still_speed: float = 0.2
+    still_speed: float = 0.45
     """... and has stopped when it ends slower than this."""
     turn_in_place: float = 0.45
     """A turn from standing changes the heading this much, rad."""
+    side_step_sway: float = 0.06
+    """A side step (a defence) leans the trunk out of the way and back this far (rad); a step aside
+    to square up stays upright."""
     grab_reach: float = 0.45
     """A catch holds both fists this far in front of the chest, metres."""
     stumble_pitch: float = 0.11
@@ -384,9 +389,16 @@ def _running(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
     if not moving:
         if abs(f.turn) >= r.turn_in_place:
             return "turn", [_side(f.turn)]
-        if f.lifts >= 1 and abs(dv) >= 2 * r.step and abs(dv) > abs(du):
+        if f.hands_forward >= r.grab_reach:
+            return "catch", []
+        if (f.lifts >= 1 and abs(dv) >= 2 * r.step and abs(dv) > abs(du)
+                and f.trunk_sway >= r.side_step_sway):
             return "side_step", [_side(dv)]
-        return "stand", []
+        got = _step(f, r, {"forward": "step_forward", "back": "step_back", "left": "step_left",
+                           "right": "step_right"})
+        return got or ("stand", [])
+    if f.hands_forward >= r.grab_reach:  # on the run, or braking to a stop under the reach from a walk
+        return "catch", []
     if f.speed_start >= r.moving and f.speed_end < r.still_speed:
         return "stop", []
     if f.trunk_pitch >= r.stumble_pitch and f.speed_end < f.speed_start:
@@ -395,8 +407,6 @@ def _running(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
         return "turn", [_side(f.turn)]
     if abs(dv) >= r.dodge_side and f.trunk_roll >= r.dodge_roll and abs(f.turn) < r.dodge_turn:
         return "dodge", [_side(dv)]
-    if f.hands_forward >= r.grab_reach:
-        return "catch", []
     if f.speed_end >= r.sprint:
         return "sprint", []
     if f.speed_end >= r.run:

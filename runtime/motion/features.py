@@ -126,6 +126,9 @@ class SegmentFeatures:
     """Largest backward bend of the trunk, rad."""
     trunk_roll: float
     """Largest sideways lean of the trunk, rad."""
+    trunk_sway: float
+    """Largest sideways lean of the trunk away from the even change between its first and last lean
+    (leaning out and back, not standing a little differently at the end), rad."""
     speed_mean: float
     """Mean floor speed of the root, m/s / size."""
     speed_max: float
@@ -286,6 +289,7 @@ def measure(sig: Signals, start: int, end: int) -> SegmentFeatures:
         trunk_pitch=float((pitch - pitch[0]).max()),
         trunk_back=float(-(pitch - pitch[0]).min()),
         trunk_roll=float(np.abs(roll - roll[0]).max()) if horiz.size else 0.0,
+        trunk_sway=float(np.abs(roll - np.linspace(roll[0], roll[-1], n)).max()) if n else 0.0,
         speed_mean=float(np.linalg.norm(d, axis=-1).sum() / size / max((n - 1) / fps, 1e-6)),
         speed_max=float(fsp_s.max() / size),
         speed_start=float(fsp[:max(3, int(0.15 * n))].mean() / size),

@@ -13,7 +13,11 @@ one step (family tag ``step``, and its direction); ``walk`` is several steps
 in guard, tagged with the way it goes (``forward``, ``back``, ``left``,
 ``right``, or two of them for a diagonal: ``walk back left``); ``circle``
 curves round the opponent; ``turn`` changes the facing.  In running, ``walk``
-is a gait cycle at walking speed.
+is a gait cycle at walking speed; ``step_forward`` ... ``step_right`` are the
+same single steps as in fighting (one step and the other foot closing, from
+standing to standing, to square up or back off), upright where a
+``side_step`` (a defence) leans out of the way; ``catch`` grabs with both
+hands, on the run, from a walk or from standing.
 
 The generator (``runtime.motion.generate``) performs exactly these actions;
 the analyzer classifies segments into them; the compiler checks a story's
@@ -53,6 +57,8 @@ RUNNING: dict[str, str] = {
     "dodge": "defence", "side_step": "defence",
     "walk": "transition", "run": "transition", "sprint": "transition", "turn": "transition",
     "stop": "transition", "stand": "transition",
+    "step_forward": "transition", "step_back": "transition", "step_left": "transition",
+    "step_right": "transition",
     "stumble": "reaction", "fall": "reaction", "get_up": "reaction",
 }
 

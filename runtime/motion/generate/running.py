@@ -1,4 +1,4 @@
-"""Running around: walking, running and sprinting, turns, stops, dodges, a catch, stumbles and falls.
+"""Running around: walking, running and sprinting, turns, stops, dodges, catches, stumbles and falls.
 
 Every locomotion action is one stride of ``gait.cycle`` (from a touchdown of
 the left foot to the next), so boundaries between them are left touchdowns at
@@ -6,15 +6,17 @@ speed (single support when running, double support when walking); starts,
 stops and everything done from standing begin and end with both feet
 planted and the body still, as in the fighting libraries.  A fall trips
 forward onto the knees and hands and ends lying on the front; ``get_up``
-pushes up from there.  The take's programme picks actions by what is left of
-a quota, among those possible at the current gait, and turns back towards
-the middle of the floor.
+pushes up from there.  Grabs from a standstill or a walk and short steps
+forward, back and aside are in ``chase``.  The take's programme picks actions
+by what is left of a quota, among those possible at the current gait, and
+turns back towards the middle of the floor.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from . import chase
 from . import footwork as fw
 from .gait import RUN, SPRINT, WALK, Footstep, Path, Runner, _footstep, _place, cycle, gait_at
 from .performer import body_to_world
@@ -267,19 +269,25 @@ def get_up(p: Runner) -> None:
 # ---- the take ---------------------------------------------------------------------------
 
 QUOTA: dict[str, int] = {
-    "walk": 6, "run": 30, "sprint": 15, "turn": 12, "stop": 5, "stand": 5, "side_step": 4,
-    "dodge": 8, "catch": 6, "stumble": 4, "fall": 1,
+    "walk": 10, "run": 30, "sprint": 15, "turn": 12, "stop": 5, "stand": 5, "side_step": 4,
+    "dodge": 8, "catch": 6, "stumble": 4, "fall": 1, "grab": 6, "walk_grab": 3,
+    "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2,
 }
-"""About how many of each one take performs (about 105 actions in 80 s; steering adds turns)."""
+"""About how many of each one take performs (about 125 actions in 90 s; steering adds turns).
+``catch`` is the grab on the run, ``grab`` from standing (a step or a lunge), ``walk_grab`` from a
+walk (all three are ``catch`` actions); ``step_*`` the short steps from standing."""
+_STEPS = ("step_forward", "step_back", "step_left", "step_right")
+_STANDING = ("stand", "side_step", "grab", *_STEPS)
+"""What needs the runner standing still (a stop first)."""
 _ARENA = 8.0
 """Metres: beyond this distance from the middle the runner turns back."""
 
 
 def _options(p: Runner) -> list[str]:
     if not p.moving:
-        return ["stand", "side_step", "turn", "walk", "run"]
+        return ["stand", "side_step", "turn", "walk", "run", "grab", *_STEPS]
     if p.speed < 2.2:
-        return ["walk", "run", "turn", "stop"]
+        return ["walk", "run", "turn", "stop", "walk_grab"]
     if p.speed < 4.6:
         return ["run", "sprint", "walk", "turn", "stop", "dodge", "catch", "stumble", "fall"]
     return ["sprint", "run", "turn", "dodge", "catch", "stumble", "fall"]
@@ -308,7 +316,7 @@ def perform(p: Runner, scale: float = 1.0, progress: object = None) -> None:
         # what is left of the quota decides; going on at the same gait is always possible
         w = np.array([max(quota[o], 0) + (0.05 if o in ("walk", "run", "sprint", "turn") else 0.01) for o in opts])
         if "stop" in opts:  # what is left to do standing still needs a stop first
-            w[opts.index("stop")] += 0.2 * sum(max(quota[k], 0) for k in ("stand", "side_step"))
+            w[opts.index("stop")] += 0.2 * sum(max(quota[k], 0) for k in _STANDING)
         if p.moving and np.hypot(*p.body[:2]) > _ARENA and "turn" in opts and abs(_homeward(p, 3.2)) > 1.2:
             w[opts.index("turn")] += 3.0  # heading out of the floor: turn back
         name = opts[int(rng.choice(len(opts), p=w / w.sum()))]
@@ -353,6 +361,14 @@ def _perform_one(p: Runner, name: str) -> None:
         dodge(p, "left" if rng.random() < 0.5 else "right")
     elif name == "catch":
         catch(p)
+    elif name == "grab":
+        chase.grab(p, lunge=rng.random() < 0.45)
+    elif name == "walk_grab":
+        chase.walk_grab(p)
+    elif name in _STEPS:
+        way = name.removeprefix("step_")
+        far = 0.8 if way in ("forward", "back") else 0.6
+        chase.approach(p, way, rng.uniform(0.3, far))
     elif name == "stumble":
         stumble(p)
     elif name == "fall":

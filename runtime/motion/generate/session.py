@@ -30,7 +30,7 @@ from . import boxing, running, sword
 from .performer import Performer
 from .skeleton import build_skeleton
 
-GENERATOR_VERSION = 2
+GENERATOR_VERSION = 3
 """Bump when the generator's output changes: cached sessions of older versions are remade."""
 FPS = 60.0
 MANIFEST = "manifest.json"
@@ -56,7 +56,8 @@ LIBRARIES: dict[str, LibrarySpec] = {
     "running": LibrarySpec("running", 2, 2009_3, False, running.new_performer, running.perform),
 }
 
-_LOCOMOTION = frozenset({"walk", "run", "sprint", "turn", "stop", "stand", "side_step", "dodge", "catch", "stumble"})
+_LOCOMOTION = frozenset({"walk", "run", "sprint", "turn", "stop", "stand", "side_step", "dodge", "catch", "stumble",
+                         "step_forward", "step_back", "step_left", "step_right"})
 _PART_POINT = {"left_hand": ("end", "LeftHand"), "right_hand": ("end", "RightHand"),
                "left_foot": ("end", "LeftToeBase"), "right_foot": ("end", "RightToeBase"), "sword": ("end", "Sword")}
 
