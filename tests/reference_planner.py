@@ -129,7 +129,10 @@ class Reference:
             dx, dy = ox - x, oy - y
             r = math.sqrt(dx * dx + dy * dy)
             q = wrap(math.atan2(dy, dx) - h)
-            f_comp = f_comp - (p.comp.w_q * (q - math.radians(p.comp.q_d)) ** 2 + p.comp.w_r * (r - p.comp.r_d) ** 2)
+            gap = r - p.comp.r_d
+            if p.role == "flees":
+                gap = min(gap, 0.0)
+            f_comp = f_comp - (p.comp.w_q * (q - math.radians(p.comp.q_d)) ** 2 + p.comp.w_r * gap ** 2)
         w_b = p.comp.w_b_short if p.view.base[s.act] in SHORT_RANGE_ATTACKS else p.comp.w_b_long
         f_comp = f_comp + (w_b * s.dealt - p.comp.w_d * s.taken)
         f_comp = f_comp + (p.comp.w_catch * s.caught - p.comp.w_caught * s.escaped)
@@ -365,7 +368,9 @@ class Reference:
                 reach = max(reach, info.attack.reach)
             out["range"] = not (cat == ATTACK and r_min > reach) and not (cat == DEFENCE and r_min > view.defence_range)
             out["logic"] = not (cat == DEFENCE and not attacking)
-            if p.role != "flees":
+            if p.role == "flees":
+                out["logic"] = out["logic"] and cat != ATTACK
+            else:
                 out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
         bad = []
         step = K.PENETRATION_STEP

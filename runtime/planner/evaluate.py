@@ -10,7 +10,11 @@ forced), closing at tick t (its end, or the moment a blow cut it):
     F_coop(e) = - w_p |p - p_d|^2 (- w_q (g - g_d)^2)                      movement (Eq. 9)
                 + sum of +-w_a over the requirements it meets or breaks   requirement (Eq. 10)
 
-q and r are the relative orientation and distance to each opponent o at t; p_d
+q and r are the relative orientation and distance to each opponent o at t (a
+runaway's distance term is one-sided, -w_r min(r - r_d, 0)^2: the paper gives
+"high scores to actions that increase the distance" for a character who
+escapes; a two-sided term would pay its chaser, in the zero-sum S_comp, for
+letting it get far away); p_d
 is the check point that was current when the edge started (so reaching it
 costs nothing), advanced on arrival once its time has passed.  The edge adds
 ``side_c * F_comp`` to S_comp and ``F_coop`` to S_coop (Eq. 1).
@@ -45,7 +49,10 @@ def close_edge(game: Game, b: Batch, rows: np.ndarray, c: int, t: np.ndarray) ->
         dy = oy - y
         r = np.sqrt(dx * dx + dy * dy)
         q = wrap_angle(np.arctan2(dy, dx) - h)
-        f_comp = f_comp - (comp.w_q * (q - p.q_d) ** 2 + comp.w_r * (r - comp.r_d) ** 2)
+        gap = r - comp.r_d
+        if p.role == "flees":  # a runaway is content anywhere beyond r_d (see the module's docstring)
+            gap = np.minimum(gap, 0.0)
+        f_comp = f_comp - (comp.w_q * (q - p.q_d) ** 2 + comp.w_r * gap ** 2)
     act = b.act[rows, c]
     w_b = np.where(p.view.short_range[act], comp.w_b_short, comp.w_b_long)
     f_comp = f_comp + (w_b * b.dealt[rows, c] - comp.w_d * b.taken[rows, c])

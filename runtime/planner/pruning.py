@@ -9,7 +9,9 @@
 3. Out of range: no attack when the nearest opponent is farther than the
    library's attack range (1 m for fists) or, if it reaches farther, the attack's own reach (a
    catch made at a run), no defence farther than 3 m.
-4. Illogical combinations: defend only while an opponent attacks.
+4. Illogical combinations: defend only while an opponent attacks; a runaway
+   never attacks (it scores nothing by it, and a runaway grabbing its chaser
+   is not a chase).
 
 If no action satisfies a rule, that rule is dropped for the node, and the
 next is tried on what is left: the kept actions satisfy the most important
@@ -63,7 +65,9 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
             ang = np.where(nearer, a, ang)
         out["range"] = ~((cat == ATTACK) & (r_min > view.action_range[act])) & ~((cat == DEFENCE) & (r_min > view.defence_range))
         out["logic"] = ~((cat == DEFENCE) & ~attacking)
-        if p.role != "flees":
+        if p.role == "flees":  # a runaway does not turn on its chaser
+            out["logic"] = out["logic"] & (cat != ATTACK)
+        else:
             out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
     full, last = penetration(game, b, c, T, te, parent)
     out["penetration"] = full
