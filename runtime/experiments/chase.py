@@ -58,7 +58,7 @@ class Config:
 
     @classmethod
     def quick(cls) -> Config:
-        return cls(seeds=5, length=20.0, chaser_depths=(2, 3, 4))
+        return cls(seeds=10, length=30.0, chaser_depths=(2, 3, 4))
 
 
 COLUMNS = [

@@ -45,13 +45,17 @@ STORY = "deep-vs-shallow"
 @dataclass(frozen=True)
 class Config:
     seeds: int = 20
-    length: float = 6.0
+    length: float = 10.0
     """Seconds of each bout (the story's first seconds)."""
     deep: int = 4
     shallow: int = 2
     story: str = STORY
-    gap: float | None = None
-    """Metres between the two boxers at the start (None: as the story places them, 0.8 m)."""
+    gap: float | None = 1.6
+    """Metres between the two boxers at the start (None: as the story places them, 0.8 m).  At the
+    story's 0.8 m both start inside each other's reach and whoever is first in the cast (it decides
+    first when both choose at once) lands a blow before the other can answer, whatever its depth
+    (measured: the first of the cast won every bout of 4 at 0.8 m); from 1.6 m a blow has to be
+    set up."""
 
     @classmethod
     def full(cls) -> Config:
@@ -59,7 +63,7 @@ class Config:
 
     @classmethod
     def quick(cls) -> Config:
-        return cls(seeds=4, length=4.0)
+        return cls(seeds=6, length=6.0)
 
 
 COLUMNS = [

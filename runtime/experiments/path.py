@@ -57,8 +57,8 @@ MODES = ("separate", "folded")
 
 @dataclass(frozen=True)
 class Config:
-    seeds: int = 2
-    length: float | None = 10.0
+    seeds: int = 4
+    length: float | None = 16.0
     """Seconds planned (None: the whole story)."""
     depths: tuple[int, ...] = (1, 2, 3, 4)
     story: str = STORY
@@ -69,7 +69,7 @@ class Config:
 
     @classmethod
     def quick(cls) -> Config:
-        return cls(seeds=1, length=6.0)
+        return cls(seeds=2, length=9.0)
 
 
 COLUMNS = [
