@@ -8,7 +8,7 @@ striking capsule at that tick and the tip's path since the previous sample
 samples).  The first contact decides: touching an arm, a hand or a sword is a
 block (no damage); otherwise the most vulnerable part touched is hit, with
 D = |V| / V0 * w_part, V the tip's speed at that tick.  A catch (the running
-library's grab) counts any contact.
+library's grab) counts any contact of either hand: both reach out and close.
 
 The response a blow forces is chosen from its speed and the part hit
 (``response_tag``) and, among the library's clips of that kind, the one whose
@@ -54,12 +54,13 @@ def is_guard(name: str) -> bool:
     return "arm" in name or "hand" in name or name == "sword"
 
 
-def _strike_capsule(b: Batch, game: Game, i: int, rows: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Floor-space striking capsule ends and the tip's previous sample for player i at ticks t."""
+def _strike_capsule(b: Batch, game: Game, i: int, rows: np.ndarray, t: np.ndarray, slot: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Floor-space striking capsule ends and its tip for player i at ticks t; ``slot`` 1: a catch's other hand."""
     view = game.players[i].view
     act = b.act[rows, i]
     f = np.clip(t - b.t0[rows, i], 0, b.dur[rows, i])
-    sp = view.strike_part[act]
+    sp = (view.strike_part if slot == 0 else view.strike_other)[act]
+    tips = view.tip if slot == 0 else view.tip_other
     cap = view.caps[act, f, sp]  # (n, 2, 3)
     th = b.th[rows, i]
     cs, sn = np.cos(th), np.sin(th)
@@ -72,7 +73,7 @@ def _strike_capsule(b: Batch, game: Game, i: int, rows: np.ndarray, t: np.ndarra
                              py[:, None] + sn[:, None] * u + cs[:, None] * v, p[..., 2]], -1)
         return np.stack([px + cs * u - sn * v, py + sn * u + cs * v, p[..., 2]], -1)
 
-    return tf(cap), tf(view.tip[act, f]), f
+    return tf(cap), tf(tips[act, f]), f
 
 
 def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Hits:
@@ -97,103 +98,105 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
         for j, pj in enumerate(players):
             if not game.is_enemy(i, j):
                 continue
-            sel = np.flatnonzero(cand & ~pj.view.downed[b.act[rows, j]])
-            if sel.size == 0:
-                continue
-            r = rows[sel]
-            a0, a1, ws = s0[sel], s1[sel], w0[sel]
-            S = int(((a1 - a0).max() + step - 1) // step) + 1
-            ks = np.arange(S)
-            ticks = np.minimum(a0[:, None] + ks * step, a1[:, None])
-            valid = (ks == 0) | (a0[:, None] + (ks - 1) * step < a1[:, None])
-            prev = np.maximum(ticks - step, ws[:, None])
-            rr = np.repeat(r, S)
-            tf = ticks.reshape(-1)
-            cap, tip, f = _strike_capsule(b, game, i, rr, tf)
-            _, tip_prev, fp = _strike_capsule(b, game, i, rr, prev.reshape(-1))
-            r_s = vi.radii[vi.strike_part[b.act[rr, i]]]
-            # broad phase (exact): the striking capsule and the swept tip lie within half their
-            # horizontal length of their midpoints; the victim lies within its body extent of its root
-            vx, vy, _ = pose2d(b, players, j, tf, rr)
-            vext = pj.view.body_extent[b.act[rr, j], np.clip(tf - b.t0[rr, j], 0, b.dur[rr, j])]
+            for slot in (0, 1):  # the striking part, and a catch's other hand
+                parts, tips = (vi.strike_part, vi.tip) if slot == 0 else (vi.strike_other, vi.tip_other)
+                sel = np.flatnonzero(cand & ~pj.view.downed[b.act[rows, j]] & ((vi.strike_other[act] >= 0) if slot else True))
+                if sel.size == 0:
+                    continue
+                r = rows[sel]
+                a0, a1, ws = s0[sel], s1[sel], w0[sel]
+                S = int(((a1 - a0).max() + step - 1) // step) + 1
+                ks = np.arange(S)
+                ticks = np.minimum(a0[:, None] + ks * step, a1[:, None])
+                valid = (ks == 0) | (a0[:, None] + (ks - 1) * step < a1[:, None])
+                prev = np.maximum(ticks - step, ws[:, None])
+                rr = np.repeat(r, S)
+                tf = ticks.reshape(-1)
+                cap, tip, f = _strike_capsule(b, game, i, rr, tf, slot)
+                _, tip_prev, fp = _strike_capsule(b, game, i, rr, prev.reshape(-1), slot)
+                r_s = vi.radii[parts[b.act[rr, i]]]
+                # broad phase (exact): the striking capsule and the swept tip lie within half their
+                # horizontal length of their midpoints; the victim lies within its body extent of its root
+                vx, vy, _ = pose2d(b, players, j, tf, rr)
+                vext = pj.view.body_extent[b.act[rr, j], np.clip(tf - b.t0[rr, j], 0, b.dur[rr, j])]
 
-            def gap(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-                mx, my = 0.5 * (p[:, 0] + q[:, 0]), 0.5 * (p[:, 1] + q[:, 1])
-                half = 0.5 * np.hypot(q[:, 0] - p[:, 0], q[:, 1] - p[:, 1])
-                return np.hypot(mx - vx, my - vy) - half
+                def gap(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+                    mx, my = 0.5 * (p[:, 0] + q[:, 0]), 0.5 * (p[:, 1] + q[:, 1])
+                    half = 0.5 * np.hypot(q[:, 0] - p[:, 0], q[:, 1] - p[:, 1])
+                    return np.hypot(mx - vx, my - vy) - half
 
-            reach = vext + r_s
-            need = ((gap(cap[:, 0], cap[:, 1]) < reach) | (gap(tip_prev, tip) < reach)) & valid.reshape(-1)
-            nz = np.flatnonzero(need)
-            if nz.size == 0:
-                continue
-            # test in the victim's action frame: its capsules are gathered as stored, and only the
-            # striking part's few points are moved (distances do not change under a rigid motion)
-            rz = rr[nz]
-            fj = np.clip(tf[nz] - b.t0[rz, j], 0, b.dur[rz, j])
-            thj = b.th[rz, j]
-            cj, sj, pxj, pyj = np.cos(thj), np.sin(thj), b.px[rz, j], b.py[rz, j]
+                reach = vext + r_s
+                need = ((gap(cap[:, 0], cap[:, 1]) < reach) | (gap(tip_prev, tip) < reach)) & valid.reshape(-1)
+                nz = np.flatnonzero(need)
+                if nz.size == 0:
+                    continue
+                # test in the victim's action frame: its capsules are gathered as stored, and only the
+                # striking part's few points are moved (distances do not change under a rigid motion)
+                rz = rr[nz]
+                fj = np.clip(tf[nz] - b.t0[rz, j], 0, b.dur[rz, j])
+                thj = b.th[rz, j]
+                cj, sj, pxj, pyj = np.cos(thj), np.sin(thj), b.px[rz, j], b.py[rz, j]
 
-            def local(p: np.ndarray) -> np.ndarray:
-                """Floor-space points (m, ..., 3) in the victim's action frame."""
-                shape = (-1,) + (1,) * (p.ndim - 2)
-                c_, s_ = cj.reshape(shape), sj.reshape(shape)
-                dx = p[..., 0] - pxj.reshape(shape)
-                dy = p[..., 1] - pyj.reshape(shape)
-                return np.stack([c_ * dx + s_ * dy, -s_ * dx + c_ * dy, p[..., 2]], axis=-1)
+                def local(p: np.ndarray) -> np.ndarray:
+                    """Floor-space points (m, ..., 3) in the victim's action frame."""
+                    shape = (-1,) + (1,) * (p.ndim - 2)
+                    c_, s_ = cj.reshape(shape), sj.reshape(shape)
+                    dx = p[..., 0] - pxj.reshape(shape)
+                    dy = p[..., 1] - pyj.reshape(shape)
+                    return np.stack([c_ * dx + s_ * dy, -s_ * dx + c_ * dy, p[..., 2]], axis=-1)
 
-            lc = local(cap[nz])          # (m, 2, 3)
-            lt, ltp = local(tip[nz]), local(tip_prev[nz])
-            reach_p = r_s[nz, None] + pj.view.radii[None, :]  # (m, P)
-            # per part, a sphere around each segment bounds the exact distance from below
-            mid = pj.view.cap_mid[b.act[rz, j], fj]      # (m, P, 3)
-            half = pj.view.cap_half[b.act[rz, j], fj]    # (m, P)
+                lc = local(cap[nz])          # (m, 2, 3)
+                lt, ltp = local(tip[nz]), local(tip_prev[nz])
+                reach_p = r_s[nz, None] + pj.view.radii[None, :]  # (m, P)
+                # per part, a sphere around each segment bounds the exact distance from below
+                mid = pj.view.cap_mid[b.act[rz, j], fj]      # (m, P, 3)
+                half = pj.view.cap_half[b.act[rz, j], fj]    # (m, P)
 
-            def close_enough(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-                m = 0.5 * (p + q)
-                d = q - p
-                h = 0.5 * np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
-                e = mid - m[:, None]
-                lim = reach_p + half + h[:, None]
-                return e[..., 0] * e[..., 0] + e[..., 1] * e[..., 1] + e[..., 2] * e[..., 2] < lim * lim
+                def close_enough(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+                    m = 0.5 * (p + q)
+                    d = q - p
+                    h = 0.5 * np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
+                    e = mid - m[:, None]
+                    lim = reach_p + half + h[:, None]
+                    return e[..., 0] * e[..., 0] + e[..., 1] * e[..., 1] + e[..., 2] * e[..., 2] < lim * lim
 
-            near = close_enough(lc[:, 0], lc[:, 1]) | close_enough(ltp, lt)
-            mi, pi_ = np.nonzero(near)
-            contact_nz = np.zeros(near.shape, bool)
-            if mi.size:
-                cap_ij = pj.view.caps[b.act[rz[mi], j], fj[mi], pi_]  # (k, 2, 3): only the parts that may touch
-                e0, e1 = cap_ij[:, 0], cap_ij[:, 1]
-                d = np.minimum(segment_distance(lc[mi, 0], lc[mi, 1], e0, e1), segment_distance(ltp[mi], lt[mi], e0, e1))
-                contact_nz[mi, pi_] = d < reach_p[mi, pi_]
-            contact = np.zeros((rr.size, pj.view.radii.size), bool)
-            contact[nz] = contact_nz
-            contact = contact.reshape(sel.size, S, -1) & valid[:, :, None]
-            anyk = contact.any(axis=2)
-            has = anyk.any(axis=1)
-            if not has.any():
-                continue
-            k = np.argmax(anyk, axis=1)
-            tick = ticks[np.arange(sel.size), k]
-            first = contact[np.arange(sel.size), k]  # (n_sel, P)
-            names = pj.view.lib.part_names
-            guard = np.array([is_guard(nm) for nm in names])
-            blocked = (first & guard[None]).any(axis=1)
-            weight = np.where(first, pj.view.part_weight[None, :] + 1.0, 0.0)  # +1: any contact beats none
-            part = np.argmax(weight, axis=1)
-            flat = np.arange(sel.size) * S + k
-            act_i = b.act[rr[flat], i]
-            f_now = f[flat]
-            speed = np.linalg.norm(vi.tip[act_i, f_now] - vi.tip[act_i, np.maximum(f_now - 1, 0)], axis=1) * K.TICKS_PER_SECOND
-            catch = vi.is_catch[act_i]
-            better = has & (tick < best.tick[sel])
-            idx = sel[better]
-            best.tick[idx] = tick[better]
-            best.attacker[idx] = i
-            best.victim[idx] = j
-            best.part[idx] = part[better]
-            best.speed[idx] = speed[better]
-            best.blocked[idx] = blocked[better] & ~catch[better]
-            best.catch[idx] = catch[better]
+                near = close_enough(lc[:, 0], lc[:, 1]) | close_enough(ltp, lt)
+                mi, pi_ = np.nonzero(near)
+                contact_nz = np.zeros(near.shape, bool)
+                if mi.size:
+                    cap_ij = pj.view.caps[b.act[rz[mi], j], fj[mi], pi_]  # (k, 2, 3): only the parts that may touch
+                    e0, e1 = cap_ij[:, 0], cap_ij[:, 1]
+                    d = np.minimum(segment_distance(lc[mi, 0], lc[mi, 1], e0, e1), segment_distance(ltp[mi], lt[mi], e0, e1))
+                    contact_nz[mi, pi_] = d < reach_p[mi, pi_]
+                contact = np.zeros((rr.size, pj.view.radii.size), bool)
+                contact[nz] = contact_nz
+                contact = contact.reshape(sel.size, S, -1) & valid[:, :, None]
+                anyk = contact.any(axis=2)
+                has = anyk.any(axis=1)
+                if not has.any():
+                    continue
+                k = np.argmax(anyk, axis=1)
+                tick = ticks[np.arange(sel.size), k]
+                first = contact[np.arange(sel.size), k]  # (n_sel, P)
+                names = pj.view.lib.part_names
+                guard = np.array([is_guard(nm) for nm in names])
+                blocked = (first & guard[None]).any(axis=1)
+                weight = np.where(first, pj.view.part_weight[None, :] + 1.0, 0.0)  # +1: any contact beats none
+                part = np.argmax(weight, axis=1)
+                flat = np.arange(sel.size) * S + k
+                act_i = b.act[rr[flat], i]
+                f_now = f[flat]
+                speed = np.linalg.norm(tips[act_i, f_now] - tips[act_i, np.maximum(f_now - 1, 0)], axis=1) * K.TICKS_PER_SECOND
+                catch = vi.is_catch[act_i]
+                better = has & (tick < best.tick[sel])
+                idx = sel[better]
+                best.tick[idx] = tick[better]
+                best.attacker[idx] = i
+                best.victim[idx] = j
+                best.part[idx] = part[better]
+                best.speed[idx] = speed[better]
+                best.blocked[idx] = blocked[better] & ~catch[better]
+                best.catch[idx] = catch[better]
     return best
 
 

@@ -52,10 +52,14 @@ class LibView:
     """Indices of the core parts used for penetration tests."""
     strike_part: np.ndarray
     """(A,) part index of the striking part, -1 for non-attacks."""
+    strike_other: np.ndarray
+    """(A,) a catch's other hand (both hands grab: either may close on the runaway), -1 otherwise."""
     active: np.ndarray
     """(A, 2) active frames [first, last) of attacks."""
     tip: np.ndarray
     """(A, F, 3) the striking part's far end (its tip), padded; zeros for non-attacks."""
+    tip_other: np.ndarray
+    """(A, F, 3) the same for ``strike_other`` (zeros where there is none)."""
     impact_speed: np.ndarray
     """(A,) m/s."""
     node_ptr: np.ndarray
@@ -189,6 +193,8 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     active = np.zeros((A, 2), np.int64)
     impact = np.zeros(A)
     tip = np.zeros((A, fmax, 3))
+    strike_other = np.full(A, -1, np.int64)
+    tip_other = np.zeros((A, fmax, 3))
     for a in lib.actions:
         if a.attack is None or a.attack.striking_part not in names:
             if a.category == "attack":
@@ -200,6 +206,12 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         active[a.index] = (max(0, lo), min(hi, int(frames[a.index])))
         impact[a.index] = a.attack.impact_speed
         tip[a.index] = caps[a.index, :, pi, 1]
+        if is_catch[a.index]:  # a two-handed grab: the other hand closes on the runaway as well
+            hands = {"left_hand": "right_hand", "right_hand": "left_hand"}
+            other = hands.get(a.attack.striking_part)
+            if other in names:
+                strike_other[a.index] = names.index(other)
+                tip_other[a.index] = caps[a.index, :, strike_other[a.index], 1]
 
     start = np.asarray([a.start_node for a in lib.actions], np.int64)
     end = np.asarray([a.end_node for a in lib.actions], np.int64)
@@ -261,7 +273,8 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         lib=lib, count=A, dur=(frames - 1).astype(np.int64), start_node=start, end_node=end,
         category=category, choosable=choosable, short_range=short, is_catch=is_catch, downed=downed,
         root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
-        strike_part=strike, active=active, tip=tip, impact_speed=impact,
+        strike_part=strike, strike_other=strike_other, active=active, tip=tip, tip_other=tip_other,
+        impact_speed=impact,
         node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, kind_ptr=kind_ptr, kind_idx=kind_idx, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
         attack_range=attack_range, action_range=action_range,

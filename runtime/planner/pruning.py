@@ -3,7 +3,8 @@
 1. Body penetration: no core capsule (head, torso) of the mover may sink deeper
    than ``PENETRATION_DEPTH`` into another player's during the action (nor may
    its root enter a standing prop); if every action does, keep those that are
-   penetration-free at their last frame.
+   penetration-free at their last frame.  A catch is judged only until it
+   lands (ours: a grab ends in contact, and the runaway then stumbles).
 2. Facing: at the action's last frame the nearest opponent must be within
    ``FACING_LIMIT_DEG`` of the heading (not asked of a runaway).
 3. Out of range: no attack when the nearest opponent is farther than the
@@ -21,12 +22,14 @@ rules that can be satisfied.
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
 from . import constants as K
 from .batch import Batch, capsules_at, pose2d
-from .game import Game
+from .contact import first_hits
+from .game import NEVER, Game
 from .geometry import segment_distance, wrap_angle
 from .libview import ATTACK, DEFENCE
 
@@ -168,9 +171,38 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
         bad_e |= in_box(mex, mey)
     bad_any = np.zeros(n, bool)
     np.logical_or.at(bad_any, rows_g, bad_g)
+    # a catch that lands first: a grab ends in body contact, and after it the runaway stumbles (its
+    # planned poses no longer hold), so only overlap before the hands close on it counts
+    suspect = np.flatnonzero((bad_any | bad_e) & pv.is_catch[act] & (pv.strike_part[act] >= 0))
+    if suspect.size:
+        land = np.full(n, NEVER, np.int64)
+        land[suspect] = _landing(game, b, c, suspect, T[suspect], te[suspect])
+        bad_g &= tick_g < land[rows_g]
+        bad_e &= te < land
+        bad_any = np.zeros(n, bool)
+        np.logical_or.at(bad_any, rows_g, bad_g)
     full = ~(bad_any | bad_e)
     last = ~bad_e
     return full, last
+
+
+def _landing(game: Game, b: Batch, c: int, rows: np.ndarray, T: np.ndarray, te: np.ndarray) -> np.ndarray:
+    """The tick the mover's attack on ``rows`` first lands on an opponent and forces a response
+    (a catch, or a blow on the head or torso that is not blocked), if the others carried on as
+    planned; NEVER when it does not."""
+    players = game.players
+    landed = np.ones((rows.size, game.size), bool)
+    landed[:, c] = False  # only the mover's new attack strikes
+    shim = SimpleNamespace(act=b.act[rows], t0=b.t0[rows], dur=b.dur[rows], px=b.px[rows], py=b.py[rows],
+                           th=b.th[rows], landed=landed)
+    h = first_hits(game, shim, np.arange(rows.size), T + 1, te)  # type: ignore[arg-type]
+    ok = h.tick < NEVER
+    w = np.zeros(rows.size)
+    for j in np.unique(h.victim[ok]):
+        m = ok & (h.victim == j)
+        w[m] = players[j].view.part_weight[h.part[m]]
+    forces = ok & (h.catch | (~h.blocked & (w > 0)))
+    return np.where(forces, h.tick, NEVER)
 
 
 def _xy_ext(b: Batch, players: list, o: int, t: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # type: ignore[type-arg]
