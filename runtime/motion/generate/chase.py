@@ -12,7 +12,9 @@ grab from a walk, which starts at a left touchdown at walking speed (like
   front foot shoots 0.6-0.85 m forward, the trunk pitched, then recovers
   backwards or brings the rear foot up), both hands reaching out in front at
   chest height and closing on what they hold, back in the standing carriage
-  at the end.  Tagged ``catch attack``: the hand reaching farther strikes.
+  at the end.  Tagged ``catch attack``: the hand reaching farther strikes (the
+  planner tests both).  The grab is live from a quarter of the way out until the
+  hands close: what the hands meet on their way out is grabbed.
 * ``walk_grab``: from a walk, a braking step forward under the reach, the
   other foot closing: standing.
 * ``approach``: one step and the other foot closing, 0.3-0.8 m forward or back
@@ -100,7 +102,7 @@ def grab(p: Runner, *, lunge: bool) -> None:
     p.pose = stand
     side = "left" if strong == "l" else "right"
     p.finish(t_end, "catch", "attack", (), part=f"{side}_hand", targets=("upper_torso",), directions=("front",),
-             active=(ta0 + 0.6 * (t_out - ta0), t_hold + 0.04 / sp))
+             active=(ta0 + 0.25 * (t_out - ta0), t_hold + 0.04 / sp))
 
 
 def walk_grab(p: Runner) -> None:
@@ -135,7 +137,7 @@ def walk_grab(p: Runner) -> None:
     p.set_pose(t_end, stand)
     p.pose = stand
     p.finish(t_end, "catch", "attack", (), part="left_hand", targets=("upper_torso",), directions=("front",),
-             active=(t0 + 0.6 * (t_out - t0), t_hold + 0.04))
+             active=(t0 + 0.25 * (t_out - t0), t_hold + 0.04))
 
 
 def approach(p: Runner, way: str, distance: float) -> None:

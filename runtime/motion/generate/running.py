@@ -60,7 +60,11 @@ def dodge(p: Runner, side: str) -> None:
 
 
 def catch(p: Runner) -> None:
-    """Reach forward with both hands and grab, on the run."""
+    """Reach forward with both hands and grab, on the run.
+
+    The grab is live from when the hands are on their way out (a fifth of the stride pair) until
+    they close: a runaway met sooner, nearer, is grabbed sooner (live only from 0.38, the hands
+    passed through a runaway within 1.2 m before the grab counted)."""
     p.begin(still=False)
     t0 = p.t
     g = gait_at(p.speed)
@@ -76,7 +80,7 @@ def catch(p: Runner) -> None:
         p.key(t0 + 0.62 * T, **{f"{s}hand_w": [0.9]})
         p.rest(t0 + 0.95 * T, **{f"{s}hand_w": [0.0]})
     p.finish(t, "catch", "attack", (), still=False, part="right_hand", targets=("upper_torso",),
-             directions=("front",), active=(t0 + 0.38 * T, t0 + 0.62 * T))
+             directions=("front",), active=(t0 + 0.2 * T, t0 + 0.62 * T))
 
 
 def stumble(p: Runner) -> None:
