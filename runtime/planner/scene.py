@@ -137,9 +137,12 @@ class Simulation:
             for a in self.order:
                 if not a.entered and a.enter <= t:
                     self.enter(a, t)
-            for a in self.order:
-                if a.entered and a.end <= t:
-                    self.decide(a, t)
+            # characters whose actions end together choose together: each from the same state, none
+            # seeing what the others have just chosen (each tree lets them answer its choice)
+            due = [a for a in self.order if a.entered and a.end <= t]
+            chosen = [(a, self.choose(a, t)) for a in due]
+            for a, act in chosen:
+                self.begin(a, self.pick_variant(a, act), t)
             if self.progress:
                 self.progress(min(t, self.end_tick), self.end_tick)
             if t >= self.end_tick:
@@ -166,7 +169,8 @@ class Simulation:
         if t > 0:
             self.events.append(Event(t / K.TICKS_PER_SECOND, "enter", a.name))
 
-    def decide(self, a: Actor, t: int) -> None:
+    def choose(self, a: Actor, t: int) -> int:
+        """The action ``a`` chooses at tick ``t`` by its game tree (its variant is picked on beginning)."""
         game = build_game(a, t, self.actors, requirement_rules, self.standing)
         game.folded = self.folded
         phase = a.char.phase_at(t / K.TICKS_PER_SECOND)
@@ -178,7 +182,7 @@ class Simulation:
         a.before += result.stats.before
         a.after += result.stats.after
         a.decisions += 1
-        self.begin(a, self.pick_variant(a, result.action), t)
+        return result.action
 
     @staticmethod
     def pick_variant(a: Actor, action: int) -> int:
