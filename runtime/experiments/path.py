@@ -170,38 +170,48 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
 
 
 def _finding(rows: list[dict[str, Any]]) -> str:
+    """Lateness first (the claim is about following the path in time), then the schedule and path distances."""
     def m(x: float | None) -> str:
         return "-" if x is None else f"{x:.2f}"
 
     if not rows:
         return ""
-    parts = [f"depth {r['depth']}: {m(r['separate_mean_m'])} m separate against {m(r['folded_mean_m'])} m folded "
-             f"({m(r['separate_schedule_m'])} against {m(r['folded_schedule_m'])} m off schedule)" for r in rows]
+    late = "; ".join(f"depth {r['depth']}: {m(r['separate_late_s'])} s separate against {m(r['folded_late_s'])} s folded"
+                     for r in rows)
+    off = "; ".join(f"depth {r['depth']}: {m(r['separate_schedule_m'])} against {m(r['folded_schedule_m'])} m" for r in rows)
+    near = "; ".join(f"depth {r['depth']}: {m(r['separate_mean_m'])} against {m(r['folded_mean_m'])} m" for r in rows)
+    text = (f"Late at the check points: {late}. Off schedule: {off}. Distance to the path itself "
+            f"(standing still on it counts as following it): {near}.")
     first, last = rows[0], rows[-1]
-    if any(r[k] is None for r in (first, last) for k in ("separate_mean_m", "folded_mean_m")):
-        return "Mean distance to the path: " + "; ".join(parts) + "."
-    worse = last["folded_mean_m"] > first["folded_mean_m"]
-    better = all(r["separate_mean_m"] is not None and r["folded_mean_m"] is not None
-                 and r["separate_mean_m"] <= r["folded_mean_m"] for r in rows)
-    tail = [(f"the folded baseline's mean distance {'grows' if worse else 'does not grow'} from depth "
-             f"{first['depth']} to {last['depth']}"),
-            "the separate score keeps closer to the path at every depth" if better
-            else "the separate score is not closer to the path at every depth"]
-    return "Mean distance to the path: " + "; ".join(parts) + ". So " + " and ".join(tail) + "."
+    keys = ("separate_late_s", "folded_late_s")
+    if any(r[k] is None for r in rows for k in keys):
+        return text
+    grows = last["folded_late_s"] > first["folded_late_s"]
+    better = all(r["separate_late_s"] <= r["folded_late_s"] for r in rows)
+    verdict = [f"folded, they fall {'further' if grows else 'no further'} behind from depth {first['depth']} to "
+               f"{last['depth']}",
+               "with the separate score they are never later" if better
+               else "the separate score is not on time at every depth where the folded one is"]
+    return text + " So " + " and ".join(verdict) + "."
 
 
 def plot(result: Result, ax: Any) -> None:
-    """Mean distance to the path (solid) and to its schedule (dotted) by depth, both schemes."""
+    """Lateness at the check points (solid, right axis) and distance to the schedule (dotted) by depth, both schemes."""
     rows = result.rows
     depths = [r["depth"] for r in rows]
+    right = ax.twinx()
     for mode, colour, marker, label in (("separate", "#2e86ab", "o", "separate (paper)"),
                                         ("folded", "#d1495b", "s", "folded ([1])")):
-        ax.plot(depths, [r[f"{mode}_mean_m"] for r in rows], marker + "-", color=colour, label=f"{label}: to the path")
+        right.plot(depths, [r[f"{mode}_late_s"] for r in rows], marker + "-", color=colour, label=f"{label}: late")
         ax.plot(depths, [r[f"{mode}_schedule_m"] for r in rows], marker + ":", color=colour, alpha=0.8,
                 label=f"{label}: off schedule")
     ax.set_xticks(depths)
     ax.set_xlabel("depth of both fighters' trees")
-    ax.set_ylabel("mean distance (m)")
+    ax.set_ylabel("mean distance to the schedule (m, dotted)")
+    right.set_ylabel("late at the check points (s, solid)")
     ax.set_ylim(bottom=0)
+    right.set_ylim(bottom=0)
     ax.set_title("path following")
-    ax.legend(fontsize=8)
+    lines = ax.get_legend_handles_labels()
+    more = right.get_legend_handles_labels()
+    ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=8, loc="upper left")
