@@ -16,7 +16,7 @@ import numpy as np
 from runtime.planner import constants as K
 from runtime.planner.contact import RESPONSE_CHAIN, is_guard
 from runtime.planner.game import NEVER, Game
-from runtime.planner.libview import ATTACK, DEFENCE
+from runtime.planner.libview import ATTACK, DEFENCE, REACTION
 from runtime.motion.vocabulary import SHORT_RANGE_ATTACKS
 
 
@@ -256,7 +256,7 @@ class Reference:
                         break
         return best
 
-    def response(self, j: int, part: int, speed: float, catch: bool) -> str | None:
+    def response(self, j: int, part: int, speed: float, catch: bool, reeling: int = 0) -> str | None:
         view = self.pl[j].view
         name = view.lib.part_names[part]
         if catch:
@@ -267,6 +267,12 @@ class Reference:
             want = "stagger" if speed >= view.fall_speed else "hit_body"
         else:
             return None
+        if reeling and not catch:
+            severity = {"hit_head": 1, "hit_body": 1, "stumble": 1, "lose_balance": 2, "stagger": 2, "fall": 3}
+            if severity[want] <= reeling:
+                want = "stagger" if reeling == 1 else "fall"
+                if name == "head" and want == "stagger":
+                    want = "lose_balance"
         for tag in RESPONSE_CHAIN[want]:
             if any(tag in tg for tg in view.tags):
                 return tag
@@ -303,7 +309,12 @@ class Reference:
         si.caught += float(catch)
         sj.taken += dmg
         sj.escaped += float(catch)
-        tag = None if blocked else self.response(j, part, speed, catch)
+        vj = self.pl[j].view
+        reeling = 0
+        if vj.category[sj.act] == REACTION:
+            sev = {"hit_head": 1, "hit_body": 1, "stumble": 1, "lose_balance": 2, "stagger": 2, "fall": 3}
+            reeling = max((v for k, v in sev.items() if k in vj.tags[sj.act]), default=0)
+        tag = None if blocked else self.response(j, part, speed, catch, reeling)
         if tag is None:
             return
         self.close(n, j, t)

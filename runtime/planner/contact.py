@@ -210,8 +210,24 @@ RESPONSE_CHAIN = {
 }
 
 
-def response_tag(view: LibView, part: str, speed: float, catch: bool) -> str | None:
-    """What kind of response a blow forces (None: it forces none)."""
+SEVERITY = {"hit_head": 1, "hit_body": 1, "stumble": 1, "lose_balance": 2, "stagger": 2, "fall": 3}
+"""How hard a response rocks the victim.  A blow that finds its victim still reeling from another (its
+current action a reaction) forces at least the next stronger response than the one it is in: a
+fighter already off balance goes down, so a flurry ends in a knock-down (and a falling or rising
+fighter cannot be struck, ``constants.DOWNED``) instead of chaining reactions for ever."""
+_STRONGER = {1: "stagger", 2: "fall"}
+"""The response of each severity's next level, for a blow to the body or the head."""
+
+
+def reeling_severity(view: LibView, act: int) -> int:
+    """Severity of the reaction action ``act`` (0 when it is not a reaction)."""
+    tags = view.tags[act]
+    return max((v for k, v in SEVERITY.items() if k in tags), default=0)
+
+
+def response_tag(view: LibView, part: str, speed: float, catch: bool, reeling: int = 0) -> str | None:
+    """What kind of response a blow forces (None: it forces none); ``reeling``: the severity of the
+    reaction the victim is in (0: none)."""
     if catch:
         want = "stumble"
     elif part == "head":
@@ -220,6 +236,10 @@ def response_tag(view: LibView, part: str, speed: float, catch: bool) -> str | N
         want = "stagger" if speed >= view.fall_speed else "hit_body"
     else:
         return None
+    if reeling and not catch and SEVERITY[want] <= reeling:
+        want = _STRONGER.get(reeling, "fall")
+        if part == "head" and want == "stagger":
+            want = "lose_balance"
     for tag in RESPONSE_CHAIN[want]:
         if view.with_tag(tag).size:
             return tag
