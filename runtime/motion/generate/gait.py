@@ -11,6 +11,13 @@ outrun it.  The body path is integrated from a speed that blends from the
 stride's start to its end speed and a heading that turns smoothly, so
 consecutive strides join with continuous velocity.  Cadence, contact time,
 pelvis height, lean and arm swing follow the speed (``gait_at``).
+
+Turning is bounded by grip: a stride's heading may change only as fast as a
+runner's sideways acceleration allows (``LATERAL_G``: v * dpsi/dt at its peak,
+``turn_limit``), so at a sprint a stride turns less than 20 degrees, at a run
+about 40; a sharper turn has to shed speed in the same stride (at most
+``BRAKE`` m/s^2) or in a slowing stride before it.  ``cycle`` clips every
+stride's turn to the limit.
 """
 
 from __future__ import annotations
@@ -27,6 +34,13 @@ from .tracks import minimum_jerk
 
 WALK, RUN, SPRINT = 1.4, 3.5, 6.0
 """Nominal speeds, m/s."""
+LATERAL_G = 0.65
+"""Hardest sideways acceleration of a curving stride, in g (v^2 / R at its peak)."""
+CUT_G = 0.8
+"""Hardest sideways acceleration of a cut (a dodge: one hard plant), in g."""
+BRAKE = 4.0
+"""Hardest deceleration (m/s^2) a runner brings into a turning or cutting stride."""
+G = 9.81
 _AHEAD = 0.13
 """The ball of a flat foot is this far ahead of its ankle."""
 
@@ -74,6 +88,32 @@ def gait_at(speed: float) -> Gait:
         ys = [getattr(g, f.name) for _, g in _TABLE]
         out[f.name] = float(np.interp(speed, xs, ys))
     return Gait(**out)
+
+
+def stride_time(v0: float, v1: float) -> float:
+    """Seconds of a stride (left touchdown to left touchdown) from ``v0`` to ``v1`` m/s, as ``cycle`` plans it."""
+    return 2.0 / gait_at(max(0.5 * (v0 + v1), 0.8)).cadence
+
+
+_S = np.linspace(0.0, 1.0, 201)
+_MJ_RATE = 30.0 * _S**2 * (1.0 - _S) ** 2
+"""The rate of the minimum-jerk blend per unit of its parameter (peak 1.875 half way)."""
+_MJ_ACCEL_PEAK = 10.0 * np.sqrt(3.0) / 3.0
+"""Peak second derivative of the minimum-jerk blend (5.77, at 21 % and 79 %)."""
+
+
+def turn_limit(v0: float, v1: float, duration: float | None = None, g_lat: float = LATERAL_G) -> float:
+    """The largest heading change (rad) of a stride from ``v0`` to ``v1`` whose sideways acceleration
+    v(t) * dpsi/dt stays within ``g_lat`` g, the heading turning by minimum jerk as ``Path`` turns it."""
+    T = stride_time(v0, v1) if duration is None else duration
+    v = v0 + (v1 - v0) * minimum_jerk(_S)
+    peak = float(np.max(v * _MJ_RATE))
+    return float("inf") if peak <= 1e-9 else g_lat * G * T / peak
+
+
+def cut_limit(duration: float, g_lat: float = CUT_G) -> float:
+    """The farthest (metres) a stride of ``duration`` s can shift sideways by minimum jerk within ``g_lat`` g."""
+    return g_lat * G * duration**2 / _MJ_ACCEL_PEAK
 
 
 @dataclass
@@ -233,6 +273,11 @@ def cycle(p: Runner, v1: float, turn: float = 0.0, lateral: float = 0.0, *, dura
     t0 = p.t
     T = p.at_frame(t0 + T) - t0
     contact = min(g.contact, 0.7 * T)
+    # grip: no stride turns or cuts faster than the feet can push sideways
+    lim = turn_limit(v0, v1, T)
+    turn = float(np.clip(turn, -lim, lim))
+    cut = cut_limit(T)
+    lateral = float(np.clip(lateral, -cut, cut))
     path = Path(p.body, T, v0, v1, turn, lateral)
     pose = p.pose
     # the two footsteps of the stride

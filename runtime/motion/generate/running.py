@@ -18,7 +18,8 @@ import numpy as np
 
 from . import chase
 from . import footwork as fw
-from .gait import RUN, SPRINT, WALK, Footstep, Path, Runner, _footstep, _place, cycle, gait_at
+from .gait import (BRAKE, RUN, SPRINT, WALK, Footstep, Path, Runner, _footstep, _place, cut_limit, cycle, gait_at,
+                   stride_time, turn_limit)
 from .performer import body_to_world
 from .poses import RUNNING_POSES
 from .skeleton import TOE
@@ -42,25 +43,53 @@ def locomote(p: Runner, kind: str, speed: float, turn: float = 0.0) -> None:
     p.finish(t, kind, "transition", (), still=False)
 
 
-def turn_running(p: Runner, angle: float) -> None:
+def braking_speed(v0: float, fits, floor: float = 1.0) -> float:
+    """The fastest end speed for a stride from ``v0`` (no faster than 0.97 v0, no slower than braking at
+    ``BRAKE`` allows) at which ``fits(v1, duration)`` holds; the slowest allowed if none does."""
+    slowest = max(v0 - BRAKE * stride_time(v0, v0), min(floor, v0))
+    for v1 in np.linspace(0.97 * v0, slowest, 24):
+        if fits(v1, stride_time(v0, v1)):
+            return float(v1)
+    return float(slowest)
+
+
+def sharpest_turn(v0: float) -> float:
+    """The sharpest turn (rad) one stride from ``v0`` can make, braking as hard as it may."""
+    v1 = braking_speed(v0, lambda v1, T: False)
+    return turn_limit(v0, v1)
+
+
+def turn_running(p: Runner, angle: float) -> float:
+    """A curved stride: the heading changes by ``angle`` as far as grip allows (``gait.turn_limit``),
+    braking in the stride as much as the turn needs (a sharp turn at speed comes out slower).
+    Returns the turn made."""
+    v0 = p.speed
+    v1 = braking_speed(v0, lambda v1, T: turn_limit(v0, v1, T) >= abs(angle))
+    made = float(np.clip(angle, -turn_limit(v0, v1), turn_limit(v0, v1)))
     p.begin(still=False)
-    t = cycle(p, p.speed * (0.97 if abs(angle) < 0.7 else 0.9), angle)
+    t = cycle(p, v1, made)
     p.finish(t, "turn", "transition", ("left" if angle > 0 else "right",), still=False)
+    return made
 
 
 def dodge(p: Runner, side: str) -> None:
-    """Cut sideways off the line while running, leaning away, then carry on parallel."""
+    """Cut sideways off the line while running, leaning away, then carry on parallel.
+
+    The cut is one hard plant (at most ``gait.CUT_G`` sideways): at a sprint the stride is too short
+    to shift far, so the dodge sheds speed (longer strides) until it can."""
     s = 1.0 if side == "left" else -1.0
+    want = p.rng.uniform(0.45, 0.75)
+    v0 = p.speed
+    v1 = braking_speed(v0, lambda v1, T: cut_limit(T) >= want, floor=0.7 * v0)
     p.begin(still=False)
-    g = p.pose
-    t = cycle(p, p.speed, 0.0, s * p.rng.uniform(0.45, 0.75),
+    t = cycle(p, v1, 0.0, s * want,
                upper={"spine": (0.15, -s * 0.3, 0.0), "pelvis_rot": (0.0, 0.1, -s * 0.15)}, upper_at=0.5)
-    del g
     p.finish(t, "dodge", "defence", (side,), still=False, covers=("upper_torso", "lower_torso"), directions=("front",))
 
 
-def catch(p: Runner) -> None:
-    """Reach forward with both hands and grab, on the run.
+def catch(p: Runner, aim: float = 0.0) -> None:
+    """Reach out with both hands and grab, on the run: straight ahead, or ``aim`` rad to the left (> 0)
+    or right (< 0), the trunk and head turning to it and the reach a little longer.
 
     The grab is live from when the hands are on their way out (a fifth of the stride pair) until
     they close: a runaway met sooner, nearer, is grabbed sooner (live only from 0.38, the hands
@@ -69,8 +98,18 @@ def catch(p: Runner) -> None:
     t0 = p.t
     g = gait_at(p.speed)
     T = p.at_frame(t0 + 2.0 / g.cadence) - t0
-    reach = {"lhand_body": (0.16, 1.25, 0.62), "rhand_body": (-0.16, 1.25, 0.62), "lhand_w": [1.0], "rhand_w": [1.0],
+    c, s_ = np.cos(aim), np.sin(aim)
+    z = 0.62 + 0.4 * abs(aim)  # the turning shoulders carry the hands farther out
+
+    def aimed(x: float) -> tuple[float, float, float]:  # body frame: x to the left, z ahead, turned by ``aim``
+        return (x * c + z * s_, 1.25, -x * s_ + z * c)
+
+    w = 0.16 - 0.12 * abs(aim)  # the hands close in on what they aim at
+    reach = {"lhand_body": aimed(w), "rhand_body": aimed(-w), "lhand_w": [1.0], "rhand_w": [1.0],
              "lpole": (0.6, -1.0, -0.4), "rpole": (-0.6, -1.0, -0.4)}
+    if aim:  # the shoulders and the look turn to the grab, the hips a little
+        reach.update(spine=(g.lean, 0.0, 0.35 * aim), pelvis_rot=(0.15 * aim, 0.05 + 0.3 * g.lean, 0.0),
+                     head=(-0.05, aim, 0.0, 1.0))
     # the reach starts from the running carriage (weights held at 0 until now: a weight key left to
     # interpolate from the last catch would drift the fists forward over every stride in between) and
     # is back in it before the stride ends
@@ -79,8 +118,8 @@ def catch(p: Runner) -> None:
     for s in ("l", "r"):
         p.key(t0 + 0.62 * T, **{f"{s}hand_w": [0.9]})
         p.rest(t0 + 0.95 * T, **{f"{s}hand_w": [0.0]})
-    p.finish(t, "catch", "attack", (), still=False, part="right_hand", targets=("upper_torso",),
-             directions=("front",), active=(t0 + 0.2 * T, t0 + 0.62 * T))
+    p.finish(t, "catch", "attack", (), still=False, part="right_hand" if aim <= 0 else "left_hand",
+             targets=("upper_torso",), directions=("front",), active=(t0 + 0.2 * T, t0 + 0.62 * T))
 
 
 def stumble(p: Runner) -> None:
@@ -274,7 +313,7 @@ def get_up(p: Runner) -> None:
 
 QUOTA: dict[str, int] = {
     "walk": 10, "run": 30, "sprint": 15, "turn": 12, "stop": 5, "stand": 5, "side_step": 4,
-    "dodge": 8, "catch": 6, "stumble": 4, "fall": 1, "grab": 6, "walk_grab": 3,
+    "dodge": 8, "catch": 9, "stumble": 4, "fall": 1, "grab": 6, "walk_grab": 3,
     "step_forward": 3, "step_back": 3, "step_left": 2, "step_right": 2,
 }
 """About how many of each one take performs (about 125 actions in 90 s; steering adds turns).
@@ -345,10 +384,13 @@ def _perform_one(p: Runner, name: str) -> None:
         locomote(p, name, speed, drift)
     elif name == "turn":
         if p.moving:
-            limit = 0.5 if p.speed > 4.6 else 1.2
+            limit = 0.7 if p.speed > 4.6 else 1.2
             ang = _homeward(p, limit) if far else rng.uniform(0.5, limit) * rng.choice([-1.0, 1.0])
-            if abs(ang) < 0.35:
-                ang = 0.35 * (1.0 if ang >= 0 else -1.0)
+            if abs(ang) < 0.5:
+                ang = 0.5 * (1.0 if ang >= 0 else -1.0)
+            while sharpest_turn(p.speed) < abs(ang):  # too sharp at this speed: a slowing stride first
+                v = max(p.speed - BRAKE * stride_time(p.speed, p.speed), 2.6)
+                locomote(p, "run", rng.uniform(v, min(v + 0.4, p.speed)))
             turn_running(p, ang)
         else:
             ang = _homeward(p, 2.6) if far else rng.uniform(0.8, 2.6) * rng.choice([-1.0, 1.0])
@@ -363,8 +405,8 @@ def _perform_one(p: Runner, name: str) -> None:
         side_step(p, "left" if rng.random() < 0.5 else "right")
     elif name == "dodge":
         dodge(p, "left" if rng.random() < 0.5 else "right")
-    elif name == "catch":
-        catch(p)
+    elif name == "catch":  # straight ahead, or 15-35 degrees to either side
+        catch(p, 0.0 if rng.random() < 0.34 else rng.uniform(0.26, 0.61) * rng.choice([-1.0, 1.0]))
     elif name == "grab":
         chase.grab(p, lunge=rng.random() < 0.45)
     elif name == "walk_grab":

@@ -30,7 +30,7 @@ from . import boxing, running, sword
 from .performer import Performer
 from .skeleton import build_skeleton
 
-GENERATOR_VERSION = 4
+GENERATOR_VERSION = 5
 """Bump when the generator's output changes: cached sessions of older versions are remade."""
 FPS = 60.0
 MANIFEST = "manifest.json"
