@@ -5,9 +5,11 @@
 # short blows (hooks, uppercuts, body shots) a hundred times higher than the
 # long ones. SLICK is an out-boxer: he keeps two metres away, scores the long
 # blows (jabs, straights) and hates being hit. Watch BULL walk him down and
-# SLICK back off and pick at him from range.
+# SLICK back off and pick at him from range. (The seed is a take: on 4 of
+# the seeds 0-9 SLICK lands blows, on the others neither fighter commits;
+# docs/stories.md says why.)
 Title: In-fighter against Out-boxer
-Seed: 8
+Seed: 0
 Length: 20s
 Motions: boxing
 
