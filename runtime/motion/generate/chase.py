@@ -26,7 +26,6 @@ grab from a walk, which starts at a left touchdown at walking speed (like
 
 from __future__ import annotations
 
-import numpy as np
 
 from .footwork import moved_body, other
 from .gait import Path, Runner, _place, gait_at
