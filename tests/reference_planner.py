@@ -16,7 +16,7 @@ import numpy as np
 from runtime.planner import constants as K
 from runtime.planner.contact import RESPONSE_CHAIN, is_guard
 from runtime.planner.game import NEVER, Game
-from runtime.planner.libview import ATTACK, DEFENCE, REACTION
+from runtime.planner.libview import ATTACK, DEFENCE
 from runtime.motion.vocabulary import SHORT_RANGE_ATTACKS
 
 
@@ -268,8 +268,7 @@ class Reference:
         else:
             return None
         if reeling and not catch:
-            severity = {"hit_head": 1, "hit_body": 1, "stumble": 1, "lose_balance": 2, "stagger": 2, "fall": 3}
-            if severity[want] <= reeling:
+            if K.SEVERITY[want] <= reeling:
                 want = "stagger" if reeling == 1 else "fall"
                 if name == "head" and want == "stagger":
                     want = "lose_balance"
@@ -309,11 +308,7 @@ class Reference:
         si.caught += float(catch)
         sj.taken += dmg
         sj.escaped += float(catch)
-        vj = self.pl[j].view
-        reeling = 0
-        if vj.category[sj.act] == REACTION:
-            sev = {"hit_head": 1, "hit_body": 1, "stumble": 1, "lose_balance": 2, "stagger": 2, "fall": 3}
-            reeling = max((v for k, v in sev.items() if k in vj.tags[sj.act]), default=0)
+        reeling = int(self.pl[j].view.reeling[sj.act])
         tag = None if blocked else self.response(j, part, speed, catch, reeling)
         if tag is None:
             return

@@ -59,6 +59,13 @@ DOWNED = frozenset({"fall", "get_up"})
 forced).  Boxers do not hit a man who is down, and a falling body is out of the way; without
 this a knock-down chains into blow after blow on the way down (ours: the paper is silent)."""
 
+SEVERITY = {"hit_head": 1, "hit_body": 1, "stumble": 1, "lose_balance": 2, "stagger": 2, "fall": 3}
+"""How hard a response rocks the victim.  A blow that finds its victim still reeling from another (its
+current action a reaction) forces at least the next stronger response than the one it is in: a
+fighter already off balance goes down, so a flurry ends in a knock-down (and a falling or rising
+fighter cannot be struck, ``DOWNED``) instead of chaining reactions for ever (ours: the paper is
+silent)."""
+
 FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fall", "stumble"})
 """Reactions are never chosen: they only follow a hit or a collision (get_up is chosen)."""
 

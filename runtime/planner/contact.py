@@ -54,13 +54,15 @@ def is_guard(name: str) -> bool:
     return "arm" in name or "hand" in name or name == "sword"
 
 
-def _strike_capsule(b: Batch, game: Game, i: int, rows: np.ndarray, t: np.ndarray, slot: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Floor-space striking capsule ends and its tip for player i at ticks t; ``slot`` 1: a catch's other hand."""
+def _strike_capsule(b: Batch, game: Game, i: int, rows: np.ndarray, t: np.ndarray, parts: np.ndarray,
+                    tips: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Floor-space striking capsule ends and its tip for player i at ticks t, the striking part and tip
+    taken per action from ``parts`` and ``tips`` (the view's ``strike_part``/``tip``, or a catch's other
+    hand, ``strike_other``/``tip_other``)."""
     view = game.players[i].view
     act = b.act[rows, i]
     f = np.clip(t - b.t0[rows, i], 0, b.dur[rows, i])
-    sp = (view.strike_part if slot == 0 else view.strike_other)[act]
-    tips = view.tip if slot == 0 else view.tip_other
+    sp = parts[act]
     cap = view.caps[act, f, sp]  # (n, 2, 3)
     th = b.th[rows, i]
     cs, sn = np.cos(th), np.sin(th)
@@ -112,8 +114,8 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
                 prev = np.maximum(ticks - step, ws[:, None])
                 rr = np.repeat(r, S)
                 tf = ticks.reshape(-1)
-                cap, tip, f = _strike_capsule(b, game, i, rr, tf, slot)
-                _, tip_prev, fp = _strike_capsule(b, game, i, rr, prev.reshape(-1), slot)
+                cap, tip, f = _strike_capsule(b, game, i, rr, tf, parts, tips)
+                _, tip_prev, fp = _strike_capsule(b, game, i, rr, prev.reshape(-1), parts, tips)
                 r_s = vi.radii[parts[b.act[rr, i]]]
                 # broad phase (exact): the striking capsule and the swept tip lie within half their
                 # horizontal length of their midpoints; the victim lies within its body extent of its root
@@ -210,24 +212,13 @@ RESPONSE_CHAIN = {
 }
 
 
-SEVERITY = {"hit_head": 1, "hit_body": 1, "stumble": 1, "lose_balance": 2, "stagger": 2, "fall": 3}
-"""How hard a response rocks the victim.  A blow that finds its victim still reeling from another (its
-current action a reaction) forces at least the next stronger response than the one it is in: a
-fighter already off balance goes down, so a flurry ends in a knock-down (and a falling or rising
-fighter cannot be struck, ``constants.DOWNED``) instead of chaining reactions for ever."""
 _STRONGER = {1: "stagger", 2: "fall"}
-"""The response of each severity's next level, for a blow to the body or the head."""
-
-
-def reeling_severity(view: LibView, act: int) -> int:
-    """Severity of the reaction action ``act`` (0 when it is not a reaction)."""
-    tags = view.tags[act]
-    return max((v for k, v in SEVERITY.items() if k in tags), default=0)
+"""The response of each ``constants.SEVERITY``'s next level, for a blow to the body or the head."""
 
 
 def response_tag(view: LibView, part: str, speed: float, catch: bool, reeling: int = 0) -> str | None:
     """What kind of response a blow forces (None: it forces none); ``reeling``: the severity of the
-    reaction the victim is in (0: none)."""
+    reaction the victim is in (``LibView.reeling``, 0: none)."""
     if catch:
         want = "stumble"
     elif part == "head":
@@ -236,7 +227,7 @@ def response_tag(view: LibView, part: str, speed: float, catch: bool, reeling: i
         want = "stagger" if speed >= view.fall_speed else "hit_body"
     else:
         return None
-    if reeling and not catch and SEVERITY[want] <= reeling:
+    if reeling and not catch and K.SEVERITY[want] <= reeling:
         want = _STRONGER.get(reeling, "fall")
         if part == "head" and want == "stagger":
             want = "lose_balance"

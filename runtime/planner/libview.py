@@ -40,6 +40,8 @@ class LibView:
     is_catch: np.ndarray
     downed: np.ndarray
     """(A,) falling or getting up: cannot be struck (constants.DOWNED)."""
+    reeling: np.ndarray
+    """(A,) how hard a reaction rocks its performer (constants.SEVERITY), 0 for every other action."""
     root: np.ndarray
     """(A, F, 3) root (u, v, heading) padded."""
     caps: np.ndarray
@@ -189,6 +191,8 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     short = np.array([b in SHORT_RANGE_ATTACKS for b in base], bool)
     is_catch = np.array([b == "catch" for b in base], bool)
     downed = np.array([b in K.DOWNED for b in base], bool)
+    reeling = np.array([max((v for k, v in K.SEVERITY.items() if k in t), default=0) if c == CATEGORY_CODES["reaction"]
+                        else 0 for t, c in zip(tags, category)], np.int8)
     strike = np.full(A, -1, np.int64)
     active = np.zeros((A, 2), np.int64)
     impact = np.zeros(A)
@@ -271,7 +275,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
                            for a in range(A)], np.int64)
     return LibView(
         lib=lib, count=A, dur=(frames - 1).astype(np.int64), start_node=start, end_node=end,
-        category=category, choosable=choosable, short_range=short, is_catch=is_catch, downed=downed,
+        category=category, choosable=choosable, short_range=short, is_catch=is_catch, downed=downed, reeling=reeling,
         root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
         strike_part=strike, strike_other=strike_other, active=active, tip=tip, tip_other=tip_other,
         impact_speed=impact,

@@ -28,9 +28,9 @@ from runtime.timeline import Event
 from . import constants as K
 from .actors import Actor, build_game, requirement_rules, ticks
 from .batch import root_batch
-from .contact import Hits, first_hits, reeling_severity, response_tag
+from .contact import Hits, first_hits, response_tag
 from .game import Game, Player, PlayerState
-from .libview import REACTION, LibView
+from .libview import LibView
 from .physics import heading_frame, match_response, simulate
 from .search import search
 
@@ -257,8 +257,7 @@ class Simulation:
             self.events.append(Event(sec, "blocked", att.name, vic.name, {"part": part, "action": att.view.lib.actions[att.act].name}))
             return
         kind = "catch" if catch else "hit"
-        reeling = reeling_severity(view, vic.act) if view.category[vic.act] == REACTION else 0
-        tag = response_tag(view, part, speed, catch, reeling)
+        tag = response_tag(view, part, speed, catch, int(view.reeling[vic.act]))
         self.events.append(Event(sec, kind, att.name, vic.name, {
             "damage": round(damage, 6), "part": part, "speed": round(speed, 3),
             "action": att.view.lib.actions[att.act].name, "response": tag or "",

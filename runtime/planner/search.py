@@ -22,10 +22,9 @@ import numpy as np
 
 from . import constants as K
 from .batch import Batch, pose2d, root_batch
-from .contact import Hits, first_hits, nearest_clips, reeling_severity, relative_poses, response_tag
+from .contact import Hits, first_hits, nearest_clips, relative_poses, response_tag
 from .evaluate import close_edge, start_edge
 from .game import NEVER, Game
-from .libview import REACTION
 from .pruning import prune
 
 
@@ -258,10 +257,9 @@ def apply_hits(game: Game, b: Batch, h: Hits, *, respond: bool) -> None:
         view = players[j].view
         names = view.lib.part_names
         m = np.flatnonzero(h.victim == j)
-        cur = b.act[h.rows[m], j]
-        reeling = [reeling_severity(view, int(a)) if view.category[a] == REACTION else 0 for a in cur]
+        reeling = view.reeling[b.act[h.rows[m], j]]
         tags = [None if h.blocked[k] or h.part[k] < 0
-                else response_tag(view, names[h.part[k]], h.speed[k], bool(h.catch[k]), r)
+                else response_tag(view, names[h.part[k]], h.speed[k], bool(h.catch[k]), int(r))
                 for k, r in zip(m, reeling)]
         cut = np.array([t is not None for t in tags], bool)
         if not cut.any():
