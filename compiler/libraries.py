@@ -1,8 +1,8 @@
 """What the compiler needs to know of a motion library: its tags and its top speed.
 
 The compiler never builds or reads motion data; it asks a ``LibraryCatalog``
-(the runtime's motion layer implements one, ``runtime.motion.catalog``).  Tests
-pass small fakes.
+(the command line implements one over the motion store,
+``runtime.commands.catalog``).  Tests pass small fakes (``tests.catalogs``).
 """
 
 from __future__ import annotations

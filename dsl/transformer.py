@@ -40,9 +40,6 @@ class Locator:
         end_line, end_column = self.line_column(max(start, end))
         return Span(line, column, end_line, end_column, self.filename)
 
-    def line_start(self, line: int) -> int:
-        return self._starts[line - 1]
-
 
 def _fail(message: str, span: Span, hint: str | None = None) -> StorySyntaxError:
     return StorySyntaxError(message, span=span, hint=hint)
@@ -79,9 +76,6 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
         start = token.start_pos or 0
         end = token.end_pos if token.end_pos is not None else start + len(token)
         return self.locator.span(self.base + start, self.base + end)
-
-    def _join(self, first: Span, last: Span) -> Span:
-        return Span(first.line, first.column, last.end_line, last.end_column, first.file)
 
     # ---- values -----------------------------------------------------
 

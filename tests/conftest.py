@@ -19,15 +19,20 @@ def cmu_dir() -> Path:
     return d
 
 
-@pytest.fixture(scope="session", autouse=True)
+@pytest.fixture(scope="session")
 def built_in_libraries() -> None:
-    """Build (or load from the cache) the built-in motion libraries once, before any test runs.
+    """The built-in motion libraries compiled in the cache, before the tests that ask for them.
 
     On a fresh clone the first use of a library generates its sessions and compiles it (a few
-    seconds each, with progress on stderr); doing it here keeps that out of the tests that
-    compare a command's exact output.
+    seconds each, with progress on stderr).  A test module that compares a command's exact output
+    asks for this fixture (``pytestmark = pytest.mark.usefixtures("built_in_libraries")``) so that
+    the build happens before the command, not inside it.  Other tests build a library on first use;
+    the compiler's and the parser's need none (they use ``tests.catalogs``).
     """
-    from runtime.motion.library import load_library
+    # Imported here, not at the top: a run of the parser's or the compiler's tests alone then never
+    # loads the motion package.
+    from runtime.commands.catalog import Catalog
 
+    catalog = Catalog()
     for name in ("boxing", "sword", "running"):
-        load_library(name)
+        catalog.info(name)

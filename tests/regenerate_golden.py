@@ -50,9 +50,10 @@ def plan_path(story: Path) -> Path:
 
 
 def compiled_text(story: Path) -> str:
-    from compiler import compile_file
+    from compiler.driver import compile_file
+    from tests.catalogs import builtin_catalog
 
-    return compile_file(story).story.to_json()
+    return compile_file(story, catalog=builtin_catalog()).story.to_json()
 
 
 def _r(x: float | None, digits: int = 4) -> float | None:
@@ -61,11 +62,12 @@ def _r(x: float | None, digits: int = 4) -> float | None:
 
 def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLAN_DEPTH) -> dict[str, Any]:
     """Plan the story's first ``seconds`` at ``depth`` and summarise the timeline (JSON-ready, rounded)."""
-    from compiler import compile_file
+    from compiler.driver import compile_file
     from runtime.motion.library import load_library
     from runtime.planner import plan_story
+    from tests.catalogs import builtin_catalog
 
-    compiled = compile_file(story).story
+    compiled = compile_file(story, catalog=builtin_catalog()).story
     short = dataclasses.replace(compiled, length=min(compiled.length, seconds))
     libraries = {name: load_library(name) for name in sorted({c.library for c in short.characters})}
     tl = plan_story(short, libraries, jobs=1, depth=depth)

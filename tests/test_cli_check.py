@@ -9,24 +9,20 @@ from pathlib import Path
 
 import pytest
 
-from compiler import compile_file
+from compiler.driver import compile_file
 from runtime.cli import main
+from runtime.commands.catalog import Catalog
+
+from .catalogs import builtin_catalog
 
 ROOT = Path(__file__).resolve().parent.parent
 KNOCKOUT = ROOT / "stories" / "knockout.story"
 ALLEY = ROOT / "stories" / "alley.story"
 
-
-@pytest.fixture(scope="module", autouse=True)
-def built_libraries() -> None:
-    """The built-in libraries compiled in the cache these commands use, so that their output is the
-    story's alone (on a cold cache, or after the generator changes, the first check builds them and
-    says so on stderr)."""
-    from runtime.motion.catalog import Catalog
-
-    catalog = Catalog(progress=lambda _message: None)
-    for name in ("boxing", "sword", "running"):
-        catalog.info(name)
+pytestmark = pytest.mark.usefixtures("built_in_libraries")
+"""The built-in libraries compiled in the cache these commands use, so that their output is the
+story's alone (on a cold cache, or after the generator changes, the first check builds them and
+says so on stderr)."""
 
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
@@ -75,7 +71,7 @@ def test_check_reports_every_file_and_warnings(tmp_path: Path, capsys: pytest.Ca
 def test_compile_to_stdout_and_to_a_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["compile", str(KNOCKOUT)]) == 0
     out, err = capsys.readouterr()
-    assert out == compile_file(KNOCKOUT).story.to_json() and err == ""
+    assert out == compile_file(KNOCKOUT, catalog=builtin_catalog()).story.to_json() and err == ""
     target = tmp_path / "deep" / "knockout.json"
     assert main(["compile", str(KNOCKOUT), "-o", str(target)]) == 0
     assert target.read_text() == out
@@ -138,10 +134,18 @@ def test_long_lists_of_problems_are_cut(tmp_path: Path, capsys: pytest.CaptureFi
 
 
 def test_too_many_compile_errors_stop(capsys: pytest.CaptureFixture[str]) -> None:
-    from compiler import compile_source
+    from compiler.driver import compile_source
     from dsl.errors import StoryErrors
 
     text = KNOCKOUT.read_text() + "".join("HERO fights HERO.\n" for i in range(80))
     with pytest.raises(StoryErrors) as e:
-        compile_source(text, "many.story")
+        compile_source(text, "many.story", catalog=builtin_catalog())
     assert len(e.value.errors) == 51 and e.value.errors[-1].message == "too many errors (50); stopping here"
+
+
+def test_the_compiler_tests_catalog_answers_as_the_command_lines(tmp_path: Path) -> None:
+    """``tests.catalogs`` stands in for the store's catalog: on an empty cache (default speeds) both
+    give the same libraries, role words, tags and categories."""
+    real, fake = Catalog(cache_dir=tmp_path, build=False), builtin_catalog()
+    assert (real.names(), real.role_words()) == (fake.names(), fake.role_words())
+    assert [real.info(name) for name in real.names()] == [fake.info(name) for name in fake.names()]

@@ -12,13 +12,15 @@ from pathlib import Path
 
 import pytest
 
-from .catalogs import default_speeds
-from compiler import compile_source
+from compiler.driver import compile_source
 from dsl.errors import StoryErrors
+
+from .catalogs import builtin_catalog
 
 STORIES = Path(__file__).resolve().parent.parent / "stories"
 KNOCKOUT = (STORIES / "knockout.story").read_text()
 ALLEY = (STORIES / "alley.story").read_text()
+BUILTIN = builtin_catalog()
 
 Problem = tuple[str, str, "str | None"]
 
@@ -70,7 +72,7 @@ CASES: list[tuple[str, str, str, list[Problem]]] = [
 
 def problems(text: str) -> list[Problem]:
     try:
-        result = compile_source(text, "s.story", default_speeds())  # type: ignore[arg-type]
+        result = compile_source(text, "s.story", catalog=BUILTIN)
     except StoryErrors as e:
         return [(f"{x.span.line}:{x.span.column}" if x.span else "", x.message, x.hint) for x in e.errors]
     return [(f"{w.span.line}:{w.span.column}" if w.span else "", "warning: " + w.message, w.hint)
@@ -87,7 +89,7 @@ def test_the_misspelt_story_of_the_issue() -> None:
     """``HERO and BRUTE figth.``: one error, with line, column, caret and a suggestion."""
     text = KNOCKOUT.replace("HERO and BRUTE fight.", "HERO and BRUTE figth.")
     with pytest.raises(StoryErrors) as e:
-        compile_source(text, "knockout.story")
+        compile_source(text, "knockout.story", catalog=BUILTIN)
     assert e.value.format() == (
         'knockout.story:19:16: error: unknown verb "figth"\n'
         "    HERO and BRUTE figth.\n"

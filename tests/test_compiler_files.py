@@ -6,15 +6,18 @@ from pathlib import Path
 
 import pytest
 
-from compiler import compile_file, read_story
+from compiler.driver import compile_file, read_story
 from dsl.errors import StoryErrors, StoryFileError
 
+from .catalogs import builtin_catalog
+
 KNOCKOUT = Path(__file__).resolve().parent.parent / "stories" / "knockout.story"
+BUILTIN = builtin_catalog()
 
 
 def error_of(path: Path) -> str:
     with pytest.raises(StoryErrors) as e:
-        compile_file(path)
+        compile_file(path, catalog=BUILTIN)
     (err,) = e.value.errors
     assert isinstance(err, StoryFileError)
     return err.format()
@@ -47,14 +50,14 @@ def test_not_utf8(tmp_path: Path) -> None:
 def test_bom_and_crlf_are_handled(tmp_path: Path) -> None:
     p = tmp_path / "knockout.story"
     p.write_bytes(b"\xef\xbb\xbf" + KNOCKOUT.read_bytes().replace(b"\n", b"\r\n"))
-    assert compile_file(p).story == compile_file(KNOCKOUT).story
+    assert compile_file(p, catalog=BUILTIN).story == compile_file(KNOCKOUT, catalog=BUILTIN).story
 
 
 def test_errors_name_the_file_and_show_the_line(tmp_path: Path) -> None:
     p = tmp_path / "broken.story"
     p.write_text(KNOCKOUT.read_text().replace("BRUTE must not fall", "BRUTE must not fal"))
     with pytest.raises(StoryErrors) as e:
-        compile_file(p)
+        compile_file(p, catalog=BUILTIN)
     assert e.value.format().splitlines()[:3] == [
         f"{p}:21:16: error: unknown action \"fal\": BRUTE's motions (boxing) have no such action",
         "    BRUTE must not fal before 0:30.",
@@ -67,4 +70,4 @@ def test_read_story_returns_text() -> None:
 
 
 def test_source_is_the_base_name() -> None:
-    assert compile_file(KNOCKOUT).story.source == "knockout.story"
+    assert compile_file(KNOCKOUT, catalog=BUILTIN).story.source == "knockout.story"

@@ -11,11 +11,13 @@ from pathlib import Path
 
 import pytest
 
-from compiler import compile_file, compile_source
 from compiler.compiled import FORMAT, VERSION, CompiledStory
+from compiler.driver import compile_file, compile_source
+from tests.catalogs import builtin_catalog
 from tests.regenerate_golden import compiled_text, golden_path, story_files
 
 STORIES = story_files()
+BUILTIN = builtin_catalog()
 
 
 def test_every_story_has_a_golden_file() -> None:
@@ -34,7 +36,7 @@ def test_golden(story: Path) -> None:
 
 @pytest.mark.parametrize("story", STORIES, ids=[s.stem for s in STORIES])
 def test_round_trip(story: Path) -> None:
-    compiled = compile_file(story).story
+    compiled = compile_file(story, catalog=BUILTIN).story
     text = compiled.to_json()
     back = CompiledStory.from_json(text)
     assert back == compiled
@@ -47,17 +49,18 @@ def test_round_trip(story: Path) -> None:
 @pytest.mark.parametrize("story", STORIES, ids=[s.stem for s in STORIES])
 def test_deterministic_and_clean(story: Path) -> None:
     text = story.read_text(encoding="utf-8")
-    first = compile_source(text, story.name)
+    first = compile_source(text, story.name, catalog=BUILTIN)
     assert first.warnings == []
-    assert compile_source(text, story.name).story.to_json() == first.story.to_json()
+    assert compile_source(text, story.name, catalog=BUILTIN).story.to_json() == first.story.to_json()
     # The same story with Windows line ends, a byte order mark and tabs compiles the same.
     windows = "\ufeff" + text.replace("    ", "\t").replace("\n", "\r\n")
-    assert compile_source(windows, story.name).story.to_json() == first.story.to_json()
+    assert compile_source(windows, story.name, catalog=BUILTIN).story.to_json() == first.story.to_json()
 
 
 def test_done_when_knockout_shows_the_directions() -> None:
     """Issue 2's acceptance: HERO's check points, BRUTE's A- window before 0:30, HERO's change at 0:20."""
-    data = json.loads(compile_file(Path(__file__).resolve().parent.parent / "stories" / "knockout.story").story.to_json())
+    knockout = Path(__file__).resolve().parent.parent / "stories" / "knockout.story"
+    data = json.loads(compile_file(knockout, catalog=BUILTIN).story.to_json())
     hero, brute = data["characters"]
     assert [(c["position"], c["time"]) for c in hero["path"]] == [
         ([2.0, 0.0], None), ([5.0, 3.0], 12.0), ([8.0, 9.0], 24.0), ([9.0, 14.0], 32.0)]

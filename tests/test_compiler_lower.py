@@ -9,15 +9,18 @@ from pathlib import Path
 
 import pytest
 
-from compiler import compile_source
 from compiler import constants as C
 from compiler.compiled import (
     CameraDirective, Character, CheckPoint, CombinationRecord, CompetitiveTerms, CompiledStory,
     CooperativeTerms, Opponent, Requirement,
 )
-from compiler.libraries import LibraryInfo
+from compiler.driver import compile_source
+from compiler.libraries import LibraryCatalog, LibraryInfo
+
+from .catalogs import FakeCatalog, builtin_catalog
 
 ROOT = Path(__file__).resolve().parent.parent
+BUILTIN = builtin_catalog()
 
 CAST = """CAST:
     HERO: boxer, outboxer, intelligence 2, at (0, 0), blue.
@@ -26,9 +29,9 @@ CAST = """CAST:
 
 
 def story(beats: str = "", *, cast: str = CAST, defs: str = "", title: str = "Title: T\nLength: 60s\n",
-          catalog: object = None) -> CompiledStory:
+          catalog: LibraryCatalog = BUILTIN) -> CompiledStory:
     text = f"{title}\n{defs}\n{cast}\nEXT. STREET - NIGHT\n{beats}\n"
-    result = compile_source(text, "t.story", catalog)  # type: ignore[arg-type]
+    result = compile_source(text, "t.story", catalog=catalog)
     return result.story
 
 
@@ -118,10 +121,11 @@ def test_default_facing() -> None:
 
 
 def test_title_page_defaults() -> None:
-    s = compile_source("CAST:\n    HERO: boxer, at (0, 0).\n", "dir/my.story").story
+    s = compile_source("CAST:\n    HERO: boxer, at (0, 0).\n", "dir/my.story", catalog=BUILTIN).story
     assert (s.title, s.author, s.seed, s.length, s.frame_rate, s.default_library, s.source) == (
         "my", None, 0, 30.0, 30.0, "boxing", "my.story")
-    s = compile_source("Title: A\nAuthor: B\nSeed: 9\nLength: 1:30\nFrame rate: 24 fps\nMotions: sword\n").story
+    s = compile_source("Title: A\nAuthor: B\nSeed: 9\nLength: 1:30\nFrame rate: 24 fps\nMotions: sword\n",
+                       catalog=BUILTIN).story
     assert (s.title, s.author, s.seed, s.length, s.frame_rate, s.default_library) == ("A", "B", 9, 90.0, 24.0, "sword")
 
 
@@ -342,31 +346,21 @@ def test_chasing_crowd() -> None:
 # ---- the catalog ----------------------------------------------------------------------------------------
 
 
-class FakeCatalog:
-    """A library catalog with one imported library: the compiler only uses the protocol."""
-
-    def names(self) -> list[str]:
-        return ["capoeira"]
-
-    def role_words(self) -> dict[str, str]:
-        return {"capoeirista": "capoeira"}
-
-    def info(self, name: str) -> LibraryInfo | None:
-        if name != "capoeira":
-            return None
-        return LibraryInfo("capoeira", frozenset({"ginga", "armada", "fall", "back"}), 1.0)
+CAPOEIRA = FakeCatalog([LibraryInfo("capoeira", frozenset({"ginga", "armada", "fall", "back"}), 1.0)],
+                       {"capoeirista": "capoeira"})
+"""A library catalog with one imported library: the compiler only uses the protocol."""
 
 
 def test_a_catalog_supplies_libraries_tags_and_speeds() -> None:
     s = story("A never armadas.\nB gingas back.",
               cast="CAST:\n    A: capoeirista, boxer, at (0, 0).\n    B: capoeira, boxer, at (1, 0).\n",
-              title="Title: T\nMotions: capoeira\n", catalog=FakeCatalog())
+              title="Title: T\nMotions: capoeira\n", catalog=CAPOEIRA)
     assert char(s, "A").library == "capoeira"
     assert char(s, "A").requirements[0].tags == ("armada",)
     assert char(s, "B").requirements[0].tags == ("back", "ginga")
 
 
 def test_the_compiler_does_not_import_the_runtime() -> None:
-    code = "import compiler, dsl, sys; print(sorted(m for m in sys.modules if m.startswith('runtime')))"
+    code = "import compiler.driver, sys; print(sorted(m for m in sys.modules if m.startswith('runtime')))"
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"

@@ -4,18 +4,19 @@ from __future__ import annotations
 
 import pytest
 
-from compiler import compile_source
+from compiler.driver import compile_source
 from compiler.words import UnknownWord, action_tags, lemmas, spoken_forms, third_person
 from dsl.errors import DuplicateNameError, StoryErrors, UnknownNameError
-from runtime.motion.catalog import default_catalog
 
-BOXING = default_catalog().info("boxing")
-assert BOXING is not None
+from .catalogs import builtin_catalog, builtin_info
+
+BUILTIN = builtin_catalog()
+BOXING = builtin_info("boxing")
 
 
 def errors(text: str) -> list[tuple[int, str, str | None, type]]:
     with pytest.raises(StoryErrors) as e:
-        compile_source(text, "t.story")
+        compile_source(text, "t.story", catalog=BUILTIN)
     return [(x.span.line if x.span else 0, x.message, x.hint, type(x)) for x in e.value.errors]
 
 
@@ -55,7 +56,7 @@ def test_word_forms() -> None:
 def test_like_chains_resolve_in_any_order() -> None:
     text = ("STYLE gamma, like beta:\n    avoids damage 3\nSTYLE beta, like alpha:\n    reads defences 2\n"
             "STYLE alpha, like boxer:\n    keeps 1 m from the opponent\nCAST:\n    X: boxer, gamma, at (0, 0).\n")
-    (phase,) = compile_source(text).story.characters[0].phases
+    (phase,) = compile_source(text, catalog=BUILTIN).story.characters[0].phases
     assert (phase.competitive.w_d, phase.competitive.w_s, phase.competitive.r_d, phase.competitive.w_b_long) == (
         3.0, 2.0, 1.0, 1000.0)
 
@@ -76,7 +77,8 @@ def test_style_names() -> None:
 
 
 def test_style_field_set_twice_is_a_warning() -> None:
-    result = compile_source("STYLE a, like boxer:\n    keeps 1 m from the opponent\n    keeps 2 m from the opponent, weight 3\n")
+    result = compile_source("STYLE a, like boxer:\n    keeps 1 m from the opponent\n    keeps 2 m from the opponent, weight 3\n",
+                            catalog=BUILTIN)
     (w,) = result.warnings
     assert (w.span.line if w.span else 0, w.message) == (3, 'the style "a" sets its distance twice; the last one counts')
 
@@ -96,7 +98,7 @@ def test_style_field_set_twice_is_a_warning() -> None:
 ])
 def test_cast_words(words: str, library: str, style: str) -> None:
     sep = ", " if words else ""
-    c = compile_source(f"CAST:\n    X: {words}{sep}at (0, 0), green.\n").story.characters[0]
+    c = compile_source(f"CAST:\n    X: {words}{sep}at (0, 0), green.\n", catalog=BUILTIN).story.characters[0]
     assert (c.library, c.phases[0].style, c.colour_name) == (library, style, "green")
 
 
@@ -118,7 +120,7 @@ def test_cast_errors(line: str, message: str, hint: str | None) -> None:
 
 
 def test_motions_accepts_role_words() -> None:
-    story = compile_source("Motions: swordsman\nCAST:\n    X: swordsman, at (0, 0).\n").story
+    story = compile_source("Motions: swordsman\nCAST:\n    X: swordsman, at (0, 0).\n", catalog=BUILTIN).story
     assert story.default_library == "sword"
 
 
@@ -176,12 +178,12 @@ def test_the_red_side_needs_a_crowd_when_there_are_several() -> None:
     crowds = "".join(f"CROWD {n}:\n    2 pairs of boxers\n    on a circle of radius 4 m around ({x}, 0)\n"
                      for n, x in (("A", 0), ("B", 20)))
     assert messages(crowds + "SCENE 1\nthe red side falls.\n") == ["which crowd? name it, for example: each pair of SPIRAL"]
-    story = compile_source(crowds + "SCENE 1\nB's red side knocks down the blue side.\n").story
+    story = compile_source(crowds + "SCENE 1\nB's red side knocks down the blue side.\n", catalog=BUILTIN).story
     assert story.character("B_BLUE_01").requirements[0].by == "B_RED_01"
     assert story.character("A_BLUE_01").requirements == ()
 
 
 def test_crowded_layout_warns() -> None:
-    result = compile_source("CROWD C:\n    8 pairs of boxers\n    on a circle of radius 1 m around (0, 0)\n")
+    result = compile_source("CROWD C:\n    8 pairs of boxers\n    on a circle of radius 1 m around (0, 0)\n", catalog=BUILTIN)
     assert [w.message for w in result.warnings] == [
         "fighters of different pairs of C start 0.03 m apart; they may collide"]

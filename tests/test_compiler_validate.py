@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from .catalogs import default_speeds
-from compiler import compile_source
-from compiler.libraries import LibraryInfo
+import dataclasses
+
+from compiler.driver import compile_source
+from compiler.libraries import LibraryCatalog
 from compiler.validate import clock
 from dsl.errors import StoryErrors, StoryValidationError, StoryWarning
-from runtime.motion.vocabulary import BOXING, library_tags
+
+from .catalogs import FakeCatalog, builtin_catalog, builtin_info
 
 HEAD = """Title: T
 Length: 40s
@@ -22,11 +24,12 @@ EXT. STREET
 FIRST_BEAT = 8
 
 
-def problems(beats: str, catalog: object = None) -> list[tuple[int, int, str]]:
-    if catalog is None:
-        catalog = default_speeds()
+BUILTIN = builtin_catalog()
+
+
+def problems(beats: str, catalog: LibraryCatalog = BUILTIN) -> list[tuple[int, int, str]]:
     try:
-        result = compile_source(HEAD + beats, "t.story", catalog)  # type: ignore[arg-type]
+        result = compile_source(HEAD + beats, "t.story", catalog=catalog)
     except StoryErrors as e:
         for x in e.errors:
             assert isinstance(x, StoryValidationError), x.format()
@@ -98,22 +101,13 @@ def test_unreachable_check_points_are_warnings() -> None:
         "warning: ALLY cannot reach (5, 15) by 0:22: 10.0 m in 2.0 s")
 
 
-class SlowCatalog:
-    """The built-in boxing tags with a top speed of 1 m/s: the warning follows the library's speed."""
-
-    def names(self) -> list[str]:
-        return ["boxing"]
-
-    def role_words(self) -> dict[str, str]:
-        return {"boxer": "boxing"}
-
-    def info(self, name: str) -> LibraryInfo | None:
-        return LibraryInfo("boxing", library_tags(BOXING), 1.0, dict(BOXING)) if name == "boxing" else None
+SLOW = FakeCatalog([dataclasses.replace(builtin_info("boxing"), top_speed=1.0)], {"boxer": "boxing"})
+"""The built-in boxing tags with a top speed of 1 m/s: the warning follows the library's speed."""
 
 
 def test_reachability_uses_the_librarys_top_speed() -> None:
     beat = "HERO and BRUTE follow the path (4, 0) at 0:02."
     assert problems(beat) == []
-    assert problems(beat, SlowCatalog()) == [
+    assert problems(beat, SLOW) == [
         (1, 42, "warning: HERO cannot reach (4, 0) by 0:02: 4.0 m in 2.0 s needs 2.0 m/s, and the boxing motions "
                 "reach 1 m/s (nor can BRUTE)")]

@@ -2,16 +2,22 @@
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
 
-import dsl
 from dsl.errors import Span, StoryError, StoryErrors, StorySyntaxError, did_you_mean, nearest
-from dsl.parser import MAX_ERRORS
+from dsl.parser import MAX_ERRORS, parse
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def formatted(text: str) -> str:
     with pytest.raises(StoryErrors) as e:
-        dsl.parse(text, "s.story")
+        parse(text, "s.story")
     return e.value.format()
 
 
@@ -47,7 +53,7 @@ def test_the_end_of_a_line() -> None:
 
 def test_every_broken_line_is_reported_up_to_a_limit() -> None:
     with pytest.raises(StoryErrors) as e:
-        dsl.parse("SCENE 1\n" + "@\n" * (MAX_ERRORS + 30), "s.story")
+        parse("SCENE 1\n" + "@\n" * (MAX_ERRORS + 30), "s.story")
     errors = e.value.errors
     assert len(errors) == MAX_ERRORS + 1
     assert errors[-1].message == f"too many errors ({MAX_ERRORS}); stopping here"
@@ -56,7 +62,7 @@ def test_every_broken_line_is_reported_up_to_a_limit() -> None:
 
 def test_errors_know_their_file() -> None:
     with pytest.raises(StoryErrors) as e:
-        dsl.parse("Seed: x\n", "here.story")
+        parse("Seed: x\n", "here.story")
     (err,) = e.value.errors
     assert isinstance(err, StoryError) and err.filename == "here.story" and err.span is not None
     assert err.span.file == "here.story"
@@ -85,9 +91,19 @@ def test_suggestions() -> None:
 def test_beat_syntax_errors(line: str, message: str | None, hint: str | None) -> None:
     text = "SCENE 1\n" + line + "\n"
     if message is None:
-        dsl.parse(text)
+        parse(text)
         return
     with pytest.raises(StoryErrors) as e:
-        dsl.parse(text)
+        parse(text)
     (err,) = e.value.errors
     assert (err.message, err.hint) == (message, hint)
+
+
+@pytest.mark.parametrize("module", ["dsl.errors", "compiler.compiled", "runtime.errors"])
+def test_the_error_base_loads_nothing_heavy(module: str) -> None:
+    """Every stage raises these errors; importing them must not load the parser, lark or the compiler."""
+    code = (f"import json, sys, {module}; "
+            "print(json.dumps([m for m in sys.modules if m.split('.')[0] in ('lark', 'dsl', 'compiler', 'runtime')]))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
+    loaded = set(json.loads(out.stdout))
+    assert loaded <= {"dsl", "dsl.errors", "compiler", "compiler.compiled", "runtime", "runtime.errors"}, loaded

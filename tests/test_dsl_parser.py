@@ -1,4 +1,4 @@
-"""dsl.parse: every construct of the language parses into the typed AST, with true positions."""
+"""dsl.parser.parse: every construct of the language parses into the typed AST, with true positions."""
 
 from __future__ import annotations
 
@@ -8,10 +8,10 @@ from pathlib import Path
 import pytest
 from lark import Lark, logger as lark_logger
 
-import dsl
+import dsl.parser
 from dsl import ast
 from dsl.errors import Span, StoryErrors
-from dsl.parser import START_RULES, describe_terminal, grammar
+from dsl.parser import START_RULES, describe_terminal, grammar, parse
 
 STORIES = Path(__file__).resolve().parent.parent / "stories"
 
@@ -19,7 +19,7 @@ HEADER = "Title: T\n\nCAST:\n    HERO: boxer, at (0, 0).\n    BRUTE: boxer, at (
 
 
 def beat(line: str) -> ast.Beat:
-    story = dsl.parse(HEADER + line + "\n", "t.story")
+    story = parse(HEADER + line + "\n", "t.story")
     (b,) = story.scenes[0].beats
     return b
 
@@ -65,7 +65,7 @@ def test_every_terminal_has_words_for_animators() -> None:
 
 
 def test_knockout_parses_with_positions() -> None:
-    story = dsl.parse((STORIES / "knockout.story").read_text(), "knockout.story")
+    story = parse((STORIES / "knockout.story").read_text(), "knockout.story")
     assert [e.key for e in story.title_page] == ["title", "seed", "length", "motions"]
     assert story.title_page[2].value == ast.Time(40.0, span=Span(3, 9, 3, 12, "knockout.story"))
     (brawler,) = story.styles
@@ -93,7 +93,7 @@ def test_knockout_parses_with_positions() -> None:
 
 
 def test_alley_parses() -> None:
-    story = dsl.parse((STORIES / "alley.story").read_text(), "alley.story")
+    story = parse((STORIES / "alley.story").read_text(), "alley.story")
     assert [s.heading for s in story.scenes] == ["EXT. MARKET - DAY", "INT. ALLEY - CONTINUOUS"]
     ally = story.cast[2]
     assert ally.enters is not None and ally.enters.seconds == 20
@@ -117,7 +117,7 @@ def test_alley_parses() -> None:
     ("Motions: sword", "motions", "sword"),
 ])
 def test_title_page(line: str, key: str, value: object) -> None:
-    (entry,) = dsl.parse(line + "\n").title_page
+    (entry,) = parse(line + "\n").title_page
     assert entry.key == key
     v = entry.value
     got = v.text if isinstance(v, (ast.Text, ast.Word)) else v.seconds if isinstance(v, ast.Time) else v.value
@@ -160,7 +160,7 @@ def test_style_sentences() -> None:
     obeys directions 15
     avoids repeating 16.
 """
-    (style,) = dsl.parse(text).styles
+    (style,) = parse(text).styles
     assert [(s.key, s.value) for s in style.settings] == [
         ("r_d", 2), ("w_r", 10), ("q_d", 30), ("w_q", 4), ("q_d", 0), ("w_b_short", 1000), ("w_b_long", 1000),
         ("w_b_short", 7), ("w_b_long", 8), ("w_d", 9), ("w_s", 11), ("w_catch", 100000), ("w_caught", 12),
@@ -170,7 +170,7 @@ def test_style_sentences() -> None:
 
 def test_cast_fields_in_any_order() -> None:
     text = "cast:\n    ALLY: sword, team GOOD, #3366FF, enters at 0:20, facing 90 deg, intelligence 3, at (12, 6)\n"
-    (ally,) = dsl.parse(text).cast
+    (ally,) = parse(text).cast
     assert [w.text for w in ally.words] == ["sword"]
     assert ally.colour is not None and ally.colour.text == "#3366ff"
     assert isinstance(ally.facing, ast.Angle) and ally.facing.degrees == 90
@@ -179,14 +179,14 @@ def test_cast_fields_in_any_order() -> None:
 
 
 def test_standing_prop() -> None:
-    (bench,) = dsl.parse("PROP BENCH: box 2 m by 50 cm by 45 cm at (-4, -3), facing 90 deg, brown.\n").props
+    (bench,) = parse("PROP BENCH: box 2 m by 50 cm by 45 cm at (-4, -3), facing 90 deg, brown.\n").props
     assert (bench.length.metres, bench.width.metres, bench.height.metres if bench.height else None) == (2, .5, .45)
     assert bench.route is None and bench.at is not None and bench.facing is not None
     assert isinstance(bench.colour, ast.Word) and bench.colour.text == "brown"
 
 
 def test_table_rows() -> None:
-    story = dsl.parse("TABLE:\n    duck against right jab: 0.75\n    jump back against upwards kick: 0.25\n")
+    story = parse("TABLE:\n    duck against right jab: 0.75\n    jump back against upwards kick: 0.25\n")
     assert [(r.action.words, r.against.words, r.value.value) for r in story.table] == [
         (("duck",), ("right", "jab"), 0.75), (("jump", "back"), ("upwards", "kick"), 0.25)]
 
@@ -198,7 +198,7 @@ def test_crowd_block() -> None:
     each pair moves along the spiral inward, 4 m by 0:20.
     the red side knocks down the blue side at the last check point.
 """
-    (crowd,) = dsl.parse(text).crowds
+    (crowd,) = parse(text).crowds
     (pairs,) = crowd.pairs
     assert pairs.count.value == 12 and pairs.performers.text == "boxers"
     assert [s.text for s in pairs.styles] == ["infighter", "outboxer"]
@@ -217,7 +217,7 @@ def test_crowd_block() -> None:
     ("in a grid of 4 by 3 3 m apart around (5, 5).", ast.GridLayout),
 ])
 def test_crowd_layouts(line: str, layout: type) -> None:
-    (crowd,) = dsl.parse(f"CROWD C:\n    2 pairs of runners, chaser against runaway\n    {line}\n").crowds
+    (crowd,) = parse(f"CROWD C:\n    2 pairs of runners, chaser against runaway\n    {line}\n").crowds
     assert isinstance(crowd.layouts[0], layout)
 
 
@@ -308,13 +308,13 @@ def test_crowd_subjects() -> None:
 
 def test_comments_and_hex_colours() -> None:
     text = "# a comment\nCAST: # the cast\n    HERO: boxer, #3366ff, at (0, 0). # blue-ish\n#FFFFFF is a comment\n"
-    (hero,) = dsl.parse(text).cast
+    (hero,) = parse(text).cast
     assert hero.colour is not None and hero.colour.text == "#3366ff"
 
 
 def test_long_lines_continue_on_deeper_lines() -> None:
     text = HERO_AND_BRUTE = HEADER + "HERO and BRUTE follow the path (2, 0),\n    (5, 3) at 0:12,  # halfway\n    (9, 14) at 0:32.\nBRUTE falls.\n"
-    story = dsl.parse(text)
+    story = parse(text)
     path, fall = (b.clause for b in story.scenes[0].beats)
     assert isinstance(path, ast.FollowPath) and len(path.points) == 3
     assert path.points[2].span.line == 11 and path.points[2].span.column == 5
@@ -324,31 +324,31 @@ def test_long_lines_continue_on_deeper_lines() -> None:
 
 def test_crlf_bom_tabs_and_case() -> None:
     text = "\ufeffTitle: T\r\ncast:\r\n\tHERO: boxer, at (0, 0).\r\n  \t BRUTE: boxer, at (1, 0).\r\nint. gym\r\nHERO AND BRUTE FIGHT.\r\n"
-    story = dsl.parse(text)
+    story = parse(text)
     assert [c.name.text for c in story.cast] == ["HERO", "BRUTE"]
     assert story.title_page[0].span == Span(1, 1, 1, 9, "<story>")
     assert isinstance(story.scenes[0].beats[0].clause, ast.Fight)
 
 
 def test_unindented_cast_lines_still_belong_to_the_cast() -> None:
-    story = dsl.parse("CAST:\nHERO: boxer, at (0, 0).\nBRUTE: boxer, at (1, 0).\n\nEXT. A\n")
+    story = parse("CAST:\nHERO: boxer, at (0, 0).\nBRUTE: boxer, at (1, 0).\n\nEXT. A\n")
     assert [c.name.text for c in story.cast] == ["HERO", "BRUTE"]
 
 
 def test_definitions_may_follow_scenes() -> None:
-    story = dsl.parse(HEADER + "HERO falls.\nPROP BOX: box 1 m by 1 m at (3, 3).\nBRUTE falls.\n")
+    story = parse(HEADER + "HERO falls.\nPROP BOX: box 1 m by 1 m at (3, 3).\nBRUTE falls.\n")
     assert len(story.props) == 1 and len(story.scenes[0].beats) == 2
 
 
 def test_empty_and_comment_only_files() -> None:
     for text in ("", "\n\n", "# only a comment\n", "\ufeff"):
-        story = dsl.parse(text)
+        story = parse(text)
         assert story.cast == () and story.scenes == ()
 
 
 def test_parse_reports_every_broken_line() -> None:
     with pytest.raises(StoryErrors) as e:
-        dsl.parse(HEADER + "HERO fights.\nHERO fites BRUTE.\nBRUTE falls\nHERO @ BRUTE.\n")
+        parse(HEADER + "HERO fights.\nHERO fites BRUTE.\nBRUTE falls\nHERO @ BRUTE.\n")
     assert [(x.span.line, x.span.column) for x in e.value.errors if x.span] == [(10, 6), (11, 12), (12, 6)]
     assert e.value.errors[0].message == 'unknown verb "fites"'
 
@@ -358,7 +358,7 @@ def test_what_animators_also_write() -> None:
     until = clause("BRUTE must not fall until 0:30.")
     assert isinstance(until, ast.Action) and isinstance(until.qualifiers[0], ast.Before)
     assert isinstance(clause("The camera follows HERO."), ast.CameraFollow)
-    story = dsl.parse("STYLE brawler like infighter\n    stays 0.6 m from the opponent\n    deals 1000 damage\n"
+    story = parse("STYLE brawler like infighter\n    stays 0.6 m from the opponent\n    deals 1000 damage\n"
                       "    avoids 10 damage\nCAST\n    HERO: boxer, at (0, 0).\n")
     assert [(s.key, s.value) for s in story.styles[0].settings] == [
         ("r_d", 0.6), ("w_b_short", 1000), ("w_b_long", 1000), ("w_d", 10)]

@@ -15,12 +15,15 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from compiler import compile_source
 from compiler.compiled import CompiledStory
+from compiler.driver import compile_source
 from dsl.errors import StoryError, StoryErrors
+
+from .catalogs import builtin_catalog
 
 STORIES = sorted((Path(__file__).resolve().parent.parent / "stories").glob("*.story"))
 TEXTS = [p.read_text(encoding="utf-8") for p in STORIES]
+BUILTIN = builtin_catalog()
 
 PROPERTY = settings(max_examples=150, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.too_slow])
@@ -33,7 +36,7 @@ pieces = st.one_of(st.sampled_from(TRICKY), st.characters(codec="utf-8"), st.tex
 
 def check(text: str) -> None:
     try:
-        result = compile_source(text, "mutant.story")
+        result = compile_source(text, "mutant.story", catalog=BUILTIN)
     except StoryErrors as e:
         assert e.errors
         lines = max(1, text.count("\n") + text.count("\r") + 1)

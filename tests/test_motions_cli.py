@@ -8,8 +8,8 @@ import pytest
 
 from compiler.libraries import DEFAULT_WALK_SPEED
 from runtime import cli
+from runtime.commands.catalog import Catalog
 from runtime.motion import bvh
-from runtime.motion.catalog import Catalog
 from tests.motionkit import fake_session_files, write_session
 
 

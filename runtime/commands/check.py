@@ -54,11 +54,13 @@ def write(stream: TextIO, text: str) -> None:
 
 def _compile(path: str):  # type: ignore[no-untyped-def]
     """(result, problems): the CompileResult or None, and the StoryErrors/warnings to print."""
-    from compiler import compile_file
+    from compiler.driver import compile_file
     from dsl.errors import StoryErrors
 
+    from .catalog import default_catalog
+
     try:
-        result = compile_file(path)
+        result = compile_file(path, catalog=default_catalog())
     except StoryErrors as e:
         return None, e.errors, e.warnings
     return result, [], result.warnings

@@ -14,8 +14,9 @@ from runtime.timeline import Timeline, atomic_write_text
 
 def compile_story(path: str, *, quiet: bool = False) -> CompiledStory:
     """Compile a .story file, printing its warnings; errors propagate as StoryErrors."""
-    from compiler import compile_file
-    from runtime.motion.catalog import default_catalog
+    from compiler.driver import compile_file
+
+    from .catalog import default_catalog
 
     result = compile_file(path, catalog=default_catalog())
     if not quiet:

@@ -1,6 +1,9 @@
 """The catalog of motion libraries a story may name: built-in ones and imported ones.
 
-Implements ``compiler.libraries.LibraryCatalog``.  A built-in library's tags
+Implements the compiler's ``compiler.libraries.LibraryCatalog`` protocol over
+the motion store.  It lives in the application layer because it joins two
+stages that must not know each other: the compiler asks only the protocol,
+the motion package knows nothing of the compiler.  A built-in library's tags
 are its vocabulary's (``runtime.motion.vocabulary``); an imported library's
 are the tags its actions carry.  The top speed is always the one *measured*
 on the compiled library (``MotionLibrary.top_speed``), so that a story gets
@@ -24,13 +27,15 @@ import os
 from collections.abc import Callable
 
 from compiler.libraries import DEFAULT_RUN_SPEED, DEFAULT_WALK_SPEED, LibraryInfo
-
-from . import vocabulary
+from runtime.motion import vocabulary
+from runtime.motion.store import cached_summary, library_names, load_library, summary
 
 __all__ = ["Catalog", "default_catalog"]
 
 
 class Catalog:
+    """The built-in and imported libraries of a cache (``cache_dir``; None: ``$STAGEFIGHT_CACHE``)."""
+
     def __init__(self, *, cache_dir: str | os.PathLike[str] | None = None, build: bool = True,
                  progress: Callable[[str], None] | None = None) -> None:
         self.cache_dir = cache_dir
@@ -39,8 +44,6 @@ class Catalog:
         self._infos: dict[str, LibraryInfo | None] = {}
 
     def names(self) -> list[str]:
-        from .store import library_names
-
         return library_names(self.cache_dir)
 
     def role_words(self) -> dict[str, str]:
@@ -52,8 +55,6 @@ class Catalog:
         return self._infos[name]
 
     def _info(self, name: str) -> LibraryInfo | None:
-        from .store import cached_summary, load_library, summary
-
         if name not in self.names():
             return None
         summ = cached_summary(name, cache_dir=self.cache_dir)
