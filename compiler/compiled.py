@@ -14,6 +14,8 @@ from +x on the floor.
 The JSON form is versioned (``FORMAT``/``VERSION``), has sorted keys, and
 rounds every float to 6 decimals; every constructor input is rounded the same
 way by the compiler (``q``), so ``CompiledStory.from_json(s.to_json()) == s``.
+Loading is strict: a key that is not a field, a value outside its ``Literal``
+or of the wrong kind is a ``CompiledDataError`` naming where it is.
 """
 
 from __future__ import annotations
@@ -351,39 +353,112 @@ def _hints(tp: type) -> dict[str, Any]:
 _HINTS: dict[type, dict[str, Any]] = {}
 
 
+class CompiledDataError(ValueError):
+    """Data that is not what ``to_data`` writes for the declared type: an unknown or missing key, a
+    value outside a ``Literal``, a value of the wrong kind.  The message says where, as a path
+    from the top (``CompiledStory.characters[0].opponents[0].role``), and what was expected."""
+
+
 def from_data(tp: Any, data: Any) -> Any:
-    """The value of type ``tp`` that ``to_data`` made ``data`` from."""
+    """The value of type ``tp`` that ``to_data`` made ``data`` from; anything else is a
+    ``CompiledDataError`` (a key that is not a field, a value outside a ``Literal``, a string where
+    a number belongs), never a silently different object."""
+    return _decode(tp, data, getattr(tp, "__name__", None) or "data")
+
+
+def _decode(tp: Any, data: Any, where: str) -> Any:
     origin = typing.get_origin(tp)
     if dataclasses.is_dataclass(tp):
-        hints = _hints(tp)
-        kwargs = {}
-        for f in dataclasses.fields(tp):
-            if f.name in data:
-                kwargs[f.name] = from_data(hints[f.name], data[f.name])
-        return tp(**kwargs)
+        return _decode_dataclass(tp, data, where)
     if origin in (Union, types.UnionType):
         args = typing.get_args(tp)
         if data is None and type(None) in args:
             return None
-        inner = [a for a in args if a is not type(None)]
-        return from_data(inner[0], data)
+        problems = []
+        for inner in (a for a in args if a is not type(None)):
+            try:
+                return _decode(inner, data, where)
+            except CompiledDataError as e:
+                problems.append(str(e))
+        raise CompiledDataError(problems[0] if len(problems) == 1 else
+                                f"{where}: {data!r} is none of {_type_name(tp)}")
     if origin is tuple:
         args = typing.get_args(tp)
+        items = _sequence(data, where)
         if len(args) == 2 and args[1] is Ellipsis:
-            return tuple(from_data(args[0], v) for v in data)
-        return tuple(from_data(a, v) for a, v in zip(args, data))
+            return tuple(_decode(args[0], v, f"{where}[{i}]") for i, v in enumerate(items))
+        if len(items) != len(args):
+            raise CompiledDataError(f"{where}: expected {len(args)} values, found {len(items)}")
+        return tuple(_decode(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, items)))
     if origin is Literal:
+        allowed = typing.get_args(tp)
+        if not any(type(data) is type(a) and data == a for a in allowed):
+            raise CompiledDataError(f"{where}: {data!r} is not one of " + ", ".join(repr(a) for a in allowed))
         return data
-    if origin is dict:
+    if origin is dict or tp is dict:
+        if not isinstance(data, dict):
+            raise CompiledDataError(f"{where}: expected an object, found {_kind(data)}")
         vt = typing.get_args(tp)[1] if typing.get_args(tp) else Any
-        return {k: from_data(vt, v) for k, v in data.items()}
-    if tp is float:
-        return float(data)
+        return {k: _decode(vt, v, f"{where}[{k!r}]") for k, v in data.items()}
     if tp is Any:
         return data
+    if tp is float:
+        if isinstance(data, bool) or not isinstance(data, (int, float)):
+            raise CompiledDataError(f"{where}: expected a number, found {_kind(data)}")
+        return float(data)
     if tp is int:
-        return int(data)
+        if isinstance(data, bool) or not isinstance(data, int):
+            raise CompiledDataError(f"{where}: expected a whole number, found {_kind(data)}")
+        return data
+    if tp in (str, bool):
+        if not isinstance(data, tp):
+            raise CompiledDataError(f"{where}: expected {_type_name(tp)}, found {_kind(data)}")
+        return data
+    raise TypeError(f"cannot decode {_type_name(tp)}")  # a type the codec was never meant for: our bug
+
+
+def _decode_dataclass(tp: Any, data: Any, where: str) -> Any:
+    if not isinstance(data, dict):
+        raise CompiledDataError(f"{where}: expected an object ({tp.__name__}), found {_kind(data)}")
+    hints = _hints(tp)
+    fields = {f.name: f for f in dataclasses.fields(tp)}
+    unknown = sorted(k for k in data if k not in fields)
+    if unknown:
+        raise CompiledDataError(f"{where}: unknown key {unknown[0]!r} in {tp.__name__} "
+                                f"(its keys are {', '.join(fields)})")
+    missing = [name for name, f in fields.items() if name not in data
+               and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
+    if missing:
+        raise CompiledDataError(f"{where}: {tp.__name__} has no {missing[0]!r}")
+    return tp(**{name: _decode(hints[name], value, f"{where}.{name}") for name, value in data.items()})
+
+
+def _sequence(data: Any, where: str) -> list[Any] | tuple[Any, ...]:
+    if not isinstance(data, (list, tuple)):
+        raise CompiledDataError(f"{where}: expected a list, found {_kind(data)}")
     return data
+
+
+def _kind(data: Any) -> str:
+    """How a JSON value is named in an error: ``the string 'x'``, ``a list``, ``null``."""
+    if data is None:
+        return "null"
+    if isinstance(data, bool):
+        return f"{str(data).lower()}"
+    if isinstance(data, (int, float)):
+        return f"the number {data!r}"
+    if isinstance(data, str):
+        return f"the string {data!r}"
+    if isinstance(data, (list, tuple)):
+        return "a list"
+    if isinstance(data, dict):
+        return "an object"
+    return type(data).__name__
+
+
+def _type_name(tp: Any) -> str:
+    names = {str: "a string", bool: "true or false", int: "a whole number", float: "a number"}
+    return names.get(tp) or getattr(tp, "__name__", None) or str(tp)
 
 
 __all__ = [
@@ -405,4 +480,5 @@ __all__ = [
     "qp",
     "to_data",
     "from_data",
+    "CompiledDataError",
 ]
