@@ -10,13 +10,19 @@ from __future__ import annotations
 from contextlib import contextmanager
 from typing import Any, Iterator, NoReturn
 
-from dsl.errors import Span, StoryError, StoryValidationError, StoryWarning
+from dsl.errors import NameKind, Span, StoryError, StoryValidationError, StoryWarning, UnknownNameError
 
 
 def fail(message: str, node: Any, *, hint: str | None = None, kind: type[StoryError] = StoryValidationError) -> NoReturn:
     """Raise ``kind`` at ``node`` (anything with a ``span``, or a ``Span``)."""
     span = node if isinstance(node, Span) or node is None else node.span
     raise kind(message, span=span, hint=hint)
+
+
+def fail_unknown(what: NameKind | None, message: str, node: Any, *, hint: str | None = None) -> NoReturn:
+    """Raise an ``UnknownNameError`` at ``node`` about a name of the kind ``what``."""
+    span = node if isinstance(node, Span) or node is None else node.span
+    raise UnknownNameError(message, span=span, hint=hint, what=what)
 
 
 class Skip(Exception):

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from dsl.errors import (
-    Span, StoryError, StoryErrors, StoryFileError, StoryWarning, UnknownNameError,
+    NameKind, Span, StoryError, StoryErrors, StoryFileError, StoryWarning, UnknownNameError,
 )
 from dsl.parser import MAX_ERRORS, normalise, parse_partial
 
@@ -52,8 +52,7 @@ def compile_source(text: str, filename: str = "<story>", *, catalog: LibraryCata
     validate(story, resolved, diag, complete=not diag.errors and not syntax_errors)
     errors = list(diag.errors)
     if syntax_errors:
-        # A name defined on a broken line is unknown to the compiler: that line's error says enough.
-        errors = [e for e in errors if not _defined_on_a_broken_line(e)]
+        errors = [e for e in errors if not _maybe_defined_on_a_broken_line(e)]
     errors = syntax_errors + errors
     warnings = sorted(diag.warnings, key=lambda w: w.sort_key())
     for e in [*errors, *warnings]:
@@ -68,9 +67,14 @@ def compile_source(text: str, filename: str = "<story>", *, catalog: LibraryCata
     return CompileResult(lower(resolved), warnings)
 
 
-def _defined_on_a_broken_line(e: StoryError) -> bool:
-    return isinstance(e, UnknownNameError) and e.message.startswith(
-        ("unknown character", "unknown crowd", "unknown style"))
+DEFINED_ON_THEIR_OWN_LINES: frozenset[NameKind] = frozenset({"character", "crowd", "style"})
+"""Names that a line of the story defines (a CAST line, a CROWD or a STYLE header)."""
+
+
+def _maybe_defined_on_a_broken_line(e: StoryError) -> bool:
+    """An unknown character, crowd or style, when some line is broken: it may be that line that
+    defines it, and that line's syntax error says enough."""
+    return isinstance(e, UnknownNameError) and e.what in DEFINED_ON_THEIR_OWN_LINES
 
 
 def compile_file(path: str | os.PathLike[str], *, catalog: LibraryCatalog) -> CompileResult:

@@ -16,12 +16,12 @@ from pathlib import PurePath
 from typing import Iterable
 
 from dsl import ast
-from dsl.errors import DuplicateNameError, Span, UnknownNameError, did_you_mean, nearest
+from dsl.errors import DuplicateNameError, Span, StoryError, did_you_mean, nearest
 
 from . import constants as C
 from .beats import lower_beat
 from .compiled import CombinationRecord, CompetitiveTerms, CooperativeTerms, Prop, Scene, q, qp
-from .diagnostics import Diagnostics, Skip, fail
+from .diagnostics import Diagnostics, Skip, fail, fail_unknown
 from .directions import Direction, Member, Mention, Opposition, Resolved, Style
 from .expand import Crowd, expand_crowd
 from .libraries import LibraryCatalog, LibraryInfo
@@ -152,8 +152,8 @@ class _Resolver:
         found = self.library_or_none(word.text)
         if found is None:
             pool = self.libraries + list(self.roles)
-            fail(f'unknown motion library "{word.text}"', word, kind=UnknownNameError,
-                 hint=did_you_mean(word.text, pool) or "the libraries are " + ", ".join(sorted(pool)))
+            fail_unknown("library", f'unknown motion library "{word.text}"', word,
+                         hint=did_you_mean(word.text, pool) or "the libraries are " + ", ".join(sorted(pool)))
         return found
 
     def library_or_none(self, text: str) -> str | None:
@@ -167,7 +167,7 @@ class _Resolver:
     def info(self, library: str, node: object) -> LibraryInfo:
         info = self.catalog.info(library)
         if info is None:
-            fail(f'the motion library "{library}" cannot be found', node, kind=UnknownNameError)
+            fail_unknown("library", f'the motion library "{library}" cannot be found', node)
         return info
 
     # ---- styles ----------------------------------------------------------
@@ -210,8 +210,8 @@ class _Resolver:
                 fail(f"the styles are like each other in a circle: {circle}", d.like)
             if other not in self.styles and other not in self.style_defs:
                 self.broken_styles.add(name)
-                fail(f'unknown style "{other}"', d.like, kind=UnknownNameError,
-                     hint=did_you_mean(other, self.style_names()))
+                fail_unknown("style", f'unknown style "{other}"', d.like,
+                             hint=did_you_mean(other, self.style_names()))
             try:
                 base = self.style(other, chain + (name,))
             except Exception:
@@ -240,8 +240,8 @@ class _Resolver:
 
     def style_of(self, word: ast.Word) -> Style:
         if word.text not in self.styles and word.text not in self.style_defs:
-            fail(f'unknown style "{word.text}"', word, kind=UnknownNameError,
-                 hint=did_you_mean(word.text, self.style_names()))
+            fail_unknown("style", f'unknown style "{word.text}"', word,
+                         hint=did_you_mean(word.text, self.style_names()))
         return self.style(word.text, ())
 
     # ---- names -------------------------------------------------------------
@@ -299,23 +299,23 @@ class _Resolver:
                 library = self.library(w)
             else:
                 pool = self.style_names() + self.libraries + list(self.roles) + list(C.PALETTE)
-                fail(f'"{w.text}" is not a style, a motion library or a colour', w, kind=UnknownNameError,
-                     hint=did_you_mean(w.text, pool))
+                fail_unknown(None, f'"{w.text}" is not a style, a motion library or a colour', w,
+                             hint=did_you_mean(w.text, pool))
         elif len(rest) == 2:
             first, second = rest
             if self.library_or_none(first.text) is None and is_style(first):
                 pool = list(C.PALETTE) + self.libraries + list(self.roles)
-                fail(f'"{second.text}" is not a colour or a motion library', second, kind=UnknownNameError,
-                     hint=did_you_mean(second.text, pool))
+                fail_unknown(None, f'"{second.text}" is not a colour or a motion library', second,
+                             hint=did_you_mean(second.text, pool))
             library = self.library(first)
             style = self.style_of(second)
         elif len(rest) > 2:
             extra = rest[2]
             colour_hint = did_you_mean(extra.text, C.PALETTE)
             if colour_hint:
-                fail(f'unknown colour "{extra.text}"', extra, kind=UnknownNameError, hint=colour_hint)
-            fail(f'{name} already has a motion library ("{rest[0].text}") and a style ("{rest[1].text}")',
-                 extra, kind=UnknownNameError, hint="give one library, one style and one colour")
+                fail_unknown("colour", f'unknown colour "{extra.text}"', extra, hint=colour_hint)
+            fail_unknown(None, f'{name} already has a motion library ("{rest[0].text}") and a style '
+                         f'("{rest[1].text}")', extra, hint="give one library, one style and one colour")
         info = self.info(library, cm.name)
         if style is None:
             default = C.LIBRARY_DEFAULT_STYLES.get(library)
@@ -354,8 +354,8 @@ class _Resolver:
         kind = self.defined.get(name.text, ("", None))[0]
         if kind and kind != "character":
             fail(f"{name.text} is a {kind}, not a character", name)
-        fail(f'unknown character "{name.text}"', name, kind=UnknownNameError,
-             hint=did_you_mean(name.text, list(self.members) + list(self.crowds)))
+        fail_unknown("character", f'unknown character "{name.text}"', name,
+                     hint=did_you_mean(name.text, list(self.members) + list(self.crowds)))
 
     # ---- CROWD -----------------------------------------------------------
 
@@ -389,8 +389,8 @@ class _Resolver:
         else:
             name = _colour_word(node.text)
             if name is None:
-                fail(f'unknown colour "{node.text}"', node, kind=UnknownNameError,
-                     hint=did_you_mean(node.text, C.PALETTE) or "colours: " + ", ".join(C.PALETTE) + ", or #rrggbb")
+                fail_unknown("colour", f'unknown colour "{node.text}"', node,
+                             hint=did_you_mean(node.text, C.PALETTE) or "colours: " + ", ".join(C.PALETTE) + ", or #rrggbb")
             hex_colour = C.PALETTE[name]
         r, g, b = C.srgb_to_linear(hex_colour)
         return (q(r), q(g), q(b))
@@ -424,15 +424,15 @@ class _Resolver:
         for other in self.libraries:
             elsewhere = self.catalog.info(other) if other != info.name else None
             if elsewhere is not None and not isinstance(action_tags((word,), elsewhere.tags), UnknownWord):
-                fail(message, span, kind=UnknownNameError, hint=f'"{word}" is an action of the {other} motions')
+                fail_unknown("action", message, span, hint=f'"{word}" is an action of the {other} motions')
         forms = spoken_forms(info.categories or info.tags)
         verbs = list(BEAT_VERBS) if found.index == 0 else []
         suggestion = nearest(word, list(forms) + verbs)
         if suggestion in verbs and suggestion not in forms:
-            fail(f'unknown verb "{word}"', span, kind=UnknownNameError, hint=f'did you mean "{suggestion}"?')
+            fail_unknown("verb", f'unknown verb "{word}"', span, hint=f'did you mean "{suggestion}"?')
         hint = f'did you mean "{suggestion}"?' if suggestion else (
             f"{whose} have: " + ", ".join(sorted(info.categories or info.tags)))
-        fail(message, span, kind=UnknownNameError, hint=hint)
+        fail_unknown("action", message, span, hint=hint)
 
     # ---- beats -----------------------------------------------------------
 
@@ -478,7 +478,8 @@ class _Resolver:
             for ref in subject.refs:
                 try:
                     out += [n for m in self.movers_of(ref, _beat_crowd(beat, None, self)) for n in m.names]
-                except Exception:
+                except (StoryError, Skip):
+                    # An unknown or broken name, or an unnamed crowd: the beat's own pass reports it.
                     pass
         return out
 
@@ -506,9 +507,9 @@ class _Resolver:
                 return self.crowds[name.text]
             if name.text in self.broken:
                 raise Skip()
-            fail(f'unknown crowd "{name.text}"', name, kind=UnknownNameError,
-                 hint=did_you_mean(name.text, self.crowds) or (
-                     "define it with CROWD NAME:" if not self.crowds else None))
+            fail_unknown("crowd", f'unknown crowd "{name.text}"', name,
+                         hint=did_you_mean(name.text, self.crowds) or (
+                             "define it with CROWD NAME:" if not self.crowds else None))
         if here is not None:
             if here in self.crowds:
                 return self.crowds[here]

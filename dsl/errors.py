@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import Iterable, Literal, Sequence
 
 
 @dataclass(frozen=True)
@@ -172,8 +172,26 @@ class StoryNameError(StoryError):
     """A name that is unknown or defined twice: a character, style, prop, crowd, library or action."""
 
 
+NameKind = Literal["character", "crowd", "style", "library", "colour", "action", "verb"]
+"""What an unknown name would name."""
+
+
 class UnknownNameError(StoryNameError):
     """A name the story uses but never defines (``did you mean ...?`` when one is near)."""
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        span: Span | None,
+        filename: str | None = None,
+        source: str | None = None,
+        hint: str | None = None,
+        what: NameKind | None = None,
+    ) -> None:
+        super().__init__(message, span=span, filename=filename, source=source, hint=hint)
+        self.what = what
+        """What the name would name (None when it could be one of several things)."""
 
 
 class DuplicateNameError(StoryNameError):

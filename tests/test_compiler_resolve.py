@@ -187,3 +187,27 @@ def test_crowded_layout_warns() -> None:
     result = compile_source("CROWD C:\n    8 pairs of boxers\n    on a circle of radius 1 m around (0, 0)\n", catalog=BUILTIN)
     assert [w.message for w in result.warnings] == [
         "fighters of different pairs of C start 0.03 m apart; they may collide"]
+
+
+@pytest.mark.parametrize("text, what", [
+    ("CAST:\n    HERO: boxer, at (0, 0).\nEXT. A\nNOBODY falls.\n", "character"),
+    ("CAST:\n    HERO: boxer, at (0, 0).\nEXT. A\nNOWHERE's red side falls.\n", "crowd"),
+    ("CAST:\n    HERO: boxer, bokser, at (0, 0).\n", "style"),
+    ("Motions: boksing\n", "library"),
+    ("CAST:\n    HERO: boxer, outboxer, bleu, at (0, 0).\n", "colour"),
+    ("CAST:\n    HERO: boxer, at (0, 0).\nEXT. A\nHERO fites.\n", "verb"),
+    ("CAST:\n    HERO: boxer, at (0, 0).\nEXT. A\nHERO must slash.\n", "action"),
+])
+def test_an_unknown_name_says_what_it_would_name(text: str, what: str) -> None:
+    with pytest.raises(StoryErrors) as e:
+        compile_source(text, "t.story", catalog=BUILTIN)
+    assert [(type(x), x.what) for x in e.value.errors] == [(UnknownNameError, what)]
+
+
+def test_a_broken_line_hides_the_unknown_names_it_may_define() -> None:
+    """The CAST line of HERO is broken: HERO's beat says nothing more; an unknown colour still does."""
+    text = "CAST:\n    HERO: boxer at (0, 0).\n    BRUTE: boxer, outboxer, bleu, at (1, 0).\nEXT. A\nHERO falls.\n"
+    with pytest.raises(StoryErrors) as e:
+        compile_source(text, "t.story", catalog=BUILTIN)
+    assert [(x.span.line if x.span else 0, type(x).__name__) for x in e.value.errors] == [
+        (2, "StorySyntaxError"), (3, "UnknownNameError")]
