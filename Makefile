@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STORY  ?= stories/knockout.story
 OUT    ?= out
 
-.PHONY: demo test golden install system-deps clean
+.PHONY: demo test lint golden install system-deps clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -43,6 +43,12 @@ demo: $(VENV)/.installed
 # The whole suite.
 test: $(VENV)/.test-installed system-deps
 	$(BIN)/python -m pytest
+
+# The import contracts of pyproject.toml ([tool.importlinter]: the layers of docs/architecture.md)
+# and ruff.  Not part of `make test` yet: the motion package and the planner still break contracts.
+# Both run, so that one run reports both.
+lint: $(VENV)/.test-installed
+	@status=0; $(BIN)/lint-imports || status=1; $(BIN)/ruff check . || status=1; exit $$status
 
 # Regenerate the golden files on purpose: compiled stories and plan summaries (then review `git diff tests/golden`).
 golden: $(VENV)/.test-installed
