@@ -36,6 +36,9 @@ from .validate import validate
 MAX_FILE_BYTES = 64 * 1024 * 1024
 """Larger files are refused before reading (a story is a few kilobytes)."""
 
+DEFINED_ON_THEIR_OWN_LINES: frozenset[NameKind] = frozenset({"character", "crowd", "style"})
+"""Names that a line of the story defines (a CAST line, a CROWD or a STYLE header)."""
+
 
 @dataclass
 class CompileResult:
@@ -65,10 +68,6 @@ def compile_source(text: str, filename: str = "<story>", *, catalog: LibraryCata
                 f"too many errors ({MAX_ERRORS}); stopping here", span=rest.span, filename=filename, source=source)]
         raise StoryErrors(errors, warnings)
     return CompileResult(lower(resolved), warnings)
-
-
-DEFINED_ON_THEIR_OWN_LINES: frozenset[NameKind] = frozenset({"character", "crowd", "style"})
-"""Names that a line of the story defines (a CAST line, a CROWD or a STYLE header)."""
 
 
 def _maybe_defined_on_a_broken_line(e: StoryError) -> bool:
@@ -117,5 +116,4 @@ def read_story(path: str | os.PathLike[str]) -> str:
                      source=shown) from None
 
 
-__all__ = ["compile_source", "compile_file", "read_story", "CompileResult", "CompiledStory", "StoryError",
-           "StoryErrors", "StoryWarning"]
+__all__ = ["compile_source", "compile_file", "read_story", "CompileResult"]
