@@ -1,16 +1,29 @@
-"""One progress bar on stderr for long work: library builds, planning, rendering.
+"""Progress on stderr for long work: the one place that prints it, and the callback types that carry it.
 
-On a terminal it redraws one line; otherwise (logs, CI) it writes a line at
-each quarter, so the log shows progress without flooding.  ``enabled=False``
-silences it.  Use ``update(n)`` to count work done, or call the bar with
-``(done, total)`` as a progress callback.
+Work reports progress through a callback and never prints: counted work
+(planning ticks, rendered frames) calls a ``Progress`` with ``(done, total)``,
+work that tells what it is doing (library builds, experiment runs) calls a
+``LineProgress`` with one line.  The command line turns them into output:
+a ``ProgressBar`` for the first, ``line_printer`` for the second.
+
+The bar redraws one line on a terminal; otherwise (logs, CI) it writes a line
+at each quarter, so the log shows progress without flooding.
+``enabled=False`` silences it.  Use ``update(n)`` to count work done, or call
+the bar with ``(done, total)`` as a ``Progress`` callback.
 """
 
 from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from typing import TextIO
+
+Progress = Callable[[int, int], None]
+"""Receives ``(done, total)`` units of counted work (a ``ProgressBar`` is one)."""
+
+LineProgress = Callable[[str], None]
+"""Receives one line saying what the work is doing (``line_printer`` makes one for stderr)."""
 
 
 class ProgressBar:
@@ -74,3 +87,10 @@ class ProgressBar:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def line_printer(prefix: str, *, stream: TextIO | None = None) -> LineProgress:
+    """A ``LineProgress`` writing ``  PREFIX: line`` to stderr (or ``stream``), one line per call."""
+    def show(line: str) -> None:
+        print(f"  {prefix}: {line}", file=stream or sys.stderr, flush=True)
+    return show

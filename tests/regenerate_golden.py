@@ -63,12 +63,12 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
     """Plan the story's first ``seconds`` at ``depth`` and summarise the timeline (JSON-ready, rounded)."""
     from compiler import compile_file
     from runtime.motion.library import load_library
-    from runtime.planner import plan_story
+    from runtime.planner import SearchLimits, plan_story
 
     compiled = compile_file(story).story
     short = dataclasses.replace(compiled, length=min(compiled.length, seconds))
     libraries = {name: load_library(name) for name in sorted({c.library for c in short.characters})}
-    tl = plan_story(short, libraries, jobs=1, depth=depth)
+    tl = plan_story(short, libraries, limits=SearchLimits(depth=depth), jobs=1)
     metrics = tl.metrics
     chars = {}
     for track in tl.characters:

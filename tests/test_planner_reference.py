@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from runtime.planner.search import search
+from runtime.planner.search import SearchLimits, search
 
 from .planner_scenes import chase, random_duels
 from .reference_planner import reference_search
@@ -25,13 +25,13 @@ def _same(fast, ref) -> None:  # type: ignore[no-untyped-def]
 @pytest.mark.parametrize("scene", range(6))
 def test_duels_match_reference(depth: int, scene: int) -> None:
     game = random_duels(6, seed=11)[scene]
-    _same(search(game, depth), reference_search(game, depth))
+    _same(search(game, SearchLimits(depth)), reference_search(game, depth))
 
 
 @pytest.mark.parametrize("depth", [1, 2, 3])
 def test_two_chasers_match_reference(depth: int) -> None:
     game = chase()
-    _same(search(game, depth), reference_search(game, depth))
+    _same(search(game, SearchLimits(depth)), reference_search(game, depth))
 
 
 @pytest.mark.parametrize("depth, exact", [(3, False), (3, True)])
@@ -44,9 +44,9 @@ def test_narrow_far_plies_match_reference(depth: int, exact: bool) -> None:
 
     v = build_view(build_toy_library(extra_steps=4))
     game = duel(0.9, lib_view=v)
-    fast = search(game, depth, exact=exact)
+    fast = search(game, SearchLimits(depth, exact=exact))
     ref = reference_search(game, depth, exact=exact)
     _same(fast, ref)
     if not exact:
-        assert fast.stats.nodes < search(game, depth, exact=True).stats.nodes
+        assert fast.stats.nodes < search(game, SearchLimits(depth, exact=True)).stats.nodes
     del v

@@ -8,7 +8,7 @@ import numpy as np
 
 from compiler.compiled import (CheckPoint, CompetitiveTerms, CompiledStory, CooperativeTerms, Character, Opponent,
                                Phase)
-from runtime.planner import plan_story
+from runtime.planner import SearchLimits, plan_story
 from runtime.planner.game import NEVER, Rule
 from runtime.planner.scene import Simulation
 from runtime.planner.search import search
@@ -22,43 +22,43 @@ def names(result) -> list[str]:  # type: ignore[no-untyped-def]
 
 
 def test_attacks_pruned_out_of_range() -> None:
-    assert "jab_0" in names(search(duel(0.8), 1))
-    far = names(search(duel(1.2), 1))
+    assert "jab_0" in names(search(duel(0.8), SearchLimits(1)))
+    far = names(search(duel(1.2), SearchLimits(1)))
     assert not any(n.startswith(("jab", "straight", "hook", "body_shot")) for n in far)
     assert "step_forward_0" in far
 
 
 def test_defend_only_while_the_opponent_attacks() -> None:
-    calm = names(search(duel(0.8), 1))
+    calm = names(search(duel(0.8), SearchLimits(1)))
     assert not any(n.startswith(("duck", "block", "jump_back")) for n in calm)
-    threatened = names(search(duel(0.8, b_action="jab_0", b_start=-2), 1))
+    threatened = names(search(duel(0.8, b_action="jab_0", b_start=-2), SearchLimits(1)))
     assert {"duck_0", "block_0", "jump_back_0"} <= set(threatened)
 
 
 def test_face_the_opponent_at_the_last_frame() -> None:
     # turned 0.5 rad away already, a further 45 degree turn ends 74 degrees off: pruned
-    kept = names(search(duel(0.8, heading_a=0.5), 1))
+    kept = names(search(duel(0.8, heading_a=0.5), SearchLimits(1)))
     assert "turn_left_0" not in kept and "turn_right_0" in kept
 
 
 def test_no_stepping_into_the_opponent() -> None:
-    assert "step_forward_0" in names(search(duel(0.8), 1))
-    assert "step_forward_0" not in names(search(duel(0.3), 1))
+    assert "step_forward_0" in names(search(duel(0.8), SearchLimits(1)))
+    assert "step_forward_0" not in names(search(duel(0.3), SearchLimits(1)))
 
 
 def test_penetration_fallback_keeps_what_ends_free() -> None:
     # 15 cm apart every action starts inside the opponent; only moving away ends free
-    kept = names(search(duel(0.15), 1))
+    kept = names(search(duel(0.15), SearchLimits(1)))
     assert kept == ["step_back_0"] or set(kept) <= {"step_back_0", "jump_back_0"}
 
 
 def test_counts_like_perft() -> None:
     """Exact node counts of a fixed scene: any change to expansion or pruning shows here."""
-    counts = [(r.stats.nodes, r.stats.before, r.stats.after) for r in (search(duel(0.9), d, exact=True) for d in (1, 2, 3))]
+    counts = [(r.stats.nodes, r.stats.before, r.stats.after) for r in (search(duel(0.9), SearchLimits(d, exact=True)) for d in (1, 2, 3))]
     assert counts == [(12, 14, 11), (143, 168, 142), (1377, 2002, 1376)]
     # the default narrows the plies after the first: the same nodes here (the toy has one clip per kind),
     # fewer counted (only fully expanded plies count)
-    narrow = search(duel(0.9), 3)
+    narrow = search(duel(0.9), SearchLimits(3))
     assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1377, 14, 11)
 
 
@@ -66,8 +66,8 @@ def test_a_must_not_requirement_costs_w_a() -> None:
     # B must not fall: a jab that would knock B down scores -w_a in S_coop
     v = view()
     rule = Rule(-1, v.mask(("fall",)), -NEVER, NEVER)
-    with_rule = dict((a, so) for a, _, so in search(duel(0.7, rules_b=(rule,)), 2).root_children)
-    without = dict((a, so) for a, _, so in search(duel(0.7), 2).root_children)
+    with_rule = dict((a, so) for a, _, so in search(duel(0.7, rules_b=(rule,)), SearchLimits(2)).root_children)
+    without = dict((a, so) for a, _, so in search(duel(0.7), SearchLimits(2)).root_children)
     jab = action("jab_0")
     assert with_rule[jab] == without[jab] - 100000
     assert all(with_rule[a] == without[a] for a in with_rule if a != jab)
@@ -97,7 +97,7 @@ def test_cooperative_scheme_follows_the_path_where_folded_min_max_blocks_it() ->
     reached = {False: 0, True: 0}
     for seed in (1, 2, 3, 4):
         for folded in (False, True):
-            tl = plan_story(dataclasses.replace(_story(3), seed=seed), lib, folded=folded)
+            tl = plan_story(dataclasses.replace(_story(3), seed=seed), lib, limits=SearchLimits(folded=folded))
             reached[folded] += sum(cp.reached is not None for c in tl.characters for cp in c.path)
     assert reached[False] > reached[True]
 
@@ -107,8 +107,8 @@ def test_a_fast_blow_to_the_head_forces_a_fall() -> None:
     story = _story(1)
     sim = Simulation(story, ["A", "B"], {"toy": view()})
     a, b = sim.actors["A"], sim.actors["B"]
-    a.x, a.y, a.th = 0.0, 0.0, 0.0
-    b.x, b.y, b.th = 0.8, 0.0, math.pi
+    a.x, a.y, a.heading = 0.0, 0.0, 0.0
+    b.x, b.y, b.heading = 0.8, 0.0, math.pi
     for actor in (a, b):
         sim.enter(actor, 0)
     sim.begin(a, action("jab_0"), 0)
@@ -116,7 +116,7 @@ def test_a_fast_blow_to_the_head_forces_a_fall() -> None:
     assert sim.step_contacts(1, 24) is not None
     hit = [e for e in sim.events if e.kind == "hit"][0]
     assert hit.detail["part"] == "head" and hit.detail["response"] == "fall"
-    assert b.forced and "fall" in view().tags[b.act]
+    assert b.forced and "fall" in view().tags[b.action]
     assert b.records[-2].cut and b.records[-1].sim is not None  # the guard was cut, the fall starts from the simulation
-    assert lib.actions[b.act].category == "reaction"
+    assert lib.actions[b.action].category == "reaction"
     assert np.all(b.records[-1].sim[..., 2] >= 0.0)

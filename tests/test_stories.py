@@ -14,8 +14,9 @@ from pathlib import Path
 import pytest
 
 from compiler import compile_file
+from runtime.commands.common import load_libraries
 from runtime.commands.experiment import project_story
-from runtime.experiments.common import closest_between_groups, load_libraries
+from runtime.experiments.common import closest_between_groups
 from runtime.motion.catalog import default_catalog
 from runtime.planner import plan_story
 from runtime.planner.scene import components

@@ -105,6 +105,7 @@ def run_render(args: argparse.Namespace) -> int:
 
 
 def run_plan(args: argparse.Namespace) -> int:
+    from runtime.planner import SearchLimits
     from runtime.planner.bench import bench_plan, format_table
 
     from .common import compile_story, load_libraries
@@ -116,7 +117,8 @@ def run_plan(args: argparse.Namespace) -> int:
     for depth in args.depths:
         if not args.json:
             print(f"  planning {Path(path).name} at depth {depth}...", file=sys.stderr)
-        rows.extend(bench_plan(story, libs, [depth], seconds=args.seconds, jobs=args.jobs or None, exact=args.exact))
+        rows.extend(bench_plan(story, libs, [depth], seconds=args.seconds, jobs=args.jobs or None,
+                               limits=SearchLimits(exact=args.exact)))
     if args.json:
         print(json.dumps(rows, indent=1))
         return 0

@@ -47,14 +47,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def run(args: argparse.Namespace) -> int:
     from runtime.errors import RuntimeFailure
     from runtime.experiments import NAMES
-    from runtime.experiments.common import stderr_progress
     from runtime.experiments.runner import report_text, run_all, run_experiment, write_result
+    from runtime.progress import line_printer
 
     if args.seeds is not None and args.seeds < 1:
         raise RuntimeFailure("--seeds must be at least 1")
     jobs = args.jobs or None
     if args.name == "all":
-        progress = None if args.quiet else stderr_progress("all")
+        progress = None if args.quiet else line_printer("all")
         results = run_all(args.out, stories=project_story, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress,
                           command=command_line(args))
         if args.json:
@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"wrote the tables, plots and {args.out}/index.html")
         return 0
     assert args.name in NAMES
-    progress = None if args.quiet else stderr_progress(args.name)
+    progress = None if args.quiet else line_printer(args.name)
     result = run_experiment(args.name, stories=project_story, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress)
     paths = write_result(result, args.out)
     if args.json:

@@ -20,7 +20,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    from runtime.planner import plan_story
+    from runtime.planner import TICKS_PER_SECOND, SearchLimits, plan_story
     from runtime.progress import ProgressBar
 
     from .common import compile_story, load_libraries, summary, timer, write_plan
@@ -28,9 +28,9 @@ def run(args: argparse.Namespace) -> int:
     story = compile_story(args.file)
     libs = load_libraries(story)
     t0 = timer()
-    bar = ProgressBar(story.length * 60, "planning", unit="ticks")
-    timeline = plan_story(story, libs, jobs=args.jobs or None, progress=bar, depth=args.depth, folded=args.folded,
-                          exact=args.exact)
+    bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks")
+    limits = SearchLimits(depth=args.depth, exact=args.exact, folded=args.folded)
+    timeline = plan_story(story, libs, limits=limits, jobs=args.jobs or None, progress=bar)
     bar.close()
     seconds = timer() - t0
     out = Path(args.out)

@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
 def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | None, preview: bool,
                  depth: int | None, progress: bool, glb: bool = True, live_report: bool = False):  # type: ignore[no-untyped-def]
     """Compile, plan and render one story into ``out``; returns the render result."""
-    from runtime.planner import plan_story
+    from runtime.planner import TICKS_PER_SECOND, SearchLimits, plan_story
     from runtime.progress import ProgressBar
     from runtime.render import render_timeline
 
@@ -88,9 +88,9 @@ def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | Non
 
     story = compile_story(path)
     libs = load_libraries(story)
-    bar = ProgressBar(story.length * 60, "planning", unit="ticks", enabled=progress)
+    bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks", enabled=progress)
     start = timer()
-    timeline = plan_story(story, libs, jobs=jobs, progress=bar, depth=depth)
+    timeline = plan_story(story, libs, limits=SearchLimits(depth=depth), jobs=jobs, progress=bar)
     bar.close()
     planning = timer() - start
     timings = {"planning_seconds": round(planning, 3), "real_time_factor": round(planning / max(story.length, 1e-9), 4)}

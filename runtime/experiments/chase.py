@@ -24,14 +24,14 @@ from typing import Any
 import numpy as np
 
 from compiler.compiled import CompiledStory
+from runtime.commands.common import load_libraries
+from runtime.progress import LineProgress
 
 from .common import (
     Column,
-    Progress,
     Result,
     StoryLoader,
     floor_track,
-    load_libraries,
     mean,
     parallel_map,
     rounded,
@@ -100,7 +100,7 @@ def _roles(story: CompiledStory) -> tuple[str, str]:
 
 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
-        progress: Progress | None = None) -> Result:
+        progress: LineProgress | None = None) -> Result:
     story = stories(config.story)
     libraries = load_libraries(story)
     # the costliest runs first, so that the workers finish together

@@ -4,8 +4,9 @@ An experiment plans one of the project's stories (``stories/*.story``,
 compiled by the command layer and handed in as a ``StoryLoader``) many times,
 varying one thing (the seed, a character's intelligence, the objective), and
 reduces each planned ``Timeline`` to a few numbers.  Runs are
-independent, so they go to forked worker processes (the motion libraries are
-loaded once, before the fork, and inherited); each run plans with
+independent, so they go to forked worker processes (``runtime.planner.fanout``:
+the motion libraries are loaded once, before the fork, and inherited); each
+run plans with
 ``jobs=1`` and its result depends only on its own arguments, so any number of
 workers gives the same numbers.  Timings are the one exception: they are
 measured, not computed, and depend on the machine and its load.
@@ -18,25 +19,20 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import multiprocessing as mp
-import os
-import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 import numpy as np
 
 from compiler.compiled import CompiledStory
+from runtime.planner.fanout import fan_out, worker_count
+from runtime.progress import LineProgress
 from runtime.timeline import CharacterTrack, Timeline
 
 T = TypeVar("T")
 R = TypeVar("R")
-
-Progress = Callable[[str], None]
-"""Receives one line of progress (the command prints it on stderr)."""
 
 
 @dataclass(frozen=True)
@@ -90,12 +86,6 @@ StoryLoader = Callable[[str], CompiledStory]
 the runtime's only code that calls the compiler); the experiments never see story text."""
 
 
-def load_libraries(story: CompiledStory) -> dict:
-    from runtime.motion.library import load_library
-
-    return {name: load_library(name) for name in sorted({c.library for c in story.characters})}
-
-
 def with_intelligence(story: CompiledStory, name: str, depth: int) -> CompiledStory:
     """The story with every phase of character ``name`` thinking ``depth`` decisions ahead."""
     chars = tuple(
@@ -118,49 +108,20 @@ def variant(story: CompiledStory, *, seed: int | None = None, length: float | No
 
 # ---- running -----------------------------------------------------------------
 
-_TASK: dict[str, Any] = {}
-
-
-def _call(k: int) -> Any:
-    return _TASK["fn"](_TASK["items"][k])
-
-
 def parallel_map(fn: Callable[[T], R], items: Sequence[T], *, jobs: int | None = None,
-                 progress: Progress | None = None, label: Callable[[T], str] = str) -> list[R]:
-    """``[fn(x) for x in items]`` in forked worker processes (results in order).
+                 progress: LineProgress | None = None, label: Callable[[T], str] = str) -> list[R]:
+    """``[fn(x) for x in items]`` in forked worker processes (``fanout.fan_out``), results in order.
 
     ``fn`` and ``items`` reach the workers by fork, not pickling, so they may hold motion
-    libraries; only results travel back.  ``jobs`` defaults to the number of cores."""
-    workers = min(len(items), jobs if jobs and jobs > 0 else (os.cpu_count() or 1))
+    libraries; only results travel back.  ``jobs`` defaults to the number of cores; ``progress``
+    hears of each item as it is done."""
     start = time.perf_counter()
-    results: list[Any] = [None] * len(items)
 
-    def report(k: int) -> None:
+    def report(k: int, _result: R) -> None:
         if progress:
             progress(f"{label(items[k])} done ({time.perf_counter() - start:.0f} s)")
 
-    if workers <= 1 or "fork" not in mp.get_all_start_methods():
-        for k, item in enumerate(items):
-            results[k] = fn(item)
-            report(k)
-        return results
-    _TASK.update(fn=fn, items=items)
-    try:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
-            futures = {pool.submit(_call, k): k for k in range(len(items))}
-            for f in as_completed(futures):
-                k = futures[f]
-                results[k] = f.result()
-                report(k)
-    finally:
-        _TASK.clear()
-    return results
-
-
-def stderr_progress(prefix: str) -> Progress:
-    def show(line: str) -> None:
-        print(f"  {prefix}: {line}", file=sys.stderr, flush=True)
-    return show
+    return fan_out(fn, items, workers=worker_count(jobs), on_done=report)
 
 
 # ---- geometry ------------------------------------------------------------------

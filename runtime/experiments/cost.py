@@ -24,8 +24,10 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from compiler.compiled import CompiledStory
+from runtime.commands.common import load_libraries
+from runtime.progress import LineProgress
 
-from .common import Column, Progress, Result, StoryLoader, load_libraries, mean, rounded, variant
+from .common import Column, Result, StoryLoader, mean, rounded, variant
 
 STORY = "deep-vs-shallow"
 
@@ -70,16 +72,16 @@ def first_decision(story: CompiledStory, libraries: dict, depth: int) -> dict[st
     from runtime.planner.actors import build_game, requirement_rules
     from runtime.planner.libview import build_view
     from runtime.planner.scene import Simulation, components
-    from runtime.planner.search import search
+    from runtime.planner.search import SearchLimits, search
 
     views = {c.library: build_view(libraries[c.library], story.table) for c in story.characters}
     sim = Simulation(story, components(story)[0], views)
     for a in sim.order:
-        if a.enter <= 0:
+        if a.enters <= 0:
             sim.enter(a, 0)
     start = time.perf_counter()
     game = build_game(sim.order[0], 0, sim.actors, requirement_rules, sim.standing)
-    result = search(game, depth)
+    result = search(game, SearchLimits(depth=depth))
     elapsed = time.perf_counter() - start
     return {"depth": depth, "nodes": result.stats.nodes, "decisions": 1, "planning_seconds": round(elapsed, 3),
             "animation_seconds": None, "actions_before_pruning": None, "actions_after_pruning": None}
@@ -96,7 +98,7 @@ def measure(story: CompiledStory, libraries: dict, depth: int, seconds: float | 
 
 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
-        progress: Progress | None = None) -> Result:
+        progress: LineProgress | None = None) -> Result:
     """``jobs`` is ignored: the measurement always uses one process."""
     del jobs
     story = stories(config.story)

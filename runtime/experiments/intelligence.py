@@ -25,13 +25,13 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from compiler.compiled import CompiledStory
+from runtime.commands.common import load_libraries
+from runtime.progress import LineProgress
 
 from .common import (
     Column,
-    Progress,
     Result,
     StoryLoader,
-    load_libraries,
     mean,
     parallel_map,
     rounded,
@@ -116,7 +116,7 @@ def with_gap(story: CompiledStory, gap: float) -> CompiledStory:
 
 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
-        progress: Progress | None = None) -> Result:
+        progress: LineProgress | None = None) -> Result:
     story = stories(config.story)
     libraries = load_libraries(story)
     rows = parallel_map(lambda seed: bout(story, config, seed, libraries), list(range(config.seeds)), jobs=jobs,

@@ -35,15 +35,15 @@ from typing import Any
 import numpy as np
 
 from compiler.compiled import CheckPoint, CompiledStory
+from runtime.commands.common import load_libraries
+from runtime.progress import LineProgress
 from runtime.timeline import Timeline
 
 from .common import (
     Column,
-    Progress,
     Result,
     StoryLoader,
     floor_track,
-    load_libraries,
     mean,
     parallel_map,
     polyline_distance,
@@ -132,15 +132,15 @@ def path_measures(story: CompiledStory, timeline: Timeline) -> dict[str, float |
 
 
 def path_run(story: CompiledStory, config: Config, depth: int, mode: str, seed: int, libraries: dict) -> dict[str, Any]:
-    from runtime.planner import plan_story
+    from runtime.planner import SearchLimits, plan_story
 
     s = variant(story, seed=seed, length=config.length)
-    tl = plan_story(s, libraries, jobs=1, depth=depth, folded=mode == "folded")
+    tl = plan_story(s, libraries, limits=SearchLimits(depth=depth, folded=mode == "folded"), jobs=1)
     return {"depth": depth, "mode": mode, "seed": seed, **path_measures(s, tl)}
 
 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
-        progress: Progress | None = None) -> Result:
+        progress: LineProgress | None = None) -> Result:
     story = stories(config.story)
     libraries = load_libraries(story)
     tasks = sorted(((d, m, s) for d in config.depths for m in MODES for s in range(config.seeds)),

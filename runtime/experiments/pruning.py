@@ -23,8 +23,10 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from compiler.compiled import CompiledStory
+from runtime.commands.common import load_libraries
+from runtime.progress import LineProgress
 
-from .common import Column, Progress, Result, StoryLoader, load_libraries, parallel_map, variant
+from .common import Column, Result, StoryLoader, parallel_map, variant
 
 PAPER = {"boxing": (120.0, 35.5), "sword": (94.3, 68.2), "running": (95.8, 40.3)}
 """Table V: actions per node before and after pruning."""
@@ -64,10 +66,10 @@ COLUMNS = [
 
 def pruning_run(story: CompiledStory, config: Config, seed: int, exact: bool, libraries: dict) -> dict[str, float]:
     """Decision-weighted actions per node before and after pruning over every character of one run."""
-    from runtime.planner import plan_story
+    from runtime.planner import SearchLimits, plan_story
 
-    tl = plan_story(variant(story, seed=seed, length=config.length), libraries, jobs=1, depth=config.depth,
-                    exact=exact)
+    tl = plan_story(variant(story, seed=seed, length=config.length), libraries,
+                    limits=SearchLimits(depth=config.depth, exact=exact), jobs=1)
     chars = tl.metrics["characters"].values()
     decisions = sum(c["decisions"] for c in chars)
     return {"decisions": decisions,
@@ -76,7 +78,7 @@ def pruning_run(story: CompiledStory, config: Config, seed: int, exact: bool, li
 
 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
-        progress: Progress | None = None) -> Result:
+        progress: LineProgress | None = None) -> Result:
     duels = {lib: stories(STORIES[lib]) for lib in config.libraries}
     libraries: dict = {}
     for s in duels.values():

@@ -23,10 +23,11 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from runtime.progress import LineProgress
 from runtime.timeline import atomic_write_bytes, atomic_write_text
 
 from . import NAMES, module
-from .common import Column, Progress, Result, StoryLoader
+from .common import Column, Result, StoryLoader
 
 
 def make_config(name: str, *, seeds: int | None = None, quick: bool = False) -> Any:
@@ -41,7 +42,7 @@ def make_config(name: str, *, seeds: int | None = None, quick: bool = False) -> 
 
 
 def run_experiment(name: str, *, stories: StoryLoader, seeds: int | None = None, quick: bool = False,
-                   jobs: int | None = None, progress: Progress | None = None, config: Any = None) -> Result:
+                   jobs: int | None = None, progress: LineProgress | None = None, config: Any = None) -> Result:
     """Run experiment ``name`` on the stories ``stories`` gives, and time it (wall clock)."""
     config = config if config is not None else make_config(name, seeds=seeds, quick=quick)
     start = time.perf_counter()
@@ -178,7 +179,7 @@ def write_index(results: Sequence[Result], out_dir: str | os.PathLike[str], *, c
 
 
 def run_all(out_dir: str | os.PathLike[str], *, stories: StoryLoader, seeds: int | None = None, quick: bool = False,
-            jobs: int | None = None, progress: Progress | None = None, names: Sequence[str] = NAMES,
+            jobs: int | None = None, progress: LineProgress | None = None, names: Sequence[str] = NAMES,
             command: str = "") -> list[Result]:
     """Every experiment in turn, each written as soon as it is done; then the page."""
     results = []

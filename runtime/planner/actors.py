@@ -1,11 +1,12 @@
 """The scene's characters as the simulation tracks them, and how a decision's game is built from them.
 
-An ``Actor`` is a character's committed state: its current action and
-placement, its check point progress, its history of performed actions
-(``Record``s).  ``build_game`` turns the actors at a decision moment into
-the ``Game`` one search reasons about: the decider and its side (+1), its
-current opponents (-1), and the opponents' opponents (+1), each with the
-weights of its phase at that moment.
+An ``Actor`` is a character's committed state: the action it performs now
+and where, its progress along its check points (``PathProgress``), its
+history of performed actions (``Record``s); beside it, apart from that state,
+what its searches cost (``SearchTotals``).  ``build_game`` turns the actors
+at a decision moment into the ``Game`` one search reasons about: the decider
+and its side (+1), its current opponents (-1), and the opponents' opponents
+(+1), each with the weights of its phase at that moment.
 """
 
 from __future__ import annotations
@@ -19,13 +20,16 @@ from compiler.compiled import Character
 
 from . import constants as K
 from .game import NEVER, Game, Player, PlayerState, Rule
+from .geometry import place
 from .libview import LibView
+from .search import SearchStats
 
 MAX_PLAYERS = 4
 """A search reasons about at most this many characters (the decider and the nearest others)."""
 
 
 def ticks(seconds: float | None) -> int:
+    """Seconds on the planner's clock (``constants.TICKS_PER_SECOND``), rounded; -1 for None."""
     return -1 if seconds is None else int(round(seconds * K.TICKS_PER_SECOND))
 
 
@@ -33,49 +37,92 @@ def ticks(seconds: float | None) -> int:
 class Record:
     """One performed action."""
 
-    act: int
+    action: int
     start: int
+    """Tick it began."""
     end: int
+    """Tick it ended: its natural end, or the tick it was cut or the next action began."""
     x: float
     y: float
-    th: float
+    heading: float
+    """Its action frame on the floor: position, metres, and heading, radians."""
     forced: bool = False
+    """Forced by a blow or a collision, not chosen."""
     cut: bool = False
+    """Ended before its last frame."""
     cause: str | None = None
+    """Who struck the blow that forced it (None: chosen, or forced by a prop)."""
     sim: np.ndarray | None = None
     """(n, J, 3) floor-space joints simulated after the blow that forced this response."""
 
 
+@dataclass
+class PathProgress:
+    """How far a character has come along its check points (kept by ``directions.Directions``)."""
+
+    checkpoint: int = 0
+    """Index of the check point it is heading for (the path's length once all are passed)."""
+    arrived: bool = False
+    """It is within reach of that check point, waiting for its time or its required action."""
+    required_done: bool = False
+    """The action that check point requires has been performed there."""
+    reached: list[int | None] = field(default_factory=list)
+    """Tick each check point was first reached (None: not yet)."""
+    closest: list[float] = field(default_factory=list)
+    """Closest distance to each check point so far, metres (inf: not tried yet)."""
+
+    @classmethod
+    def along(cls, checkpoints: int) -> PathProgress:
+        """The progress of a character who has not set out along its ``checkpoints`` yet."""
+        return cls(reached=[None] * checkpoints, closest=[math.inf] * checkpoints)
+
+
+@dataclass
+class SearchTotals(SearchStats):
+    """An actor's search statistics summed over its decisions (the planner's metrics report them)."""
+
+    decisions: int = 0
+
+    def decided(self, stats: SearchStats) -> None:
+        """Count one more decision, which cost ``stats``."""
+        self.add(stats)
+        self.decisions += 1
+
+
 @dataclass(eq=False)
 class Actor:
+    """A character as the scene has committed it so far (the search never edits it)."""
+
     index: int
+    """Position in its component's cast order (``cause`` refers to actors by it)."""
     char: Character
     view: LibView
-    enter: int
-    act: int = 0
-    t0: int = 0
-    dur: int = 0
+    enters: int
+    """Tick it enters the scene."""
+    action: int = 0
+    """The action it performs now."""
+    start: int = 0
+    """Tick the current action began."""
+    duration: int = 0
+    """Ticks the current action lasts (0: the placeholder before its first choice)."""
     x: float = 0.0
     y: float = 0.0
-    th: float = 0.0
+    heading: float = 0.0
+    """The current action's frame on the floor: position, metres, and heading, radians."""
     forced: bool = False
+    """The current action was forced by a blow or a collision."""
     cause: int = -1
+    """Index of the actor whose blow forced it (-1: none)."""
     landed: bool = False
+    """The current attack has landed or been blocked (an attack strikes once)."""
     entered: bool = False
-    ck: int = 0
-    arrived: bool = False
-    req_done: bool = False
+    path: PathProgress = field(default_factory=PathProgress)
     history: list[int] = field(default_factory=list)
+    """Every action begun, in order."""
     records: list[Record] = field(default_factory=list)
-    reached: list[int | None] = field(default_factory=list)
-    errors: list[float] = field(default_factory=list)
     struck_by_props: set[str] = field(default_factory=set)
-    nodes: int = 0
-    expanded: int = 0
-    fine: int = 0
-    before: int = 0
-    after: int = 0
-    decisions: int = 0
+    """Moving props that have knocked it down already (each strikes once)."""
+    stats: SearchTotals = field(default_factory=SearchTotals)
 
     @property
     def name(self) -> str:
@@ -83,32 +130,36 @@ class Actor:
 
     @property
     def end(self) -> int:
-        return self.t0 + self.dur
+        return self.start + self.duration
+
+    def frame(self, t: int) -> int:
+        """Frame of the current action at tick t (held at its last frame after its end)."""
+        return min(max(t - self.start, 0), self.duration)
 
     def pose(self, t: int) -> tuple[float, float, float]:
         """Floor x, y and heading at tick t of the current action (held after its end)."""
-        f = min(max(t - self.t0, 0), self.dur)
-        u, v, phi = (float(a) for a in self.view.root[self.act, f])
-        c, s = math.cos(self.th), math.sin(self.th)
-        return self.x + c * u - s * v, self.y + s * u + c * v, self.th + phi
+        u, v, phi = (float(a) for a in self.view.root[self.action, self.frame(t)])
+        c, s = math.cos(self.heading), math.sin(self.heading)
+        x, y = place(u, v, self.x, self.y, c, s)
+        return x, y, self.heading + phi
 
-    def begin(self, act: int, t: int, *, forced: bool = False, cause: int = -1, cause_name: str | None = None,
+    def begin(self, action: int, t: int, *, forced: bool = False, cause: int = -1, cause_name: str | None = None,
               sim: np.ndarray | None = None) -> Record:
-        x, y, h = self.pose(t) if self.records or self.dur else (self.x, self.y, self.th)
+        x, y, h = self.pose(t) if self.records or self.duration else (self.x, self.y, self.heading)
         if self.records:
             last = self.records[-1]
             if t < last.end or last.end < 0:
                 last.cut = t < last.end
             last.end = t
-        self.act, self.t0, self.dur = act, t, int(self.view.dur[act])
-        self.x, self.y, self.th = x, y, h
+        self.action, self.start, self.duration = action, t, int(self.view.dur[action])
+        self.x, self.y, self.heading = x, y, h
         self.forced, self.cause, self.landed = forced, cause, False
-        self.history.append(act)
-        rec = Record(act, t, t + self.dur, x, y, h, forced=forced, cause=cause_name, sim=sim)
+        self.history.append(action)
+        rec = Record(action, t, t + self.duration, x, y, h, forced=forced, cause=cause_name, sim=sim)
         self.records.append(rec)
         return rec
 
-    def active_opponents(self, t: int, actors: dict[str, "Actor"]) -> list[tuple["Actor", str]]:
+    def active_opponents(self, t: int, actors: dict[str, Actor]) -> list[tuple[Actor, str]]:
         out = []
         for o in self.char.opponents:
             a = actors.get(o.name)
@@ -157,10 +208,10 @@ def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, stand
             rules=tuple(rules_of(a, index, actors)),
         ))
         root.append(PlayerState(
-            action=a.act, start=a.t0, x=a.x, y=a.y, heading=a.th, forced=a.forced,
+            action=a.action, start=a.start, x=a.x, y=a.y, heading=a.heading, forced=a.forced,
             cause=_cause_index(a, index, actors) if a.cause >= 0 else -1,
-            landed=a.landed, checkpoint=a.ck, arrived=a.arrived, req_done=a.req_done,
-            history=tuple(a.history[-K.RECENT_ACTIONS:]), zero_length=a.dur == 0,
+            landed=a.landed, checkpoint=a.path.checkpoint, arrived=a.path.arrived, req_done=a.path.required_done,
+            history=tuple(a.history[-K.RECENT_ACTIONS:]), zero_length=a.duration == 0,
         ))
     enemies = np.zeros((len(members), len(members)), bool)
     for i, a in enumerate(members):
@@ -192,7 +243,7 @@ def requirement_rules(a: Actor, index: dict[str, int], actors: dict[str, Actor])
                 after = (index[who], idx)
             else:
                 other = actors.get(who)
-                static = other is not None and other.ck > idx
+                static = other is not None and other.path.checkpoint > idx
         rules.append(Rule(
             sign=+1 if req.kind == "must" else -1, mask=a.view.mask(req.tags), start=start, end=end,
             at=req.at, radius=req.radius if req.radius is not None else K.CHECKPOINT_RADIUS,

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import constants as K
 from .game import Game, Player
-from .geometry import place, wrap_angle
+from .geometry import place, place3, wrap_angle
 
 
 @dataclass(eq=False)
@@ -47,10 +47,6 @@ class Batch:
 
     def take(self, rows: np.ndarray) -> "Batch":
         return Batch(**{f.name: getattr(self, f.name)[rows] for f in fields(self)})
-
-    @staticmethod
-    def concat(parts: list["Batch"]) -> "Batch":
-        return Batch(**{f.name: np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Batch)})
 
     def ends(self) -> np.ndarray:
         return self.t0 + self.dur
@@ -100,11 +96,6 @@ def pose2d(b: Batch, players: list[Player], c: int, t: np.ndarray, rows: np.ndar
     return x, y, wrap_angle(th + r[..., 2])
 
 
-def end_placement(b: Batch, players: list[Player], c: int, rows: np.ndarray | slice, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The action frame a new action of player c starting at tick t gets (its pose at t)."""
-    return pose2d(b, players, c, t, rows)
-
-
 def capsules_at(b: Batch, players: list[Player], c: int, t: np.ndarray, parts: np.ndarray | None = None,
                 rows: np.ndarray | slice = slice(None)) -> np.ndarray:
     """Floor-space capsules (n, P, 2, 3) of player c at ticks t (one tick per row)."""
@@ -118,17 +109,4 @@ def capsules_at(b: Batch, players: list[Player], c: int, t: np.ndarray, parts: n
     sn = np.sin(th)[:, None, None]
     px = b.px[rows, c][:, None, None]
     py = b.py[rows, c][:, None, None]
-    u = caps[..., 0]
-    v = caps[..., 1]
-    return np.stack([px + cs * u - sn * v, py + sn * u + cs * v, caps[..., 2]], axis=-1)
-
-
-def tip_at(b: Batch, players: list[Player], c: int, t: np.ndarray, rows: np.ndarray | slice = slice(None)) -> np.ndarray:
-    """Floor-space position (n, 3) of the striking part's tip of player c's current action."""
-    view = players[c].view
-    f = frame_of(b, c, t, rows)
-    p = view.tip[b.act[rows, c], f]
-    th = b.th[rows, c]
-    cs, sn = np.cos(th), np.sin(th)
-    x, y = place(p[:, 0], p[:, 1], b.px[rows, c], b.py[rows, c], cs, sn)
-    return np.stack([x, y, p[:, 2]], axis=-1)
+    return place3(caps, px, py, cs, sn)

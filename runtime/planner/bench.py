@@ -9,18 +9,21 @@ from collections.abc import Mapping
 from compiler.compiled import CompiledStory
 from runtime.motion.library import MotionLibrary
 
-from . import plan_story
+from .plan import plan_story
+from .search import SearchLimits
 
 
 def bench_plan(story: CompiledStory, libraries: Mapping[str, MotionLibrary], depths: list[int], *,
-               seconds: float | None = None, jobs: int | None = None, exact: bool = False) -> list[dict]:
-    """Plan ``story`` (its first ``seconds``) with every character at each depth; one row per depth."""
+               seconds: float | None = None, jobs: int | None = None,
+               limits: SearchLimits = SearchLimits()) -> list[dict]:
+    """Plan ``story`` (its first ``seconds``) with every character at each depth; one row per depth
+    (``limits`` give the rest: ``exact``)."""
     if seconds is not None:
         story = dataclasses.replace(story, length=min(story.length, seconds))
     rows = []
     for depth in depths:
         start = time.perf_counter()
-        tl = plan_story(story, libraries, depth=depth, jobs=jobs, exact=exact)
+        tl = plan_story(story, libraries, limits=dataclasses.replace(limits, depth=depth), jobs=jobs)
         elapsed = time.perf_counter() - start
         chars = tl.metrics["characters"].values()
         nodes = sum(c["nodes"] for c in chars)

@@ -93,3 +93,30 @@ its median-length clip).  An exact min-max over ~37 actions per node costs 37**4
 at depth 4, and this backup rule (two scores, different selections at max and min nodes) admits
 no alpha-beta cut-off; narrowing the far plies, as game programs do, keeps depth 4 within a few
 times real time.  ``exact=True`` (``stagefight plan --exact``) searches every variant at every ply."""
+
+WEAPON_REACH_MARGIN = 0.3
+"""With a sword, an attack may be launched from as far as the library's longest reach plus this,
+metres (``libview.build_view``): the attacker closes in while it strikes, and the blade's tip meets
+the victim's capsule, not its root (ours; the motion library's own range adds the same margin to
+its 90th-percentile reach)."""
+
+# ---- the scene -------------------------------------------------------------------
+
+START_JITTER_METRES = 0.03
+START_JITTER_DEGREES = 3.0
+"""The seed moves every start position by up to this many metres on each floor axis and turns every
+start heading by up to this many degrees (uniform): different seeds give different bouts of one story,
+by too little for the staging to change (ours)."""
+
+VARIANT_MEMORY = 12
+"""The scene performs the chosen action's least recently used variant among this many most recent
+actions (clips not among them count as never used): enough that a fighter cycles through its
+variants of a jab, few enough that an old use does not decide today's clip (ours)."""
+
+IMPULSE_TRANSFER = 0.25
+"""Share of the striking part's speed given to the struck joint (reconstructed)."""
+PROP_IMPULSE_TRANSFER = 0.5
+"""Share of a moving prop's speed given to the lower torso of the character it strikes (reconstructed)."""
+PROP_STEP = 2
+"""Moving props are tested against the characters every this many ticks (30 Hz) and at the end of
+each span: a car at 8 m/s moves 27 cm between tests, less than a body is wide (ours)."""

@@ -25,7 +25,7 @@ import numpy as np
 from . import constants as K
 from .batch import Batch, pose2d
 from .game import NEVER, Game
-from .geometry import segment_distance
+from .geometry import place3, segment_distance
 from .libview import ATTACK, LibView
 
 
@@ -69,11 +69,9 @@ def _strike_capsule(b: Batch, game: Game, i: int, rows: np.ndarray, t: np.ndarra
     px, py = b.px[rows, i], b.py[rows, i]
 
     def tf(p: np.ndarray) -> np.ndarray:
-        u, v = p[..., 0], p[..., 1]
         if p.ndim == 3:
-            return np.stack([px[:, None] + cs[:, None] * u - sn[:, None] * v,
-                             py[:, None] + sn[:, None] * u + cs[:, None] * v, p[..., 2]], -1)
-        return np.stack([px + cs * u - sn * v, py + sn * u + cs * v, p[..., 2]], -1)
+            return place3(p, px[:, None], py[:, None], cs[:, None], sn[:, None])
+        return place3(p, px, py, cs, sn)
 
     return tf(cap), tf(tips[act, f]), f
 

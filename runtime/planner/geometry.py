@@ -14,18 +14,25 @@ EPS = 1e-12
 
 
 def place(u: np.ndarray, v: np.ndarray, px: np.ndarray, py: np.ndarray, c: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Floor (x, y) of action-frame points (u, v) placed at (px, py) with heading cos c, sin s."""
+    """Floor (x, y) of action-frame points (u, v) placed at (px, py) with heading cos c, sin s.
+
+    Every placement of the planner goes through here, in this order of operations
+    (``px + c u - s v``), so that the scene, the search and the tracks agree to the last bit;
+    scalars work as well as arrays."""
     return px + c * u - s * v, py + s * u + c * v
 
 
 def place3(points: np.ndarray, px: np.ndarray, py: np.ndarray, c: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Floor-space points (..., 3) from action-frame points (..., 3); px, py, c, s broadcast
-    against ``points[..., 0]``."""
-    u = points[..., 0]
-    v = points[..., 1]
-    x = px + c * u - s * v
-    y = py + s * u + c * v
+    against ``points[..., 0]``; the height is kept."""
+    x, y = place(points[..., 0], points[..., 1], px, py, c, s)
     return np.stack(np.broadcast_arrays(x, y, points[..., 2]), axis=-1)
+
+
+def turn3(d: np.ndarray, c: float, s: float) -> np.ndarray:
+    """A direction (3,) of the action frame in floor space: ``place3`` without the translation
+    (``0 + c u`` would not keep the sign of a zero)."""
+    return np.array([c * d[0] - s * d[1], s * d[0] + c * d[1], d[2]])
 
 
 def wrap_angle(a: np.ndarray) -> np.ndarray:
@@ -69,8 +76,3 @@ def segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndar
     wy = ry + d1y * s - d2y * t
     wz = rz + d1z * s - d2z * t
     return np.sqrt(wx * wx + wy * wy + wz * wz)
-
-
-def segment_distance_scalar(p1, q1, p2, q2) -> float:  # type: ignore[no-untyped-def]
-    """The same distance for single segments, written plainly (the reference planner's version)."""
-    return float(segment_distance(np.asarray(p1, float), np.asarray(q1, float), np.asarray(p2, float), np.asarray(q2, float)))

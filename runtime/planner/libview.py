@@ -119,10 +119,6 @@ class LibView:
         """The choices searched at a graph node (one per variant group), ascending."""
         return self.node_idx[self.node_ptr[node]:self.node_ptr[node + 1]]
 
-    def kind_actions(self, node: int) -> np.ndarray:
-        """The choices searched at a graph node beyond the first plies: one clip per kind, ascending."""
-        return self.kind_idx[self.kind_ptr[node]:self.kind_ptr[node + 1]]
-
     def variants(self, action: int) -> np.ndarray:
         """Every clip searched as ``action`` (its variant group), ascending."""
         return np.flatnonzero(self.variant_of == self.variant_of[action])
@@ -251,7 +247,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     attack_range = max(lib.attack_range, K.ATTACK_RANGE)
     # a weapon's reach widens the range: a sword reaches farther than a fist
     if "sword" in names and reach > 0:
-        attack_range = max(attack_range, reach + 0.3)
+        attack_range = max(attack_range, reach + K.WEAPON_REACH_MARGIN)
     cc = caps[:, :, core]  # (A, F, Pc, 2, 3)
     dx = cc[..., 0] - root[:, :, None, None, 0]
     dy = cc[..., 1] - root[:, :, None, None, 1]

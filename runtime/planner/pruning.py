@@ -30,7 +30,7 @@ from . import constants as K
 from .batch import Batch, capsules_at, pose2d
 from .contact import first_hits
 from .game import NEVER, Game
-from .geometry import segment_distance, wrap_angle
+from .geometry import place, segment_distance, wrap_angle
 from .libview import ATTACK, DEFENCE
 
 
@@ -131,11 +131,9 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
     px, py = b.px[:, c], b.py[:, c]
     g = pv.pen_root[act[rows_g], k_g]                            # (m, 2), precomputed per action
     cg, sg = cs[rows_g], sn[rows_g]
-    mgx = px[rows_g] + cg * g[:, 0] - sg * g[:, 1]
-    mgy = py[rows_g] + sg * g[:, 0] + cg * g[:, 1]
+    mgx, mgy = place(g[:, 0], g[:, 1], px[rows_g], py[rows_g], cg, sg)
     re = pv.root[act, dur]
-    mex = px + cs * re[:, 0] - sn * re[:, 1]
-    mey = py + sn * re[:, 0] + cs * re[:, 1]
+    mex, mey = place(re[:, 0], re[:, 1], px, py, cs, sn)
     ext_g = pv.pen_extent[act[rows_g], k_g]
     ext_e = pv.core_extent[act, dur]
     tick_g = T[rows_g] + (k_g + 1) * step
@@ -215,8 +213,7 @@ def _xy_ext(b: Batch, players: list, o: int, t: np.ndarray, rows: np.ndarray) ->
     r = ov.root[act, f]
     th = b.th[r2, o]
     cs, sn = np.cos(th), np.sin(th)
-    x = b.px[r2, o] + cs * r[..., 0] - sn * r[..., 1]
-    y = b.py[r2, o] + sn * r[..., 0] + cs * r[..., 1]
+    x, y = place(r[..., 0], r[..., 1], b.px[r2, o], b.py[r2, o], cs, sn)
     return x, y, ov.core_extent[act, f]
 
 

@@ -6,7 +6,10 @@ plans its next one by a game-tree search against its current opponents
 committed actions play out for real: blows land (the same contact rules as
 in the search), Jakobsen's method shapes the first frames after each, and the
 nearest response motion is forced; moving props knock down whoever they
-meet; check points are reached and requirements met or missed.
+meet.  What the committed actions mean for the story's directions (check
+points reached, requirements met or missed) is kept apart, in
+``directions.Directions``, which the loop feeds every action begun and every
+span of ticks played out.
 
 Characters linked by fights, chases or teams form a *component*; components
 never interact, so each is simulated on its own (in parallel processes when
@@ -16,38 +19,37 @@ same bytes.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
 from compiler.compiled import CompiledStory, Prop
+from runtime.progress import Progress
 from runtime.timeline import Event
 
 from . import constants as K
-from .actors import Actor, build_game, requirement_rules, ticks
+from .actors import Actor, PathProgress, build_game, requirement_rules, ticks
 from .batch import root_batch
 from .contact import Hits, first_hits, response_tag
+from .directions import Directions
 from .game import Game, Player, PlayerState
+from .geometry import place3, turn3
 from .libview import LibView
 from .physics import heading_frame, match_response, simulate
-from .search import search
-
-IMPULSE_TRANSFER = 0.25
-"""Share of the striking part's speed given to the struck joint (reconstructed)."""
-PROP_IMPULSE_TRANSFER = 0.5
-PROP_STEP = 2
-
-Progress = Callable[[int, int], None]
+from .search import SearchLimits, SubtreePool, search
 
 
 @dataclass
 class ComponentResult:
+    """One component simulated: its actors as committed, its events, its requirements' verdicts."""
+
     names: list[str]
     actors: list[Actor]
     events: list[Event] = field(default_factory=list)
-    requirement_status: list[dict] = field(default_factory=list)
+    requirements: list[dict] = field(default_factory=list)
+    """``Directions.status()``: one ``{"v": "met" | "missed", "who", "index"}`` per requirement."""
 
 
 def components(story: CompiledStory) -> list[list[str]]:
@@ -91,34 +93,31 @@ def jitters(story: CompiledStory) -> dict[str, tuple[float, float, float]]:
     rng = np.random.default_rng(story.seed)
     out = {}
     for c in story.characters:
-        dx, dy = rng.uniform(-0.03, 0.03, 2)
-        dh = rng.uniform(-math.radians(3), math.radians(3))
+        dx, dy = rng.uniform(-K.START_JITTER_METRES, K.START_JITTER_METRES, 2)
+        dh = rng.uniform(-math.radians(K.START_JITTER_DEGREES), math.radians(K.START_JITTER_DEGREES))
         out[c.name] = (float(dx), float(dy), float(dh))
     return out
 
 
 class Simulation:
+    """One component's characters over the story: decide, act, collide; ``run()`` returns the result."""
+
     def __init__(self, story: CompiledStory, names: list[str], views: dict[str, LibView], *,
-                 depth_override: int | None = None, progress: Progress | None = None, folded: bool = False,
-                 pool=None, exact: bool = False) -> None:  # type: ignore[no-untyped-def]
+                 limits: SearchLimits = SearchLimits(), progress: Progress | None = None,
+                 pool: SubtreePool | None = None) -> None:
         self.story = story
         self.end_tick = ticks(story.length)
-        self.depth_override = depth_override
-        self.folded = folded
+        self.limits = limits
         self.pool = pool
-        self.exact = exact
         self.progress = progress
         jit = jitters(story)
         self.actors: dict[str, Actor] = {}
         for i, name in enumerate(names):
             c = story.character(name)
-            view = views[c.library]
-            a = Actor(index=i, char=c, view=view, enter=max(0, ticks(c.enters)))
             dx, dy, dh = jit[name]
-            a.x, a.y, a.th = c.start[0] + dx, c.start[1] + dy, initial_heading(story, name) + dh
-            a.reached = [None] * len(c.path)
-            a.errors = [math.inf] * len(c.path)
-            self.actors[name] = a
+            self.actors[name] = Actor(index=i, char=c, view=views[c.library], enters=max(0, ticks(c.enters)),
+                                      x=c.start[0] + dx, y=c.start[1] + dy, heading=initial_heading(story, name) + dh,
+                                      path=PathProgress.along(len(c.path)))
         self.order = [self.actors[n] for n in names]
         self.moving_props = [p for p in story.props if p.end is not None and p.speed > 0]
         self.standing = tuple(
@@ -126,7 +125,7 @@ class Simulation:
             for p in story.props if p.end is None or p.speed <= 0
         )
         self.events: list[Event] = []
-        self.req_state: dict[tuple[str, int], str] = {}
+        self.directions = Directions(story, self.order, self.events)
         self.last_contact = 0
         """The tick of the latest blow or collision applied (contacts are searched from there on)."""
 
@@ -135,7 +134,7 @@ class Simulation:
         t = 0
         while True:
             for a in self.order:
-                if not a.entered and a.enter <= t:
+                if not a.entered and a.enters <= t:
                     self.enter(a, t)
             # characters whose actions end together choose together: each from the same state, none
             # seeing what the others have just chosen (each tree lets them answer its choice)
@@ -147,41 +146,42 @@ class Simulation:
                 self.progress(min(t, self.end_tick), self.end_tick)
             if t >= self.end_tick:
                 break
-            t_next = min([a.end for a in self.order if a.entered] + [a.enter for a in self.order if not a.entered] + [self.end_tick])
-            t_next = max(t_next, t + 1)
-            lo = t + 1
-            while True:
-                t_next = min([t_next] + [a.end for a in self.order if a.entered])
-                if self.step_contacts(lo, t_next) is None:
-                    break
-                lo = self.last_contact
-            self.track_checkpoints(t, t_next)
+            t_next = self.play_out(t)
+            self.directions.advance(t, t_next)
             t = t_next
-        self.finish_requirements()
-        return ComponentResult([a.name for a in self.order], self.order, self.events,
-                               [dict(v=v, who=k[0], index=k[1]) for k, v in sorted(self.req_state.items())])
+        self.directions.finish()
+        return ComponentResult([a.name for a in self.order], self.order, self.events, self.directions.status())
+
+    def play_out(self, t: int) -> int:
+        """Play the committed actions on from tick t, blows and collisions included, to the next tick
+        where someone must choose (or enters, or the story ends); that tick."""
+        t_next = min([a.end for a in self.order if a.entered] + [a.enters for a in self.order if not a.entered]
+                     + [self.end_tick])
+        t_next = max(t_next, t + 1)
+        lo = t + 1
+        while True:  # a blow forces a response, which may end sooner: the next decision moves up
+            t_next = min([t_next] + [a.end for a in self.order if a.entered])
+            if self.step_contacts(lo, t_next) is None:
+                return t_next
+            lo = self.last_contact
 
     def enter(self, a: Actor, t: int) -> None:
         a.entered = True
         view = a.view
         rest = view.out_actions(view.rest_node)
-        a.act, a.t0, a.dur = int(rest[0]), t, 0
+        a.action, a.start, a.duration = int(rest[0]), t, 0
         if t > 0:
             self.events.append(Event(t / K.TICKS_PER_SECOND, "enter", a.name))
 
     def choose(self, a: Actor, t: int) -> int:
         """The action ``a`` chooses at tick ``t`` by its game tree (its variant is picked on beginning)."""
         game = build_game(a, t, self.actors, requirement_rules, self.standing)
-        game.folded = self.folded
+        game.folded = self.limits.folded
         phase = a.char.phase_at(t / K.TICKS_PER_SECOND)
-        depth = self.depth_override or phase.intelligence
-        result = search(game, depth, self.pool, exact=self.exact)
-        a.nodes += result.stats.nodes
-        a.expanded += result.stats.expanded
-        a.fine += result.stats.fine
-        a.before += result.stats.before
-        a.after += result.stats.after
-        a.decisions += 1
+        # the limits' depth overrides every character's intelligence in its phase
+        limits = dataclasses.replace(self.limits, depth=self.limits.depth or phase.intelligence)
+        result = search(game, limits, self.pool)
+        a.stats.decided(result.stats)
         return result.action
 
     @staticmethod
@@ -190,7 +190,7 @@ class Simulation:
         group = a.view.variants(action)
         if group.size == 1:
             return int(group[0])
-        recent = a.history[-12:]
+        recent = a.history[-K.VARIANT_MEMORY:]
         last = {g: max((i for i, h in enumerate(recent) if h == g), default=-1) for g in group}
         return int(min(group, key=lambda g: (last[int(g)], int(g))))
 
@@ -198,12 +198,7 @@ class Simulation:
               sim: np.ndarray | None = None) -> None:
         a.begin(act, t, forced=forced, cause=-1 if cause is None else cause.index,
                 cause_name=None if cause is None else cause.name, sim=sim)
-        self.check_requirements(a, act, t, forced, cause)
-        if a.arrived and a.ck < len(a.char.path) and a.char.path[a.ck].actions:
-            for req in a.char.requirements:
-                if req.kind == "must" and req.at is not None and set(req.tags) <= a.view.tags[act]:
-                    if math.dist(req.at, a.char.path[a.ck].position) < 1e-6:
-                        a.req_done = True
+        self.directions.began(a, act, t, forced, cause)
 
     # ---- blows and props ---------------------------------------------------
     def exec_game(self) -> tuple[Game, list[Actor]]:
@@ -212,7 +207,8 @@ class Simulation:
         for a in present:
             phase = a.char.phase_at(0)
             players.append(Player(a.name, +1, a.view, phase.competitive, phase.cooperative))
-            root.append(PlayerState(a.act, a.t0, a.x, a.y, a.th, a.forced, -1, a.landed, zero_length=a.dur == 0))
+            root.append(PlayerState(a.action, a.start, a.x, a.y, a.heading, a.forced, -1, a.landed,
+                                    zero_length=a.duration == 0))
         idx = {a.name: i for i, a in enumerate(present)}
         enemies = np.zeros((len(present), len(present)), bool)
         for a in present:
@@ -254,37 +250,35 @@ class Simulation:
         att.landed = True
         sec = t / K.TICKS_PER_SECOND
         if blocked:
-            self.events.append(Event(sec, "blocked", att.name, vic.name, {"part": part, "action": att.view.lib.actions[att.act].name}))
+            self.events.append(Event(sec, "blocked", att.name, vic.name, {"part": part, "action": att.view.lib.actions[att.action].name}))
             return
         kind = "catch" if catch else "hit"
-        tag = response_tag(view, part, speed, catch, int(view.reeling[vic.act]))
+        tag = response_tag(view, part, speed, catch, int(view.reeling[vic.action]))
         self.events.append(Event(sec, kind, att.name, vic.name, {
             "damage": round(damage, 6), "part": part, "speed": round(speed, 3),
-            "action": att.view.lib.actions[att.act].name, "response": tag or "",
+            "action": att.view.lib.actions[att.action].name, "response": tag or "",
         }))
         if tag is None:
             return
         tip_dir = self.tip_direction(att, t)
         struck = view.lib.parts[int(h.part[0])].joint_a
-        clip, sim = self.physical_response(vic, tag, t, struck, tip_dir * speed * IMPULSE_TRANSFER)
+        clip, sim = self.physical_response(vic, tag, t, struck, tip_dir * speed * K.IMPULSE_TRANSFER)
         self.begin(vic, clip, t, forced=True, cause=att, sim=sim)
 
     def tip_direction(self, a: Actor, t: int) -> np.ndarray:
-        f = min(max(t - a.t0, 0), a.dur)
-        v = a.view.tip[a.act, f] - a.view.tip[a.act, max(f - 1, 0)]
-        c, s = math.cos(a.th), math.sin(a.th)
-        d = np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
+        """The floor-space direction the striking tip of ``a`` moves in at tick t (its heading if it is still)."""
+        f = a.frame(t)
+        v = a.view.tip[a.action, f] - a.view.tip[a.action, max(f - 1, 0)]
+        d = turn3(v, math.cos(a.heading), math.sin(a.heading))
         n = float(np.linalg.norm(d))
-        return d / n if n > 1e-9 else np.array([math.cos(a.th), math.sin(a.th), 0.0])
+        return d / n if n > 1e-9 else np.array([math.cos(a.heading), math.sin(a.heading), 0.0])
 
     def joints_at(self, a: Actor, t: np.ndarray) -> np.ndarray:
         """Floor-space joints (n, J, 3) of the actor's current action at ticks t."""
         lib = a.view.lib
-        f = np.clip(t - a.t0, 0, a.dur)
-        pts = lib.joints[lib.offsets[a.act] + f].astype(np.float64)
-        c, s = math.cos(a.th), math.sin(a.th)
-        u, v = pts[..., 0], pts[..., 1]
-        return np.stack([a.x + c * u - s * v, a.y + s * u + c * v, pts[..., 2]], -1)
+        f = np.clip(t - a.start, 0, a.duration)
+        pts = lib.joints[lib.offsets[a.action] + f].astype(np.float64)
+        return place3(pts, a.x, a.y, math.cos(a.heading), math.sin(a.heading))
 
     def physical_response(self, vic: Actor, tag: str, t: int, struck: int, impulse: np.ndarray) -> tuple[int, np.ndarray]:
         lib = vic.view.lib
@@ -307,7 +301,7 @@ class Simulation:
         best = None
         if not self.moving_props or lo > hi:
             return None
-        tk = np.arange(lo, hi + 1, PROP_STEP)
+        tk = np.arange(lo, hi + 1, K.PROP_STEP)
         if tk[-1] != hi:
             tk = np.append(tk, hi)
         for p in self.moving_props:
@@ -337,11 +331,9 @@ class Simulation:
         return best
 
     def caps_at(self, a: Actor, t: np.ndarray) -> np.ndarray:
-        f = np.clip(t - a.t0, 0, a.dur)
-        caps = a.view.caps[a.act, f]
-        c, s = math.cos(a.th), math.sin(a.th)
-        u, v = caps[..., 0], caps[..., 1]
-        return np.stack([a.x + c * u - s * v, a.y + s * u + c * v, caps[..., 2]], -1)
+        """Floor-space capsules (n, P, 2, 3) of the actor's current action at ticks t."""
+        f = np.clip(t - a.start, 0, a.duration)
+        return place3(a.view.caps[a.action, f], a.x, a.y, math.cos(a.heading), math.sin(a.heading))
 
     def prop_collision(self, a: Actor, p: Prop, t: int) -> None:
         a.struck_by_props.add(p.name)
@@ -354,95 +346,7 @@ class Simulation:
         if tag is None:
             return
         hd = math.radians(p.heading)
-        impulse = np.array([math.cos(hd), math.sin(hd), 0.0]) * p.speed * PROP_IMPULSE_TRANSFER
+        impulse = np.array([math.cos(hd), math.sin(hd), 0.0]) * p.speed * K.PROP_IMPULSE_TRANSFER
         lower = [q.joint_a for q in a.view.lib.parts if q.name == "lower_torso"]
         clip, sim = self.physical_response(a, tag, t, lower[0] if lower else 0, impulse)
         self.begin(a, clip, t, forced=True, sim=sim)
-
-    # ---- directions ----------------------------------------------------------
-    def track_checkpoints(self, t0: int, t1: int) -> None:
-        tk = np.arange(t0 + 1, t1 + 1)
-        if tk.size == 0:
-            return
-        for a in self.order:
-            path = a.char.path
-            if not a.entered or a.ck >= len(path):
-                continue
-            f = np.clip(tk - a.t0, 0, a.dur)
-            r = a.view.root[a.act, f]
-            c, s = math.cos(a.th), math.sin(a.th)
-            x = a.x + c * r[:, 0] - s * r[:, 1]
-            y = a.y + s * r[:, 0] + c * r[:, 1]
-            i = 0
-            while a.ck < len(path) and i < tk.size:
-                cp = path[a.ck]
-                d = np.hypot(x[i:] - cp.position[0], y[i:] - cp.position[1])
-                a.errors[a.ck] = min(a.errors[a.ck], float(d.min()))
-                if not a.arrived:
-                    near = np.flatnonzero(d <= K.CHECKPOINT_RADIUS)
-                    if near.size == 0:
-                        break
-                    i += int(near[0])
-                    a.arrived = True
-                    a.reached[a.ck] = int(tk[i])
-                due = ticks(cp.time)
-                grace = int(K.REQUIRED_GRACE * K.TICKS_PER_SECOND)
-                ok_from = max(due, 0)
-                if cp.actions and not a.req_done:
-                    ok_from = max(ok_from, max(due, 0) + grace)
-                j = max(i, int(np.searchsorted(tk, ok_from)))
-                if j >= tk.size:
-                    break
-                reached = a.reached[a.ck]
-                late = None if cp.time is None or reached is None else reached / K.TICKS_PER_SECOND - cp.time
-                self.events.append(Event(reached / K.TICKS_PER_SECOND if reached is not None else tk[j] / K.TICKS_PER_SECOND,
-                                         "checkpoint", a.name, None, {
-                                             "index": a.ck, "error_m": round(a.errors[a.ck], 4),
-                                             "late_s": None if late is None else round(late, 4)}))
-                a.ck += 1
-                a.arrived = False
-                a.req_done = False
-                i = j
-
-    def check_requirements(self, a: Actor, act: int, t: int, forced: bool, cause: Actor | None) -> None:
-        x, y, _ = a.pose(t)
-        for k, req in enumerate(a.char.requirements):
-            key = (a.name, k)
-            if self.req_state.get(key) in ("met", "missed"):
-                continue
-            if not set(req.tags) <= a.view.tags[act]:
-                continue
-            sec = t / K.TICKS_PER_SECOND
-            if req.start is not None and sec < req.start - 1e-9:
-                continue
-            if req.end is not None and sec >= req.end - 1e-9:
-                continue
-            if req.at is not None and math.hypot(x - req.at[0], y - req.at[1]) > (req.radius or K.CHECKPOINT_RADIUS):
-                continue
-            if req.after_reaching is not None:
-                other = self.actors.get(req.after_reaching[0])
-                if other is None or other.ck <= req.after_reaching[1]:
-                    continue
-            if req.kind == "must":
-                if req.by is not None and (not forced or cause is None or cause.name != req.by):
-                    continue
-                self.req_state[key] = "met"
-                self.events.append(Event(sec, "requirement_met", a.name, req.by, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
-            else:
-                self.req_state[key] = "missed"
-                self.events.append(Event(sec, "requirement_missed", a.name, None, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
-
-    def finish_requirements(self) -> None:
-        end = self.story.length
-        for a in self.order:
-            for k, req in enumerate(a.char.requirements):
-                key = (a.name, k)
-                if key in self.req_state:
-                    continue
-                when = min(end, req.end) if req.end is not None else end
-                if req.kind == "must":
-                    self.req_state[key] = "missed"
-                    self.events.append(Event(when, "requirement_missed", a.name, req.by, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
-                else:
-                    self.req_state[key] = "met"
-                    self.events.append(Event(when, "requirement_met", a.name, None, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))

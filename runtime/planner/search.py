@@ -16,7 +16,8 @@ and copies both scores; ties go to the first child in action order.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from typing import Protocol
 
 import numpy as np
 
@@ -26,6 +27,21 @@ from .contact import Hits, first_hits, nearest_clips, relative_poses, response_t
 from .evaluate import close_edge, start_edge
 from .game import NEVER, Game
 from .pruning import prune
+
+
+@dataclass(frozen=True)
+class SearchLimits:
+    """How each decision's tree is searched, from the command line down to ``search``
+    (python-chess's ``chess.engine.Limit``)."""
+
+    depth: int | None = None
+    """Decisions a tree looks ahead (>= 1); None: each character's intelligence in its current phase
+    (``search`` itself needs a number: the scene fills it in per decision)."""
+    exact: bool = False
+    """Every variant at every ply instead of one clip per kind beyond ``constants.FINE_PLIES``."""
+    folded: bool = False
+    """Back up the baseline objective of [1] (cooperative terms folded into min-max,
+    ``Game.folded``) instead of the paper's two scores: for comparisons."""
 
 
 @dataclass
@@ -40,6 +56,11 @@ class SearchStats:
     """... after pruning."""
     fine: int = 0
     """Nodes expanded with every variant (the ones ``before``/``after`` count)."""
+
+    def add(self, other: SearchStats) -> None:
+        """Count ``other``'s nodes too (a worker's subtrees, or another decision)."""
+        for f in fields(SearchStats):
+            setattr(self, f.name, getattr(self, f.name) + getattr(other, f.name))
 
 
 @dataclass
@@ -60,14 +81,23 @@ PARALLEL_DEPTH = 3
 """Subtrees go to a worker pool only from this depth on: shallower searches are too quick to share."""
 
 
-def search(game: Game, depth: int, pool=None, *, exact: bool = False) -> SearchResult:  # type: ignore[no-untyped-def]
-    """Choose the root mover's action by a depth-``depth`` tree (depth >= 1).
+class SubtreePool(Protocol):
+    """Evaluates the root's subtrees elsewhere (``parallel.SearchPool``), exactly as ``evaluate`` would."""
 
-    With a ``parallel.SearchPool`` the root's subtrees are evaluated by its workers; the result is
-    the same either way."""
+    def evaluate(self, game: Game, b: Batch, remaining: int, stats: SearchStats,
+                 fine: int) -> tuple[np.ndarray, np.ndarray]: ...
+
+
+def search(game: Game, limits: SearchLimits, pool: SubtreePool | None = None) -> SearchResult:
+    """Choose the root mover's action by a tree ``limits.depth`` decisions deep (depth >= 1).
+
+    With a pool the root's subtrees are evaluated by its workers; the result is the same either way."""
+    depth = limits.depth
+    if depth is None or depth < 1:
+        raise ValueError(f"a search needs a depth of at least 1, not {depth}")
     stats = SearchStats(nodes=1)
     root = root_batch(game)
-    fine = depth if exact else K.FINE_PLIES
+    fine = depth if limits.exact else K.FINE_PLIES
     child, parent, action, mover = expand(game, root, stats, coarse=fine < 1)
     if child.n == 0:
         raise RuntimeError("the root has no actions to choose from")

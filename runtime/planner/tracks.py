@@ -18,7 +18,8 @@ from runtime.motion import rotations as R
 from runtime.timeline import ActionRecord, CharacterTrack, CheckPointRecord, SkeletonData
 
 from . import constants as K
-from .actors import Actor
+from .actors import Actor, Record
+from .geometry import place, place3
 from .retarget import align_to_positions
 
 
@@ -84,24 +85,18 @@ def tick_poses(a: Actor, end_tick: int) -> dict[str, np.ndarray]:
     return dict(joints=joints, caps=caps, rots=rots, root=root, visible=visible)
 
 
-def _placed(a: Actor, r, tt: np.ndarray) -> dict[str, np.ndarray]:  # type: ignore[no-untyped-def]
+def _placed(a: Actor, r: Record, tt: np.ndarray) -> dict[str, np.ndarray]:
     lib = a.view.lib
-    frames = int(lib.offsets[r.act + 1] - lib.offsets[r.act])
-    rows = lib.offsets[r.act] + np.clip(tt - r.start, 0, frames - 1)
-    c, s = np.cos(r.th), np.sin(r.th)
-
-    def place(p: np.ndarray) -> np.ndarray:
-        u, v = p[..., 0], p[..., 1]
-        return np.stack([r.x + c * u - s * v, r.y + s * u + c * v, p[..., 2]], -1)
-
-    joints = place(lib.joints[rows].astype(np.float64))
-    caps = place(lib.capsules[rows].astype(np.float64))
+    frames = int(lib.offsets[r.action + 1] - lib.offsets[r.action])
+    rows = lib.offsets[r.action] + np.clip(tt - r.start, 0, frames - 1)
+    c, s = np.cos(r.heading), np.sin(r.heading)
+    joints = place3(lib.joints[rows].astype(np.float64), r.x, r.y, c, s)
+    caps = place3(lib.capsules[rows].astype(np.float64), r.x, r.y, c, s)
     rf = lib.root[rows].astype(np.float64)
-    x = r.x + c * rf[:, 0] - s * rf[:, 1]
-    y = r.y + s * rf[:, 0] + c * rf[:, 1]
+    x, y = place(rf[:, 0], rf[:, 1], r.x, r.y, c, s)
     root = np.stack([x, lib.root_height[rows].astype(np.float64), -y], -1)
     rots = lib.rotations[rows].astype(np.float64).copy()
-    rots[:, 0] = R.qmul(R.yaw(np.full(rows.size, r.th)), rots[:, 0])
+    rots[:, 0] = R.qmul(R.yaw(np.full(rows.size, r.heading)), rots[:, 0])
     return dict(joints=joints, caps=caps, rots=rots, root=root)
 
 
@@ -134,19 +129,19 @@ def build_track(a: Actor, end_tick: int, fps: float, frame_count: int) -> Charac
     sk = lib.skeleton
     path = []
     for i, cp in enumerate(a.char.path):
-        reached = a.reached[i] / K.TICKS_PER_SECOND if i < len(a.reached) and a.reached[i] is not None else None
-        err = a.errors[i] if i < len(a.errors) and np.isfinite(a.errors[i]) else float("nan")
+        reached = a.path.reached[i] / K.TICKS_PER_SECOND if i < len(a.path.reached) and a.path.reached[i] is not None else None
+        err = a.path.closest[i] if i < len(a.path.closest) and np.isfinite(a.path.closest[i]) else float("nan")
         path.append(CheckPointRecord(cp.position, cp.time, reached, round(float(err), 6) if np.isfinite(err) else -1.0))
     vis = resample_ticks(tp["visible"].astype(np.float64), fps, frame_count) > 0.5
     actions = []
     for r in sorted(a.records, key=lambda r: r.start):
         if r.start >= end_tick:
             break
-        info = lib.actions[r.act]
+        info = lib.actions[r.action]
         actions.append(ActionRecord(
             start=r.start / K.TICKS_PER_SECOND, end=min(r.end, end_tick) / K.TICKS_PER_SECOND, action=info.name,
             tags=info.tags, category=info.category, forced=r.forced, cut=r.cut,
-            root=(round(r.x, 6), round(r.y, 6), round(float(np.degrees(r.th)), 6)),
+            root=(round(r.x, 6), round(r.y, 6), round(float(np.degrees(r.heading)), 6)),
         ))
     return CharacterTrack(
         name=a.name, colour=a.char.colour, library=lib.name,

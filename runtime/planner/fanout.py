@@ -1,0 +1,137 @@
+"""Fan-out to worker processes that inherit this one's memory (the fork start method).
+
+Three kinds of work are split between processes: the planner's independent
+components (``plan.plan_story``), the subtrees of one search
+(``parallel.SearchPool``) and the experiments' runs
+(``experiments.common.parallel_map``).  Each reads large inputs that would be
+slow to pickle (motion libraries, their ``LibView``s).  ``Workers(count,
+inherited)`` records ``inherited`` in a module table before its workers fork,
+so every worker has it without pickling; a task submitted to it is called as
+``task(inherited, *args)`` in a worker, and only the arguments and the result
+are pickled.  ``fan_out`` maps a function over items that way.
+
+An argument or a result may still refer to inherited objects (a ``Game``
+holds its players' views): ``pack(obj, shared)`` pickles it with the objects of
+``shared`` written as their keys (pickle's persistent ids) and
+``unpack(data, shared)`` puts the receiving process's own objects back, so
+nothing large travels and nothing is edited to make it picklable.
+
+Where fork is missing (``available()`` is False) callers do the work in this
+process; every use gives the same results either way.
+"""
+
+from __future__ import annotations
+
+import io
+import itertools
+import multiprocessing as mp
+import os
+import pickle
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+_INHERITED: dict[int, Any] = {}
+"""What each live ``Workers`` hands its workers, by token: set before they fork, so theirs too."""
+_TOKENS = itertools.count()
+
+
+def available() -> bool:
+    """Whether worker processes can inherit this one's memory (the fork start method exists here)."""
+    return "fork" in mp.get_all_start_methods()
+
+
+def worker_count(jobs: int | None) -> int:
+    """``jobs`` processes, or one per core when ``jobs`` is None or not positive."""
+    return jobs if jobs and jobs > 0 else (os.cpu_count() or 1)
+
+
+class Workers:
+    """``count`` forked worker processes that inherit ``inherited``; use as a context manager or ``close()``."""
+
+    def __init__(self, count: int, inherited: Any) -> None:
+        self._token = next(_TOKENS)
+        _INHERITED[self._token] = inherited  # before the first submit: the workers fork then
+        self._pool = ProcessPoolExecutor(max_workers=count, mp_context=mp.get_context("fork"))
+
+    def submit(self, task: Callable[..., R], *args: Any) -> Future[R]:
+        """Run ``task(inherited, *args)`` in a worker; ``task`` must be a module-level function."""
+        return self._pool.submit(_call, self._token, task, *args)
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True)
+        _INHERITED.pop(self._token, None)
+
+    def __enter__(self) -> Workers:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _call(token: int, task: Callable[..., R], *args: Any) -> R:
+    return task(_INHERITED[token], *args)
+
+
+def fan_out(fn: Callable[[T], R], items: Sequence[T], *, workers: int,
+            on_done: Callable[[int, R], None] | None = None) -> list[R]:
+    """``[fn(x) for x in items]`` in up to ``workers`` forked processes, results in order.
+
+    ``fn`` and ``items`` reach the workers by fork, so ``fn`` may be a closure and either may hold
+    motion libraries; only results are pickled.  ``on_done(k, result)`` is called in this process as
+    each item finishes (in order of completion).  With one worker, one item or no fork, the items are
+    done here, in order."""
+    count = min(workers, len(items))
+    results: list[Any] = [None] * len(items)
+    if count <= 1 or not available():
+        for k, item in enumerate(items):
+            results[k] = fn(item)
+            if on_done:
+                on_done(k, results[k])
+        return results
+    with Workers(count, (fn, items)) as pool:
+        futures = {pool.submit(_item, k): k for k in range(len(items))}
+        for f in as_completed(futures):
+            k = futures[f]
+            results[k] = f.result()
+            if on_done:
+                on_done(k, results[k])
+    return results
+
+
+def _item(inherited: tuple[Callable[[Any], Any], Sequence[Any]], k: int) -> Any:
+    fn, items = inherited
+    return fn(items[k])
+
+
+class _Pickler(pickle.Pickler):
+    def __init__(self, file: io.BytesIO, keys: dict[int, str]) -> None:
+        super().__init__(file, protocol=pickle.HIGHEST_PROTOCOL)
+        self._keys = keys
+
+    def persistent_id(self, obj: Any) -> str | None:
+        return self._keys.get(id(obj))
+
+
+class _Unpickler(pickle.Unpickler):
+    def __init__(self, file: io.BytesIO, shared: Mapping[str, Any]) -> None:
+        super().__init__(file)
+        self._shared = shared
+
+    def persistent_load(self, pid: Any) -> Any:
+        return self._shared[pid]
+
+
+def pack(obj: Any, shared: Mapping[str, Any]) -> bytes:
+    """``obj`` pickled with every object of ``shared`` it refers to written as its key."""
+    buf = io.BytesIO()
+    _Pickler(buf, {id(v): k for k, v in shared.items()}).dump(obj)
+    return buf.getvalue()
+
+
+def unpack(data: bytes, shared: Mapping[str, Any]) -> Any:
+    """The object ``pack`` pickled, referring to this process's objects of ``shared``."""
+    return _Unpickler(io.BytesIO(data), shared).load()
