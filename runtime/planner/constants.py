@@ -92,7 +92,7 @@ variant group; deeper decisions consider one clip per kind of action (same tags,
 its median-length clip).  An exact min-max over ~37 actions per node costs 37**4 = 1.9 million nodes per decision
 at depth 4, and this backup rule (two scores, different selections at max and min nodes) admits
 no alpha-beta cut-off; narrowing the far plies, as game programs do, keeps depth 4 within a few
-times real time.  ``exact=True`` (``stagefight plan --exact``) searches every variant at every ply."""
+times real time.  ``SearchLimits(exact=True)`` (``stagefight plan --exact``) searches every variant at every ply."""
 
 WEAPON_REACH_MARGIN = 0.3
 """With a sword, an attack may be launched from as far as the library's longest reach plus this,

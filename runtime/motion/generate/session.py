@@ -22,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+from runtime.progress import LineProgress
+
 from .. import bvh
 from ..annotations import ActionAnnotation
 from ..annotations import write as write_annotations
@@ -35,7 +37,7 @@ GENERATOR_VERSION = 5
 FPS = 60.0
 MANIFEST = "manifest.json"
 
-Progress = Callable[[str], None]
+Progress = LineProgress
 
 
 @dataclass(frozen=True)
