@@ -70,12 +70,11 @@ COLUMNS = [
 def first_decision(story: CompiledStory, libraries: dict, depth: int) -> dict[str, Any]:
     """Nodes and seconds of the story's first decision (its first character at 0:00) at ``depth``."""
     from runtime.planner.actors import build_game, requirement_rules
-    from runtime.planner.libview import build_view
+    from runtime.planner.plan import library_views
     from runtime.planner.scene import Simulation, components
     from runtime.planner.search import SearchLimits, search
 
-    views = {c.library: build_view(libraries[c.library], story.table) for c in story.characters}
-    sim = Simulation(story, components(story)[0], views)
+    sim = Simulation(story, components(story)[0], library_views(story, libraries))
     for a in sim.order:
         if a.enters <= 0:
             sim.enter(a, 0)
