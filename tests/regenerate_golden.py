@@ -64,13 +64,13 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
     """Plan the story's first ``seconds`` at ``depth`` and summarise the timeline (JSON-ready, rounded)."""
     from compiler.driver import compile_file
     from runtime.motion.library import load_library
-    from runtime.planner import plan_story
+    from runtime.planner import SearchLimits, plan_story
     from tests.catalogs import builtin_catalog
 
     compiled = compile_file(story, catalog=builtin_catalog()).story
     short = dataclasses.replace(compiled, length=min(compiled.length, seconds))
     libraries = {name: load_library(name) for name in sorted({c.library for c in short.characters})}
-    tl = plan_story(short, libraries, jobs=1, depth=depth)
+    tl = plan_story(short, libraries, limits=SearchLimits(depth=depth), jobs=1)
     metrics = tl.metrics
     chars = {}
     for track in tl.characters:

@@ -15,8 +15,9 @@ import pytest
 
 from compiler.driver import compile_file
 from runtime.commands.catalog import default_catalog
+from runtime.commands.common import load_libraries
 from runtime.commands.experiment import project_story
-from runtime.experiments.common import closest_between_groups, load_libraries
+from runtime.experiments.common import closest_between_groups
 from runtime.planner import plan_story
 from runtime.planner.scene import components
 
