@@ -1,0 +1,91 @@
+"""``python -m tests.independent OUT_DIR [OUT_DIR...] [--json]``: a table per scene, or JSON."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from . import measure
+
+
+def _fmt_deep(d: dict[str, Any] | None, keys: tuple[str, ...]) -> str:
+    if not d:
+        return "none"
+    return f"{100 * d['depth_m']:.1f} cm ({', '.join(str(d[k]) for k in keys)}, {d['time']:.2f} s)"
+
+
+def table(m: dict[str, Any]) -> str:
+    L = []
+    pen = m["interpenetration"]
+    L.append(f"== {m['title']}  ({m['directory']}; {m['frames']} frames at {m['fps']:g} fps, {m['length']:g} s)")
+    L.append(f"interpenetration: frames > 2 cm {pen['frames_over_2cm']}, > 5 cm {pen['frames_over_5cm']} "
+             f"({100 * pen['share_over_5cm']:.1f} %); deepest "
+             + _fmt_deep(pen["deepest"], ("a", "part_a", "b", "part_b")))
+    L.append(f"  planner's own count (penetration_frames): {m['planner_penetration_frames']}; "
+             f"its criterion recomputed (opponents, head/torso only, > 6 cm): {pen['planner_criterion_frames']}")
+    for p in pen["pairs"][:8]:
+        if p["frames_over_2cm"] == 0:
+            continue
+        L.append(f"  {p['a']:>14} - {p['b']:<14} {p['relation']:<9} >2cm {p['frames_over_2cm']:4d}  >5cm "
+                 f"{p['frames_over_5cm']:4d} (outside contact {p['frames_over_5cm_outside_contact']:4d}; core "
+                 f"{p['core_frames_over_5cm']}, limbs {p['limb_frames_over_5cm']})  deepest {100 * p['deepest_m']:.1f} cm "
+                 f"{'/'.join(p['deepest_parts'])} at {p['deepest_time']:.2f} s")
+    cd = m["contacts"]
+    if cd["landed"]:
+        L.append(f"contact: {cd['landed']} blows/catches landed, {cd['landed_deeper_than_3cm']} went deeper than 3 cm into the "
+                 f"body (median depth at the event {100 * cd['median_depth_at_event_m']:.1f} cm, deepest within "
+                 f"0.5 s after {100 * cd['max_depth_after_m']:.1f} cm)")
+    pr = m["props"]
+    L.append(f"props: frames with a body inside {pr['frames_inside']}, > 5 cm {pr['frames_over_5cm']}; deepest "
+             + _fmt_deep(pr["deepest"], ("who", "part", "prop")))
+    for p in pr["props"]:
+        L.append(f"  {p['prop']} ({'moving' if p['moving'] else 'standing'}): inside {p['frames_inside']} frames, "
+                 f"> 5 cm {p['frames_over_5cm']}, spans {p['spans'][:4]}")
+    L.append("BVH FK vs timeline joints (frames > 1 mm; worst):")
+    for name, b in m["bvh"].items():
+        for src in ("bvh", "rotations"):
+            s = b[src]
+            if s is None:
+                L.append(f"  {name:<14} {src:<9} (no BVH file)")
+                continue
+            L.append(f"  {name:<14} {src:<9} {s['frames_over_1mm']:5d} frames, worst {100 * s['worst_m']:.2f} cm "
+                     f"({s['worst_joint']}, frame {s['worst_frame']}, {s['worst_time']:.2f} s); {s['bursts']} bursts; "
+                     f"in blend windows {s['bad_frames_in_blend_window']}, after hits {s['bad_frames_after_forced_response']}, "
+                     f"elsewhere {s['bad_frames_elsewhere']}")
+    L.append("blows (thrown / landed per minute; blocked; catches; falls):")
+    for name, b in m["blows"].items():
+        L.append(f"  {name:<14} {b['thrown']:3d} thrown ({b['thrown_per_min']:.1f}/min), {b['landed']:3d} landed "
+                 f"({b['landed_per_min']:.1f}/min), {b['blocked']} blocked, grabs {b['grabs']}, catches {b['catches']}, "
+                 f"falls at {b['falls']}")
+    d = m["directions"]
+    if d.get("total"):
+        L.append(f"directions: kept {d['kept']} of {d['total']} (judged from the timeline); the planner claims "
+                 f"{d['planner_claims_kept']}")
+        for x in d["disagreements"][:10]:
+            if "index" in x:
+                L.append(f"  disagree: {x['who']} check point {x['index'] + 1} {tuple(x['position'])} due {x['time']}: "
+                         f"ours reached {x['reached']} (kept {x['kept']}), planner reached {x['planner_reached']}")
+            else:
+                L.append(f"  disagree: {x['who']} {x['kind']} {' '.join(x['tags'])} (line {x['line']}): ours "
+                         f"{x['kept']} {x['when']} {x['why_not']}, planner {x['planner_met']}")
+    return "\n".join(L)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m tests.independent", description=__doc__)
+    ap.add_argument("dirs", nargs="+", help="output folders of stagefight plan or render")
+    ap.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    args = ap.parse_args(argv)
+    results = [measure(d) for d in args.dirs]
+    if args.json:
+        json.dump(results if len(results) > 1 else results[0], sys.stdout, indent=1, sort_keys=True, default=float)
+        print()
+    else:
+        print("\n\n".join(table(m) for m in results))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
