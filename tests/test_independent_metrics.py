@@ -47,9 +47,9 @@ def test_crossing_and_end_to_end_segments():
 
 def test_segment_distance_against_brute_force():
     rng = np.random.default_rng(0)
-    p1, q1, p2, q2 = (rng.normal(size=(200, 3)) for _ in range(4))
-    q2[:20] = p2[:20] + 0.5 * (q1[:20] - p1[:20])  # some parallel pairs
-    s = np.linspace(0, 1, 401)
+    p1, q1, p2, q2 = (rng.normal(size=(60, 3)) for _ in range(4))
+    q2[:10] = p2[:10] + 0.5 * (q1[:10] - p1[:10])  # some parallel pairs
+    s = np.linspace(0, 1, 201)
     A = p1[:, None] + s[None, :, None] * (q1 - p1)[:, None]
     B = p2[:, None] + s[None, :, None] * (q2 - p2)[:, None]
     brute = np.linalg.norm(A[:, :, None] - B[:, None, :], axis=-1).min(axis=(1, 2))
@@ -177,8 +177,20 @@ def test_measure_reads_a_hand_made_output(tmp_path, gap, over2, over5):
     assert pen["frames_over_2cm"] == over2 and pen["frames_over_5cm"] == over5
     if gap < 0:
         assert pen["deepest"]["depth_m"] == pytest.approx(-gap, abs=1e-4)
+    assert m["contacts"]["events"][0]["depth_at_event_m"] == pytest.approx(-gap, abs=1e-4)
     assert m["props"]["frames_inside"] == 4
     assert m["props"]["deepest"]["depth_m"] == pytest.approx(0.1, abs=1e-4)
     assert m["props"]["deepest"]["who"] == "C1"
     assert m["bvh"]["C0"]["rotations"]["frames_over_1mm"] == 0
     assert m["blows"]["C0"]["thrown"] == 1 and m["blows"]["C0"]["landed"] == 1
+
+
+def test_agrees_with_the_planners_segment_distance():
+    """Two derivations, one answer: ours (critical point + edges) and the planner's (Ericson's clamping)."""
+    from runtime.planner.geometry import segment_distance
+
+    rng = np.random.default_rng(1)
+    p1, q1, p2, q2 = (rng.normal(size=(2000, 3)) for _ in range(4))
+    q1[:100] = p1[:100]                           # points
+    q2[100:200] = p2[100:200] + (q1 - p1)[100:200]  # parallel
+    assert np.allclose(segment_segment_distance(p1, q1, p2, q2), segment_distance(p1, q1, p2, q2), atol=1e-9)

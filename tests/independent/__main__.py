@@ -73,13 +73,57 @@ def table(m: dict[str, Any]) -> str:
     return "\n".join(L)
 
 
+def markdown(results: list[dict[str, Any]]) -> str:
+    """One row per scene: the baseline table of /work/notes/issue10-baseline.md."""
+    L = ["| story | frames | >2 cm | >5 cm | deepest (parts, time) | in prop (>5 cm) | deepest in prop | BVH frames >1 mm | worst BVH | "
+         "blows thrown/landed per min | directions kept: judge / planner |",
+         "|---|---:|---:|---:|---|---:|---|---|---|---|---|"]
+    for m in results:
+        pen, pr = m["interpenetration"], m["props"]
+        dp = pen["deepest"]
+        deep = "-" if not dp else f"{100 * dp['depth_m']:.1f} cm {dp['a']}.{dp['part_a']} / {dp['b']}.{dp['part_b']}, {dp['time']:.2f} s"
+        pd = pr["deepest"]
+        pdeep = "-" if not pd else f"{100 * pd['depth_m']:.0f} cm {pd['who']}.{pd['part']} in {pd['prop']}, {pd['time']:.2f} s"
+        bvh_frames, worst = [], None
+        for name, b in m["bvh"].items():
+            s = b["bvh"] or b["rotations"]
+            bvh_frames.append(f"{name} {s['frames_over_1mm']}")
+            if worst is None or s["worst_m"] > worst[0]:
+                worst = (s["worst_m"], name, s["worst_joint"], s["worst_frame"])
+        w = "-" if worst is None else f"{100 * worst[0]:.1f} cm {worst[1]}.{worst[2]} f{worst[3]}"
+        if len(bvh_frames) > 3:
+            counts = [int(x.rsplit(" ", 1)[1]) for x in bvh_frames]
+            bvh_frames = [f"{len(counts)} characters {min(counts)}-{max(counts)} each"]
+        bl = ", ".join(f"{n} {b['thrown_per_min']:g}/{b['landed_per_min']:g}" for n, b in m["blows"].items()
+                       if b["thrown"] or b["landed"])
+        grabs = [f"{n} {b['grabs']} grabs/{b['catches']} catches" for n, b in m["blows"].items() if b["grabs"]]
+        bl = ", ".join(x for x in (bl, ", ".join(grabs)) if x)
+        if len(m["blows"]) > 4:
+            tot_t = sum(b["thrown"] for b in m["blows"].values())
+            tot_l = sum(b["landed"] for b in m["blows"].values())
+            per = m["length"] / 60 * len(m["blows"])
+            bl = f"mean per fighter {tot_t / per:.1f}/{tot_l / per:.1f}"
+            grabs = sum(b["grabs"] for b in m["blows"].values())
+            if grabs:
+                bl = f"chases: {grabs} grabs, {sum(b['catches'] for b in m['blows'].values())} catches"
+        d = m["directions"]
+        dirs = f"{d['kept']}/{d['total']} vs {d['planner_claims_kept']}/{d['total']}" if d.get("total") else "-"
+        name = m["source"].rsplit("/", 1)[-1] if m.get("source") else m["title"]
+        L.append(f"| {name} | {m['frames']} | {pen['frames_over_2cm']} | {pen['frames_over_5cm']} | {deep} | "
+                 f"{pr['frames_inside']} ({pr['frames_over_5cm']}) | {pdeep} | {'; '.join(bvh_frames)} | {w} | {bl or '0'} | {dirs} |")
+    return "\n".join(L)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m tests.independent", description=__doc__)
     ap.add_argument("dirs", nargs="+", help="output folders of stagefight plan or render")
     ap.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    ap.add_argument("--markdown", action="store_true", help="print one markdown row per scene (a baseline table)")
     args = ap.parse_args(argv)
     results = [measure(d) for d in args.dirs]
-    if args.json:
+    if args.markdown:
+        print(markdown(results))
+    elif args.json:
         json.dump(results if len(results) > 1 else results[0], sys.stdout, indent=1, sort_keys=True, default=float)
         print()
     else:

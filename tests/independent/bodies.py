@@ -222,7 +222,7 @@ def contact_depths(scene: Scene) -> dict[str, Any]:
         a, v = names[e["who"]], names[e["other"]]
         f0 = min(int(round(float(e["time"]) * scene.fps)), scene.frame_count - 1)
         fr = np.arange(f0, min(scene.frame_count, f0 + span + 1))
-        sp = [i for i, n in enumerate(a.part_names) if n in STRIKING]
+        sp = [i for i, n in enumerate(a.part_names) if n in STRIKING] or list(range(len(a.part_names)))
         A = a.capsules[fr][:, sp]
         B = v.capsules[fr]
         d = segment_segment_distance(A[:, :, None, 0], A[:, :, None, 1], B[:, None, :, 0], B[:, None, :, 1])

@@ -8,7 +8,8 @@ Directions (from ``story.json``, the compiled story the plan wrote):
 
 * a check point is reached when the root comes within ``CHECKPOINT_RADIUS``,
   searched in order (after the previous one was reached and its time has
-  passed; a missed one does not block the next); a timed one is kept when
+  passed; a missed one does not block the next, which is sought from the
+  missed one's time if it had one); a timed one is kept when
   reached at most ``LATE_ALLOWED`` after its time (issue 11);
 * a ``must`` requirement is kept when an action carrying all its tags starts
   in its window (near its point, after the named check point, and, with
@@ -69,6 +70,8 @@ def _reach_times(scene: Scene, name: str, path: list[dict[str, Any]]) -> list[fl
         ok = np.flatnonzero((d <= CHECKPOINT_RADIUS) & vis & (t >= seek - 1e-9))
         if ok.size == 0:
             out.append(None)
+            if cp.get("time") is not None:  # missed: the next one is still sought only after this one's time
+                seek = max(seek, float(cp["time"]))
             continue
         r = float(t[ok[0]])
         out.append(r)
