@@ -27,7 +27,7 @@ def built_in_libraries() -> None:
     seconds each, with progress on stderr); doing it here keeps that out of the tests that
     compare a command's exact output.
     """
-    from runtime.motion.library import load_library
+    from runtime.motion.libraries import load_library
 
     for name in ("boxing", "sword", "running"):
         load_library(name)

@@ -9,8 +9,8 @@ import numpy as np
 
 from runtime.motion import annotations, bvh
 from runtime.motion.annotations import ActionAnnotation
-from runtime.motion.build import build_library
 from runtime.motion.generate import generate_session
+from runtime.motion.libraries import build_library
 from runtime.motion.library import MotionLibrary
 from runtime.motion.skeleton import Motion
 

@@ -62,7 +62,7 @@ def _r(x: float | None, digits: int = 4) -> float | None:
 def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLAN_DEPTH) -> dict[str, Any]:
     """Plan the story's first ``seconds`` at ``depth`` and summarise the timeline (JSON-ready, rounded)."""
     from compiler import compile_file
-    from runtime.motion.library import load_library
+    from runtime.motion.libraries import load_library
     from runtime.planner import plan_story
 
     compiled = compile_file(story).story

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from runtime.motion import rotations as R
-from runtime.motion.analyzer import Thresholds, analyze, score, segment, signals
+from runtime.motion.analyzer import analyze, score, segment
 from runtime.motion.annotations import ActionAnnotation
+from runtime.motion.signals import Thresholds, signals
 from runtime.motion.skeleton import Motion, Skeleton
 from tests.motionkit import short_session
 

@@ -11,8 +11,8 @@ from runtime.errors import MotionFileError
 from runtime.motion import bodyparts as B
 from runtime.motion import bvh
 from runtime.motion import rotations as R
-from runtime.motion.library import PART_NAMES
 from runtime.motion.skeleton import Skeleton, fk, forward_kinematics
+from runtime.motion.vocabulary import PART_NAMES
 
 # A T-posed adult in metres (+Y up, +X to its left, +Z forward): role -> (parent role, offset).
 BODY: dict[str, tuple[str | None, tuple[float, float, float]]] = {

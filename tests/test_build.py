@@ -9,9 +9,8 @@ from runtime.errors import LibraryError
 from runtime.motion import rotations as R
 from runtime.motion.annotations import ActionAnnotation
 from runtime.motion.build import amend, build_library, guess_vocabulary
-from runtime.motion.graph import FORCED_ONLY
 from runtime.motion.skeleton import fk, world_to_floor
-from runtime.motion.vocabulary import BUILTIN
+from runtime.motion.vocabulary import BUILTIN, FORCED_ONLY
 from tests.motionkit import short_session, small_library
 
 

@@ -5,9 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from runtime.motion import bvh
-from runtime.motion.analyzer import analyze, signals
-from runtime.motion.graph import FORCED_ONLY
-from runtime.motion.store import import_library, load_library
+from runtime.motion.analyzer import analyze
+from runtime.motion.libraries import import_library, load_library
+from runtime.motion.signals import signals
+from runtime.motion.vocabulary import FORCED_ONLY
 
 QUIET = lambda _m: None  # noqa: E731
 

@@ -1,4 +1,4 @@
-"""Compiled libraries on disk: round trip, the input hash, stale and corrupt files, the front door."""
+"""Compiled libraries on disk: the file format (round trip, stale and corrupt files), the cache's keys, the front door."""
 
 from __future__ import annotations
 
@@ -9,9 +9,8 @@ import numpy as np
 import pytest
 
 from runtime.errors import LibraryError, MotionFileError
-from runtime.motion import library as library_api
-from runtime.motion import store
-from runtime.motion.store import import_library, library_names, load_library, read_library, save_library
+from runtime.motion import cache, cachedir, libraries, store
+from runtime.motion.libraries import import_library, library_names, load_library, read_library, save_library
 from tests.motionkit import fake_session_files, small_library, write_session
 
 
@@ -41,8 +40,8 @@ def test_round_trip(tmp_path: Path) -> None:
     doc = json.loads(js.read_text())
     assert doc["format"] == "stagefight.library" and doc["version"] == store.STORE_VERSION
     assert doc["summary"]["actions"] == len(lib.actions)
-    # the contract module's wrappers are the same functions
-    assert library_api.read_library(tmp_path / "sword", key="abc") is not None
+    # the front door's save and read are the file format's
+    assert (libraries.save_library, libraries.read_library) == (store.save_library, store.read_library)
 
 
 @pytest.mark.parametrize("damage", ["key", "version", "npz", "truncated_json", "missing_npz", "shape"])
@@ -78,7 +77,7 @@ def test_builtin_front_door_builds_once_then_reads(tmp_path: Path, monkeypatch: 
     assert calls == ["running"] and any("building running" in s for s in said)
     assert (tmp_path / "libraries" / "running.json").is_file()
     built = []
-    monkeypatch.setattr(store, "build_from", lambda *a, **k: built.append(1))
+    monkeypatch.setattr(libraries, "build_from", lambda *a, **k: built.append(1))
     again = load_library("running", cache_dir=tmp_path, progress=said.append)
     assert not built
     _same(lib, again)
@@ -136,3 +135,35 @@ def test_import_errors(tmp_path: Path) -> None:
     with pytest.raises(LibraryError) as err:
         load_library("boxng", cache_dir=tmp_path)
     assert 'did you mean "boxing"?' in (err.value.hint or "")
+
+
+def test_the_code_version_is_every_source_file_of_the_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    real = cachedir.source_hash()
+    assert {p.name for p in cachedir.PACKAGE.rglob("*.py")} >= {"library.py", "session.py", "boxing.py"}
+    pkg = tmp_path / "motion"
+    (pkg / "generate").mkdir(parents=True)
+    (pkg / "a.py").write_text("x = 1\n")
+    (pkg / "generate" / "b.py").write_text("y = 2\n")
+    monkeypatch.setattr(cachedir, "PACKAGE", pkg)
+    try:
+        cachedir.source_hash.cache_clear()
+        first = cachedir.source_hash()
+        (pkg / "generate" / "b.py").write_text("y = 3\n")  # a generator module counts
+        cachedir.source_hash.cache_clear()
+        second = cachedir.source_hash()
+        (pkg / "c.py").write_text("")  # so does a new, empty module
+        cachedir.source_hash.cache_clear()
+        assert len({first, second, cachedir.source_hash()}) == 3
+    finally:
+        monkeypatch.undo()
+        cachedir.source_hash.cache_clear()
+    assert cachedir.source_hash() == real
+
+
+def test_the_key_changes_with_the_code(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    bvh_file, ann = write_session(tmp_path, "boxing")
+    spec = libraries.Inputs("mine", (bvh_file,), (ann,), "boxing")
+    key = spec.key()
+    assert spec.key() == key
+    monkeypatch.setattr(cache, "source_hash", lambda: "other code")
+    assert spec.key() != key

@@ -26,7 +26,7 @@ def compile_story(path: str, *, quiet: bool = False) -> CompiledStory:
 
 def load_libraries(story: CompiledStory) -> dict:
     """Every motion library the story's cast uses, built on first use (with progress)."""
-    from runtime.motion.library import load_library
+    from runtime.motion.libraries import load_library
 
     return {name: load_library(name) for name in sorted({c.library for c in story.characters})}
 

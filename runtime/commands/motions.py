@@ -5,7 +5,7 @@
     stagefight motions info NAME
     stagefight motions export NAME --bvh DIR [--tag TAG]...
 
-Libraries live in the cache (``runtime.motion.store``); building shows its
+Libraries live in the cache (``runtime.motion.libraries``, the motion package's front door); building shows its
 progress on stderr; everything a user can get wrong is a ``StagefightError``.
 """
 
@@ -62,7 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def _load(args: argparse.Namespace):  # type: ignore[no-untyped-def]
-    from runtime.motion.store import load_library
+    from runtime.motion.libraries import load_library
 
     return load_library(args.name, cache_dir=args.cache)
 
@@ -81,8 +81,10 @@ def _build(args: argparse.Namespace) -> int:
 def _score(name: str, cache: str | None) -> None:
     from runtime.errors import LibraryError
     from runtime.motion import analyzer, bvh
+    from runtime.motion.annotations import read_resampled
     from runtime.motion.build import FPS, guess_vocabulary
-    from runtime.motion.store import _read_annotations, inputs_for
+    from runtime.motion.libraries import inputs_for
+    from runtime.motion.signals import signals
 
     spec = inputs_for(name, cache_dir=cache)
     pairs = [(b, a) for b, a in zip(spec.bvh, spec.annotations) if a is not None]
@@ -94,9 +96,9 @@ def _score(name: str, cache: str | None) -> None:
     voc = None
     for b, a in pairs:
         m = bvh.load(b, scale=spec.scale, fps=FPS)
-        sig = analyzer.signals(m)
+        sig = signals(m)
         voc = voc or spec.vocabulary or guess_vocabulary(name, [m], sig.parts, [b.name])
-        truth = _read_annotations(a, FPS, float(m.meta.get("file_fps", FPS)), m.frame_count, None)
+        truth = read_resampled(a, FPS, float(m.meta.get("file_fps", FPS)), m.frame_count, None)
         pred = analyzer.analyze(m, vocabulary=voc, sig=sig)
         s = analyzer.score(pred, truth)
         total = s if total is None else total.add(s)
@@ -111,7 +113,7 @@ def _score(name: str, cache: str | None) -> None:
 
 
 def _import(args: argparse.Namespace) -> int:
-    from runtime.motion.store import import_library
+    from runtime.motion.libraries import import_library
 
     lib = import_library(args.as_name, args.files, annotations=args.annotations, scale=args.scale,
                          vocabulary=args.vocabulary, overrides=args.parts, cache_dir=args.cache)
@@ -127,7 +129,7 @@ def _import(args: argparse.Namespace) -> int:
 def _info(args: argparse.Namespace) -> int:
     import networkx as nx
 
-    from runtime.motion.graph import FORCED_ONLY
+    from runtime.motion.vocabulary import FORCED_ONLY
 
     lib = _load(args)
     fps = lib.fps

@@ -91,7 +91,7 @@ the runtime's only code that calls the compiler); the experiments never see stor
 
 
 def load_libraries(story: CompiledStory) -> dict:
-    from runtime.motion.library import load_library
+    from runtime.motion.libraries import load_library
 
     return {name: load_library(name) for name in sorted({c.library for c in story.characters})}
 

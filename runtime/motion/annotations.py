@@ -22,7 +22,7 @@ names the session and its frame rate.
 Fields (lists are comma-separated, no spaces):
 
     part=left_hand            the striking body part of an attack (a body part name of
-                              ``runtime.motion.library.PART_NAMES`` or ``sword``)
+                              ``runtime.motion.vocabulary.PART_NAMES`` or ``sword``)
     targets=head,upper_torso  positions an attack aims at (head, upper_torso, lower_torso, legs)
     covers=head               positions a defence covers (same names)
     directions=front          directions an attack comes from, or a defence covers:
@@ -47,8 +47,7 @@ from pathlib import Path
 
 from runtime.errors import MotionFileError
 
-from .library import DIRECTIONS, PART_NAMES, POSITIONS
-from .vocabulary import CATEGORIES, MODIFIERS
+from .vocabulary import BUILTIN, CATEGORIES, DIRECTIONS, MODIFIERS, PART_NAMES, POSITIONS
 
 HEADER = "# stagefight annotations v1"
 FORMAT_VERSION = 1
@@ -171,6 +170,34 @@ def read(path: str | os.PathLike[str], *, vocabulary: dict[str, str] | None = No
     except UnicodeDecodeError as e:
         raise MotionFileError(f"not a text file ({e.reason})", path=str(p)) from None
     return parse(text, path=str(p), vocabulary=vocabulary, frames=frames)
+
+
+def read_resampled(path: str | os.PathLike[str], motion_fps: float, file_fps: float, frames: int,
+                   vocabulary: str | None) -> list[ActionAnnotation]:
+    """An annotation file's actions in a motion's frames (``motion_fps``, a library's 60 fps): the file's
+    frames are at its declared rate, else at its BVH file's own rate (``file_fps``).  ``vocabulary`` names
+    the built-in vocabulary its tags are checked against (None: not checked); ``frames`` is the motion's
+    length, which the actions may not pass."""
+    got = read(path, vocabulary=BUILTIN.get(vocabulary) if vocabulary else None)
+    rate = got.fps or file_fps
+    if abs(rate - motion_fps) < 1e-9:
+        acts = list(got.actions)
+    else:
+        k = motion_fps / rate
+
+        def f(x: int) -> int:
+            return int(round(x * k))
+
+        acts = []
+        for a in got.actions:
+            act = None if a.active is None else (f(a.active[0]), max(f(a.active[1]), f(a.active[0]) + 1))
+            acts.append(ActionAnnotation(f(a.start), max(f(a.end), f(a.start) + 1), a.base, a.category,
+                                         a.modifiers, a.part, a.targets, a.covers, a.directions, act,
+                                         a.speed, a.impact))
+    if acts and acts[-1].end > frames + 1:
+        raise MotionFileError(f"the annotations reach frame {acts[-1].end} (at {motion_fps:g} fps) but the session "
+                              f"has {frames} frames", path=str(path))
+    return acts
 
 
 def parse(text: str, *, path: str = "<string>", vocabulary: dict[str, str] | None = None,

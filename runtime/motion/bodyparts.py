@@ -1,6 +1,6 @@
 """Body parts of any skeleton: joint-name rules, an override file, and per-frame capsules.
 
-``map_body_parts`` finds, for the parts in ``library.PART_NAMES`` (and a
+``map_body_parts`` finds, for the parts in ``vocabulary.PART_NAMES`` (and a
 ``sword`` when the skeleton carries one), the joints that bound each part, and
 gives every part a capsule (``BodyPart``): two joints, or a joint and a tip
 offset in that joint's frame, and a radius scaled to the body's size.
@@ -58,8 +58,9 @@ import numpy as np
 from runtime.errors import LibraryError, MotionFileError
 
 from . import rotations as R
-from .library import PART_NAMES, BodyPart
+from .library import BodyPart
 from .skeleton import Skeleton, fk
+from .vocabulary import PART_NAMES
 
 __all__ = ["RADII", "SWORD_RADIUS", "BodyPartError", "PartOverride", "body_size", "joint_roles",
            "load_overrides", "map_body_parts", "parse_overrides", "part_capsules", "part_radii"]

@@ -2,8 +2,9 @@
 annotate them, tabulate their combinations and link them into the action-level motion graph.
 
 ``build_library(name, motions, annotations)`` is the whole compile for
-sessions already in memory; ``runtime.motion.store`` reads files, caches the
-result and is what the rest of the program calls (``library.load_library``).
+sessions already in memory; the front door, ``runtime.motion.libraries``,
+reads the files, caches the result and is what the rest of the program calls
+(``libraries.load_library``).
 
 Where the actions come from, per session: with no annotation file, the
 analyzer's segmentation and labels; with a file covering the whole session,
@@ -27,27 +28,26 @@ import numpy as np
 from runtime.errors import LibraryError
 
 from . import rotations as R
-from .analyzer import Signals, segment, signals
+from .analyzer import segment
 from .annotate import attack_info, defence_info, striking_part
 from .annotations import ActionAnnotation
 from .bodyparts import map_body_parts
 from .classify import classify
 from .combination import combination_table
 from .features import to_action_frame
-from .graph import FORCED_ONLY, pose_features, plan_graph, to_networkx
+from .graph import pose_features, plan_graph, to_networkx
 from .library import ActionInfo, BodyPart, MotionLibrary
+from .signals import Signals, signals
 from .skeleton import Motion, resample
-from .vocabulary import BUILTIN
+from .vocabulary import ATTACK_RANGE, BUILTIN, DEFENCE_RANGE, FORCED_ONLY
 
 __all__ = ["FPS", "Progress", "amend", "build_library", "guess_vocabulary", "top_speed"]
 
 FPS = 60.0
 """Every library runs at the paper's 60 frames per second."""
-BOXING_RANGE = 1.0
-"""NOTES.md pruning rule 3: no attack from farther than 1 m (boxing)."""
 WEAPON_MARGIN = 0.3
-"""With a weapon the attack range is the 90th percentile of the attacks' reach plus this, metres."""
-DEFENCE_RANGE = 3.0
+"""With a weapon the attack range (at least the paper's ``vocabulary.ATTACK_RANGE``) is the 90th
+percentile of the attacks' reach plus this, metres."""
 LOCOMOTION_MIN = 0.10
 """A transition counts as locomotion for ``top_speed`` when it travels at least this far, metres."""
 
@@ -195,9 +195,9 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
         return np.concatenate([rows[key][o] for o in kept]).astype(dtype)
 
     reaches = [a.attack.reach for a in actions if a.attack is not None]
-    attack_range = BOXING_RANGE
+    attack_range = ATTACK_RANGE
     if "sword" in names and reaches:
-        attack_range = max(BOXING_RANGE, float(np.percentile(reaches, 90)) + WEAPON_MARGIN)
+        attack_range = max(ATTACK_RANGE, float(np.percentile(reaches, 90)) + WEAPON_MARGIN)
     lib = MotionLibrary(
         name=name, fps=FPS, skeleton=sk, parts=parts, actions=tuple(actions), offsets=offsets,
         root=pool("root"), capsules=pool("capsules"), joints=pool("joints"), rotations=pool("rotations"),

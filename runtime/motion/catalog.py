@@ -39,7 +39,7 @@ class Catalog:
         self._infos: dict[str, LibraryInfo | None] = {}
 
     def names(self) -> list[str]:
-        from .store import library_names
+        from .libraries import library_names
 
         return library_names(self.cache_dir)
 
@@ -52,7 +52,7 @@ class Catalog:
         return self._infos[name]
 
     def _info(self, name: str) -> LibraryInfo | None:
-        from .store import cached_summary, load_library, summary
+        from .libraries import cached_summary, load_library, summary
 
         if name not in self.names():
             return None

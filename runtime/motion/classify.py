@@ -38,9 +38,9 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from .analyzer import Signals
 from .annotations import ActionAnnotation
 from .features import Hand, SegmentFeatures, measure
+from .signals import Signals
 from .vocabulary import BUILTIN
 
 __all__ = ["RULES", "Rules", "classify", "classify_segment"]

@@ -3,7 +3,7 @@
 From the annotations (NOTES.md, "Action combination", Tables I and II): an
 attack aims at target positions and comes from directions; a defence covers
 positions and directions.  Both are sets of *elements* drawn from
-``library.POSITIONS`` and ``library.DIRECTIONS``.  For a defence ``d`` and an
+``vocabulary.POSITIONS`` and ``vocabulary.DIRECTIONS``.  For a defence ``d`` and an
 attack ``a``::
 
     S(d, a) = n_matched / n_defence

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .analyzer import LYING_FRACTION, Signals
+from .signals import LYING_FRACTION, Signals
 
 __all__ = ["Hand", "SegmentFeatures", "measure", "to_action_frame"]
 

@@ -14,8 +14,8 @@ average-linkage clustering: two groups merge while their mean pairwise
 distance is at most ``POSE_THRESHOLD``.  Each group is a node; each action an
 edge from the node of its start pose to the node of its end pose.
 
-The planner never chooses the forced reactions (``FORCED_ONLY``: they follow a
-hit), so every node an action ends at must have a *choosable* action leaving
+The planner never chooses the forced reactions (``vocabulary.FORCED_ONLY``: they
+follow a hit), so every node an action ends at must have a *choosable* action leaving
 it.  Pruning, repeated until nothing changes:
 
 1. a dead end (a node with no choosable action out) joins the nearest node
@@ -41,7 +41,10 @@ from dataclasses import dataclass, field
 import networkx as nx
 import numpy as np
 
-__all__ = ["FORCED_ONLY", "GraphPlan", "JOIN_FACTOR", "POSE_THRESHOLD", "VELOCITY_WEIGHT", "group_poses",
+from .library import MotionLibrary
+from .vocabulary import FORCED_ONLY
+
+__all__ = ["GraphPlan", "JOIN_FACTOR", "POSE_THRESHOLD", "VELOCITY_WEIGHT", "group_poses",
            "plan_graph", "pose_distances", "pose_features", "to_networkx"]
 
 POSE_THRESHOLD = 0.15
@@ -55,9 +58,6 @@ JOIN_FACTOR = 1.5
 """A dead-end node joins the nearest node with a way out when within this many thresholds."""
 MIN_KEEP = 0.5
 """Pruning that would keep less than this fraction of the actions joins dead ends at any distance."""
-
-FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fall", "stumble"})
-"""Reactions the planner never chooses (they follow a hit or a collision); ``get_up`` is chosen."""
 
 
 def pose_features(joints: np.ndarray, root: np.ndarray, frame: int, fps: float) -> np.ndarray:
@@ -262,7 +262,7 @@ def _multigraph(node: np.ndarray, keep: np.ndarray) -> nx.MultiDiGraph:
     return g
 
 
-def to_networkx(lib) -> nx.MultiDiGraph:  # type: ignore[no-untyped-def]
+def to_networkx(lib: MotionLibrary) -> nx.MultiDiGraph:
     """The library's graph: nodes are pose groups, edges (key = action index) carry the action's metadata
     and views (not copies) of its per-frame arrays."""
     g = nx.MultiDiGraph()

@@ -16,6 +16,10 @@ planner places an action at floor position p and heading theta by
 Frames are at the library's frame rate (60 fps).  Action ``a`` owns pooled
 rows ``offsets[a] : offsets[a + 1]``; its first row is its first frame, its
 last row its last frame (the start pose of whatever follows).
+
+The data model only: building a library is ``runtime.motion.build``, its file
+format ``runtime.motion.store``, and loading, saving and importing go through
+the front door, ``runtime.motion.libraries``.
 """
 
 from __future__ import annotations
@@ -25,26 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .skeleton import Skeleton
-
-PART_NAMES: tuple[str, ...] = (
-    "head", "upper_torso", "lower_torso",
-    "left_upper_arm", "left_lower_arm", "left_hand",
-    "right_upper_arm", "right_lower_arm", "right_hand",
-    "left_thigh", "left_shin", "left_foot",
-    "right_thigh", "right_shin", "right_foot",
-)
-"""The body parts every library maps its skeleton onto; a sword library adds ``"sword"``."""
-
-TARGET_OF_PART: dict[str, str] = {
-    "head": "head", "upper_torso": "upper_torso", "lower_torso": "lower_torso",
-    "left_thigh": "legs", "left_shin": "legs", "left_foot": "legs",
-    "right_thigh": "legs", "right_shin": "legs", "right_foot": "legs",
-}
-"""Which annotated target position (head, upper_torso, lower_torso, legs) a part belongs to;
-arms, hands and the sword are the guard and are not targets."""
-
-POSITIONS = ("head", "upper_torso", "lower_torso", "legs")
-DIRECTIONS = ("front", "horizontal", "upwards", "downwards")
+from .vocabulary import ATTACK_RANGE, DEFENCE_RANGE
 
 
 @dataclass(frozen=True)
@@ -66,9 +51,9 @@ class AttackInfo:
     striking_part: str
     """The body part that lands the blow (``right_hand``, ``left_foot``, ``sword``)."""
     targets: tuple[str, ...]
-    """Target positions it aims at: a subset of POSITIONS."""
+    """Target positions it aims at: a subset of ``vocabulary.POSITIONS``."""
     directions: tuple[str, ...]
-    """Directions it comes from: a subset of DIRECTIONS."""
+    """Directions it comes from: a subset of ``vocabulary.DIRECTIONS``."""
     active: tuple[int, int]
     """Frames [first, last) of the action during which the striking part can land a blow."""
     impact_speed: float
@@ -144,9 +129,10 @@ class MotionLibrary:
     """``networkx.MultiDiGraph``: nodes are pose groups, edges are actions (key = action index)."""
     top_speed: float = 0.0
     """Fastest root speed over any locomotion action, m/s."""
-    attack_range: float = 1.0
-    """No attack when the opponent is farther (NOTES.md pruning rule 3; boxing 1 m)."""
-    defence_range: float = 3.0
+    attack_range: float = ATTACK_RANGE
+    """No attack when the opponent is farther, metres (pruning rule 3; a sword library widens it)."""
+    defence_range: float = DEFENCE_RANGE
+    """No defence when the opponent is farther, metres (pruning rule 3)."""
     meta: dict = field(default_factory=dict)
 
     @property
@@ -159,38 +145,3 @@ class MotionLibrary:
     def out_actions(self, node: int) -> list[int]:
         """Indices of the actions that start at a graph node, ascending."""
         return sorted(a.index for a in self.actions if a.start_node == node)
-
-
-# --------------------------------------------------------------------------- building, storing, loading
-# (the work is done in ``runtime.motion.build`` and ``runtime.motion.store``; imported lazily so this
-# contract module stays light)
-
-
-def build_library(name: str, motions, annotations, *, parts=None, progress=None, **options) -> "MotionLibrary":  # type: ignore[no-untyped-def]
-    """Compile sessions (``Motion``s, each with its ``ActionAnnotation`` list or ``None`` for the
-    analyzer) into a library; see ``runtime.motion.build.build_library`` for the options."""
-    from .build import build_library as build
-
-    return build(name, motions, annotations, parts=parts, progress=progress, **options)
-
-
-def save_library(lib: "MotionLibrary", path, *, key: str = ""):  # type: ignore[no-untyped-def]
-    """Write ``<path>.npz`` + ``<path>.json`` (versioned; ``key`` names the inputs it was built from)."""
-    from .store import save_library as save
-
-    return save(lib, path, key=key)
-
-
-def read_library(path, *, key: str | None = None) -> "MotionLibrary | None":  # type: ignore[no-untyped-def]
-    """The library stored at ``path``, or None when missing, of another version or ``key``, or corrupt."""
-    from .store import read_library as read
-
-    return read(path, key=key)
-
-
-def load_library(name: str, *, cache_dir=None, progress=None) -> "MotionLibrary":  # type: ignore[no-untyped-def]
-    """The front door: library ``name`` (``boxing``, ``sword``, ``running`` or an imported one), from the
-    cache when its inputs have not changed, else built now (progress on stderr by default)."""
-    from .store import load_library as load
-
-    return load(name, cache_dir=cache_dir, progress=progress)

@@ -22,6 +22,12 @@ hands, on the run, from a walk or from standing.
 The generator (``runtime.motion.generate``) performs exactly these actions;
 the analyzer classifies segments into them; the compiler checks a story's
 action words against them.
+
+Also here, as the lowest layer that needs them: the body parts every library
+maps its skeleton onto, the target positions and directions of attacks and
+defences, and the paper's rules on which actions the planner may choose
+(``FORCED_ONLY``, ``ATTACK_RANGE``, ``DEFENCE_RANGE``), which the library
+builder and the planner both apply.
 """
 
 from __future__ import annotations
@@ -74,3 +80,41 @@ SHORT_RANGE_ATTACKS = frozenset({"hook", "uppercut", "body_shot"})
 def library_tags(base: dict[str, str]) -> frozenset[str]:
     """Every tag an action of such a library may carry."""
     return frozenset(base) | frozenset(CATEGORIES) | frozenset(MODIFIERS)
+
+
+# --------------------------------------------------------------------------- bodies: parts, targets, directions
+
+PART_NAMES: tuple[str, ...] = (
+    "head", "upper_torso", "lower_torso",
+    "left_upper_arm", "left_lower_arm", "left_hand",
+    "right_upper_arm", "right_lower_arm", "right_hand",
+    "left_thigh", "left_shin", "left_foot",
+    "right_thigh", "right_shin", "right_foot",
+)
+"""The body parts every library maps its skeleton onto; a sword library adds ``"sword"``."""
+
+TARGET_OF_PART: dict[str, str] = {
+    "head": "head", "upper_torso": "upper_torso", "lower_torso": "lower_torso",
+    "left_thigh": "legs", "left_shin": "legs", "left_foot": "legs",
+    "right_thigh": "legs", "right_shin": "legs", "right_foot": "legs",
+}
+"""Which annotated target position (head, upper_torso, lower_torso, legs) a part belongs to;
+arms, hands and the sword are the guard and are not targets."""
+
+POSITIONS = ("head", "upper_torso", "lower_torso", "legs")
+"""The target positions an attack aims at and a defence covers."""
+DIRECTIONS = ("front", "horizontal", "upwards", "downwards")
+"""The directions an attack comes from and a defence defends from."""
+
+
+# --------------------------------------------------------------------------- the paper's rules on choosing actions
+
+FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fall", "stumble"})
+"""Reactions the planner never chooses: they only follow a hit or a collision (``get_up`` is chosen).
+The motion graph keeps a choosable way out of every node for them (``runtime.motion.graph``)."""
+
+ATTACK_RANGE = 1.0
+"""Pruning rule 3: no attack when the opponent is farther than this, metres (paper, boxing: 1 m).
+A library may widen it by its measured reach (a sword: ``runtime.motion.build``)."""
+DEFENCE_RANGE = 3.0
+"""Pruning rule 3: no defence when the opponent is farther than this, metres (paper: 3 m)."""

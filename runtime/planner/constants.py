@@ -7,6 +7,9 @@ what was reconstructed.
 
 from __future__ import annotations
 
+# pruning rule 3's ranges and the reactions never chosen: the paper's rules, defined once in the motion layer
+from runtime.motion.vocabulary import ATTACK_RANGE, DEFENCE_RANGE, FORCED_ONLY  # noqa: F401
+
 TICKS_PER_SECOND = 60
 """The planner's clock runs at the libraries' frame rate (the paper's 60 fps)."""
 
@@ -18,12 +21,6 @@ movement terms and can be tuned here."""
 PART_WEIGHT = {"head": 2.0, "upper_torso": 1.0, "lower_torso": 1.0}
 """w_part by body part (paper: torso 1.0; head and limbs reconstructed as 2.0 and 0.0);
 every other part (arms, hands, legs, the sword) weighs 0: a blow on the guard does no damage."""
-
-ATTACK_RANGE = 1.0
-"""Pruning rule 3: no attack when the opponent is farther than this (paper, boxing: 1 m).
-A library may widen it by its measured reach (a sword)."""
-DEFENCE_RANGE = 3.0
-"""Pruning rule 3: no defence when the opponent is farther than this (paper: 3 m)."""
 
 FACING_LIMIT_DEG = 60.0
 """Pruning rule 2: at the last frame of an action the opponent must be within this angle of
@@ -65,9 +62,6 @@ current action a reaction) forces at least the next stronger response than the o
 fighter already off balance goes down, so a flurry ends in a knock-down (and a falling or rising
 fighter cannot be struck, ``DOWNED``) instead of chaining reactions for ever (ours: the paper is
 silent)."""
-
-FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fall", "stumble"})
-"""Reactions are never chosen: they only follow a hit or a collision (get_up is chosen)."""
 
 BLEND_TICKS = 8
 """Transitions between consecutive actions are cross-faded over this many ticks."""

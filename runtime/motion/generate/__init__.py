@@ -19,14 +19,11 @@ from __future__ import annotations
 
 from .session import (
            FPS,
-           GENERATOR_VERSION,
            LIBRARIES,
-           default_cache_dir,
            generate_session,
            session_dir,
            session_files,
 )
 from .skeleton import build_skeleton
 
-__all__ = ["FPS", "GENERATOR_VERSION", "LIBRARIES", "build_skeleton", "default_cache_dir", "generate_session",
-           "session_dir", "session_files"]
+__all__ = ["FPS", "LIBRARIES", "build_skeleton", "generate_session", "session_dir", "session_files"]

@@ -2,10 +2,12 @@
 
 ``generate_session`` performs one take of a library in memory.
 ``session_files`` makes the library's full session (several takes) on first
-use, in ``<cache>/sessions/<library>-v<version>-seed<seed>/``, and reuses it
-while its manifest still matches the generator's version, the seed and the
-files' checksums; anything else is regenerated (written atomically, the
-manifest last, so a half-written session is never trusted).
+use, in ``<cache>/sessions/<library>-seed<seed>/``, and reuses it while its
+manifest still matches the code (``cachedir.source_hash``: the source of the
+whole motion package, so any change to the generator remakes the session),
+the seed and the files' checksums; anything else is regenerated in place
+(written atomically, the manifest last, so a half-written session is never
+trusted).
 """
 
 from __future__ import annotations
@@ -22,18 +24,23 @@ from typing import Any
 
 import numpy as np
 
+from runtime.errors import LibraryError
+
 from .. import bvh
 from ..annotations import ActionAnnotation
 from ..annotations import write as write_annotations
+from ..cachedir import cache_root, source_hash
 from ..skeleton import Motion, end_site_positions, forward_kinematics
 from . import boxing, running, sword
 from .performer import Performer
 from .skeleton import build_skeleton
 
-GENERATOR_VERSION = 5
-"""Bump when the generator's output changes: cached sessions of older versions are remade."""
 FPS = 60.0
 MANIFEST = "manifest.json"
+MANIFEST_FORMAT = "stagefight.sessions"
+MANIFEST_VERSION = 1
+"""The layout of a session's manifest; bump when it changes.  Which code made the files is not a version
+to bump by hand: the manifest's ``code`` field holds the package's ``source_hash``."""
 
 Progress = Callable[[str], None]
 
@@ -66,8 +73,6 @@ def _spec(library: str) -> LibrarySpec:
     try:
         return LIBRARIES[library]
     except KeyError:
-        from runtime.errors import LibraryError
-
         raise LibraryError(f"no built-in motion library '{library}' (built in: {', '.join(LIBRARIES)})") from None
 
 
@@ -109,17 +114,9 @@ def _measure(motion: Motion, records: list[ActionAnnotation], library: str) -> l
     return out
 
 
-def default_cache_dir() -> Path:
-    """``$STAGEFIGHT_CACHE``, else ``.cache/`` in the project."""
-    env = os.environ.get("STAGEFIGHT_CACHE")
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parents[3] / ".cache"
-
-
 def session_dir(library: str, seed: int, cache_dir: str | os.PathLike[str] | None = None) -> Path:
-    root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
-    return root / "sessions" / f"{library}-v{GENERATOR_VERSION}-seed{seed}"
+    """The folder of a library's session (``cache_dir`` defaults to ``cachedir.cache_root()``)."""
+    return cache_root(cache_dir) / "sessions" / f"{library}-seed{seed}"
 
 
 def _sha(path: Path) -> str:
@@ -129,8 +126,8 @@ def _sha(path: Path) -> str:
 def _valid(folder: Path, library: str, seed: int, takes: int) -> list[tuple[Path, Path]] | None:
     try:
         man = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
-        if (man.get("format") != "stagefight.sessions" or man.get("version") != GENERATOR_VERSION
-                or man.get("library") != library or man.get("seed") != seed or len(man["takes"]) != takes):
+        if (man.get("format") != MANIFEST_FORMAT or man.get("version") != MANIFEST_VERSION
+                or man.get("code") != source_hash() or man.get("library") != library or man.get("seed") != seed or len(man["takes"]) != takes):
             return None
         files = []
         for t in man["takes"]:
@@ -182,8 +179,8 @@ def session_files(library: str, *, cache_dir: str | os.PathLike[str] | None = No
         takes.append({"bvh": b.name, "annotations": a.name, "frames": motion.frame_count, "actions": len(records),
                       "bvh_sha256": _sha(b), "annotations_sha256": _sha(a)})
         files.append((b, a))
-    manifest = {"format": "stagefight.sessions", "version": GENERATOR_VERSION, "library": library, "seed": seed,
-                "fps": FPS, "takes": takes}
+    manifest = {"format": MANIFEST_FORMAT, "version": MANIFEST_VERSION, "code": source_hash(), "library": library,
+                "seed": seed, "fps": FPS, "takes": takes}
     atomic_write_text(folder / MANIFEST, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
     say(f"generated the {library} session: {spec.takes} takes, {sum(t['actions'] for t in takes)} actions "
         f"in {time.perf_counter() - started:.1f} s\n")

@@ -1,0 +1,161 @@
+"""The front door of the motion package: load, build, save, read and import compiled motion libraries.
+
+Everything outside ``runtime.motion`` that wants a library comes here::
+
+    load_library(name, *, cache_dir=None, progress=None) -> MotionLibrary
+    import_library(name, files, *, annotations=(), scale=None, vocabulary=None, overrides=None, ...) -> MotionLibrary
+    build_library(name, motions, annotations, ...) -> MotionLibrary      (in memory, no files)
+    save_library(lib, path, *, key="") / read_library(path, *, key=None)  (one library's files)
+    library_names(cache_dir=None), imported_names(cache_dir=None), cached_summary(name), summary(lib)
+
+``load_library`` gives library ``name`` (``boxing``, ``sword``, ``running``
+or an imported one) from the cache when it is fresh (``runtime.motion.cache``:
+same code, same input files), else builds it now from its sessions (a
+built-in library's are generated on first use, ``runtime.motion.generate``)
+and stores it, with progress on stderr by default.  The layers below it:
+``library`` (the data model), ``build`` (the compile), ``store`` (the file
+format), ``cache`` (where files live and when they are stale).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from dsl.errors import did_you_mean
+from runtime.errors import LibraryError
+
+from . import annotations as ann_io
+from . import bvh, cache, generate
+from .bodyparts import map_body_parts
+from .build import FPS, build_library
+from .cache import Inputs, imported_names, library_names
+from .cachedir import cache_root
+from .library import MotionLibrary
+from .store import read_library, save_library, summary
+from .vocabulary import BUILTIN
+
+__all__ = ["Inputs", "Progress", "build_from", "build_library", "cached_summary", "import_library", "imported_names",
+           "inputs_for", "library_names", "load_library", "read_library", "save_library", "stderr_progress",
+           "summary"]
+
+Progress = Callable[[str], None]
+
+
+def stderr_progress(message: str) -> None:
+    """One progress line on stderr, rewritten in place on a terminal (plain lines in a log)."""
+    if sys.stderr.isatty():
+        sys.stderr.write(f"\r{message}\033[K")
+    else:
+        sys.stderr.write(message.rstrip() + "\n")
+    sys.stderr.flush()
+
+
+def inputs_for(name: str, *, cache_dir: str | os.PathLike[str] | None = None, progress: Progress | None = None) -> Inputs:
+    """What library ``name`` is built from (for a built-in one, its generated session, made if missing)."""
+    if name in BUILTIN:
+        # looked up on the module at call time, so tests can swap in short sessions
+        files = generate.session_files(name, cache_dir=cache_root(cache_dir), progress=progress)
+        return Inputs(name, tuple(Path(b) for b, _ in files), tuple(Path(a) for _, a in files), name)
+    return cache.imported_inputs(name, cache_dir)
+
+
+def load_library(name: str, *, cache_dir: str | os.PathLike[str] | None = None,
+                 progress: Progress | None = None) -> MotionLibrary:
+    """The compiled library ``name`` (built-in or imported), from the cache or built now (module docstring)."""
+    say = progress or stderr_progress
+    spec = inputs_for(name, cache_dir=cache_dir, progress=say)
+    try:
+        key = spec.key()
+    except OSError as exc:
+        raise LibraryError(f"library {name!r}: an input file is missing ({exc}); import it again") from None
+    lib = cache.cached_library(name, key, cache_dir)
+    if lib is not None:
+        return lib
+    lib = build_from(spec, progress=say)
+    cache.store_library(lib, key, cache_dir)
+    return lib
+
+
+def cached_summary(name: str, *, cache_dir: str | os.PathLike[str] | None = None) -> dict | None:
+    """The summary of library ``name`` if a compiled, up-to-date copy is cached; nothing is built
+    (a built-in library's session files are checked, which takes milliseconds)."""
+    if not cache.is_stored(name, cache_dir):
+        return None
+    try:
+        return cache.stored_summary(name, inputs_for(name, cache_dir=cache_dir).key(), cache_dir)
+    except (LibraryError, OSError):
+        return None
+
+
+def build_from(spec: Inputs, *, progress: Progress | None = None) -> MotionLibrary:
+    """Read an ``Inputs``' files and compile them (no cache)."""
+    say = progress or (lambda _m: None)
+    started = time.perf_counter()
+    motions = []
+    anns: list[list[ann_io.ActionAnnotation] | None] = []
+    for k, (b, a) in enumerate(zip(spec.bvh, spec.annotations)):
+        say(f"building {spec.name}: reading {b.name} ({k + 1}/{len(spec.bvh)})")
+        m = bvh.load(b, scale=spec.scale, fps=FPS)
+        motions.append(m)
+        anns.append(None if a is None else ann_io.read_resampled(a, FPS, float(m.meta.get("file_fps", FPS)),
+                                                                m.frame_count, spec.vocabulary))
+    parts = map_body_parts(motions[0].skeleton, spec.overrides) if spec.overrides else None
+    lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=spec.vocabulary,
+                        sources=[b.name for b in spec.bvh])
+    lib.meta["build_seconds"] = round(time.perf_counter() - started, 3)
+    say(f"built {spec.name}: {len(lib.actions)} actions, {lib.graph.number_of_nodes()} graph nodes "
+        f"in {lib.meta['build_seconds']:.1f} s\n")
+    return lib
+
+
+def import_library(name: str, files: Sequence[str | os.PathLike[str]], *,
+                   annotations: Sequence[str | os.PathLike[str]] = (), scale: float | None = None,
+                   vocabulary: str | None = None, overrides: str | os.PathLike[str] | None = None,
+                   cache_dir: str | os.PathLike[str] | None = None, progress: Progress | None = None) -> MotionLibrary:
+    """Import BVH files as library ``name``: check them, copy them into the cache, build and store the library.
+
+    Each annotation file amends the session it names on its ``# session`` line
+    (by file name), else the BVH file in the same position.  Nothing is
+    written unless every file reads.
+    """
+    if not cache.NAME.match(name):
+        raise LibraryError(f"{name!r} is not a library name: lowercase letters, digits and _, starting with a letter")
+    if name in BUILTIN:
+        raise LibraryError(f"{name!r} is a built-in library; import under another name")
+    if not files:
+        raise LibraryError("no BVH files to import")
+    if vocabulary is not None and vocabulary not in BUILTIN:
+        raise LibraryError(f"unknown vocabulary {vocabulary!r}", hint=did_you_mean(vocabulary, BUILTIN))
+    paths = [Path(f) for f in files]
+    if len({p.name for p in paths}) != len(paths):
+        raise LibraryError("two of the files have the same name; rename one")
+    motions = [bvh.load(p, scale=scale, fps=FPS) for p in paths]  # raises MotionFileError, naming the file and line
+    pairs: list[Path | None] = [None] * len(paths)
+    for k, a in enumerate(Path(x) for x in annotations):
+        session = ann_io.read(a).session
+        if session is not None and Path(session).name in [p.name for p in paths]:
+            idx = [p.name for p in paths].index(Path(session).name)
+        elif k < len(paths):
+            idx = k
+        else:
+            raise LibraryError(f"{a}: which BVH file does it annotate? Its '# session' line names none of the files")
+        if pairs[idx] is not None:
+            raise LibraryError(f"{a}: {paths[idx].name} already has an annotation file ({pairs[idx]})")
+        ann_io.read_resampled(a, FPS, float(motions[idx].meta.get("file_fps", FPS)), motions[idx].frame_count,
+                              vocabulary)
+        pairs[idx] = a
+    spec = cache.stage_import(name, paths, pairs, vocabulary=vocabulary, scale=scale, overrides=overrides,
+                              cache_dir=cache_dir)
+    try:
+        lib = build_from(spec, progress=progress or stderr_progress)
+        key = spec.key()
+    except BaseException:
+        cache.discard_import(name, cache_dir)
+        raise
+    cache.commit_import(name, cache_dir)
+    cache.store_library(lib, key, cache_dir)
+    return lib
