@@ -54,6 +54,14 @@ TYPICAL_HIP_HEIGHT = 0.95
 MAX_DEPTH = 300
 """Joints nested deeper than this are refused (real skeletons stay below 100)."""
 
+REST_POSE_JUMP_DEG = 10.0
+"""A first frame is a rest pose when some joint turns more than this from it to the next frame, degrees ..."""
+REST_POSE_RATIO = 3.0
+"""... and more than this many times the largest step that follows it (``REST_POSE_LOOKAHEAD_STEPS``)."""
+REST_POSE_LOOKAHEAD_STEPS = 120
+"""The steps after the jump it is compared with: 120 frame-to-frame steps, one second of the CMU's
+120 fps files (two seconds at 60 fps)."""
+
 _CHANNEL = re.compile(r"^([xyz])(position|rotation)$", re.IGNORECASE)
 _FRAMES = re.compile(r"^frames\s*:\s*(.*)$", re.IGNORECASE)
 _FRAME_TIME = re.compile(r"^frame\s*time\s*:\s*(.*)$", re.IGNORECASE)
@@ -465,15 +473,16 @@ def _starts_with_rest_pose(quats: np.ndarray) -> bool:
 
     CMU's conversions (and some other exporters) put a rest pose as the first
     frame; the analyzer may want to drop it.  The jump is the largest joint
-    rotation between two frames; "far more" is above 10 degrees and above
-    three times the largest step of the next second.
+    rotation between two frames; "far more" is above ``REST_POSE_JUMP_DEG``
+    and above ``REST_POSE_RATIO`` times the largest of the next
+    ``REST_POSE_LOOKAHEAD_STEPS`` steps.
     """
     if len(quats) < 3:
         return False
     dots = np.abs(np.sum(quats[:-1] * quats[1:], axis=-1)).clip(0.0, 1.0)
     steps = np.degrees(2 * np.arccos(dots)).max(axis=1)
-    later = steps[1:121].max()
-    return bool(steps[0] > 10.0 and steps[0] > 3.0 * later)
+    later = steps[1:1 + REST_POSE_LOOKAHEAD_STEPS].max()
+    return bool(steps[0] > REST_POSE_JUMP_DEG and steps[0] > REST_POSE_RATIO * later)
 
 
 def units_factor(skeleton: Skeleton) -> tuple[float, str]:
