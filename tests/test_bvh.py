@@ -556,6 +556,20 @@ def test_rest_pose_first_frame_flag() -> None:
         assert bvh.loads(text, name="f").meta["rest_pose_first_frame"] is flag
 
 
+@pytest.mark.parametrize("fps", [30.0, 60.0, 120.0])
+def test_rest_pose_is_compared_with_the_next_second_at_any_frame_rate(fps: float) -> None:
+    """A rest first frame, a held pose for a second and a half, then a fast turn: the turn is outside the
+    one-second look-ahead whatever the frame rate (it was 120 frames: four seconds at 30 fps)."""
+    sk = small_humanoid()
+    n = int(3 * fps)
+    rot = np.broadcast_to(R.about_axis(0, np.radians(100.0)), (n, sk.joint_count, 4)).copy()
+    rot[0] = R.identity((sk.joint_count,))
+    turn = int(1.5 * fps)
+    rot[turn:] = R.qmul(R.about_axis(1, np.radians(40.0)), rot[turn:])  # a 40 degree step: 3 x 40 > 100
+    text = bvh.dumps(Motion(sk, fps, np.zeros((n, 3)), rot))
+    assert bvh.loads(text, name="f").meta["rest_pose_first_frame"] is True
+
+
 def test_zero_frames() -> None:
     m = bvh.loads(edit(17, "Frames: 0").rsplit("\n", 3)[0] + "\n", name="z")
     assert m.frame_count == 0 and m.skeleton.joint_count == 2

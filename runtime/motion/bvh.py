@@ -57,10 +57,10 @@ MAX_DEPTH = 300
 REST_POSE_JUMP_DEG = 10.0
 """A first frame is a rest pose when some joint turns more than this from it to the next frame, degrees ..."""
 REST_POSE_RATIO = 3.0
-"""... and more than this many times the largest step that follows it (``REST_POSE_LOOKAHEAD_STEPS``)."""
-REST_POSE_LOOKAHEAD_STEPS = 120
-"""The steps after the jump it is compared with: 120 frame-to-frame steps, one second of the CMU's
-120 fps files (two seconds at 60 fps)."""
+"""... and more than this many times the largest step within ``REST_POSE_LOOKAHEAD`` after it."""
+REST_POSE_LOOKAHEAD = 1.0
+"""Seconds of motion after the jump whose steps it is compared with (at the file's own frame rate:
+120 steps in the CMU's 120 fps files)."""
 
 _CHANNEL = re.compile(r"^([xyz])(position|rotation)$", re.IGNORECASE)
 _FRAMES = re.compile(r"^frames\s*:\s*(.*)$", re.IGNORECASE)
@@ -446,7 +446,7 @@ def _build(joints: list[_Joint], end_sites: list[tuple[int, tuple[float, float, 
     for order in set(orders):
         idx = [k for k, o in enumerate(orders) if o == order]
         quats[:, idx] = R.from_euler(eulers[:, idx], order)
-    meta["rest_pose_first_frame"] = _starts_with_rest_pose(quats)
+    meta["rest_pose_first_frame"] = _starts_with_rest_pose(quats, fps)
     return Motion(sk, fps, np.ascontiguousarray(root, dtype=float), quats, name, meta)
 
 
@@ -468,20 +468,20 @@ def _unique_names(names: list[str]) -> list[str]:
     return out
 
 
-def _starts_with_rest_pose(quats: np.ndarray) -> bool:
+def _starts_with_rest_pose(quats: np.ndarray, fps: float) -> bool:
     """Whether frame 0 jumps to frame 1 far more than the motion moves afterwards.
 
     CMU's conversions (and some other exporters) put a rest pose as the first
     frame; the analyzer may want to drop it.  The jump is the largest joint
     rotation between two frames; "far more" is above ``REST_POSE_JUMP_DEG``
-    and above ``REST_POSE_RATIO`` times the largest of the next
-    ``REST_POSE_LOOKAHEAD_STEPS`` steps.
+    and above ``REST_POSE_RATIO`` times the largest step of the next
+    ``REST_POSE_LOOKAHEAD`` seconds (``fps``: the file's frame rate).
     """
     if len(quats) < 3:
         return False
     dots = np.abs(np.sum(quats[:-1] * quats[1:], axis=-1)).clip(0.0, 1.0)
     steps = np.degrees(2 * np.arccos(dots)).max(axis=1)
-    later = steps[1:1 + REST_POSE_LOOKAHEAD_STEPS].max()
+    later = steps[1:1 + max(1, round(REST_POSE_LOOKAHEAD * fps))].max()
     return bool(steps[0] > REST_POSE_JUMP_DEG and steps[0] > REST_POSE_RATIO * later)
 
 
