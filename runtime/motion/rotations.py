@@ -150,9 +150,3 @@ def slerp(a: np.ndarray, b: np.ndarray, t: np.ndarray | float) -> np.ndarray:
     wa = np.where(lin, 1.0 - tt, np.sin((1.0 - tt) * theta) / sin_t)
     wb = np.where(lin, tt, np.sin(tt * theta) / sin_t)
     return normalize(wa * a + wb * b)
-
-
-def heading_angle(q: np.ndarray) -> np.ndarray:
-    """Yaw (radians, about +Y) of the rotated +Z axis, projected on the floor."""
-    f = rotate(q, np.broadcast_to(np.array([0.0, 0.0, 1.0]), q.shape[:-1] + (3,)))
-    return np.arctan2(f[..., 0], f[..., 2])

@@ -168,7 +168,3 @@ def world_to_floor(v: np.ndarray) -> np.ndarray:
 def floor_heading_to_yaw(theta: np.ndarray) -> np.ndarray:
     """Floor heading (rad, CCW from +x) to the yaw about +Y that turns +Z onto it."""
     return np.asarray(theta) + np.pi / 2
-
-
-def yaw_to_floor_heading(psi: np.ndarray) -> np.ndarray:
-    return np.asarray(psi) - np.pi / 2
