@@ -5,8 +5,9 @@
     stagefight motions info NAME
     stagefight motions export NAME --bvh DIR [--tag TAG]...
 
-Libraries live in the cache (``runtime.motion.libraries``, the motion package's front door); building shows its
-progress on stderr; everything a user can get wrong is a ``StagefightError``.
+Libraries live in the cache and come through the motion package's front door
+(``runtime.motion.libraries``); building shows its progress on stderr;
+everything a user can get wrong is a ``StagefightError``.
 """
 
 from __future__ import annotations

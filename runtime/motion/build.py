@@ -39,15 +39,12 @@ from .graph import pose_features, plan_graph, to_networkx
 from .library import ActionInfo, BodyPart, MotionLibrary
 from .signals import Signals, signals
 from .skeleton import Motion, resample
-from .vocabulary import ATTACK_RANGE, BUILTIN, DEFENCE_RANGE, FORCED_ONLY
+from .vocabulary import ATTACK_RANGE, BUILTIN, DEFENCE_RANGE, FORCED_ONLY, WEAPON_MARGIN
 
 __all__ = ["FPS", "Progress", "amend", "build_library", "guess_vocabulary", "top_speed"]
 
 FPS = 60.0
 """Every library runs at the paper's 60 frames per second."""
-WEAPON_MARGIN = 0.3
-"""With a weapon the attack range (at least the paper's ``vocabulary.ATTACK_RANGE``) is the 90th
-percentile of the attacks' reach plus this, metres."""
 LOCOMOTION_MIN = 0.10
 """A transition counts as locomotion for ``top_speed`` when it travels at least this far, metres."""
 

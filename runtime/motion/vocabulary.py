@@ -26,8 +26,8 @@ action words against them.
 Also here, as the lowest layer that needs them: the body parts every library
 maps its skeleton onto, the target positions and directions of attacks and
 defences, and the paper's rules on which actions the planner may choose
-(``FORCED_ONLY``, ``ATTACK_RANGE``, ``DEFENCE_RANGE``), which the library
-builder and the planner both apply.
+(``FORCED_ONLY``, ``ATTACK_RANGE``, ``DEFENCE_RANGE``, with our
+``WEAPON_MARGIN``), which the library builder and the planner both apply.
 """
 
 from __future__ import annotations
@@ -114,7 +114,11 @@ FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fal
 The motion graph keeps a choosable way out of every node for them (``runtime.motion.graph``)."""
 
 ATTACK_RANGE = 1.0
-"""Pruning rule 3: no attack when the opponent is farther than this, metres (paper, boxing: 1 m).
-A library may widen it by its measured reach (a sword: ``runtime.motion.build``)."""
+"""Pruning rule 3 ("Out of range"): no attack when the opponent is farther than this, metres (paper:
+"farther away than 1 or 3 meters"; NOTES.md).  A library may widen it by its measured reach (a
+sword: ``WEAPON_MARGIN``)."""
+WEAPON_MARGIN = 0.3
+"""With a weapon the attack range is the 90th percentile of the attacks' reach plus this, and at least
+``ATTACK_RANGE``, metres (ours: a blade reaches farther than fists; ``runtime.motion.build``)."""
 DEFENCE_RANGE = 3.0
 """Pruning rule 3: no defence when the opponent is farther than this, metres (paper: 3 m)."""
