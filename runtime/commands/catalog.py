@@ -28,7 +28,7 @@ from collections.abc import Callable
 
 from compiler.libraries import DEFAULT_RUN_SPEED, DEFAULT_WALK_SPEED, LibraryInfo
 from runtime.motion import vocabulary
-from runtime.motion.store import cached_summary, library_names, load_library, summary
+from runtime.motion.libraries import cached_summary, library_names, load_library, summary
 
 __all__ = ["Catalog", "default_catalog"]
 

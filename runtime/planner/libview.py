@@ -247,7 +247,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     attack_range = max(lib.attack_range, K.ATTACK_RANGE)
     # a weapon's reach widens the range: a sword reaches farther than a fist
     if "sword" in names and reach > 0:
-        attack_range = max(attack_range, reach + K.WEAPON_REACH_MARGIN)
+        attack_range = max(attack_range, reach + K.WEAPON_MARGIN)
     cc = caps[:, :, core]  # (A, F, Pc, 2, 3)
     dx = cc[..., 0] - root[:, :, None, None, 0]
     dy = cc[..., 1] - root[:, :, None, None, 1]
