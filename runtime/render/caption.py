@@ -1,46 +1,73 @@
-"""Text on frames without a GUI or network fonts: FreeType through matplotlib, composited in numpy.
+"""Text on frames without a GUI or network fonts: FreeType through Pillow, composited in numpy.
 
-The glyphs come from DejaVu Sans, which matplotlib ships; ``TextRenderer``
-turns a string into an alpha mask (cached), and ``Caption`` lays the scene
-heading and the time code over the bottom of each frame on a translucent band.
+The glyphs come from DejaVu Sans, which matplotlib ships in its data folder
+(so it is there wherever the renderer's dependencies are installed); Pillow's
+``ImageFont`` rasterises a string into an alpha mask (cached) with its basic
+layout, which is always built in, so the pixels do not depend on whether
+libraqm is installed.  ``Caption`` lays the scene heading and the time code
+over the bottom of each frame on a translucent band.
 """
 
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from runtime.timeline import Timeline
 
+if TYPE_CHECKING:
+    from PIL.ImageFont import FreeTypeFont
+
+FONT_FILE = "fonts/ttf/DejaVuSans.ttf"
+"""The caption font, relative to matplotlib's data folder (``matplotlib.get_data_path()``)."""
+MASK_CACHE = 512
+"""Masks kept before the cache is emptied (a heading and a time code per distinct frame time)."""
+
+
+def font_path() -> Path:
+    """DejaVu Sans as matplotlib ships it."""
+    import matplotlib  # lazy: only its data folder is needed, and only when a caption is drawn
+
+    return Path(matplotlib.get_data_path()) / FONT_FILE
+
 
 class TextRenderer:
     """Alpha masks of strings at a pixel size, with their baseline."""
 
-    def __init__(self, family: str = "DejaVu Sans") -> None:
-        from matplotlib import font_manager
-
-        self.path = font_manager.findfont(family, fallback_to_default=True)
-        self._font = None
+    def __init__(self, path: Path | None = None) -> None:
+        self.path = path if path is not None else font_path()
+        self._fonts: dict[int, FreeTypeFont] = {}
         self._cache: dict[tuple[str, int], tuple[np.ndarray, int]] = {}
 
+    def _font(self, px: int) -> FreeTypeFont:
+        from PIL import ImageFont  # lazy, as everywhere in the renderer: the report imports this module
+
+        font = self._fonts.get(px)
+        if font is None:
+            font = ImageFont.truetype(str(self.path), px, layout_engine=ImageFont.Layout.BASIC)
+            self._fonts[px] = font
+        return font
+
     def mask(self, text: str, px: int) -> tuple[np.ndarray, int]:
-        """(alpha (h, w) float32 in 0..1, pixels from the mask's top down to the baseline)."""
+        """(alpha (h, w) float32 in 0..1, pixels from the mask's top down to the baseline).
+
+        The mask is the ink's bounding box (from the tallest glyph's top to the lowest descender)."""
         key = (text, px)
         hit = self._cache.get(key)
         if hit is not None:
             return hit
-        from matplotlib import ft2font
+        from PIL import Image, ImageDraw
 
-        if self._font is None:
-            self._font = ft2font.FT2Font(self.path)
-        font = self._font
-        font.set_size(px, 72)
-        font.set_text(text, 0.0, flags=ft2font.LoadFlags.FORCE_AUTOHINT)
-        font.draw_glyphs_to_bitmap(antialiased=True)
-        img = np.asarray(font.get_image(), np.float32) / 255.0
-        baseline = img.shape[0] - int(round(font.get_descent() / 64))
-        if len(self._cache) > 512:
+        font = self._font(px)
+        left, top, right, bottom = font.getbbox(text, anchor="ls")  # relative to the left end of the baseline
+        image = Image.new("L", (max(right - left, 0), max(bottom - top, 0)))
+        ImageDraw.Draw(image).text((-left, -top), text, fill=255, font=font, anchor="ls")
+        img = np.asarray(image, np.float32) / 255.0
+        baseline = -top
+        if len(self._cache) > MASK_CACHE:
             self._cache.clear()
         self._cache[key] = (img, baseline)
         return img, baseline
