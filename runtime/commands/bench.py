@@ -1,4 +1,8 @@
-"""`stagefight bench`: measurements of the stages on synthetic inputs (``bench render``: frames per second)."""
+"""`stagefight bench`: measurements of the stages on synthetic inputs.
+
+``bench render``: frames per second; ``bench plan``: nodes per second and the
+real-time factor; ``bench bvh``: seconds to write and read a long BVH file.
+"""
 
 from __future__ import annotations
 
@@ -9,6 +13,13 @@ import tempfile
 import time
 from pathlib import Path
 from typing import Any
+
+BVH_FRAMES = 10_000
+"""Frames of the benchmark's BVH file: 83 s at 120 fps, a long motion-capture take."""
+BVH_JOINTS = 31
+"""Joints of its skeleton, as many as a CMU skeleton."""
+BVH_DECIMALS = 4
+"""Decimals written per channel (as motion-capture exports usually have)."""
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -38,6 +49,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     pl.add_argument("--exact", action="store_true", help="every variant at every ply (see stagefight plan --exact)")
     pl.add_argument("--json", action="store_true", help="print the results as JSON")
     pl.set_defaults(run=run_plan)
+    bv = stages.add_parser("bvh", help="seconds to write and read a long BVH file",
+                           description="Writes a random motion of a 31-joint chain (default 10,000 frames at 120 fps) "
+                                       "to a BVH file in a temporary folder and reads it back, and reports the "
+                                       "seconds each takes (the reader's fast path: one np.loadtxt of the frames).")
+    bv.add_argument("--frames", type=int, default=BVH_FRAMES, metavar="N", help=f"frames (default {BVH_FRAMES:,})")
+    bv.add_argument("--joints", type=int, default=BVH_JOINTS, metavar="N", help=f"joints (default {BVH_JOINTS})")
+    bv.add_argument("--repeat", type=int, default=3, metavar="N",
+                    help="measure N times and keep the fastest (default 3; robust to other load on the machine)")
+    bv.add_argument("--json", action="store_true", help="print the results as JSON")
+    bv.set_defaults(run=run_bvh)
     p.set_defaults(run=lambda args: (p.print_help(), 2)[1])
 
 
@@ -121,4 +142,48 @@ def run_plan(args: argparse.Namespace) -> int:
         print(json.dumps(rows, indent=1))
         return 0
     print(format_table(rows))
+    return 0
+
+
+def measure_bvh(frames: int, joints: int, seed: int = 0) -> dict[str, Any]:
+    """One measurement: seconds to write (``bvh.save``) and to read (``bvh.load``) a random motion."""
+    import numpy as np
+
+    from runtime.motion import bvh
+    from runtime.motion import rotations as R
+    from runtime.motion.skeleton import Motion, Skeleton
+
+    names = ("Hips",) + tuple(f"J{i}" for i in range(joints - 1))
+    skeleton = Skeleton(names, (-1,) + tuple(range(joints - 1)), np.tile([0.0, 0.05, 0.0], (joints, 1)))
+    rng = np.random.default_rng(seed)
+    rotations = R.normalize(np.array([1.0, 0, 0, 0]) + 0.4 * rng.normal(size=(frames, joints, 4)))
+    root = np.cumsum(rng.normal(scale=0.02, size=(frames, 3)), axis=0) + [0.0, 0.95, 0.0]
+    motion = Motion(skeleton, 120.0, root, rotations, "bench")
+    with tempfile.TemporaryDirectory(prefix="stagefight-bench-") as tmp:
+        path = Path(tmp) / "bench.bvh"
+        start = time.perf_counter()
+        bvh.save(path, motion, decimals=BVH_DECIMALS)
+        written = time.perf_counter()
+        back = bvh.load(path)
+        read = time.perf_counter()
+        size = path.stat().st_size
+    if back.frame_count != frames:
+        raise RuntimeError(f"read {back.frame_count} frames of the {frames} written")
+    return {"frames": frames, "joints": joints, "megabytes": round(size / 1e6, 1),
+            "write_seconds": round(written - start, 3), "read_seconds": round(read - written, 3),
+            "frames_read_per_second": round(frames / (read - written)) if read > written else None}
+
+
+def run_bvh(args: argparse.Namespace) -> int:
+    runs = [measure_bvh(max(1, args.frames), max(1, args.joints)) for _ in range(max(1, args.repeat))]
+    row = {**min(runs, key=lambda r: r["read_seconds"]), "write_seconds": min(r["write_seconds"] for r in runs)}
+    if args.json:
+        print(json.dumps([row], indent=1))
+        return 0
+    head = f"{'frames':>7} {'joints':>6} {'MB':>6} {'write s':>8} {'read s':>7} {'frames read/s':>13}"
+    print(head)
+    print("-" * len(head))
+    print(f"{row['frames']:>7} {row['joints']:>6} {row['megabytes']:>6.1f} {row['write_seconds']:>8.3f} "
+          f"{row['read_seconds']:>7.3f} {row['frames_read_per_second'] or 0:>13}")
+    print(f"(bvh.save and bvh.load through a temporary file, fastest of {len(runs)})")
     return 0
