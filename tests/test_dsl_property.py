@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -85,12 +86,14 @@ def char_mutants(draw: st.DrawFn) -> str:
     return text
 
 
+@pytest.mark.slow
 @PROPERTY
 @given(line_mutants())
 def test_line_mutations_give_only_story_errors(text: str) -> None:
     check(text)
 
 
+@pytest.mark.slow
 @PROPERTY
 @given(char_mutants())
 def test_character_mutations_give_only_story_errors(text: str) -> None:

@@ -18,6 +18,7 @@ from runtime.motion import bvh
 STORY = Path(__file__).resolve().parent / "stories" / "short.story"
 
 
+@pytest.mark.slow
 def test_render_a_story_end_to_end(tmp_path: Path) -> None:
     from runtime.errors import RenderUnavailable
     from runtime.render import gl
@@ -71,6 +72,7 @@ def test_render_a_story_end_to_end(tmp_path: Path) -> None:
     assert r["video"]["error"] is None and r["video"]["duration"] == pytest.approx(2.0, abs=0.05)
 
 
+@pytest.mark.slow
 def test_watch_survives_a_bad_edit(tmp_path: Path) -> None:
     """A broken story prints its error in the usual form and the watch carries on (here: --once returns)."""
     story = tmp_path / "bad.story"

@@ -41,6 +41,7 @@ def results() -> dict[str, Result]:
     return {name: run_experiment(name, stories=project_story, config=TINY[name], jobs=2) for name in NAMES}
 
 
+@pytest.mark.slow
 def test_intelligence_shape(results: dict[str, Result]) -> None:
     r = results["intelligence"]
     payload = r.payload()
@@ -55,6 +56,7 @@ def test_intelligence_shape(results: dict[str, Result]) -> None:
         assert row["winner"] == expected
 
 
+@pytest.mark.slow
 def test_chase_shape(results: dict[str, Result]) -> None:
     rows = results["chase"].payload()
     assert isinstance(rows, list) and [r["chaser_depth"] for r in rows] == [1, 2]
@@ -64,6 +66,7 @@ def test_chase_shape(results: dict[str, Result]) -> None:
         assert (r["mean_time_to_catch_s"] is None) == (r["caught"] == 0)
 
 
+@pytest.mark.slow
 def test_path_shape(results: dict[str, Result]) -> None:
     rows = results["path"].payload()
     assert [r["depth"] for r in rows] == [1, 2]
@@ -74,6 +77,7 @@ def test_path_shape(results: dict[str, Result]) -> None:
             assert r[f"{mode}_late_s"] >= 0
 
 
+@pytest.mark.slow
 def test_pruning_shape(results: dict[str, Result]) -> None:
     rows = results["pruning"].payload()
     assert [r["library"] for r in rows] == ["boxing", "running"]
@@ -84,6 +88,7 @@ def test_pruning_shape(results: dict[str, Result]) -> None:
         assert (r["paper_before"], r["paper_after"]) == pruning.PAPER[r["library"]]
 
 
+@pytest.mark.slow
 def test_cost_shape(results: dict[str, Result]) -> None:
     rows = results["cost"].payload()
     assert [r["depth"] for r in rows] == [1, 2, 3]
@@ -92,6 +97,7 @@ def test_cost_shape(results: dict[str, Result]) -> None:
     assert rows[0]["real_time_factor"] > 0 and rows[1]["growth"] > 1
 
 
+@pytest.mark.slow
 def test_results_are_the_same_for_any_number_of_workers(results: dict[str, Result]) -> None:
     again = run_experiment("intelligence", stories=project_story, config=TINY["intelligence"], jobs=1)
     assert again.rows == results["intelligence"].rows
@@ -99,6 +105,7 @@ def test_results_are_the_same_for_any_number_of_workers(results: dict[str, Resul
     assert again.rows == results["path"].rows
 
 
+@pytest.mark.slow
 def test_files_and_page(results: dict[str, Result], tmp_path: Path) -> None:
     for r in results.values():
         paths = write_result(r, tmp_path)
@@ -136,6 +143,7 @@ def test_polyline_distance() -> None:
     assert np.allclose(polyline_distance(pts[:1], line[:1]), [np.sqrt(2.0)])
 
 
+@pytest.mark.slow
 def test_command_prints_json_and_writes_the_plot(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
     monkeypatch.setattr(module("pruning").Config, "quick", classmethod(lambda cls: TINY["pruning"]))
@@ -148,6 +156,7 @@ def test_command_prints_json_and_writes_the_plot(monkeypatch: pytest.MonkeyPatch
     assert "Table V" in out and "boxing" in out and "pruning.png" in out
 
 
+@pytest.mark.slow
 def test_command_all_writes_every_table_plot_and_the_page(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
                                                           capsys: pytest.CaptureFixture[str]) -> None:
     for name in NAMES:

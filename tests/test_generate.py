@@ -258,12 +258,14 @@ def test_running_speeds() -> None:
     assert all(r.speed is not None for r in records if r.base in MOVING and r.base != "fall")
 
 
+@pytest.mark.slow
 def test_full_libraries_have_at_least_200_actions() -> None:
     for lib, spec in LIBRARIES.items():
         count = sum(len(generate_session(lib, np.random.default_rng([spec.seed, k]))[1]) for k in range(spec.takes))
         assert count >= 200, (lib, count)
 
 
+@pytest.mark.slow
 def test_session_files_are_cached_and_remade_when_stale(tmp_path: Path) -> None:
     messages: list[str] = []
     files = session_files("running", cache_dir=tmp_path, seed=5, progress=messages.append)

@@ -32,6 +32,7 @@ def test_every_story_has_a_plan_summary() -> None:
     assert {p.name for p in PLANS.glob("*.json")} == {plan_path(s).name for s in STORIES}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("story", STORIES, ids=[s.stem for s in STORIES])
 def test_plan_summary(story: Path) -> None:
     text = plan_text(story)

@@ -21,7 +21,7 @@ def _same(fast, ref) -> None:  # type: ignore[no-untyped-def]
         assert fo == pytest.approx(ro, rel=1e-9, abs=1e-9)
 
 
-@pytest.mark.parametrize("depth", [1, 2, 3])
+@pytest.mark.parametrize("depth", [1, 2, pytest.param(3, marks=pytest.mark.slow)])
 @pytest.mark.parametrize("scene", range(6))
 def test_duels_match_reference(depth: int, scene: int) -> None:
     game = random_duels(6, seed=11)[scene]
@@ -34,6 +34,7 @@ def test_two_chasers_match_reference(depth: int) -> None:
     _same(search(game, depth), reference_search(game, depth))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("depth, exact", [(3, False), (3, True)])
 def test_narrow_far_plies_match_reference(depth: int, exact: bool) -> None:
     """A library with several clips of one kind: beyond the first plies one clip per kind is searched."""

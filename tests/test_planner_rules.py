@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from compiler.compiled import (CheckPoint, CompetitiveTerms, CompiledStory, CooperativeTerms, Character, Opponent,
                                Phase)
@@ -88,6 +89,7 @@ def _story(folded_depth: int) -> CompiledStory:
                          default_library="toy", characters=(ch("A", -0.45, "B"), ch("B", 0.45, "A")))
 
 
+@pytest.mark.slow
 def test_cooperative_scheme_follows_the_path_where_folded_min_max_blocks_it() -> None:
     """Two fighters on one path, depth 3, over several seeds: the paper's separate cooperative score
     reaches more check points than the baseline that folds it into min-max (which blocks the path)."""

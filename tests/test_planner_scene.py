@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from compiler.compiled import (CheckPoint, CompetitiveTerms, CompiledStory, CooperativeTerms, Character, Opponent,
                                Phase, Prop, Requirement)
@@ -39,6 +40,7 @@ def test_components_are_the_pairs() -> None:
     assert components(crowd(3)) == [["P0R", "P0B"], ["P1R", "P1B"], ["P2R", "P2B"]]
 
 
+@pytest.mark.slow
 def test_same_bytes_across_runs_and_jobs(tmp_path: Path) -> None:
     lib = {"toy": build_toy_library()}
     story = crowd(3)

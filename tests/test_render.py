@@ -148,6 +148,7 @@ def test_glb_is_a_valid_animated_gltf(rendered) -> None:  # type: ignore[no-unty
     assert times["count"] == tl.frame_count and times["max"][0] == pytest.approx((tl.frame_count - 1) / tl.fps)
 
 
+@pytest.mark.slow
 def test_workers_draw_the_same_frames(gl: None) -> None:
     tl = sample_timeline(0.5, 8.0)
     frames = np.arange(tl.frame_count)

@@ -101,6 +101,7 @@ def chromium() -> str:
     pytest.skip("headless Chromium is not installed (Debian: apt-get install -y chromium); the browser test needs it")
 
 
+@pytest.mark.slow
 def test_report_opens_in_a_browser(tmp_path: Path) -> None:
     browser = chromium()
     tl = sample_timeline(1.0, 10.0, title="Browser <script>test</script>")

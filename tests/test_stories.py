@@ -37,6 +37,7 @@ def test_each_story_names_its_figure_and_checks_clean(story: Path) -> None:
         assert first.startswith("# Fig. "), f"{story.name} should open with a comment naming its figure"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("stem", ["chase-lanes", "crossing-swords"])
 def test_crowd_pairs_never_meet(stem: str) -> None:
     story = project_story(stem)
