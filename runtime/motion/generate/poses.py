@@ -22,6 +22,11 @@ from .skeleton import CLAVICLE, SHOULDER, SPINE
 Vec = tuple[float, ...]
 
 
+def mirror_x(v: Vec) -> Vec:
+    """The right-hand counterpart of a left-hand point, offset or direction (x negated)."""
+    return (-v[0],) + tuple(v[1:])
+
+
 @dataclass(frozen=True)
 class Pose:
     pelvis: Vec = (0.0, 0.97, 0.0)

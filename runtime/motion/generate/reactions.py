@@ -25,16 +25,11 @@ import numpy as np
 
 from . import footwork as fw
 from .performer import Performer, body_to_world
-from .poses import Pose, Vec, posed
+from .poses import Pose, Vec, mirror_x, posed
 from .skeleton import ANKLE_HEIGHT, TOE
 
 LYING_PELVIS = 0.115
 """Height of the Hips joint lying on the back, metres."""
-
-
-def mirror_x(v: Vec) -> Vec:
-    """The right-hand counterpart of a left-hand offset or point (x negated)."""
-    return (-v[0],) + tuple(v[1:])
 
 
 @dataclass(frozen=True)
