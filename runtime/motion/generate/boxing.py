@@ -909,8 +909,8 @@ def _switched(p: Performer) -> str:
     return f"{'southpaw' if stance == 'orthodox' else 'orthodox'}_{level}"
 
 
-def _turn_home(p: Performer) -> float:
-    """A turn angle, towards the middle of the floor when far from it."""
+def turn_home(p: Performer) -> float:
+    """A turn angle, towards the middle of the floor when far from it (the sword take turns so too)."""
     rng = p.rng
     ang = rng.uniform(*TURN) * rng.choice([-1.0, 1.0])
     pos = p.body[:2]
@@ -947,7 +947,7 @@ _ACTIONS = {
     "walk_back": lambda p: gw.random_walk(p, "back", _switched(p)),
     "walk_sideways": lambda p: gw.random_walk(p, "sideways", _switched(p)),
     "walk_diagonal": lambda p: gw.random_walk(p, "diagonal", _switched(p)),
-    "turn": lambda p: fw.turn(p, _turn_home(p)),
+    "turn": lambda p: fw.turn(p, turn_home(p)),
     "circle": lambda p: fw.circle(p, "left" if p.rng.random() < 0.5 else "right", int(p.rng.integers(*CIRCLE_STEPS))),
     "hit_head": lambda p: rx.hit_head(p, [None, "left", "right"][int(p.rng.integers(3))]),
     "hit_body": lambda p: rx.hit_body(p, [None, "left", "right"][int(p.rng.integers(3))]),
