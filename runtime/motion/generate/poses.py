@@ -11,7 +11,7 @@ using the pose's own pelvis and spine.  ``mirrored`` swaps left and right
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -85,6 +85,26 @@ class Pose:
             "lwrist": np.array([self.lwrist]), "rwrist": np.array([self.rwrist]),
             "lhand_w": np.zeros(1), "rhand_w": np.zeros(1), "blade": np.array(self.blade),
         }
+
+
+@dataclass(frozen=True)
+class KeyPose:
+    """Some upper-body channels of a key pose, fixed whatever the guard (``Pose``'s units); None: not keyed."""
+
+    pelvis: Vec | None = None
+    pelvis_rot: Vec | None = None
+    spine: Vec | None = None
+    head: Vec | None = None
+    clav: Vec | None = None
+    lhand: Vec | None = None
+    """The left fist in the chest frame; the right one is its mirror image."""
+
+    def channels(self) -> dict[str, Vec]:
+        """The keyed channels by track name, ``rhand`` mirrored from ``lhand``."""
+        out = {f.name: v for f in fields(self) if (v := getattr(self, f.name)) is not None}
+        if self.lhand is not None:
+            out["rhand"] = mirror_x(self.lhand)
+        return out
 
 
 def chest_frame(pose: Pose) -> tuple[np.ndarray, np.ndarray]:

@@ -19,37 +19,17 @@ mirror image (x negated).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import footwork as fw
 from .performer import Performer, body_to_world
-from .poses import Pose, Vec, mirror_x, posed
+from .poses import KeyPose, Pose, Vec, mirror_x, posed
 from .skeleton import ANKLE_HEIGHT, TOE
 
 LYING_PELVIS = 0.115
 """Height of the Hips joint lying on the back, metres."""
-
-
-@dataclass(frozen=True)
-class KeyPose:
-    """Some upper-body channels of a key pose, fixed whatever the guard (``Pose``'s units); None: not keyed."""
-
-    pelvis: Vec | None = None
-    pelvis_rot: Vec | None = None
-    spine: Vec | None = None
-    head: Vec | None = None
-    clav: Vec | None = None
-    lhand: Vec | None = None
-    """The left fist in the chest frame; the right one is its mirror image."""
-
-    def channels(self) -> dict[str, Vec]:
-        """The keyed channels by track name, ``rhand`` mirrored from ``lhand``."""
-        out = {f.name: v for f in fields(self) if (v := getattr(self, f.name)) is not None}
-        if self.lhand is not None:
-            out["rhand"] = mirror_x(self.lhand)
-        return out
 
 
 def _guard_end(p: Performer, t_end: float, g1: Pose) -> None:
