@@ -677,7 +677,7 @@ CATCH_AIM = (0.26, 0.61)
 """... else aimed this far to a side, rad (15-35 degrees)."""
 LUNGE_GRAB = 0.45
 """Chance that a grab from standing is a lunge (else a step)."""
-APPROACH = (0.3, 0.8, 0.6)
+SHORT_STEP = (0.3, 0.8, 0.6)
 """A short step from standing is at least the first long, at most the second forward or back, the
 third aside, metres."""
 
@@ -772,8 +772,8 @@ def _perform_one(p: Runner, name: str) -> None:
         chase.walk_grab(p)
     elif name in _STEPS:
         way = name.removeprefix("step_")
-        far = APPROACH[1] if way in ("forward", "back") else APPROACH[2]
-        chase.approach(p, way, rng.uniform(APPROACH[0], far))
+        far = SHORT_STEP[1] if way in ("forward", "back") else SHORT_STEP[2]
+        chase.approach(p, way, rng.uniform(SHORT_STEP[0], far))
     elif name == "stumble":
         stumble(p)
     elif name == "fall":
