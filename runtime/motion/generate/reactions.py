@@ -401,6 +401,17 @@ def _foot_flat_out(body: np.ndarray, x: float, z: float, yaw: float) -> np.ndarr
     return np.array([ball[0], ball[1], ball[2], body[2] + yaw, pitch])
 
 
+FALL_BUCKLED = KeyPose(pelvis=(0.0, 0.56, -0.28), spine=(0.25, 0.0, 0.0), head=(0.1, 0.0, 0.0, 0.6),
+                       lhand=(0.30, -0.25, 0.20))
+"""Knees buckled: hips down at a crouch behind the feet, trunk over them, arms forward."""
+FALL_SITTING = KeyPose(pelvis=(0.0, 0.16, -0.48), spine=(0.30, 0.0, 0.0), head=(0.25, 0.0, 0.0, 0.3),
+                       lhand=(0.32, -0.35, 0.0))
+"""Sat down: hips on the floor, trunk forward over the legs, arms down beside it."""
+FALL_ROLLING = KeyPose(pelvis=(0.0, 0.13, -0.58), pelvis_rot=(0.0, -1.15, 0.0), spine=(0.15, 0.0, 0.0),
+                       head=(0.35, 0.0, 0.0, 0.0))
+"""Rolling back: pelvis most of the way to lying, chin tucked in to keep the head off the floor."""
+
+
 @dataclass(frozen=True)
 class Fall:
     """``fall``: knocked down backwards, knees give, sit down, roll onto the back, lie still."""
@@ -428,19 +439,16 @@ class Fall:
     """... hips down and back ..."""
     hit_fist: Vec = (0.12, 0.05, -0.10)
     """... the left fist thrown out, up and in (the right one mirrored)."""
-    buckled: KeyPose = KeyPose(pelvis=(0.0, 0.56, -0.28), spine=(0.25, 0.0, 0.0), head=(0.1, 0.0, 0.0, 0.6),
-                               lhand=(0.30, -0.25, 0.20))
-    """Knees buckled: hips down at a crouch behind the feet, trunk over them, arms forward."""
+    buckled: KeyPose = FALL_BUCKLED
+    """The key pose (default ``FALL_BUCKLED``)."""
     buckled_turn: Vec = (0.5, 0.25)
     """Knees buckled: the pelvis keeps this fraction of its yaw, pitched forward by the other."""
-    sitting: KeyPose = KeyPose(pelvis=(0.0, 0.16, -0.48), spine=(0.30, 0.0, 0.0), head=(0.25, 0.0, 0.0, 0.3),
-                               lhand=(0.32, -0.35, 0.0))
-    """Sat down: hips on the floor, trunk forward over the legs, arms down beside it."""
+    sitting: KeyPose = FALL_SITTING
+    """The key pose (default ``FALL_SITTING``)."""
     sitting_turn: Vec = (0.2, -0.35)
     """Sat down: the pelvis keeps this fraction of its yaw, pitched back by the other."""
-    rolling: KeyPose = KeyPose(pelvis=(0.0, 0.13, -0.58), pelvis_rot=(0.0, -1.15, 0.0), spine=(0.15, 0.0, 0.0),
-                               head=(0.35, 0.0, 0.0, 0.0))
-    """Rolling back: pelvis most of the way to lying, chin tucked in to keep the head off the floor."""
+    rolling: KeyPose = FALL_ROLLING
+    """The key pose (default ``FALL_ROLLING``)."""
     foot_x: float = 0.13
     """The left foot lies this far to the left of the body (the right one mirrored) ..."""
     foot_z: float = 0.12
@@ -520,6 +528,17 @@ def fall(p: Performer, k: Fall = FALL) -> None:
     p.finish(t_end, "fall", "reaction", ())
 
 
+GET_UP_SITTING = KeyPose(pelvis=(0.0, 0.12, -0.58), pelvis_rot=(0.0, -0.45, 0.0), spine=(0.35, 0.0, 0.0),
+                         head=(0.1, 0.0, 0.0, 0.6))
+"""Sat up, leaning back on the hands."""
+GET_UP_CROUCHING = KeyPose(pelvis=(0.0, 0.46, -0.42), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.45, 0.0, 0.0),
+                           head=(-0.2, 0.0, 0.0, 0.8))
+"""Crouching over the feet, the head up to look ahead."""
+GET_UP_RISING = KeyPose(pelvis=(0.0, 0.84, -0.30), pelvis_rot=(0.0, 0.25, 0.0), spine=(0.2, 0.0, 0.0),
+                        head=(0.0, 0.0, 0.0, 1.0))
+"""Nearly standing, still bent forward; the hands free again."""
+
+
 @dataclass(frozen=True)
 class GetUp:
     """``get_up``: from lying on the back, sit up on the hands, feet in, rise through a crouch."""
@@ -535,9 +554,8 @@ class GetUp:
     """... nearly standing ..."""
     end: float = 0.45
     """... and in guard."""
-    sitting: KeyPose = KeyPose(pelvis=(0.0, 0.12, -0.58), pelvis_rot=(0.0, -0.45, 0.0), spine=(0.35, 0.0, 0.0),
-                               head=(0.1, 0.0, 0.0, 0.6))
-    """Sat up, leaning back on the hands."""
+    sitting: KeyPose = GET_UP_SITTING
+    """The key pose (default ``GET_UP_SITTING``)."""
     hand_x: float = 0.25
     """The left hand pushes on the floor this far to the left (the right one mirrored) ..."""
     hand_y: float = 0.05
@@ -564,16 +582,14 @@ class GetUp:
     """... clear this height ..."""
     feet_pitch: float = -0.3
     """... heel down by this at the top."""
-    crouching: KeyPose = KeyPose(pelvis=(0.0, 0.46, -0.42), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.45, 0.0, 0.0),
-                                 head=(-0.2, 0.0, 0.0, 0.8))
-    """Crouching over the feet, the head up to look ahead."""
+    crouching: KeyPose = GET_UP_CROUCHING
+    """The key pose (default ``GET_UP_CROUCHING``)."""
     crouch_hand_w: float = 0.5
     """In the crouch, the hands half follow their body-frame targets ..."""
     crouch_hand: Vec = (0.25, 0.25, -0.45)
     """... the left one on the floor beside the hips (the right one mirrored)."""
-    rising: KeyPose = KeyPose(pelvis=(0.0, 0.84, -0.30), pelvis_rot=(0.0, 0.25, 0.0), spine=(0.2, 0.0, 0.0),
-                              head=(0.0, 0.0, 0.0, 1.0))
-    """Nearly standing, still bent forward; the hands free again."""
+    rising: KeyPose = GET_UP_RISING
+    """The key pose (default ``GET_UP_RISING``)."""
     rear_early: float = 0.1
     """The rear foot steps into the stance from this long before rising ..."""
     rear_late: float = 0.18

@@ -228,6 +228,10 @@ def stumble(p: Runner, k: Stumble = STUMBLE) -> None:
     p.finish(t, "stumble", "reaction", (), still=False)
 
 
+STOP_BRACE = KeyPose(spine=(-0.04, 0.0, 0.0), pelvis_rot=(0.0, -0.02, 0.0), head=(0.05, 0.0, 0.0, 1.0))
+"""As the right foot plants: trunk braced back a little, chin in (the hips: ``Stop.brace_hips``)."""
+
+
 @dataclass(frozen=True)
 class Stop:
     """``stop``: brake and stand, a long braking step with the right foot, the left closing beside it."""
@@ -246,10 +250,10 @@ class Stop:
     """... the left closes at this fraction ..."""
     left_lift: float = 0.6
     """... lifted this fraction."""
-    brace: KeyPose = KeyPose(spine=(-0.04, 0.0, 0.0), pelvis_rot=(0.0, -0.02, 0.0), head=(0.05, 0.0, 0.0, 1.0))
-    """As the right foot plants: trunk braced back a little, chin in ..."""
+    brace: KeyPose = STOP_BRACE
+    """The key pose (default ``STOP_BRACE``)."""
     brace_hips: Vec = (0.02, 0.02)
-    """... the hips this much below the gait's stance height and back."""
+    """As the right foot plants, the hips this much below the gait's stance height and back."""
 
 
 STOP = Stop()
@@ -370,6 +374,21 @@ _KNEEL_PITCH = 1.3
 """Pitch of a foot with its toes tucked under, rad."""
 
 
+PRONE_FALL_CATCHING = KeyPose(pelvis=(0.0, 0.86, 0.05), pelvis_rot=(0.0, 0.35, 0.0), spine=(0.45, 0.0, 0.0),
+                              head=(-0.4, 0, 0, 0.8))
+"""As the right foot catches: pitching forward, head up (the fists: ``ProneFall.catching_fist``)."""
+PRONE_FALL_LUNGED = KeyPose(pelvis=(0.0, 0.66, 0.05), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.35, 0.0, 0.0))
+"""Just after the lunge lands: going down."""
+PRONE_FALL_KNEELING = KeyPose(pelvis=(0.0, 0.55, -0.02), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.35, 0.0, 0.0),
+                              head=(-0.5, 0, 0, 0.5))
+"""On the knees and hands."""
+PRONE_FALL_PLANKED = KeyPose(pelvis=(0.0, 0.42, -0.25), pelvis_rot=(0.0, 1.15, 0.0), spine=(0.15, 0.0, 0.0),
+                             head=(-0.6, 0, 0, 0.3))
+"""A plank on the hands, legs out behind."""
+PRONE_FALL_LYING = KeyPose(pelvis=(0.0, 0.125, -0.30), pelvis_rot=(0.0, 1.47, 0.0), spine=(0.0, 0.0, 0.0))
+"""Flat on the front (the head: ``ProneFall.lying_head``)."""
+
+
 @dataclass(frozen=True)
 class ProneFall:
     """``fall`` at speed: a stumbling step, a lunge, down on the knees and hands, flat on the front."""
@@ -396,13 +415,12 @@ class ProneFall:
     """... this far to the side ..."""
     lunge_lift: float = 0.5
     """... lifted this fraction of the gait's lift."""
-    catching: KeyPose = KeyPose(pelvis=(0.0, 0.86, 0.05), pelvis_rot=(0.0, 0.35, 0.0), spine=(0.45, 0.0, 0.0),
-                                head=(-0.4, 0, 0, 0.8))
-    """As the right foot catches: pitching forward, head up ..."""
+    catching: KeyPose = PRONE_FALL_CATCHING
+    """The key pose (default ``PRONE_FALL_CATCHING``)."""
     catching_fist: Vec = (0.1, 0.3, 0.3)
-    """... the left fist thrown out, up and forward (the right one mirrored)."""
-    lunged: KeyPose = KeyPose(pelvis=(0.0, 0.66, 0.05), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.35, 0.0, 0.0))
-    """Just after the lunge lands: going down."""
+    """As the right foot catches, the left fist thrown out, up and forward (the right one mirrored)."""
+    lunged: KeyPose = PRONE_FALL_LUNGED
+    """The key pose (default ``PRONE_FALL_LUNGED``)."""
     lunged_after: float = 0.05
     kneel_x: float = 0.11
     """Kneeling: the left knee this far to the left (the right one mirrored) ..."""
@@ -428,9 +446,8 @@ class ProneFall:
     """... to the floor there ..."""
     hand_early: float = 0.1
     """... this long before the knees."""
-    kneeling: KeyPose = KeyPose(pelvis=(0.0, 0.55, -0.02), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.35, 0.0, 0.0),
-                                head=(-0.5, 0, 0, 0.5))
-    """On the knees and hands."""
+    kneeling: KeyPose = PRONE_FALL_KNEELING
+    """The key pose (default ``PRONE_FALL_KNEELING``)."""
     flat_x: float = 0.12
     """Lying: the left foot this far to the left (the right one mirrored) ..."""
     flat_z: float = -1.21
@@ -441,17 +458,16 @@ class ProneFall:
     """... the legs go out behind from this long after the knees ..."""
     legs_lift: float = 0.05
     """... clearing this height."""
-    planked: KeyPose = KeyPose(pelvis=(0.0, 0.42, -0.25), pelvis_rot=(0.0, 1.15, 0.0), spine=(0.15, 0.0, 0.0),
-                               head=(-0.6, 0, 0, 0.3))
-    """A plank on the hands, legs out behind."""
+    planked: KeyPose = PRONE_FALL_PLANKED
+    """The key pose (default ``PRONE_FALL_PLANKED``)."""
     prone_hand: Vec = (2.6, 0.06, 0.42)
     """Flat: the hands by the head, this many times the foot's x out, this high, this far forward ..."""
     prone_pole: Vec = (8.0, 0.0, -0.6)
     """... the elbows out (x times the foot's x) and back."""
-    lying: KeyPose = KeyPose(pelvis=(0.0, 0.125, -0.30), pelvis_rot=(0.0, 1.47, 0.0), spine=(0.0, 0.0, 0.0))
-    """Flat on the front ..."""
+    lying: KeyPose = PRONE_FALL_LYING
+    """The key pose (default ``PRONE_FALL_LYING``)."""
     lying_head: Vec = (-0.25, 1.1)
-    """... the head up a little and turned to a side at random."""
+    """Flat: the head up a little and turned to a side at random."""
 
 
 PRONE_FALL = ProneFall()
@@ -517,6 +533,19 @@ def fall(p: Runner, k: ProneFall = PRONE_FALL) -> None:
     p.finish(t_end, "fall", "reaction", ())
 
 
+PRONE_GET_UP_PUSHED = KeyPose(pelvis=(0.0, 0.40, -0.27), pelvis_rot=(0.0, 1.10, 0.0), spine=(0.10, 0.0, 0.0),
+                              head=(-0.3, 0.0, 0.0, 0.6))
+"""Pushed up on straight arms."""
+PRONE_GET_UP_KNEELING = KeyPose(pelvis=(0.0, 0.53, -0.05), pelvis_rot=(0.0, 0.80, 0.0), spine=(0.1, 0.0, 0.0),
+                                head=(-0.4, 0.0, 0.0, 0.8))
+"""On the knees, hands still down."""
+PRONE_GET_UP_STEPPED = KeyPose(pelvis=(0.0, 0.60, 0.0), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.25, 0.0, 0.0))
+"""On one knee, the left foot forward (the hands: ``ProneGetUp.stepped_w``)."""
+PRONE_GET_UP_RISEN = KeyPose(pelvis=(0.0, 0.93, 0.02), pelvis_rot=(0.0, 0.12, 0.0), spine=(0.08, 0.0, 0.0),
+                             head=(0.0, 0.0, 0.0, 1.0))
+"""Standing, still bent a little."""
+
+
 @dataclass(frozen=True)
 class ProneGetUp:
     """``get_up`` from flat on the front: push up, knees under, one foot forward, stand."""
@@ -535,9 +564,8 @@ class ProneGetUp:
     """The hands come under the shoulders this long after the start ..."""
     hand: Vec = (0.24, 0.05, 0.25)
     """... the left one there, body frame (the right one mirrored)."""
-    pushed: KeyPose = KeyPose(pelvis=(0.0, 0.40, -0.27), pelvis_rot=(0.0, 1.10, 0.0), spine=(0.10, 0.0, 0.0),
-                              head=(-0.3, 0.0, 0.0, 0.6))
-    """Pushed up on straight arms."""
+    pushed: KeyPose = PRONE_GET_UP_PUSHED
+    """The key pose (default ``PRONE_GET_UP_PUSHED``)."""
     kneel_x: float = 0.11
     """Kneeling: the left knee this far to the left (the right one mirrored) ..."""
     kneel_z: float = -0.52
@@ -550,22 +578,20 @@ class ProneGetUp:
     """... the right this much later ..."""
     kneel_lift: float = 0.05
     """... clearing this height."""
-    kneeling: KeyPose = KeyPose(pelvis=(0.0, 0.53, -0.05), pelvis_rot=(0.0, 0.80, 0.0), spine=(0.1, 0.0, 0.0),
-                                head=(-0.4, 0.0, 0.0, 0.8))
-    """On the knees, hands still down."""
+    kneeling: KeyPose = PRONE_GET_UP_KNEELING
+    """The key pose (default ``PRONE_GET_UP_KNEELING``)."""
     forward: float = 0.10
     """The body frame ends this far ahead of where it lay."""
     foot_after: float = 0.12
     """The left foot steps forward from this long after the knees ..."""
     foot_lift: float = 0.12
     """... clearing this height."""
-    stepped: KeyPose = KeyPose(pelvis=(0.0, 0.60, 0.0), pelvis_rot=(0.0, 0.55, 0.0), spine=(0.25, 0.0, 0.0))
-    """On one knee, the left foot forward ..."""
+    stepped: KeyPose = PRONE_GET_UP_STEPPED
+    """The key pose (default ``PRONE_GET_UP_STEPPED``)."""
     stepped_w: float = 0.4
-    """... the hands leaving the floor (following it by this much)."""
-    risen: KeyPose = KeyPose(pelvis=(0.0, 0.93, 0.02), pelvis_rot=(0.0, 0.12, 0.0), spine=(0.08, 0.0, 0.0),
-                             head=(0.0, 0.0, 0.0, 1.0))
-    """Standing, still bent a little."""
+    """On one knee the hands leave the floor (following their targets by this much)."""
+    risen: KeyPose = PRONE_GET_UP_RISEN
+    """The key pose (default ``PRONE_GET_UP_RISEN``)."""
     right_after: float = 0.12
     """The right foot comes up from this long after the left is forward ..."""
     right_until: float = 0.1
