@@ -43,7 +43,8 @@ class TextRenderer:
         self._cache: dict[tuple[str, int], tuple[np.ndarray, int]] = {}
 
     def _font(self, px: int) -> FreeTypeFont:
-        from PIL import ImageFont  # lazy, as everywhere in the renderer: the report imports this module
+        # lazy, as everywhere in the renderer: the report imports this module
+        from PIL import ImageFont
 
         font = self._fonts.get(px)
         if font is None:
