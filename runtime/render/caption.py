@@ -25,6 +25,19 @@ FONT_FILE = "fonts/ttf/DejaVuSans.ttf"
 """The caption font, relative to matplotlib's data folder (``matplotlib.get_data_path()``)."""
 MASK_CACHE = 512
 """Masks kept before the cache is emptied (a heading and a time code per distinct frame time)."""
+LINES_PER_FRAME = 30
+"""The caption's text is a thirtieth of the frame's height ..."""
+SMALLEST_PX = 9
+"""... but never smaller than this many pixels (below it the digits stop reading)."""
+BAND = 1.9
+"""The band is this many times the text size high ..."""
+BASELINE = 0.68
+"""... with the baseline this fraction of the way down it ..."""
+SHADE = 0.55
+"""... and darkens the frame behind it by this much."""
+HEADING_COLOUR = (1.0, 1.0, 1.0)
+CLOCK_COLOUR = (0.85, 0.88, 0.95)
+"""The heading in white, the time code a cooler grey."""
 
 
 def font_path() -> Path:
@@ -113,8 +126,8 @@ class Caption:
     def __init__(self, timeline: Timeline, width: int, height: int) -> None:
         self.timeline = timeline
         self.width, self.height = width, height
-        self.px = max(9, int(round(height / 30)))
-        self.band = int(round(self.px * 1.9))
+        self.px = max(SMALLEST_PX, int(round(height / LINES_PER_FRAME)))
+        self.band = int(round(self.px * BAND))
         self.text = shared_text()
         self.total = time_code(timeline.length)
 
@@ -122,9 +135,9 @@ class Caption:
         """Draw on ``frame`` (in place) for time ``t``; returns it."""
         H, W = frame.shape[:2]
         y0 = H - self.band
-        shade(frame, 0, y0, W, H, 0.55)
+        shade(frame, 0, y0, W, H, SHADE)
         margin = self.px
-        baseline = y0 + int(round(self.band * 0.68))
+        baseline = y0 + int(round(self.band * BASELINE))
         scene = self.timeline.scene_at(t)
         heading = scene.heading if scene is not None else self.timeline.title
         clock = f"{time_code(t)} / {self.total}"
@@ -132,6 +145,6 @@ class Caption:
         left, lb = self.text.mask(heading, self.px)
         room = W - right.shape[1] - 3 * margin
         if room > 0:  # the heading gives way to the time code on narrow frames
-            composite(frame, left[:, :room], margin, baseline - lb, (1.0, 1.0, 1.0))
-        composite(frame, right, W - margin - right.shape[1], baseline - rb, (0.85, 0.88, 0.95))
+            composite(frame, left[:, :room], margin, baseline - lb, HEADING_COLOUR)
+        composite(frame, right, W - margin - right.shape[1], baseline - rb, CLOCK_COLOUR)
         return frame
