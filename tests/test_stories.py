@@ -15,7 +15,7 @@ import pytest
 
 from compiler.driver import compile_file
 from runtime.commands.catalog import default_catalog
-from runtime.commands.common import load_libraries
+from runtime.motion.libraries import load_libraries
 from runtime.commands.experiment import project_story
 from runtime.experiments.common import closest_between_groups
 from runtime.planner import plan_story
@@ -44,6 +44,6 @@ def test_crowd_pairs_never_meet(stem: str) -> None:
     story = project_story(stem)
     groups = components(story)
     assert len(groups) >= 4 and all(len(g) == 2 for g in groups)
-    timeline = plan_story(story, load_libraries(story), jobs=2)
+    timeline = plan_story(story, load_libraries(c.library for c in story.characters), jobs=2)
     distance, a, b, when = closest_between_groups(timeline, groups)
     assert distance > APART, f"{a} and {b} come within {distance:.2f} m at {when:.1f} s"

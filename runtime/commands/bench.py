@@ -129,11 +129,12 @@ def run_plan(args: argparse.Namespace) -> int:
     from runtime.planner import SearchLimits
     from runtime.planner.bench import bench_plan, format_table
 
-    from .common import compile_story, load_libraries
+    from .common import compile_story
 
     path = args.story or str(Path(__file__).resolve().parents[2] / "stories" / "knockout.story")
     story = compile_story(path, quiet=True)
-    libs = load_libraries(story)
+    from runtime.motion.libraries import load_libraries
+    libs = load_libraries(c.library for c in story.characters)
     rows = []
     for depth in args.depths:
         if not args.json:

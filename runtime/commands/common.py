@@ -25,13 +25,6 @@ def compile_story(path: str, *, quiet: bool = False) -> CompiledStory:
     return result.story
 
 
-def load_libraries(story: CompiledStory) -> dict:
-    """Every motion library the story's cast uses, built on first use (with progress)."""
-    from runtime.motion.libraries import load_library
-
-    return {name: load_library(name) for name in sorted({c.library for c in story.characters})}
-
-
 def write_plan(timeline: Timeline, story: CompiledStory, out: Path, *, timings: dict | None = None) -> list[Path]:
     """timeline.json/.npz, story.json, one BVH per character, and timings.json (the only non-deterministic file)."""
     out.mkdir(parents=True, exist_ok=True)

@@ -23,10 +23,11 @@ def run(args: argparse.Namespace) -> int:
     from runtime.planner import TICKS_PER_SECOND, SearchLimits, plan_story
     from runtime.progress import ProgressBar
 
-    from .common import compile_story, load_libraries, summary, timer, write_plan
+    from .common import compile_story, summary, timer, write_plan
 
     story = compile_story(args.file)
-    libs = load_libraries(story)
+    from runtime.motion.libraries import load_libraries
+    libs = load_libraries(c.library for c in story.characters)
     t0 = timer()
     bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks")
     limits = SearchLimits(depth=args.depth, exact=args.exact, folded=args.folded)

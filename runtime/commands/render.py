@@ -84,10 +84,11 @@ def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | Non
     from runtime.progress import ProgressBar
     from runtime.render import render_timeline
 
-    from .common import compile_story, load_libraries, summary, timer
+    from .common import compile_story, summary, timer
 
     story = compile_story(path)
-    libs = load_libraries(story)
+    from runtime.motion.libraries import load_libraries
+    libs = load_libraries(c.library for c in story.characters)
     bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks", enabled=progress)
     start = timer()
     timeline = plan_story(story, libs, limits=SearchLimits(depth=depth), jobs=jobs, progress=bar)

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from compiler.compiled import CompiledStory
-from runtime.commands.common import load_libraries
+from runtime.motion.libraries import load_libraries
 from runtime.progress import LineProgress
 
 from .common import (
@@ -102,7 +102,7 @@ def _roles(story: CompiledStory) -> tuple[str, str]:
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
         progress: LineProgress | None = None) -> Result:
     story = stories(config.story)
-    libraries = load_libraries(story)
+    libraries = load_libraries(c.library for c in story.characters)
     # the costliest runs first, so that the workers finish together
     tasks = sorted(((d, s) for d in config.chaser_depths for s in range(config.seeds)), key=lambda t: (-t[0], t[1]))
     runs = parallel_map(lambda t: chase_run(story, config, t[0], t[1], libraries), tasks, jobs=jobs,

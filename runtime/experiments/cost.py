@@ -24,7 +24,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from compiler.compiled import CompiledStory
-from runtime.commands.common import load_libraries
+from runtime.motion.libraries import load_libraries
 from runtime.progress import LineProgress
 
 from .common import Column, Result, StoryLoader, mean, rounded, variant
@@ -101,7 +101,7 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
     """``jobs`` is ignored: the measurement always uses one process."""
     del jobs
     story = stories(config.story)
-    libraries = load_libraries(story)
+    libraries = load_libraries(c.library for c in story.characters)
     rows: list[dict[str, Any]] = []
     load_before = _load()
     for depth in config.depths:

@@ -25,7 +25,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from compiler.compiled import CompiledStory
-from runtime.commands.common import load_libraries
+from runtime.motion.libraries import load_libraries
 from runtime.progress import LineProgress
 
 from .common import (
@@ -118,7 +118,7 @@ def with_gap(story: CompiledStory, gap: float) -> CompiledStory:
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
         progress: LineProgress | None = None) -> Result:
     story = stories(config.story)
-    libraries = load_libraries(story)
+    libraries = load_libraries(c.library for c in story.characters)
     rows = parallel_map(lambda seed: bout(story, config, seed, libraries), list(range(config.seeds)), jobs=jobs,
                         progress=progress, label=lambda seed: f"seed {seed}")
     wins = sum(r["winner"] == "deeper" for r in rows)

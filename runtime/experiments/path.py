@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from compiler.compiled import CheckPoint, CompiledStory
-from runtime.commands.common import load_libraries
+from runtime.motion.libraries import load_libraries
 from runtime.progress import LineProgress
 from runtime.timeline import Timeline
 
@@ -142,7 +142,7 @@ def path_run(story: CompiledStory, config: Config, depth: int, mode: str, seed: 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
         progress: LineProgress | None = None) -> Result:
     story = stories(config.story)
-    libraries = load_libraries(story)
+    libraries = load_libraries(c.library for c in story.characters)
     tasks = sorted(((d, m, s) for d in config.depths for m in MODES for s in range(config.seeds)),
                    key=lambda t: (-t[0], t[1], t[2]))
     runs = parallel_map(lambda t: path_run(story, config, t[0], t[1], t[2], libraries), tasks, jobs=jobs,

@@ -23,7 +23,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from compiler.compiled import CompiledStory
-from runtime.commands.common import load_libraries
+from runtime.motion.libraries import load_libraries
 from runtime.progress import LineProgress
 
 from .common import Column, Result, StoryLoader, parallel_map, variant
@@ -82,7 +82,7 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
     duels = {lib: stories(STORIES[lib]) for lib in config.libraries}
     libraries: dict = {}
     for s in duels.values():
-        libraries.update(load_libraries(s))
+        libraries.update(load_libraries(c.library for c in s.characters))
     modes = (False, True) if config.exact else (False,)
     tasks = [(lib, seed, exact) for exact in reversed(modes) for lib in config.libraries for seed in range(config.seeds)]
     runs = parallel_map(lambda t: pruning_run(duels[t[0]], config, t[1], t[2], libraries), tasks, jobs=jobs,

@@ -22,7 +22,7 @@ from __future__ import annotations
 import os
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
 from dsl.errors import did_you_mean
@@ -39,6 +39,7 @@ from .store import read_library, save_library, summary
 from .vocabulary import BUILTIN
 
 __all__ = ["Inputs", "Progress", "build_from", "build_library", "cached_summary", "import_library", "imported_names",
+           "load_libraries",
            "inputs_for", "library_names", "load_library", "read_library", "save_library", "stderr_progress",
            "summary"]
 
@@ -61,6 +62,12 @@ def inputs_for(name: str, *, cache_dir: str | os.PathLike[str] | None = None, pr
         files = generate.session_files(name, cache_dir=cache_root(cache_dir), progress=progress)
         return Inputs(name, tuple(Path(b) for b, _ in files), tuple(Path(a) for _, a in files), name)
     return cache.imported_inputs(name, cache_dir)
+
+
+def load_libraries(names: Iterable[str], *, cache_dir: str | os.PathLike[str] | None = None,
+                   progress: Progress | None = None) -> dict[str, MotionLibrary]:
+    """Every library named (a cast's ``c.library`` for each character), by name in sorted order."""
+    return {name: load_library(name, cache_dir=cache_dir, progress=progress) for name in sorted(set(names))}
 
 
 def load_library(name: str, *, cache_dir: str | os.PathLike[str] | None = None,

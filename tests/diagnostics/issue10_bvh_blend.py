@@ -74,11 +74,12 @@ def main() -> int:
         return tp
 
     T.tick_poses = patched
-    from runtime.commands.common import compile_story, load_libraries, write_plan
+    from runtime.commands.common import compile_story, write_plan
     from runtime.planner import plan_story
 
     story = compile_story(args.story, quiet=True)
-    libs = load_libraries(story)
+    from runtime.motion.libraries import load_libraries
+    libs = load_libraries(c.library for c in story.characters)
     t0 = time.perf_counter()
     tl = plan_story(story, libs, jobs=1)
     secs = time.perf_counter() - t0
