@@ -94,3 +94,13 @@ def line_printer(prefix: str, *, stream: TextIO | None = None) -> LineProgress:
     def show(line: str) -> None:
         print(f"  {prefix}: {line}", file=stream or sys.stderr, flush=True)
     return show
+
+
+def status_line(message: str) -> None:
+    """A ``LineProgress`` that keeps one status line on stderr, rewritten in place on a terminal (a
+    message ending in a newline finishes it); in a log or CI, each message is a plain line."""
+    if sys.stderr.isatty():
+        sys.stderr.write(f"\r{message.rstrip()}\033[K" + ("\n" if message.endswith("\n") else ""))
+    else:
+        sys.stderr.write(message.rstrip() + "\n")
+    sys.stderr.flush()

@@ -21,11 +21,12 @@ row is the first frame of the action after it, as ``library`` requires.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
 from runtime.errors import LibraryError
+from runtime.progress import LineProgress
 
 from . import rotations as R
 from .analyzer import segment
@@ -48,7 +49,7 @@ FPS = 60.0
 LOCOMOTION_MIN = 0.10
 """A transition counts as locomotion for ``top_speed`` when it travels at least this far, metres."""
 
-Progress = Callable[[str], None]
+Progress = LineProgress
 
 
 def guess_vocabulary(name: str, motions: Sequence[Motion], parts: Sequence[BodyPart], words: Sequence[str] = ()) -> str:

@@ -20,13 +20,13 @@ format), ``cache`` (where files live and when they are stale).
 from __future__ import annotations
 
 import os
-import sys
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from dsl.errors import did_you_mean
 from runtime.errors import LibraryError
+from runtime.progress import LineProgress, status_line
 
 from . import annotations as ann_io
 from . import bvh, cache, generate
@@ -40,19 +40,10 @@ from .vocabulary import BUILTIN
 
 __all__ = ["Inputs", "Progress", "build_from", "build_library", "cached_summary", "import_library", "imported_names",
            "load_libraries",
-           "inputs_for", "library_names", "load_library", "read_library", "save_library", "stderr_progress",
+           "inputs_for", "library_names", "load_library", "read_library", "save_library",
            "summary"]
 
-Progress = Callable[[str], None]
-
-
-def stderr_progress(message: str) -> None:
-    """One progress line on stderr, rewritten in place on a terminal (plain lines in a log)."""
-    if sys.stderr.isatty():
-        sys.stderr.write(f"\r{message}\033[K")
-    else:
-        sys.stderr.write(message.rstrip() + "\n")
-    sys.stderr.flush()
+Progress = LineProgress
 
 
 def inputs_for(name: str, *, cache_dir: str | os.PathLike[str] | None = None, progress: Progress | None = None) -> Inputs:
@@ -73,7 +64,7 @@ def load_libraries(names: Iterable[str], *, cache_dir: str | os.PathLike[str] | 
 def load_library(name: str, *, cache_dir: str | os.PathLike[str] | None = None,
                  progress: Progress | None = None) -> MotionLibrary:
     """The compiled library ``name`` (built-in or imported), from the cache or built now (module docstring)."""
-    say = progress or stderr_progress
+    say = progress or status_line
     spec = inputs_for(name, cache_dir=cache_dir, progress=say)
     try:
         key = spec.key()
@@ -158,7 +149,7 @@ def import_library(name: str, files: Sequence[str | os.PathLike[str]], *,
     spec = cache.stage_import(name, paths, pairs, vocabulary=vocabulary, scale=scale, overrides=overrides,
                               cache_dir=cache_dir)
     try:
-        lib = build_from(spec, progress=progress or stderr_progress)
+        lib = build_from(spec, progress=progress or status_line)
         key = spec.key()
     except BaseException:
         cache.discard_import(name, cache_dir)

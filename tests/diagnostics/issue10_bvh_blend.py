@@ -68,7 +68,8 @@ def main() -> int:
         s["capsules from FK vs stored, steady ticks (max m)"] = round(float(cap_err[steady].max()) if steady.any() else 0.0, 5)
         stats[a.name] = s
         if args.fix:
-            back = lambda w: np.stack([w[..., 0], -w[..., 2], w[..., 1]], axis=-1)  # world -> floor (x, y, h)
+            def back(w):
+                return np.stack([w[..., 0], -w[..., 2], w[..., 1]], axis=-1)  # world -> floor (x, y, h)
             tp["joints"] = back(pos)
             tp["caps"] = back(caps)
         return tp

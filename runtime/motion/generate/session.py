@@ -15,7 +15,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -24,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from runtime.progress import LineProgress
+from runtime.progress import LineProgress, status_line
 from runtime.errors import LibraryError
 
 from .. import bvh
@@ -141,15 +140,6 @@ def _valid(folder: Path, library: str, seed: int, takes: int) -> list[tuple[Path
         return None
 
 
-def _stderr_progress(message: str) -> None:
-    """One progress line on stderr, rewritten in place on a terminal."""
-    if sys.stderr.isatty():
-        sys.stderr.write(f"\r{message.rstrip()}\033[K" + ("\n" if message.endswith("\n") else ""))
-    else:
-        sys.stderr.write(message.rstrip() + "\n")
-    sys.stderr.flush()
-
-
 def session_files(library: str, *, cache_dir: str | os.PathLike[str] | None = None, seed: int | None = None,
                   progress: Progress | None = None) -> list[tuple[Path, Path]]:
     """The library's full session as (BVH, annotation) file pairs, one per take; made when missing or stale.
@@ -164,7 +154,7 @@ def session_files(library: str, *, cache_dir: str | os.PathLike[str] | None = No
     files = _valid(folder, library, seed, spec.takes)
     if files is not None:
         return files
-    say = progress or _stderr_progress
+    say = progress or status_line
     folder.mkdir(parents=True, exist_ok=True)
     (folder / MANIFEST).unlink(missing_ok=True)
     takes: list[dict[str, Any]] = []
