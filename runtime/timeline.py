@@ -1,11 +1,20 @@
 """The planned scene: what the planner writes and the renderer and exporters read.
 
-A ``Timeline`` has, per character, the sequence of actions (chosen or forced)
-and per-frame arrays at the story's frame rate: world joint positions, the
-body-part capsules (two end points and a radius per part) and the local
-rotations that a BVH export needs; per prop its per-frame placement; an event
-log; and metrics.  It is saved as ``timeline.json`` (everything but the
-arrays) beside ``timeline.npz`` (the arrays, float32), and loads back equal.
+A ``Timeline`` has, per character, the sequence of actions (chosen or forced),
+the result at each check point, and per-frame arrays at the story's frame
+rate: world joint positions, the body-part capsules (two end points and a
+radius per part) and the local rotations that a BVH export needs; per prop its
+per-frame placement; an event log; and metrics.  It is saved as
+``timeline.json`` (everything but the arrays) beside ``timeline.npz`` (the
+arrays, float32), and loads back equal.
+
+Everything a consumer reads is a typed record: an ``Event`` has a ``kind``
+from ``EventKind`` and the detail record of that kind (``DETAIL_TYPES``);
+``Metrics`` holds ``CharacterMetrics`` per character and a
+``RequirementOutcome`` per requirement.  A misspelt field is an
+``AttributeError`` (and a mypy error), never a silent "not recorded".  Each
+fact is stored once: a check point's result lives in ``CharacterTrack.path``
+only; its ``checkpoint`` event says when and which.
 
 Units: seconds, metres, degrees; world axes as ``runtime.motion.skeleton``
 (+Y up, floor (x, y) = world (x, 0, -y)).
@@ -13,21 +22,21 @@ Units: seconds, metres, degrees; world axes as ``runtime.motion.skeleton``
 
 from __future__ import annotations
 
-import io
 import json
 import os
-import tempfile
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, Union
 
 import numpy as np
 
 from compiler.compiled import CameraDirective, Scene, from_data, to_data
+from runtime.files import atomic_write_bytes, npz_bytes
 
 FORMAT = "stagefight.timeline"
-VERSION = 1
+VERSION = 2
+"""2: typed metrics and event details, check-point results only in the tracks (1 had them in
+``metrics["path_error"]`` too)."""
 
 
 @dataclass(frozen=True)
@@ -47,17 +56,121 @@ class ActionRecord:
     """Floor x, y (m) and heading (deg) of the character when the action started."""
 
 
+# ---- events ------------------------------------------------------------------
+
+EventKind = Literal["enter", "hit", "catch", "blocked", "prop_collision", "checkpoint",
+                    "requirement_met", "requirement_missed", "style_change", "intelligence_change"]
+
+
+@dataclass(frozen=True)
+class NoDetail:
+    """``enter``: who walked on and when is all there is."""
+
+
+@dataclass(frozen=True)
+class BlowDetail:
+    """``hit`` (``who`` struck ``other``) or ``catch`` (a chaser caught its runaway: no damage)."""
+
+    damage: float
+    part: str
+    """The body part struck."""
+    speed: float
+    """Speed of the striking tip, m/s."""
+    action: str
+    """The striker's action."""
+    response: str
+    """The response tag forced on the victim (``fall``, ``stagger``...); empty for none."""
+
+
+@dataclass(frozen=True)
+class BlockDetail:
+    """``blocked``: ``other`` blocked a blow of ``who``."""
+
+    part: str
+    action: str
+    """The striker's action."""
+
+
+@dataclass(frozen=True)
+class PropCollisionDetail:
+    """``prop_collision``: the prop ``other`` struck ``who``."""
+
+    speed: float
+    """The prop's speed, m/s."""
+
+
+@dataclass(frozen=True)
+class CheckPointDetail:
+    """``checkpoint``: ``who`` passed a check point of its path (the event's time is when it got within reach)."""
+
+    index: int
+    """0-based; the result (planned and reached time, error) is ``CharacterTrack.path[index]``."""
+
+
+@dataclass(frozen=True)
+class RequirementDetail:
+    """``requirement_met`` / ``requirement_missed``: a requirement of ``who`` was decided (``other``: its ``by``)."""
+
+    kind: Literal["must", "must_not"]
+    tags: tuple[str, ...]
+    line: int
+    """The story line of the requirement."""
+
+
+@dataclass(frozen=True)
+class StyleDetail:
+    """``style_change``: ``who`` takes this style from the event's time on."""
+
+    style: str
+
+
+@dataclass(frozen=True)
+class IntelligenceDetail:
+    """``intelligence_change``: ``who`` searches this deep from the event's time on."""
+
+    intelligence: int
+
+
+EventDetail = Union[NoDetail, BlowDetail, BlockDetail, PropCollisionDetail, CheckPointDetail, RequirementDetail,
+                    StyleDetail, IntelligenceDetail]
+
+DETAIL_TYPES: dict[str, type] = {
+    "enter": NoDetail, "hit": BlowDetail, "catch": BlowDetail, "blocked": BlockDetail,
+    "prop_collision": PropCollisionDetail, "checkpoint": CheckPointDetail, "requirement_met": RequirementDetail,
+    "requirement_missed": RequirementDetail, "style_change": StyleDetail, "intelligence_change": IntelligenceDetail,
+}
+"""The detail record each event kind carries (every ``EventKind``, as a test checks)."""
+
+
 @dataclass(frozen=True)
 class Event:
     time: float
-    kind: str
-    """``hit``, ``blocked``, ``catch``, ``checkpoint``, ``requirement_met``, ``requirement_missed``,
-    ``prop_collision``, ``style_change``, ``intelligence_change``, ``enter``."""
+    kind: EventKind
     who: str
     other: str | None = None
-    detail: dict[str, Any] = field(default_factory=dict)
-    """Small JSON-ready facts: damage, body part, check point index, error in metres..."""
+    detail: EventDetail = NoDetail()
+    """The record ``DETAIL_TYPES[kind]``."""
 
+    def __post_init__(self) -> None:
+        wanted = DETAIL_TYPES.get(self.kind)
+        if wanted is None:
+            raise ValueError(f"unknown event kind {self.kind!r}")
+        if type(self.detail) is not wanted:
+            raise TypeError(f"a {self.kind} event carries a {wanted.__name__}, not a {type(self.detail).__name__}")
+
+
+def _event_from_data(data: dict[str, Any]) -> Event:
+    kind = data["kind"]
+    if kind not in DETAIL_TYPES:
+        raise ValueError(f"unknown event kind {kind!r}")
+    try:
+        detail = from_data(DETAIL_TYPES[kind], data.get("detail", {}))
+    except TypeError as e:  # a field missing: the dataclass's own message names it
+        raise ValueError(f"a {kind} event at {data.get('time')} s: {e}") from e
+    return Event(float(data["time"]), kind, data["who"], data.get("other"), detail)
+
+
+# ---- tracks and metrics --------------------------------------------------------
 
 @dataclass(frozen=True)
 class CheckPointRecord:
@@ -67,7 +180,12 @@ class CheckPointRecord:
     reached: float | None
     """When the character got within reach (None: never)."""
     error: float
-    """Closest distance in metres while it was the current check point."""
+    """Closest distance in metres while it was the current check point (-1: it never was)."""
+
+    @property
+    def late(self) -> float | None:
+        """Seconds after its planned time it was reached (negative: early); None when untimed or never reached."""
+        return None if self.time is None or self.reached is None else self.reached - self.time
 
 
 @dataclass(frozen=True)
@@ -110,6 +228,69 @@ class CharacterTrack:
     _ARRAYS = ("joints", "capsules", "root_positions", "rotations", "visible")
 
 
+@dataclass(frozen=True)
+class CharacterMetrics:
+    """What one character did over the scene."""
+
+    damage_dealt: float
+    """Sum of the damage of its hits."""
+    damage_taken: float
+    hits_landed: int
+    """Its hits and catches."""
+    hits_taken: int
+    """Hits and catches it took."""
+    blocked: int
+    """Blows at it that it blocked."""
+    falls: int
+    """Forced responses tagged ``fall``."""
+    decisions: int
+    """Actions it chose by search."""
+    nodes: int
+    """Game-tree nodes searched for those decisions."""
+    actions_before_pruning: float
+    """Mean actions per expanded node before pruning (0 when it never searched)."""
+    actions_after_pruning: float
+    penetration_frames: int
+    """Frames its body went deeper than ``planner.constants.PENETRATION_DEPTH`` into an opponent's."""
+
+
+@dataclass(frozen=True)
+class RequirementOutcome:
+    """A requirement of the story (``must`` / ``must not``) and whether the scene kept it."""
+
+    who: str
+    kind: Literal["must", "must_not"]
+    tags: tuple[str, ...]
+    start: float | None
+    """Window in seconds (None: from the beginning / to the end)."""
+    end: float | None
+    at: tuple[float, float] | None
+    """Only near this floor point."""
+    by: str | None
+    """Caused by a blow of this character."""
+    met: bool
+    line: int
+    """The story line it comes from."""
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """The scene's measures; empty when the planner wrote none (a hand-made timeline)."""
+
+    characters: dict[str, CharacterMetrics] = field(default_factory=dict)
+    """By character name."""
+    requirements: tuple[RequirementOutcome, ...] = ()
+    """In the cast's order, each character's in the story's order."""
+
+
+def _metrics_from_data(data: dict[str, Any]) -> Metrics:
+    try:
+        metrics: Metrics = from_data(Metrics, data)
+    except TypeError as e:  # a field missing: the dataclass's own message names it
+        raise ValueError(f"metrics: {e}") from e
+    return metrics
+
+
 @dataclass(eq=False)
 class PropTrack:
     name: str
@@ -136,8 +317,8 @@ class Timeline:
     characters: list[CharacterTrack] = field(default_factory=list)
     props: list[PropTrack] = field(default_factory=list)
     events: list[Event] = field(default_factory=list)
-    metrics: dict[str, Any] = field(default_factory=dict)
-    """Damage dealt/taken, path errors, penetration frames, actions per node, planning time..."""
+    metrics: Metrics = field(default_factory=Metrics)
+    """Damage dealt/taken, hits, falls, penetration frames, actions per node; requirements met."""
 
     def character(self, name: str) -> CharacterTrack:
         for c in self.characters:
@@ -208,7 +389,8 @@ class Timeline:
         if data.get("format") != FORMAT:
             raise ValueError(f"{json_path}: not a stagefight timeline")
         if data.get("version") != VERSION:
-            raise ValueError(f"{json_path}: timeline version {data.get('version')} is not supported")
+            raise ValueError(f"{json_path}: a timeline of format version {data.get('version')}; this stagefight "
+                             f"reads version {VERSION} only: plan the story again (stagefight plan)")
         npz_path = json_path.with_suffix(".npz")
         with np.load(npz_path) as z:
             arrays = {k: z[k] for k in z.files}
@@ -246,47 +428,6 @@ class Timeline:
             camera=from_data(tuple[CameraDirective, ...], data["camera"]),
             characters=chars,
             props=props,
-            events=list(from_data(tuple[Event, ...], data["events"])),
-            metrics=data["metrics"],
+            events=[_event_from_data(e) for e in data["events"]],
+            metrics=_metrics_from_data(data["metrics"]),
         )
-
-
-def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
-    """A deterministic .npz (fixed member order and timestamps): same arrays, same bytes."""
-    buf = io.BytesIO()
-    with zipfile.ZipFile(buf, "w", compression=zipfile.ZIP_DEFLATED) as zf:
-        for name in sorted(arrays):
-            member = io.BytesIO()
-            np.save(member, np.ascontiguousarray(arrays[name]), allow_pickle=False)
-            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
-            info.compress_type = zipfile.ZIP_DEFLATED
-            zf.writestr(info, member.getvalue())
-    return buf.getvalue()
-
-
-def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write to a temporary file beside ``path``, then rename: never a half-written file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; a written file gets the usual mode
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))

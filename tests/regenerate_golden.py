@@ -69,19 +69,18 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
     short = dataclasses.replace(compiled, length=min(compiled.length, seconds))
     libraries = {name: load_library(name) for name in sorted({c.library for c in short.characters})}
     tl = plan_story(short, libraries, jobs=1, depth=depth)
-    metrics = tl.metrics
     chars = {}
     for track in tl.characters:
-        m = metrics["characters"][track.name]
+        m = tl.metrics.characters[track.name]
         chars[track.name] = {
             "actions": [a.action + (" (forced)" if a.forced else "") + (" (cut)" if a.cut else "")
                         for a in track.actions],
-            "damage_dealt": _r(m["damage_dealt"]), "damage_taken": _r(m["damage_taken"]),
-            "hits_landed": m["hits_landed"], "hits_taken": m["hits_taken"], "blocked": m["blocked"],
-            "falls": m["falls"], "decisions": m["decisions"], "nodes": m["nodes"],
-            "actions_before_pruning": _r(m["actions_before_pruning"], 2),
-            "actions_after_pruning": _r(m["actions_after_pruning"], 2),
-            "penetration_frames": m["penetration_frames"],
+            "damage_dealt": _r(m.damage_dealt), "damage_taken": _r(m.damage_taken),
+            "hits_landed": m.hits_landed, "hits_taken": m.hits_taken, "blocked": m.blocked,
+            "falls": m.falls, "decisions": m.decisions, "nodes": m.nodes,
+            "actions_before_pruning": _r(m.actions_before_pruning, 2),
+            "actions_after_pruning": _r(m.actions_after_pruning, 2),
+            "penetration_frames": m.penetration_frames,
             "checkpoints": [{"index": i, "reached": _r(cp.reached, 3), "error_m": _r(cp.error, 3)}
                             for i, cp in enumerate(track.path)],
         }
@@ -89,8 +88,8 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
         "story": story.name, "seconds": short.length, "depth": depth,
         "characters": chars,
         "events": dict(sorted(Counter(e.kind for e in tl.events).items())),
-        "requirements": [{"who": r["who"], "kind": r["kind"], "tags": r["tags"], "met": r["met"]}
-                         for r in metrics["requirements"]],
+        "requirements": [{"who": r.who, "kind": r.kind, "tags": list(r.tags), "met": r.met}
+                         for r in tl.metrics.requirements],
     }
 
 

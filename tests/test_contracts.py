@@ -19,7 +19,17 @@ from compiler.compiled import (
     Requirement,
     Scene,
 )
-from runtime.timeline import ActionRecord, CharacterTrack, Event, PropTrack, SkeletonData, Timeline
+from runtime.timeline import (
+    ActionRecord,
+    BlowDetail,
+    CharacterMetrics,
+    CharacterTrack,
+    Event,
+    Metrics,
+    PropTrack,
+    SkeletonData,
+    Timeline,
+)
 
 
 def small_story() -> CompiledStory:
@@ -70,7 +80,8 @@ def test_timeline_round_trip(tmp_path: Path) -> None:
     )
     prop = PropTrack("CAR", (4.5, 1.8, 1.5), (0.5, 0.5, 0.5), np.zeros((f, 2), np.float32), np.zeros(f, np.float32))
     tl = Timeline("T", "t.story", 7, 30.0, f, f / 30, scenes=(Scene("EXT. A", 0.0),), characters=[track], props=[prop],
-                  events=[Event(0.5, "hit", "HERO", "BRUTE", {"damage": 1.5, "part": "head"})], metrics={"planning_seconds": 1.0})
+                  events=[Event(0.5, "hit", "HERO", "BRUTE", BlowDetail(1.5, "head", 4.0, "jab_0", ""))],
+                  metrics=Metrics({"HERO": CharacterMetrics(1.5, 0.0, 1, 0, 0, 0, 3, 40, 12.0, 4.5, 0)}))
     j, n = tl.save(tmp_path)
     first = (j.read_bytes(), n.read_bytes())
     back = Timeline.load(j)

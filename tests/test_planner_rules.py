@@ -115,7 +115,7 @@ def test_a_fast_blow_to_the_head_forces_a_fall() -> None:
     sim.begin(b, action("guard_0"), 0)
     assert sim.step_contacts(1, 24) is not None
     hit = [e for e in sim.events if e.kind == "hit"][0]
-    assert hit.detail["part"] == "head" and hit.detail["response"] == "fall"
+    assert hit.detail.part == "head" and hit.detail.response == "fall"  # type: ignore[union-attr]
     assert b.forced and "fall" in view().tags[b.act]
     assert b.records[-2].cut and b.records[-1].sim is not None  # the guard was cut, the fall starts from the simulation
     assert lib.actions[b.act].category == "reaction"

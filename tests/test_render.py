@@ -112,7 +112,7 @@ def test_exports(rendered) -> None:  # type: ignore[no-untyped-def]
     hips = np.array([float(v) for v in rows[0].split()[:3]])
     assert hips == pytest.approx(tl.characters[0].root_positions[0], abs=1e-4)  # metres, not centimetres
     back = Timeline.load(result.timeline)
-    assert "rendering_seconds" not in back.metrics  # timings never enter the timeline: its bytes stay the same
+    assert "rendering_seconds" not in result.timeline.read_text()  # timings never enter the timeline: its bytes stay the same
     assert json.loads((result.out_dir / "timings.json").read_text())["rendering_seconds"] > 0
     assert np.array_equal(back.characters[0].capsules, tl.characters[0].capsules)
     assert json.loads((result.out_dir / "story.json").read_text())["title"] == tl.title
@@ -230,7 +230,7 @@ def test_glb_loads_in_trimesh_at_the_first_frame(rendered) -> None:  # type: ign
 
 def test_a_bare_timeline_renders(gl: None, tmp_path: Path) -> None:
     """One character, no path, props, events, camera, metrics or skeleton: still a video and a report."""
-    from runtime.timeline import SkeletonData
+    from runtime.timeline import Metrics, SkeletonData
 
     tl = sample_timeline(0.5, 10.0)
     tl.characters = tl.characters[:1]
@@ -238,7 +238,7 @@ def test_a_bare_timeline_renders(gl: None, tmp_path: Path) -> None:
     c.path, c.actions = (), ()
     c.skeleton = SkeletonData((), (), (), ())
     c.rotations = np.zeros((0, 0, 4), np.float32)
-    tl.props, tl.events, tl.camera, tl.metrics, tl.scenes = [], [], (), {}, ()
+    tl.props, tl.events, tl.camera, tl.metrics, tl.scenes = [], [], (), Metrics(), ()
     result = render_timeline(tl, tmp_path, size=(64, 36), progress=False)
     assert result.video.is_file() and result.report.is_file() and result.bvh == ()
     _, frames = read_video(result.video)

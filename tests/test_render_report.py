@@ -19,9 +19,9 @@ import pytest
 
 from runtime.errors import RenderUnavailable
 from runtime.render import render_timeline
-from runtime.render.report import ReportFiles, render_report
+from runtime.render.report import ReportFiles, Timings, render_report
 from runtime.render.sample import sample_story, sample_timeline
-from runtime.timeline import Timeline
+from runtime.timeline import Metrics, Timeline
 
 
 def test_story_text_never_becomes_markup() -> None:
@@ -36,7 +36,8 @@ def test_story_text_never_becomes_markup() -> None:
 
 def test_report_shows_cast_styles_checkpoints_and_metrics() -> None:
     tl = sample_timeline(4.0, 10.0)
-    html = render_report(tl, ReportFiles(video="v.mp4", path_plot="paths.png"), story=sample_story(tl))
+    html = render_report(tl, ReportFiles(video="v.mp4", path_plot="paths.png"), story=sample_story(tl),
+                         timings=Timings(planning_seconds=1.25))
     assert "outboxer, intelligence 2" in html and "brawler, intelligence 4" in html
     assert "missed" in html and "reached" in html  # check points both ways
     assert "must not" in html and "fall" in html
@@ -47,7 +48,7 @@ def test_report_shows_cast_styles_checkpoints_and_metrics() -> None:
 
 def test_report_degrades_without_story_or_metrics() -> None:
     tl = sample_timeline(0.5, 10.0)
-    tl.metrics = {}
+    tl.metrics = Metrics()
     tl.events = []
     for c in tl.characters:
         c.path = ()

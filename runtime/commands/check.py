@@ -117,7 +117,7 @@ def run_compile(args: argparse.Namespace) -> int:
     if args.output is None or args.output == "-":
         sys.stdout.write(text)
         return EXIT_OK
-    from runtime.timeline import atomic_write_text
+    from runtime.files import atomic_write_text
 
     try:
         atomic_write_text(args.output, text)

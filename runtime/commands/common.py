@@ -9,7 +9,8 @@ from pathlib import Path
 
 from compiler.compiled import CompiledStory
 from runtime.render.export import export_bvh
-from runtime.timeline import Timeline, atomic_write_text
+from runtime.files import atomic_write_text
+from runtime.timeline import Timeline
 
 
 def compile_story(path: str, *, quiet: bool = False) -> CompiledStory:
@@ -48,25 +49,27 @@ def summary(timeline: Timeline, seconds: float) -> str:
     m = timeline.metrics
     lines = [f"{timeline.title}: {timeline.length:g} s planned in {seconds:.1f} s "
              f"({seconds / max(timeline.length, 1e-9):.2f}x real time)"]
-    for name, c in m.get("characters", {}).items():
-        lines.append(f"  {name:<10} {c['decisions']:4d} actions  hits {c['hits_landed']:3d} landed / {c['hits_taken']:3d} taken"
-                     f"  damage {c['damage_dealt']:.3f} dealt / {c['damage_taken']:.3f} taken  falls {c['falls']}"
-                     f"  actions/node {c['actions_before_pruning']:.1f} -> {c['actions_after_pruning']:.1f}")
-    for name, cps in m.get("path_error", {}).items():
-        for cp in cps:
-            planned = "-" if cp["time"] is None else f"{cp['time']:.1f}s"
-            reached = "never" if cp["reached"] is None else f"{cp['reached']:.1f}s"
-            late = "" if cp["late_s"] is None else f" ({cp['late_s']:+.1f}s)"
-            lines.append(f"  {name:<10} check point {cp['index'] + 1} {tuple(cp['position'])}: planned {planned}, "
-                         f"reached {reached}{late}, closest {cp['error_m']:.2f} m")
-    for r in m.get("requirements", []):
-        what = ("must " if r["kind"] == "must" else "must not ") + " ".join(r["tags"])
+    for name, c in m.characters.items():
+        lines.append(f"  {name:<10} {c.decisions:4d} actions  hits {c.hits_landed:3d} landed / {c.hits_taken:3d} taken"
+                     f"  damage {c.damage_dealt:.3f} dealt / {c.damage_taken:.3f} taken  falls {c.falls}"
+                     f"  actions/node {c.actions_before_pruning:.1f} -> {c.actions_after_pruning:.1f}")
+    for track in timeline.characters:
+        for k, cp in enumerate(track.path):
+            planned = "-" if cp.time is None else f"{cp.time:.1f}s"
+            reached = "never" if cp.reached is None else f"{cp.reached:.1f}s"
+            # to 0.1 ms before 0.1 s: reached times are whole ticks (1/60 s), so a lateness of exactly
+            # n.n5 s is common, and the float a subtraction leaves could round either way
+            late = "" if cp.late is None else f" ({round(cp.late, 4):+.1f}s)"
+            lines.append(f"  {track.name:<10} check point {k + 1} {tuple(cp.position)}: planned {planned}, "
+                         f"reached {reached}{late}, closest {cp.error:.2f} m")
+    for r in m.requirements:
+        what = ("must " if r.kind == "must" else "must not ") + " ".join(r.tags)
         window = ""
-        if r["start"] is not None or r["end"] is not None:
-            lo = "" if r["start"] is None else f"{r['start']:g}s"
-            hi = "" if r["end"] is None else f"{r['end']:g}s"
+        if r.start is not None or r.end is not None:
+            lo = "" if r.start is None else f"{r.start:g}s"
+            hi = "" if r.end is None else f"{r.end:g}s"
             window = f" [{lo}..{hi}]"
-        lines.append(f"  {r['who']:<10} {what}{window}: {'met' if r['met'] else 'MISSED'}")
+        lines.append(f"  {r.who:<10} {what}{window}: {'met' if r.met else 'MISSED'}")
     props = [e for e in timeline.events if e.kind == "prop_collision"]
     for e in props:
         lines.append(f"  {e.who:<10} hit by {e.other} at {e.time:.1f}s")

@@ -25,6 +25,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from compiler.compiled import CompiledStory
+from runtime.timeline import BlowDetail
 
 from .common import (
     Column,
@@ -91,16 +92,17 @@ def bout(story: CompiledStory, config: Config, seed: int, libraries: dict) -> di
     deep, shallow = (first, second) if seed % 2 == 0 else (second, first)
     story = with_intelligence(with_intelligence(story, deep, config.deep), shallow, config.shallow)
     timeline = plan_story(story, libraries, jobs=1)
-    m = timeline.metrics["characters"]
+    m = timeline.metrics.characters
     d, s = m[deep], m[shallow]
-    first_hit = next((e.who for e in timeline.events if e.kind == "hit" and e.detail.get("damage", 0) > 0), None)
-    dealt, taken = d["damage_dealt"], d["damage_taken"]
+    first_hit = next((e.who for e in timeline.events
+                      if e.kind == "hit" and isinstance(e.detail, BlowDetail) and e.detail.damage > 0), None)
+    dealt, taken = d.damage_dealt, d.damage_taken
     winner = "deeper" if dealt > taken else "shallower" if dealt < taken else "draw"
     return {
         "seed": seed, "deeper": deep, "shallower": shallow,
-        "damage_deeper": round(dealt, 4), "damage_shallower": round(s["damage_dealt"], 4),
-        "hits_deeper": d["hits_landed"], "hits_shallower": s["hits_landed"],
-        "falls_deeper": d["falls"], "falls_shallower": s["falls"],
+        "damage_deeper": round(dealt, 4), "damage_shallower": round(s.damage_dealt, 4),
+        "hits_deeper": d.hits_landed, "hits_shallower": s.hits_landed,
+        "falls_deeper": d.falls, "falls_shallower": s.falls,
         "first_blow": None if first_hit is None else "deeper" if first_hit == deep else "shallower",
         "deeper_listed_first": deep == first, "winner": winner,
     }

@@ -68,11 +68,11 @@ def pruning_run(story: CompiledStory, config: Config, seed: int, exact: bool, li
 
     tl = plan_story(variant(story, seed=seed, length=config.length), libraries, jobs=1, depth=config.depth,
                     exact=exact)
-    chars = tl.metrics["characters"].values()
-    decisions = sum(c["decisions"] for c in chars)
+    chars = tl.metrics.characters.values()
+    decisions = sum(c.decisions for c in chars)
     return {"decisions": decisions,
-            "before": sum(c["actions_before_pruning"] * c["decisions"] for c in chars),
-            "after": sum(c["actions_after_pruning"] * c["decisions"] for c in chars)}
+            "before": sum(c.actions_before_pruning * c.decisions for c in chars),
+            "after": sum(c.actions_after_pruning * c.decisions for c in chars)}
 
 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,

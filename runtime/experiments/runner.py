@@ -23,7 +23,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from runtime.timeline import atomic_write_bytes, atomic_write_text
+from runtime.files import atomic_write_bytes, atomic_write_text
 
 from . import NAMES, module
 from .common import Column, Progress, Result, StoryLoader

@@ -46,6 +46,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from runtime.errors import MotionFileError
+from runtime.files import atomic_write_text
 
 from .library import DIRECTIONS, PART_NAMES, POSITIONS
 from .vocabulary import CATEGORIES, MODIFIERS
@@ -155,8 +156,6 @@ def dumps(actions: list[ActionAnnotation] | tuple[ActionAnnotation, ...], *, ses
 def write(path: str | os.PathLike[str], actions: list[ActionAnnotation] | tuple[ActionAnnotation, ...], *,
           session: str | None = None, fps: float | None = None) -> None:
     """Write an annotation file atomically."""
-    from runtime.timeline import atomic_write_text
-
     atomic_write_text(path, dumps(actions, session=session, fps=fps))
 
 

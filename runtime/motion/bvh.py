@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from runtime.errors import MotionFileError
+from runtime.files import atomic_write_text
 
 from . import rotations as R
 from .skeleton import Motion, Skeleton, fk, resample
@@ -599,8 +600,6 @@ def _continuous_euler(e: np.ndarray) -> np.ndarray:
 
 def save(path: str | os.PathLike[str], motion: Motion, *, decimals: int = 5, scale: float = 1.0) -> None:
     """Write ``motion`` to ``path`` atomically (temporary file, then rename)."""
-    from runtime.timeline import atomic_write_text
-
     atomic_write_text(path, dumps(motion, decimals=decimals, scale=scale))
 
 

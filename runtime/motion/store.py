@@ -40,7 +40,7 @@ import numpy as np
 
 from dsl.errors import did_you_mean
 from runtime.errors import LibraryError, MotionFileError
-from runtime.timeline import atomic_write_bytes, atomic_write_text, npz_bytes
+from runtime.files import atomic_write_bytes, atomic_write_text, npz_bytes
 
 from . import annotations as ann_io
 from . import bvh

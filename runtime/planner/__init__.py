@@ -19,7 +19,17 @@ import numpy as np
 
 from compiler.compiled import CompiledStory
 from runtime.motion.library import MotionLibrary
-from runtime.timeline import Event, PropTrack, Timeline
+from runtime.timeline import (
+    BlowDetail,
+    CharacterMetrics,
+    Event,
+    IntelligenceDetail,
+    Metrics,
+    PropTrack,
+    RequirementOutcome,
+    StyleDetail,
+    Timeline,
+)
 
 from . import constants as K
 from .actors import Actor, ticks
@@ -113,9 +123,9 @@ def assemble(story: CompiledStory, outcomes: list[_Outcome], end_tick: int) -> T
     for c in story.characters:  # style and intelligence changes are events too
         for prev, ph in zip(c.phases, c.phases[1:]):
             if ph.style != prev.style or ph.competitive != prev.competitive:
-                events.append(Event(ph.start, "style_change", c.name, None, {"style": ph.style}))
+                events.append(Event(ph.start, "style_change", c.name, None, StyleDetail(ph.style)))
             if ph.intelligence != prev.intelligence:
-                events.append(Event(ph.start, "intelligence_change", c.name, None, {"intelligence": ph.intelligence}))
+                events.append(Event(ph.start, "intelligence_change", c.name, None, IntelligenceDetail(ph.intelligence)))
     events.sort(key=lambda e: (e.time, e.kind, e.who, e.other or ""))
     props = []
     times = np.arange(frame_count) / fps
@@ -130,47 +140,44 @@ def assemble(story: CompiledStory, outcomes: list[_Outcome], end_tick: int) -> T
     )
 
 
-def metrics_of(story, by_name, events, outcomes, tracks) -> dict:  # type: ignore[no-untyped-def]
+def metrics_of(story, by_name, events, outcomes, tracks) -> Metrics:  # type: ignore[no-untyped-def]
+    penetration = _penetration_frames(story, tracks, by_name)
+    hits = [(e.who, e.other, e.detail.damage) for e in events if e.kind == "hit" and isinstance(e.detail, BlowDetail)]
     chars = {}
     for c in story.characters:
         a = by_name[c.name]
-        dealt = sum(e.detail.get("damage", 0.0) for e in events if e.kind == "hit" and e.who == c.name)
-        taken = sum(e.detail.get("damage", 0.0) for e in events if e.kind == "hit" and e.other == c.name)
-        chars[c.name] = {
-            "damage_dealt": round(dealt, 6),
-            "damage_taken": round(taken, 6),
-            "hits_landed": sum(1 for e in events if e.kind in ("hit", "catch") and e.who == c.name),
-            "hits_taken": sum(1 for e in events if e.kind in ("hit", "catch") and e.other == c.name),
-            "blocked": sum(1 for e in events if e.kind == "blocked" and e.other == c.name),
-            "falls": sum(1 for r in a.records if r.forced and "fall" in a.view.tags[r.act]),
-            "decisions": a.decisions,
-            "nodes": a.nodes,
-            "actions_before_pruning": round(a.before / a.fine, 3) if a.fine else 0.0,
-            "actions_after_pruning": round(a.after / a.fine, 3) if a.fine else 0.0,
-            "penetration_frames": 0,
-        }
-    _penetration_frames(story, tracks, by_name, chars)
+        dealt = sum(damage for who, _, damage in hits if who == c.name)
+        taken = sum(damage for _, other, damage in hits if other == c.name)
+        chars[c.name] = CharacterMetrics(
+            damage_dealt=round(float(dealt), 6),
+            damage_taken=round(float(taken), 6),
+            hits_landed=sum(1 for e in events if e.kind in ("hit", "catch") and e.who == c.name),
+            hits_taken=sum(1 for e in events if e.kind in ("hit", "catch") and e.other == c.name),
+            blocked=sum(1 for e in events if e.kind == "blocked" and e.other == c.name),
+            falls=sum(1 for r in a.records if r.forced and "fall" in a.view.tags[r.act]),
+            decisions=a.decisions,
+            nodes=a.nodes,
+            actions_before_pruning=round(a.before / a.fine, 3) if a.fine else 0.0,
+            actions_after_pruning=round(a.after / a.fine, 3) if a.fine else 0.0,
+            penetration_frames=penetration[c.name],
+        )
     reqs = []
     status = {(r["who"], r["index"]): r["v"] for o in outcomes for r in o.requirements}
     for c in story.characters:
         for k, req in enumerate(c.requirements):
-            reqs.append({"who": c.name, "kind": req.kind, "tags": list(req.tags), "start": req.start, "end": req.end,
-                         "at": list(req.at) if req.at else None, "by": req.by, "met": status.get((c.name, k)) == "met",
-                         "line": req.line})
-    paths = {}
-    for t in tracks:
-        if t.path:
-            paths[t.name] = [{"index": i, "position": list(cp.position), "time": cp.time, "reached": cp.reached,
-                              "error_m": cp.error, "late_s": (None if cp.time is None or cp.reached is None else round(cp.reached - cp.time, 4))}
-                             for i, cp in enumerate(t.path)]
-    return {"characters": chars, "requirements": reqs, "path_error": paths}
+            reqs.append(RequirementOutcome(who=c.name, kind=req.kind, tags=req.tags, start=req.start, end=req.end,
+                                           at=req.at, by=req.by, met=status.get((c.name, k)) == "met",
+                                           line=req.line))
+    return Metrics(characters=chars, requirements=tuple(reqs))
 
 
-def _penetration_frames(story, tracks, by_name, chars) -> None:  # type: ignore[no-untyped-def]
+def _penetration_frames(story, tracks, by_name) -> dict[str, int]:  # type: ignore[no-untyped-def]
+    """Frames each character's core capsules overlap an opponent's deeper than ``PENETRATION_DEPTH``."""
     from .geometry import segment_distance
 
     idx = {t.name: t for t in tracks}
     names = [c.name for c in story.characters]
+    frames = dict.fromkeys(names, 0)
     for i, a in enumerate(names):
         for b in names[i + 1:]:
             if b not in [o.name for o in story.character(a).opponents]:
@@ -181,8 +188,9 @@ def _penetration_frames(story, tracks, by_name, chars) -> None:  # type: ignore[
             d = segment_distance(ca[:, :, None, 0], ca[:, :, None, 1], cb[:, None, :, 0], cb[:, None, :, 1])
             depth = va.radii[va.core][None, :, None] + vb.radii[vb.core][None, None, :] - d
             bad = (depth > K.PENETRATION_DEPTH).any(axis=(1, 2)) & ta.visible & tb.visible
-            chars[a]["penetration_frames"] += int(bad.sum())
-            chars[b]["penetration_frames"] += int(bad.sum())
+            frames[a] += int(bad.sum())
+            frames[b] += int(bad.sum())
+    return frames
 
 
 __all__ = ["plan_story", "assemble"]

@@ -22,11 +22,11 @@ def bench_plan(story: CompiledStory, libraries: Mapping[str, MotionLibrary], dep
         start = time.perf_counter()
         tl = plan_story(story, libraries, depth=depth, jobs=jobs, exact=exact)
         elapsed = time.perf_counter() - start
-        chars = tl.metrics["characters"].values()
-        nodes = sum(c["nodes"] for c in chars)
-        decisions = sum(c["decisions"] for c in chars)
-        before = sum(c["actions_before_pruning"] * c["decisions"] for c in chars) / max(decisions, 1)
-        after = sum(c["actions_after_pruning"] * c["decisions"] for c in chars) / max(decisions, 1)
+        chars = tl.metrics.characters.values()
+        nodes = sum(c.nodes for c in chars)
+        decisions = sum(c.decisions for c in chars)
+        before = sum(c.actions_before_pruning * c.decisions for c in chars) / max(decisions, 1)
+        after = sum(c.actions_after_pruning * c.decisions for c in chars) / max(decisions, 1)
         rows.append({
             "depth": depth, "nodes": nodes, "decisions": decisions,
             "nodes_per_second": round(nodes / elapsed, 1), "planning_seconds": round(elapsed, 3),

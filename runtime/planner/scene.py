@@ -23,7 +23,14 @@ from typing import Callable
 import numpy as np
 
 from compiler.compiled import CompiledStory, Prop
-from runtime.timeline import Event
+from runtime.timeline import (
+    BlockDetail,
+    BlowDetail,
+    CheckPointDetail,
+    Event,
+    PropCollisionDetail,
+    RequirementDetail,
+)
 
 from . import constants as K
 from .actors import Actor, build_game, requirement_rules, ticks
@@ -254,14 +261,14 @@ class Simulation:
         att.landed = True
         sec = t / K.TICKS_PER_SECOND
         if blocked:
-            self.events.append(Event(sec, "blocked", att.name, vic.name, {"part": part, "action": att.view.lib.actions[att.act].name}))
+            self.events.append(Event(sec, "blocked", att.name, vic.name, BlockDetail(part, att.view.lib.actions[att.act].name)))
             return
         kind = "catch" if catch else "hit"
         tag = response_tag(view, part, speed, catch, int(view.reeling[vic.act]))
-        self.events.append(Event(sec, kind, att.name, vic.name, {
-            "damage": round(damage, 6), "part": part, "speed": round(speed, 3),
-            "action": att.view.lib.actions[att.act].name, "response": tag or "",
-        }))
+        self.events.append(Event(sec, kind, att.name, vic.name, BlowDetail(
+            damage=round(damage, 6), part=part, speed=round(speed, 3),
+            action=att.view.lib.actions[att.act].name, response=tag or "",
+        )))
         if tag is None:
             return
         tip_dir = self.tip_direction(att, t)
@@ -345,7 +352,7 @@ class Simulation:
 
     def prop_collision(self, a: Actor, p: Prop, t: int) -> None:
         a.struck_by_props.add(p.name)
-        self.events.append(Event(t / K.TICKS_PER_SECOND, "prop_collision", a.name, p.name, {"speed": p.speed}))
+        self.events.append(Event(t / K.TICKS_PER_SECOND, "prop_collision", a.name, p.name, PropCollisionDetail(p.speed)))
         tag = None
         for cand in ("fall", "lose_balance", "stagger"):
             if a.view.with_tag(cand).size:
@@ -394,11 +401,8 @@ class Simulation:
                 if j >= tk.size:
                     break
                 reached = a.reached[a.ck]
-                late = None if cp.time is None or reached is None else reached / K.TICKS_PER_SECOND - cp.time
                 self.events.append(Event(reached / K.TICKS_PER_SECOND if reached is not None else tk[j] / K.TICKS_PER_SECOND,
-                                         "checkpoint", a.name, None, {
-                                             "index": a.ck, "error_m": round(a.errors[a.ck], 4),
-                                             "late_s": None if late is None else round(late, 4)}))
+                                         "checkpoint", a.name, None, CheckPointDetail(a.ck)))
                 a.ck += 1
                 a.arrived = False
                 a.req_done = False
@@ -427,10 +431,10 @@ class Simulation:
                 if req.by is not None and (not forced or cause is None or cause.name != req.by):
                     continue
                 self.req_state[key] = "met"
-                self.events.append(Event(sec, "requirement_met", a.name, req.by, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                self.events.append(Event(sec, "requirement_met", a.name, req.by, RequirementDetail(req.kind, req.tags, req.line)))
             else:
                 self.req_state[key] = "missed"
-                self.events.append(Event(sec, "requirement_missed", a.name, None, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                self.events.append(Event(sec, "requirement_missed", a.name, None, RequirementDetail(req.kind, req.tags, req.line)))
 
     def finish_requirements(self) -> None:
         end = self.story.length
@@ -442,7 +446,7 @@ class Simulation:
                 when = min(end, req.end) if req.end is not None else end
                 if req.kind == "must":
                     self.req_state[key] = "missed"
-                    self.events.append(Event(when, "requirement_missed", a.name, req.by, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                    self.events.append(Event(when, "requirement_missed", a.name, req.by, RequirementDetail(req.kind, req.tags, req.line)))
                 else:
                     self.req_state[key] = "met"
-                    self.events.append(Event(when, "requirement_met", a.name, None, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                    self.events.append(Event(when, "requirement_met", a.name, None, RequirementDetail(req.kind, req.tags, req.line)))

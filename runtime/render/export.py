@@ -24,7 +24,8 @@ import numpy as np
 
 from runtime.motion import bvh
 from runtime.motion.skeleton import Motion
-from runtime.timeline import CharacterTrack, Timeline, atomic_write_bytes
+from runtime.files import atomic_write_bytes
+from runtime.timeline import CharacterTrack, Timeline
 
 from .geometry import STEEL, tint, unit_box, unit_capsule
 

@@ -9,7 +9,6 @@ per character and ``scene.glb``.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import os
 import time
@@ -20,13 +19,14 @@ import numpy as np
 
 from compiler.compiled import CompiledStory
 from runtime.errors import RuntimeFailure
-from runtime.timeline import Timeline, atomic_write_text
+from runtime.files import atomic_write_text
+from runtime.timeline import Timeline
 
 from .camera import CameraPlanner
 from .export import export_bvh, export_glb, safe_name
 from .frames import FrameJob, iter_frames
 from .plots import action_plot, path_plot
-from .report import ReportFiles, write_report
+from .report import ReportFiles, Timings, write_report
 from runtime.progress import ProgressBar
 
 from .video import VideoWriter, contact_sheet, write_png
@@ -170,7 +170,6 @@ def render_timeline(
     t_report = time.perf_counter()
     spent = {**(timings or {}), "rendering_seconds": round(rendering, 3)}
     atomic_write_text(out / "timings.json", json.dumps(spent, indent=1, sort_keys=True) + "\n")
-    shown = dataclasses.replace(timeline, metrics={**timeline.metrics, **spent})
     plot_paths = path_plot(timeline, out / "paths.png")
     plot_actions = action_plot(timeline, out / "actions.png")
     files = ReportFiles(
@@ -179,7 +178,8 @@ def render_timeline(
         glb=glb_path.name if glb_path else None,
         bvh={p.stem: p.name for p in bvh_paths},
     )
-    report = write_report(out / "report.html", shown, files, story=story, size=size, video_fps=fps, live=live_report)
+    report = write_report(out / "report.html", timeline, files, story=story, size=size, video_fps=fps, live=live_report,
+                          timings=Timings(**spent))
     report_seconds = time.perf_counter() - t_report
     return RenderResult(
         out_dir=out, video=video_path, poster=poster, contact_sheet=sheet, report=report, timeline=timeline_json,

@@ -19,7 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from runtime.timeline import Timeline, atomic_write_bytes
+from runtime.files import atomic_write_bytes
+from runtime.timeline import Timeline
 
 CATEGORY_COLOURS = {
     "attack": "#d1495b",

@@ -3,20 +3,24 @@
 It is rendered from ``templates/report.html.j2`` with autoescaping on, so no
 text of a story (titles, names, headings) ever becomes markup.  It links
 only files beside it (the video, PNGs, exports) and loads nothing from the
-network.  Every metric is optional: the page says "not recorded" for what
-the planner did not write.  The cast comes from the ``CompiledStory`` when
+network.  It reads the timeline's typed records (``runtime.timeline``) by
+attribute; a timeline made by hand may have no metrics or check points, and
+the page says so ("—", "not recorded").  Timings come beside the timeline
+(``Timings``), never in it.  The cast comes from the ``CompiledStory`` when
 there is one (styles and intelligence per phase); otherwise from the timeline.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from compiler.compiled import CompiledStory
-from runtime.timeline import Timeline, atomic_write_text
+from compiler.compiled import CompiledStory, to_data
+from runtime.files import atomic_write_text
+from runtime.timeline import CharacterMetrics, CheckPointDetail, CheckPointRecord, Event, Metrics, Timeline
 
 from .caption import time_code
 from .plots import display_colour
@@ -35,6 +39,25 @@ class ReportFiles:
     story: str | None = None
     glb: str | None = None
     bvh: dict[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Timings:
+    """How long making the scene took (as in ``timings.json``); None: not measured.  Never part of the
+    timeline, whose bytes must not depend on the clock."""
+
+    planning_seconds: float | None = None
+    rendering_seconds: float | None = None
+    real_time_factor: float | None = None
+    """Planning seconds per second of the scene."""
+
+
+LATE_AFTER = 0.5
+"""Seconds after its planned time a check point may be reached and still show as "reached" rather than
+"late".  A round half second chosen with this page (no measured source), small beside the seconds between
+a story's timed check points; the planner has no such threshold (it waits ``REQUIRED_GRACE`` at a check
+point for a required action, which is another matter) and the plain-text summary prints the signed
+lateness instead."""
 
 
 def _hex(c: tuple[float, float, float]) -> str:
@@ -86,11 +109,11 @@ def checkpoint_rows(timeline: Timeline) -> list[dict[str, Any]]:
         for k, cp in enumerate(c.path):
             if cp.reached is None:
                 status = "missed"
-            elif cp.time is not None and cp.reached > cp.time + 0.5:
+            elif cp.time is not None and cp.reached > cp.time + LATE_AFTER:
                 status = "late"
             else:
                 status = "reached"
-            late = cp.reached - cp.time if cp.reached is not None and cp.time is not None else None
+            late = cp.late
             rows.append({"who": c.name, "colour": _hex(c.colour), "index": k + 1,
                          "position": f"({cp.position[0]:g}, {cp.position[1]:g})",
                          "planned": _seconds(cp.time), "reached": _seconds(cp.reached),
@@ -99,51 +122,63 @@ def checkpoint_rows(timeline: Timeline) -> list[dict[str, Any]]:
     return rows
 
 
-def requirement_rows(metrics: dict[str, Any]) -> list[dict[str, Any]]:
+def requirement_rows(metrics: Metrics) -> list[dict[str, Any]]:
     rows = []
-    for r in metrics.get("requirements") or []:
-        if not isinstance(r, dict):
-            continue
-        kind = {"must": "must", "must_not": "must not"}.get(str(r.get("kind")), str(r.get("kind", "—")))
-        window = f"{_seconds(r.get('start')) if r.get('start') is not None else 'start'} – " \
-                 f"{_seconds(r.get('end')) if r.get('end') is not None else 'end'}"
-        met = r.get("met")
-        rows.append({"who": r.get("who", "—"), "kind": kind, "tags": " ".join(map(str, r.get("tags") or [])),
-                     "window": window, "met": "met" if met else ("missed" if met is not None else "—"),
-                     "ok": bool(met), "line": r.get("line") or "—"})
+    for r in metrics.requirements:
+        kind = {"must": "must", "must_not": "must not"}[r.kind]
+        window = f"{_seconds(r.start) if r.start is not None else 'start'} – " \
+                 f"{_seconds(r.end) if r.end is not None else 'end'}"
+        rows.append({"who": r.who, "kind": kind, "tags": " ".join(r.tags),
+                     "window": window, "met": "met" if r.met else "missed", "ok": r.met, "line": r.line or "—"})
     return rows
 
 
-STAT_COLUMNS = (
-    ("damage_dealt", "damage dealt"), ("damage_taken", "damage taken"), ("hits_landed", "hits landed"),
-    ("hits_taken", "hits taken"), ("penetration_frames", "penetration frames"),
-    ("actions_before_pruning", "actions per node before pruning"),
-    ("actions_after_pruning", "after pruning"), ("nodes", "nodes searched"),
+STAT_COLUMNS: tuple[tuple[str, Callable[[CharacterMetrics], float]], ...] = (
+    ("damage dealt", lambda m: m.damage_dealt), ("damage taken", lambda m: m.damage_taken),
+    ("hits landed", lambda m: m.hits_landed), ("hits taken", lambda m: m.hits_taken),
+    ("penetration frames", lambda m: m.penetration_frames),
+    ("actions per node before pruning", lambda m: m.actions_before_pruning),
+    ("after pruning", lambda m: m.actions_after_pruning), ("nodes searched", lambda m: m.nodes),
 )
+"""The per-character table: heading and value."""
 
 
 def stat_rows(timeline: Timeline) -> list[dict[str, Any]]:
-    per = timeline.metrics.get("characters") or {}
     rows = []
     for c in timeline.characters:
-        m = per.get(c.name) if isinstance(per, dict) else None
-        m = m if isinstance(m, dict) else {}
+        m = timeline.metrics.characters.get(c.name)
         rows.append({"who": c.name, "colour": _hex(c.colour),
-                     "cells": [_number(m.get(k), 1) for k, _ in STAT_COLUMNS]})
+                     "cells": [_number(None if m is None else value(m), 1) for _, value in STAT_COLUMNS]})
     return rows
 
 
+def event_facts(e: Event, paths: dict[str, tuple[CheckPointRecord, ...]]) -> dict[str, Any]:
+    """An event's facts by name: its detail record's fields; for a check point, the result its track keeps
+    (its error and lateness rounded to 0.1 mm and 0.1 ms for the table)."""
+    if isinstance(e.detail, CheckPointDetail):
+        k = e.detail.index
+        path = paths.get(e.who, ())
+        if k >= len(path):
+            return {"index": k}
+        late = path[k].late
+        return {"index": k, "error_m": round(path[k].error, 4), "late_s": None if late is None else round(late, 4)}
+    facts: dict[str, Any] = to_data(e.detail)
+    return facts
+
+
 def event_rows(timeline: Timeline) -> list[dict[str, Any]]:
+    paths = {c.name: c.path for c in timeline.characters}
     rows = []
     for e in timeline.events:
-        detail = ", ".join(f"{k} {v}" for k, v in sorted(e.detail.items()))
+        detail = ", ".join(f"{k} {v}" for k, v in sorted(event_facts(e, paths).items()))
         rows.append({"time": time_code(e.time), "kind": e.kind.replace("_", " "), "who": e.who,
                      "other": e.other or "", "detail": detail})
     return rows
 
 
 def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStory | None = None,
-                  size: tuple[int, int] | None = None, video_fps: float | None = None, live: bool = False) -> str:
+                  size: tuple[int, int] | None = None, video_fps: float | None = None, live: bool = False,
+                  timings: Timings | None = None) -> str:
     """The report's HTML text."""
     import jinja2
 
@@ -151,11 +186,11 @@ def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStor
         loader=jinja2.FileSystemLoader(str(Path(__file__).parent / "templates")),
         autoescape=True, undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
     )
-    m = timeline.metrics or {}
-    timings = [
-        ("planning", _number(m.get("planning_seconds")) + (" s" if m.get("planning_seconds") is not None else "")),
-        ("rendering", _number(m.get("rendering_seconds")) + (" s" if m.get("rendering_seconds") is not None else "")),
-        ("real-time factor", _number(m.get("real_time_factor"))),
+    spent = timings or Timings()
+    timing_rows = [
+        ("planning", _number(spent.planning_seconds) + (" s" if spent.planning_seconds is not None else "")),
+        ("rendering", _number(spent.rendering_seconds) + (" s" if spent.rendering_seconds is not None else "")),
+        ("real-time factor", _number(spent.real_time_factor)),
     ]
     return env.get_template("report.html.j2").render(
         title=timeline.title,
@@ -165,9 +200,9 @@ def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStor
         video_fps=_number(video_fps, 3) if video_fps else None,
         scenes=[{"start": time_code(s.start), "heading": s.heading} for s in timeline.scenes],
         cast=cast_rows(timeline, story), has_story=story is not None,
-        checkpoints=checkpoint_rows(timeline), requirements=requirement_rows(m),
-        stat_columns=[label for _, label in STAT_COLUMNS], stats=stat_rows(timeline),
-        events=event_rows(timeline), timings=timings, files=files, live=live,
+        checkpoints=checkpoint_rows(timeline), requirements=requirement_rows(timeline.metrics),
+        stat_columns=[label for label, _ in STAT_COLUMNS], stats=stat_rows(timeline),
+        events=event_rows(timeline), timings=timing_rows, files=files, live=live,
     )
 
 

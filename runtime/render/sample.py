@@ -30,14 +30,20 @@ from compiler.compiled import (
     Requirement,
     Scene,
 )
+from runtime.files import atomic_write_text
 from runtime.motion import rotations as R
 from runtime.motion.skeleton import Skeleton, end_site_positions, fk, floor_to_world
 from runtime.timeline import (
     ActionRecord,
+    BlowDetail,
+    CharacterMetrics,
     CharacterTrack,
+    CheckPointDetail,
     CheckPointRecord,
     Event,
+    Metrics,
     PropTrack,
+    RequirementOutcome,
     SkeletonData,
     Timeline,
 )
@@ -268,28 +274,30 @@ def sample_timeline(seconds: float = 4.0, fps: float = 30.0, *, title: str = "Sa
     car = moving_prop("CAR", (4.5, 1.8, 1.5), (-8.0, 6.0), (14.0, 6.0), 8.0, 0.25 * seconds, fps, frames,
                       colour=(0.35, 0.38, 0.42))
     events = [
-        Event(0.3 * seconds + 0.2, "hit", "BRUTE", "HERO", {"damage": 4.5, "part": "head"}),
-        Event(0.6 * seconds + 0.2, "hit", "HERO", "BRUTE", {"damage": 3.0, "part": "upper_torso"}),
+        Event(0.3 * seconds + 0.2, "hit", "BRUTE", "HERO", BlowDetail(4.5, "head", 6.2, "jab_0", "")),
+        Event(0.6 * seconds + 0.2, "hit", "HERO", "BRUTE", BlowDetail(3.0, "upper_torso", 5.4, "jab_0", "")),
     ]
     for track in (hero, brute):
         for k, cp in enumerate(track.path):
             if cp.reached is not None:
-                events.append(Event(cp.reached, "checkpoint", track.name, None, {"index": k, "error": round(cp.error, 3)}))
+                events.append(Event(cp.reached, "checkpoint", track.name, None, CheckPointDetail(k)))
     events.sort(key=lambda e: (e.time, e.who))
-    metrics = {
-        "planning_seconds": 1.25,
-        "real_time_factor": round(1.25 / seconds, 4),
-        "characters": {
-            "HERO": {"damage_dealt": 3.0, "damage_taken": 4.5, "hits_landed": 1, "hits_taken": 1,
-                     "penetration_frames": 0, "actions_before_pruning": 31.0, "actions_after_pruning": 9.5, "nodes": 412},
-            "BRUTE": {"damage_dealt": 4.5, "damage_taken": 3.0, "hits_landed": 1, "hits_taken": 1,
-                      "penetration_frames": 2, "actions_before_pruning": 31.0, "actions_after_pruning": 8.25, "nodes": 5120},
+    metrics = Metrics(
+        characters={
+            "HERO": CharacterMetrics(damage_dealt=3.0, damage_taken=4.5, hits_landed=1, hits_taken=1, blocked=0, falls=0,
+                                     decisions=14, nodes=412, actions_before_pruning=31.0, actions_after_pruning=9.5,
+                                     penetration_frames=0),
+            "BRUTE": CharacterMetrics(damage_dealt=4.5, damage_taken=3.0, hits_landed=1, hits_taken=1, blocked=0, falls=0,
+                                      decisions=12, nodes=5120, actions_before_pruning=31.0, actions_after_pruning=8.25,
+                                      penetration_frames=2),
         },
-        "requirements": [
-            {"who": "BRUTE", "kind": "must_not", "tags": ["fall"], "start": None, "end": 0.75 * seconds, "met": True, "line": 22},
-            {"who": "HERO", "kind": "must", "tags": ["jab"], "start": 0.0, "end": seconds, "met": True, "line": 23},
-        ],
-    }
+        requirements=(
+            RequirementOutcome(who="BRUTE", kind="must_not", tags=("fall",), start=None, end=0.75 * seconds, at=None,
+                               by=None, met=True, line=22),
+            RequirementOutcome(who="HERO", kind="must", tags=("jab",), start=0.0, end=seconds, at=None, by=None,
+                               met=True, line=23),
+        ),
+    )
     return Timeline(
         title=title, source="sample.story", seed=7, fps=fps, frame_count=frames, length=frames / fps,
         scenes=(Scene("EXT. STREET - NIGHT", 0.0), Scene("EXT. STREET - LATER", 0.5 * seconds)),
@@ -354,8 +362,6 @@ def main(argv: list[str] | None = None) -> int:
         print("usage: python -m runtime.render.sample DIR [SECONDS]", file=sys.stderr)
         return 2
     from pathlib import Path
-
-    from runtime.timeline import atomic_write_text
 
     tl = sample_timeline(float(args[1]) if len(args) > 1 else 4.0)
     json_path, _ = tl.save(args[0])

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from runtime.errors import RuntimeFailure
-from runtime.timeline import atomic_write_bytes
+from runtime.files import atomic_write_bytes
 
 from .caption import composite, shared_text, time_code
 

@@ -22,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+from runtime.files import atomic_write_text
+
 from .. import bvh
 from ..annotations import ActionAnnotation
 from ..annotations import write as write_annotations
@@ -158,8 +160,6 @@ def session_files(library: str, *, cache_dir: str | os.PathLike[str] | None = No
 
     ``progress`` receives one-line messages while generating (default: a line on stderr).
     """
-    from runtime.timeline import atomic_write_text
-
     spec = _spec(library)
     seed = spec.seed if seed is None else int(seed)
     folder = session_dir(library, seed, cache_dir)
