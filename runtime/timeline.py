@@ -13,8 +13,8 @@ from ``EventKind`` and the detail record of that kind (``DETAIL_TYPES``);
 ``Metrics`` holds ``CharacterMetrics`` per character and a
 ``RequirementOutcome`` per requirement.  A misspelt field is an
 ``AttributeError`` (and a mypy error), never a silent "not recorded".  Each
-fact is stored once: a check point's result lives in ``CharacterTrack.path``
-only; its ``checkpoint`` event says when and which.
+check point's result is stored once, in ``CharacterTrack.path`` (its
+``checkpoint`` event says when, and logs the error and lateness rounded).
 
 Units: seconds, metres, degrees; world axes as ``runtime.motion.skeleton``
 (+Y up, floor (x, y) = world (x, 0, -y)).
@@ -35,7 +35,7 @@ from runtime.files import atomic_write_bytes, npz_bytes
 
 FORMAT = "stagefight.timeline"
 VERSION = 2
-"""2: typed metrics and event details, check-point results only in the tracks (1 had them in
+"""2: typed metrics and event details; check-point results only in the tracks (1 had them in
 ``metrics["path_error"]`` too)."""
 
 
@@ -101,10 +101,18 @@ class PropCollisionDetail:
 
 @dataclass(frozen=True)
 class CheckPointDetail:
-    """``checkpoint``: ``who`` passed a check point of its path (the event's time is when it got within reach)."""
+    """``checkpoint``: ``who`` passed a check point of its path (the event's time is when it got within reach).
+
+    The check point's result is ``CharacterTrack.path[index]``; the two figures here are the log's
+    rounding of it at the moment it was passed (kept because they cannot be recovered exactly from the
+    record's 6 decimals: 0.75285 there may have been 0.7528 here)."""
 
     index: int
-    """0-based; the result (planned and reached time, error) is ``CharacterTrack.path[index]``."""
+    """0-based, in ``who``'s path."""
+    error_m: float
+    """Closest distance so far, metres, to 4 decimals."""
+    late_s: float | None
+    """Seconds after its planned time (negative: early), to 4 decimals; None when untimed."""
 
 
 @dataclass(frozen=True)

@@ -401,8 +401,11 @@ class Simulation:
                 if j >= tk.size:
                     break
                 reached = a.reached[a.ck]
+                late = None if cp.time is None or reached is None else reached / K.TICKS_PER_SECOND - cp.time
                 self.events.append(Event(reached / K.TICKS_PER_SECOND if reached is not None else tk[j] / K.TICKS_PER_SECOND,
-                                         "checkpoint", a.name, None, CheckPointDetail(a.ck)))
+                                         "checkpoint", a.name, None, CheckPointDetail(
+                                             index=a.ck, error_m=round(a.errors[a.ck], 4),
+                                             late_s=None if late is None else round(late, 4))))
                 a.ck += 1
                 a.arrived = False
                 a.req_done = False

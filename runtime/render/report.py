@@ -20,7 +20,7 @@ from typing import Any
 
 from compiler.compiled import CompiledStory, to_data
 from runtime.files import atomic_write_text
-from runtime.timeline import CharacterMetrics, CheckPointDetail, CheckPointRecord, Event, Metrics, Timeline
+from runtime.timeline import CharacterMetrics, Metrics, Timeline
 
 from .caption import time_code
 from .plots import display_colour
@@ -152,25 +152,11 @@ def stat_rows(timeline: Timeline) -> list[dict[str, Any]]:
     return rows
 
 
-def event_facts(e: Event, paths: dict[str, tuple[CheckPointRecord, ...]]) -> dict[str, Any]:
-    """An event's facts by name: its detail record's fields; for a check point, the result its track keeps
-    (its error and lateness rounded to 0.1 mm and 0.1 ms for the table)."""
-    if isinstance(e.detail, CheckPointDetail):
-        k = e.detail.index
-        path = paths.get(e.who, ())
-        if k >= len(path):
-            return {"index": k}
-        late = path[k].late
-        return {"index": k, "error_m": round(path[k].error, 4), "late_s": None if late is None else round(late, 4)}
-    facts: dict[str, Any] = to_data(e.detail)
-    return facts
-
-
 def event_rows(timeline: Timeline) -> list[dict[str, Any]]:
-    paths = {c.name: c.path for c in timeline.characters}
     rows = []
     for e in timeline.events:
-        detail = ", ".join(f"{k} {v}" for k, v in sorted(event_facts(e, paths).items()))
+        facts: dict[str, Any] = to_data(e.detail)  # the detail record's fields, tuples as lists
+        detail = ", ".join(f"{k} {v}" for k, v in sorted(facts.items()))
         rows.append({"time": time_code(e.time), "kind": e.kind.replace("_", " "), "who": e.who,
                      "other": e.other or "", "detail": detail})
     return rows

@@ -280,7 +280,8 @@ def sample_timeline(seconds: float = 4.0, fps: float = 30.0, *, title: str = "Sa
     for track in (hero, brute):
         for k, cp in enumerate(track.path):
             if cp.reached is not None:
-                events.append(Event(cp.reached, "checkpoint", track.name, None, CheckPointDetail(k)))
+                events.append(Event(cp.reached, "checkpoint", track.name, None, CheckPointDetail(
+                    k, round(cp.error, 4), None if cp.late is None else round(cp.late, 4))))
     events.sort(key=lambda e: (e.time, e.who))
     metrics = Metrics(
         characters={
