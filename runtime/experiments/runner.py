@@ -23,8 +23,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from runtime.files import atomic_write_bytes, atomic_write_text
 from runtime.progress import LineProgress
-from runtime.timeline import atomic_write_bytes, atomic_write_text
 
 from . import NAMES, module
 from .common import Column, Result, StoryLoader

@@ -28,7 +28,7 @@ from pathlib import Path
 
 from dsl.errors import did_you_mean
 from runtime.errors import LibraryError
-from runtime.timeline import atomic_write_text
+from runtime.files import atomic_write_text
 
 from .cachedir import cache_root, source_hash
 from .library import MotionLibrary

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from runtime.timeline import atomic_write_bytes, atomic_write_text, npz_bytes
+from runtime.files import atomic_write_bytes, atomic_write_text, npz_bytes
 
 from .graph import to_networkx
 from .library import ActionInfo, AttackInfo, BodyPart, DefenceInfo, MotionLibrary

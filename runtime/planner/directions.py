@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from compiler.compiled import CompiledStory
-from runtime.timeline import Event
+from runtime.timeline import CheckPointDetail, Event, RequirementDetail
 
 from . import constants as K
 from .actors import Actor, ticks
@@ -89,9 +89,9 @@ class Directions:
                 reached = p.reached[p.checkpoint]
                 late = None if cp.time is None or reached is None else reached / K.TICKS_PER_SECOND - cp.time
                 self.events.append(Event(reached / K.TICKS_PER_SECOND if reached is not None else tk[j] / K.TICKS_PER_SECOND,
-                                         "checkpoint", a.name, None, {
-                                             "index": p.checkpoint, "error_m": round(p.closest[p.checkpoint], 4),
-                                             "late_s": None if late is None else round(late, 4)}))
+                                         "checkpoint", a.name, None, CheckPointDetail(
+                                             index=p.checkpoint, error_m=round(p.closest[p.checkpoint], 4),
+                                             late_s=None if late is None else round(late, 4))))
                 p.checkpoint += 1
                 p.arrived = False
                 p.required_done = False
@@ -120,10 +120,10 @@ class Directions:
                 if req.by is not None and (not forced or cause is None or cause.name != req.by):
                     continue
                 self.req_state[key] = "met"
-                self.events.append(Event(sec, "requirement_met", a.name, req.by, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                self.events.append(Event(sec, "requirement_met", a.name, req.by, RequirementDetail(req.kind, req.tags, req.line)))
             else:
                 self.req_state[key] = "missed"
-                self.events.append(Event(sec, "requirement_missed", a.name, None, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                self.events.append(Event(sec, "requirement_missed", a.name, None, RequirementDetail(req.kind, req.tags, req.line)))
 
     def finish(self) -> None:
         """The story is over: decide every requirement still open."""
@@ -136,10 +136,10 @@ class Directions:
                 when = min(end, req.end) if req.end is not None else end
                 if req.kind == "must":
                     self.req_state[key] = "missed"
-                    self.events.append(Event(when, "requirement_missed", a.name, req.by, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                    self.events.append(Event(when, "requirement_missed", a.name, req.by, RequirementDetail(req.kind, req.tags, req.line)))
                 else:
                     self.req_state[key] = "met"
-                    self.events.append(Event(when, "requirement_met", a.name, None, {"kind": req.kind, "tags": list(req.tags), "line": req.line}))
+                    self.events.append(Event(when, "requirement_met", a.name, None, RequirementDetail(req.kind, req.tags, req.line)))
 
     def status(self) -> list[dict]:
         """Every requirement's verdict, sorted by character and index (what the plan's metrics read)."""

@@ -25,7 +25,7 @@ import numpy as np
 from compiler.compiled import CompiledStory
 from runtime.motion.library import MotionLibrary
 from runtime.progress import Progress
-from runtime.timeline import Event, PropTrack, Timeline
+from runtime.timeline import Event, IntelligenceDetail, PropTrack, StyleDetail, Timeline
 
 from . import fanout
 from .actors import ticks
@@ -131,9 +131,9 @@ def story_events(story: CompiledStory, outcomes: list[ComponentResult]) -> list[
     for c in story.characters:  # style and intelligence changes are events too
         for prev, ph in zip(c.phases, c.phases[1:]):
             if ph.style != prev.style or ph.competitive != prev.competitive:
-                events.append(Event(ph.start, "style_change", c.name, None, {"style": ph.style}))
+                events.append(Event(ph.start, "style_change", c.name, None, StyleDetail(ph.style)))
             if ph.intelligence != prev.intelligence:
-                events.append(Event(ph.start, "intelligence_change", c.name, None, {"intelligence": ph.intelligence}))
+                events.append(Event(ph.start, "intelligence_change", c.name, None, IntelligenceDetail(ph.intelligence)))
     events.sort(key=lambda e: (e.time, e.kind, e.who, e.other or ""))
     return events
 

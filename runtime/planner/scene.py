@@ -27,7 +27,7 @@ import numpy as np
 
 from compiler.compiled import CompiledStory, Prop
 from runtime.progress import Progress
-from runtime.timeline import Event
+from runtime.timeline import BlockDetail, BlowDetail, Event, PropCollisionDetail
 
 from . import constants as K
 from .actors import Actor, PathProgress, build_game, requirement_rules, ticks
@@ -250,14 +250,14 @@ class Simulation:
         att.landed = True
         sec = t / K.TICKS_PER_SECOND
         if blocked:
-            self.events.append(Event(sec, "blocked", att.name, vic.name, {"part": part, "action": att.view.lib.actions[att.action].name}))
+            self.events.append(Event(sec, "blocked", att.name, vic.name, BlockDetail(part, att.view.lib.actions[att.action].name)))
             return
         kind = "catch" if catch else "hit"
         tag = response_tag(view, part, speed, catch, int(view.reeling[vic.action]))
-        self.events.append(Event(sec, kind, att.name, vic.name, {
-            "damage": round(damage, 6), "part": part, "speed": round(speed, 3),
-            "action": att.view.lib.actions[att.action].name, "response": tag or "",
-        }))
+        self.events.append(Event(sec, kind, att.name, vic.name, BlowDetail(
+            damage=round(damage, 6), part=part, speed=round(speed, 3),
+            action=att.view.lib.actions[att.action].name, response=tag or "",
+        )))
         if tag is None:
             return
         tip_dir = self.tip_direction(att, t)
@@ -337,7 +337,7 @@ class Simulation:
 
     def prop_collision(self, a: Actor, p: Prop, t: int) -> None:
         a.struck_by_props.add(p.name)
-        self.events.append(Event(t / K.TICKS_PER_SECOND, "prop_collision", a.name, p.name, {"speed": p.speed}))
+        self.events.append(Event(t / K.TICKS_PER_SECOND, "prop_collision", a.name, p.name, PropCollisionDetail(p.speed)))
         tag = None
         for cand in ("fall", "lose_balance", "stagger"):
             if a.view.with_tag(cand).size:

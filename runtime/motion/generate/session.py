@@ -23,8 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from runtime.progress import LineProgress, status_line
 from runtime.errors import LibraryError
+from runtime.files import atomic_write_text
+from runtime.progress import LineProgress, status_line
 
 from .. import bvh
 from ..annotations import ActionAnnotation
@@ -146,8 +147,6 @@ def session_files(library: str, *, cache_dir: str | os.PathLike[str] | None = No
 
     ``progress`` receives one-line messages while generating (default: a line on stderr).
     """
-    from runtime.timeline import atomic_write_text
-
     spec = _spec(library)
     seed = spec.seed if seed is None else int(seed)
     folder = session_dir(library, seed, cache_dir)
