@@ -173,7 +173,7 @@ def _event_from_data(data: dict[str, Any]) -> Event:
         raise ValueError(f"unknown event kind {kind!r}")
     try:
         detail = from_data(DETAIL_TYPES[kind], data.get("detail", {}))
-    except TypeError as e:  # a field missing: the dataclass's own message names it
+    except (TypeError, ValueError) as e:  # a field missing or unknown: from_data names it
         raise ValueError(f"a {kind} event at {data.get('time')} s: {e}") from e
     return Event(float(data["time"]), kind, data["who"], data.get("other"), detail)
 
@@ -294,7 +294,7 @@ class Metrics:
 def _metrics_from_data(data: dict[str, Any]) -> Metrics:
     try:
         metrics: Metrics = from_data(Metrics, data)
-    except TypeError as e:  # a field missing: the dataclass's own message names it
+    except (TypeError, ValueError) as e:  # a field missing or unknown: from_data names it
         raise ValueError(f"metrics: {e}") from e
     return metrics
 
