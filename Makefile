@@ -40,13 +40,12 @@ system-deps:
 demo: $(VENV)/.installed
 	$(BIN)/stagefight render $(STORY) -o $(OUT)
 
-# The whole suite.
-test: $(VENV)/.test-installed system-deps
+# The whole suite: the layer contracts and ruff first (seconds), then the tests.
+test: $(VENV)/.test-installed system-deps lint
 	$(BIN)/python -m pytest
 
 # The import contracts of pyproject.toml ([tool.importlinter]: the layers of docs/architecture.md)
-# and ruff.  Not part of `make test` yet: the motion package and the planner still break contracts.
-# Both run, so that one run reports both.
+# and ruff.  Both run, so that one run reports both.
 lint: $(VENV)/.test-installed
 	@status=0; $(BIN)/lint-imports || status=1; $(BIN)/ruff check . || status=1; exit $$status
 
