@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..annotations import ActionAnnotation
-from .poses import Pose
+from .poses import Pose, jitter
 from .rig import TRACK_DIMS, RigOutput, evaluate
 from .skeleton import BALL_HEIGHT
 from .tracks import Track
@@ -86,8 +86,6 @@ class Performer:
 
     def take_guard(self, name: str | None = None, *, exact: bool = False) -> Pose:
         """The guard ``name`` (default: the one held) as the actor takes it this time."""
-        from .poses import jitter
-
         name = name or self.guard
         base = self.guards[name]
         return base if exact else jitter(base, self.rng)
