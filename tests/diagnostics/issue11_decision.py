@@ -1,6 +1,6 @@
 """Issue 11 diagnosis: what a fighter's game tree says at each decision.
 
-    nice -n 19 .venv/bin/python tests/diag_decision.py STORY --seed 0 --depth 3 --length 4 [--who LEFT] [--pv]
+    nice -n 19 .venv/bin/python tests/diagnostics/issue11_decision.py STORY --seed 0 --depth 3 --length 4 [--who LEFT] [--pv]
 
 For every decision (of ``--who``, default all): the distance to the opponent, the root's candidate
 attacks before pruning and which rule removed each (penetration, facing, range, logic), the
@@ -22,8 +22,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from runtime.commands.common import compile_story, load_libraries  # noqa: E402
-from runtime.experiments.common import variant, with_intelligence  # noqa: E402
+from runtime.commands.common import compile_story  # noqa: E402
+from runtime.motion.libraries import load_libraries  # noqa: E402
+from runtime.experiments.common import with_intelligence  # noqa: E402
 from runtime.planner import constants as K  # noqa: E402
 from runtime.planner import scene as scene_mod  # noqa: E402
 from runtime.planner import search as S  # noqa: E402
@@ -133,7 +134,7 @@ def main() -> None:
     global DETAIL
     DETAIL = args.detail
     story = compile_story(args.story, quiet=True)
-    libs = load_libraries(story)
+    libs = load_libraries(c.library for c in story.characters)
     import dataclasses
     s = dataclasses.replace(story, seed=args.seed, length=args.length)
     for c in s.characters:
@@ -146,7 +147,7 @@ def main() -> None:
         if args.who and a.name != args.who:
             return act
         game = scene_mod.build_game(a, t, self.actors, scene_mod.requirement_rules, self.standing)
-        x0, y0 = game.root[0].x, game.root[0].y
+        _x0, _y0 = game.root[0].x, game.root[0].y
         others = [(self.actors[p.name]) for p in game.players[1:]]
         ax, ay, _ = a.pose(t)
         d = min((math.dist((ax, ay), o.pose(t)[:2]) for o in others), default=math.inf)

@@ -1,6 +1,6 @@
 """Issue 11 diagnosis: blows thrown / landed per minute per fighter over seeds and depths.
 
-    nice -n 19 .venv/bin/python tests/diag_fight.py tests/stories/diag/boxers-in-reach.story \
+    nice -n 19 .venv/bin/python tests/diagnostics/issue11_fight.py tests/stories/diag/boxers-in-reach.story \
         --depths 3 --seeds 0-4 --length 6 [--gap 1.1] [--vs 2]
 
 Thrown: chosen attack actions; landed: hit events with damage > 0 (not blocked, not a guard);
@@ -21,8 +21,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from runtime.commands.common import compile_story, load_libraries  # noqa: E402
-from runtime.experiments.common import variant, with_intelligence  # noqa: E402
+from runtime.commands.common import compile_story  # noqa: E402
+from runtime.motion.libraries import load_libraries  # noqa: E402
+from runtime.experiments.common import with_intelligence  # noqa: E402
 from runtime.planner import plan_story  # noqa: E402
 
 
@@ -73,21 +74,21 @@ def bout(story, libs, seed, depth, vs, length, gap):  # type: ignore[no-untyped-
     row = {"seed": seed, "plan_s": round(secs, 1)}
     for ch in tl.characters[:2]:
         thrown = sum(1 for r in ch.actions if r.category == "attack" and not r.forced)
-        landed = sum(1 for e in tl.events if e.kind == "hit" and e.who == ch.name and e.detail.get("damage", 0) > 0)
+        landed = sum(1 for e in tl.events if e.kind == "hit" and e.who == ch.name and e.detail.damage > 0)
         blocked = sum(1 for e in tl.events if e.kind == "blocked" and e.who == ch.name)
-        falls = tl.metrics["characters"][ch.name]["falls"]
+        falls = tl.metrics.characters[ch.name].falls
         row[ch.name] = dict(thrown=thrown, landed=landed, blocked=blocked, falls=falls,
                             thrown_pm=round(thrown / mins, 1), landed_pm=round(landed / mins, 1),
-                            dealt=tl.metrics["characters"][ch.name]["damage_dealt"])
+                            dealt=tl.metrics.characters[ch.name].damage_dealt)
     deep = a if da >= db else b  # da, db: the depths
     ea, eb = row[a]["dealt"], row[b]["dealt"]
     row["winner"] = a if ea > eb else b if eb > ea else "draw"
     row["deeper_won"] = row["winner"] == deep
     row["deeper"] = deep
-    reqs = tl.metrics["requirements"]
+    reqs = tl.metrics.requirements
     if reqs:
-        row["requirements_met"] = [r["met"] for r in reqs]
-        row["falls_at"] = [round(e.time, 2) for e in tl.events if e.kind == "hit" and e.detail.get("response") == "fall"]
+        row["requirements_met"] = [r.met for r in reqs]
+        row["falls_at"] = [round(e.time, 2) for e in tl.events if e.kind == "hit" and e.detail.response == "fall"]
     return row
 
 
@@ -104,7 +105,7 @@ def main() -> None:
     args = ap.parse_args()
     SETS.update(kv.split("=", 1) for kv in args.set)
     story = compile_story(args.story, quiet=True)
-    libs = load_libraries(story)
+    libs = load_libraries(c.library for c in story.characters)
     for depth in seeds(args.depths):
         rows = [bout(story, libs, sd, depth, args.vs, args.length, args.gap) for sd in seeds(args.seeds)]
         names = [c.name for c in story.characters[:2]]
