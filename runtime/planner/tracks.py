@@ -1,13 +1,21 @@
 """From performed actions to per-frame poses: placement, blending, resampling, world axes.
 
-Every tick between two action starts shows the current action's frame,
-placed at its action frame.  At each change the previous pose (held where it
-was) is cross-faded into the new action over ``BLEND_TICKS``; a response
-forced by a blow starts from the posture Jakobsen's method simulated and is
-blended in over ``RESPONSE_BLEND_TICKS``.  Joints and capsules blend
-linearly, rotations by slerp, so the video and the BVH show the same motion.
-The result is resampled from 60 ticks a second to the story's frame rate and
-turned to world axes (+Y up: floor (x, y), height h -> (x, h, -y)).
+One source of poses: every frame is a skeleton pose, the root's world
+position and every joint's local rotation, and everything drawn or exported
+is computed from it.  Every tick between two action starts shows the current
+action's frame, placed at its action frame.  At each change the previous pose
+(held where it was) is cross-faded into the new action over ``BLEND_TICKS``:
+rotations by slerp, the root linearly.  A response forced by a blow or a
+collision starts from the posture Jakobsen's method simulated, as the
+rotations that best fit its particles (``retarget.align_to_positions``: bone
+lengths kept), blended in over ``RESPONSE_BLEND_TICKS``.  The pose is
+resampled from 60 ticks a second to the story's frame rate (slerp, linear
+root), and only then are the joints and capsules computed from it by forward
+kinematics (``runtime.motion.skeleton.fk`` and ``bodyparts.part_capsules``,
+as the library computed its clips' capsules), so the video, the glTF (drawn
+from the capsules) and the BVH (the rotations and root) show the same motion:
+the BVH's FK equals the timeline's joints to float32 precision.  World axes:
++Y up, a floor point (x, y) at height h is (x, h, -y).
 """
 
 from __future__ import annotations
@@ -15,11 +23,14 @@ from __future__ import annotations
 import numpy as np
 
 from runtime.motion import rotations as R
+from runtime.motion.bodyparts import part_capsules
+from runtime.motion.library import MotionLibrary
+from runtime.motion.skeleton import fk
 from runtime.timeline import ActionRecord, CharacterTrack, CheckPointRecord, SkeletonData
 
 from . import constants as K
 from .actors import Actor, Record
-from .geometry import place, place3
+from .geometry import place
 from .retarget import align_to_positions
 
 
@@ -27,22 +38,26 @@ def _smooth(x: np.ndarray) -> np.ndarray:
     return x * x * (3.0 - 2.0 * x)
 
 
+def pose_points(lib: MotionLibrary, root: np.ndarray, rots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World joints (n, J, 3) and capsule end points (n, P, 2, 3) of poses (world root (n, 3), local rotations (n, J, 4)).
+
+    Forward kinematics; a capsule's ends are its two joints, or its joint and
+    its tip turned by the joint's global rotation (``part_capsules``).
+    """
+    pos, glob = fk(lib.skeleton, np.asarray(root, np.float64), np.asarray(rots, np.float64))
+    return pos, part_capsules(lib.skeleton, lib.parts, pos, glob)
+
+
 def tick_poses(a: Actor, end_tick: int) -> dict[str, np.ndarray]:
-    """Per tick 0..end_tick: floor joints, floor capsules, local rotations, world root position, visibility."""
+    """Per tick 0..end_tick: local rotations, world root position, visibility, and from them (FK) floor joints and capsules."""
     lib = a.view.lib
     n = end_tick + 1
     J = lib.skeleton.joint_count
-    P = len(lib.parts)
-    joints = np.zeros((n, J, 3))
-    caps = np.zeros((n, P, 2, 3))
     rots = np.zeros((n, J, 4))
+    rots[..., 0] = 1.0
     root = np.zeros((n, 3))
     visible = np.zeros(n, bool)
     recs = sorted(a.records, key=lambda r: r.start)
-    if not recs:
-        return dict(joints=joints, caps=caps, rots=rots, root=root, visible=visible)
-    part_a = np.array([p.joint_a for p in lib.parts])
-    part_b = np.array([p.joint_b if p.tip is None else p.joint_a for p in lib.parts])
     prev = None
     for k, r in enumerate(recs):
         t0 = max(r.start, 0)
@@ -57,47 +72,39 @@ def tick_poses(a: Actor, end_tick: int) -> dict[str, np.ndarray]:
             blend = K.RESPONSE_BLEND_TICKS if r.sim is not None else K.BLEND_TICKS
             m = min(blend, tt.size)
             w = _smooth((np.arange(m) + 1.0) / (blend + 1.0))
-            src_j = np.repeat(held["joints"], m, axis=0)
-            src_c = np.repeat(held["caps"], m, axis=0)
             src_r = np.repeat(held["rots"], m, axis=0)
             src_root = np.repeat(held["root"], m, axis=0)
             if r.sim is not None:
-                # the blow's first frames as Jakobsen's method simulated them, for the video and the BVH alike
+                # the blow's first frames as Jakobsen's method simulated them: the pose that fits the particles
                 sim = r.sim[np.minimum(np.arange(m), len(r.sim) - 1)]
-                delta = sim - src_j
-                src_j = sim
-                src_c = src_c + np.stack([delta[:, part_a], delta[:, part_b]], axis=2)
                 src_root = to_world(sim[:, 0])
                 src_r = align_to_positions(lib.skeleton, src_r, src_root, to_world(sim))
-            pose["joints"][:m] = src_j * (1 - w)[:, None, None] + pose["joints"][:m] * w[:, None, None]
-            pose["caps"][:m] = src_c * (1 - w)[:, None, None, None] + pose["caps"][:m] * w[:, None, None, None]
             pose["root"][:m] = src_root * (1 - w)[:, None] + pose["root"][:m] * w[:, None]
             pose["rots"][:m] = R.slerp(src_r, pose["rots"][:m], np.broadcast_to(w[:, None], (m, J)))
-        for key, arr in (("joints", joints), ("caps", caps), ("rots", rots), ("root", root)):
-            arr[t0:t1] = pose[key]
+        rots[t0:t1] = pose["rots"]
+        root[t0:t1] = pose["root"]
         visible[t0:t1] = True
         prev = r
-    first = recs[0]
-    if first.start > 0:  # before entering: the first pose, hidden
-        p0 = _placed(a, first, np.array([first.start]))
-        for key, arr in (("joints", joints), ("caps", caps), ("rots", rots), ("root", root)):
-            arr[: first.start] = p0[key]
-    return dict(joints=joints, caps=caps, rots=rots, root=root, visible=visible)
+    if recs and recs[0].start > 0:  # before entering: the first pose, hidden
+        p0 = _placed(a, recs[0], np.array([recs[0].start]))
+        rots[: recs[0].start] = p0["rots"]
+        root[: recs[0].start] = p0["root"]
+    joints, caps = pose_points(lib, root, rots)
+    return dict(joints=from_world(joints), caps=from_world(caps), rots=rots, root=root, visible=visible)
 
 
 def _placed(a: Actor, r: Record, tt: np.ndarray) -> dict[str, np.ndarray]:
+    """The record's clip frames at ticks ``tt``, placed: world root position and local rotations (root yawed)."""
     lib = a.view.lib
     frames = int(lib.offsets[r.action + 1] - lib.offsets[r.action])
     rows = lib.offsets[r.action] + np.clip(tt - r.start, 0, frames - 1)
     c, s = np.cos(r.heading), np.sin(r.heading)
-    joints = place3(lib.joints[rows].astype(np.float64), r.x, r.y, c, s)
-    caps = place3(lib.capsules[rows].astype(np.float64), r.x, r.y, c, s)
     rf = lib.root[rows].astype(np.float64)
     x, y = place(rf[:, 0], rf[:, 1], r.x, r.y, c, s)
     root = np.stack([x, lib.root_height[rows].astype(np.float64), -y], -1)
     rots = lib.rotations[rows].astype(np.float64).copy()
     rots[:, 0] = R.qmul(R.yaw(np.full(rows.size, r.heading)), rots[:, 0])
-    return dict(joints=joints, caps=caps, rots=rots, root=root)
+    return dict(rots=rots, root=root)
 
 
 def resample_ticks(arr: np.ndarray, fps: float, frame_count: int, *, quaternion: bool = False) -> np.ndarray:
@@ -120,6 +127,11 @@ def to_world(p: np.ndarray) -> np.ndarray:
     return np.stack([p[..., 0], p[..., 2], -p[..., 1]], axis=-1)
 
 
+def from_world(p: np.ndarray) -> np.ndarray:
+    """World axes (x, h, -y) to floor space (x, y, h)."""
+    return np.stack([p[..., 0], -p[..., 2], p[..., 1]], axis=-1)
+
+
 HIGHLIGHT = ("left_hand", "right_hand", "sword")
 
 
@@ -127,6 +139,10 @@ def build_track(a: Actor, end_tick: int, fps: float, frame_count: int) -> Charac
     lib = a.view.lib
     tp = tick_poses(a, end_tick)
     sk = lib.skeleton
+    # the one source, as stored (float32); joints and capsules are its FK, so the BVH written from it agrees
+    root = resample_ticks(tp["root"], fps, frame_count).astype(np.float32)
+    rots = R.normalize(resample_ticks(tp["rots"], fps, frame_count, quaternion=True)).astype(np.float32)
+    joints, caps = pose_points(lib, root, rots)
     path = []
     for i, cp in enumerate(a.char.path):
         reached = a.path.reached[i] / K.TICKS_PER_SECOND if i < len(a.path.reached) and a.path.reached[i] is not None else None
@@ -150,9 +166,7 @@ def build_track(a: Actor, end_tick: int, fps: float, frame_count: int) -> Charac
         part_names=lib.part_names, part_radii=tuple(float(p.radius) for p in lib.parts),
         highlight_parts=tuple(n for n in lib.part_names if n in HIGHLIGHT),
         actions=tuple(actions), path=tuple(path), team=a.char.team,
-        joints=to_world(resample_ticks(tp["joints"], fps, frame_count)).astype(np.float32),
-        capsules=to_world(resample_ticks(tp["caps"], fps, frame_count)).astype(np.float32),
-        root_positions=resample_ticks(tp["root"], fps, frame_count).astype(np.float32),
-        rotations=R.normalize(resample_ticks(tp["rots"], fps, frame_count, quaternion=True)).astype(np.float32),
+        joints=joints.astype(np.float32), capsules=caps.astype(np.float32),
+        root_positions=root, rotations=rots,
         visible=vis,
     )
