@@ -33,6 +33,8 @@ HIT_DUEL = ROOT / "stories" / "deep-vs-shallow.story"
 """A duel whose first seconds are full of landed blows (SAGE lands about 30 a minute)."""
 HIT_DUEL_SECONDS = 8.0
 
+pytestmark = pytest.mark.slow  # every test plans a story (1-5 s each here)
+
 
 def _plan(story: Path, seconds: float):  # type: ignore[no-untyped-def]
     from compiler.driver import compile_file
