@@ -11,7 +11,8 @@ arrays, float32), and loads back equal.
 Everything a consumer reads is a typed record: an ``Event`` has a ``kind``
 from ``EventKind`` and the detail record of that kind (``DETAIL_TYPES``);
 ``Metrics`` holds ``CharacterMetrics`` per character and a
-``RequirementOutcome`` per requirement.  A misspelt field is an
+``RequirementOutcome`` per requirement and the scene's ``Solidity`` (bodies
+through bodies and props, as drawn).  A misspelt field is an
 ``AttributeError`` (and a mypy error), never a silent "not recorded".  Each
 check point's result is stored once, in ``CharacterTrack.path`` (its
 ``checkpoint`` event says when, and logs the error and lateness rounded).
@@ -259,7 +260,9 @@ class CharacterMetrics:
     """Mean actions per expanded node before pruning (0 when it never searched)."""
     actions_after_pruning: float
     penetration_frames: int
-    """Frames its body went deeper than ``planner.constants.PENETRATION_DEPTH`` into an opponent's."""
+    """Frames in which any of its drawn parts and any part of any other visible character (opponent or not)
+    interpenetrate deeper than 5 cm (``planner.constants.SOLID_DEEP_DEPTH``); the scene's totals are
+    ``Metrics.solidity``."""
 
 
 @dataclass(frozen=True)
@@ -282,6 +285,61 @@ class RequirementOutcome:
 
 
 @dataclass(frozen=True)
+class Overlap:
+    """Two characters' bodies at their deepest interpenetration: ``part_a`` of ``a`` in ``part_b`` of ``b``."""
+
+    depth_m: float
+    """Radii minus the distance of the two capsules' segments, metres (to 0.1 mm)."""
+    frame: int
+    time: float
+    """Seconds (``frame / fps``)."""
+    a: str
+    part_a: str
+    b: str
+    part_b: str
+
+
+@dataclass(frozen=True)
+class PropOverlap:
+    """A body part at its deepest inside a prop's box."""
+
+    depth_m: float
+    """The part's radius minus the signed distance of its segment to the box, metres (to 0.1 mm)."""
+    frame: int
+    time: float
+    who: str
+    part: str
+    prop: str
+
+
+@dataclass(frozen=True)
+class Solidity:
+    """What the drawn bodies do to each other and to props, counted on the timeline's own capsules and
+    boxes (``runtime.planner.solidity``): every pair of visible characters, every part, nothing excused.
+    A frame counts once however many bodies overlap in it; its depth is the deepest overlap."""
+
+    frames: int
+    """Frames in the scene."""
+    frames_over_2cm: int
+    """Frames where any parts of any two characters interpenetrate deeper than 2 cm."""
+    frames_over_5cm: int
+    """... deeper than 5 cm."""
+    deepest: Overlap | None
+    """The deepest interpenetration of the scene; None when no two bodies ever overlap."""
+    prop_frames: int
+    """Frames with any body part inside a prop's box (deeper than 0)."""
+    prop_frames_over_5cm: int
+    """... deeper than 5 cm."""
+    deepest_in_prop: PropOverlap | None
+    """None when no body is ever inside a prop."""
+
+    @property
+    def clean(self) -> bool:
+        """No overlap over 2 cm and no body inside a prop."""
+        return self.frames_over_2cm == 0 and self.frames_over_5cm == 0 and self.prop_frames == 0
+
+
+@dataclass(frozen=True)
 class Metrics:
     """The scene's measures; empty when the planner wrote none (a hand-made timeline)."""
 
@@ -289,6 +347,8 @@ class Metrics:
     """By character name."""
     requirements: tuple[RequirementOutcome, ...] = ()
     """In the cast's order, each character's in the story's order."""
+    solidity: Solidity | None = None
+    """Bodies through bodies and props, as drawn; None when not measured (a hand-made timeline)."""
 
 
 def _metrics_from_data(data: dict[str, Any]) -> Metrics:
@@ -326,7 +386,7 @@ class Timeline:
     props: list[PropTrack] = field(default_factory=list)
     events: list[Event] = field(default_factory=list)
     metrics: Metrics = field(default_factory=Metrics)
-    """Damage dealt/taken, hits, falls, penetration frames, actions per node; requirements met."""
+    """Damage dealt/taken, hits, falls, penetration frames, actions per node; requirements met; solidity."""
 
     def character(self, name: str) -> CharacterTrack:
         for c in self.characters:

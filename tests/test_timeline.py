@@ -93,7 +93,7 @@ def test_typed_records_round_trip(tmp_path: Path) -> None:
 def test_the_file_keeps_each_fact_once(tmp_path: Path) -> None:
     data = json.loads(small_timeline().to_json())
     assert data["version"] == VERSION
-    assert set(data["metrics"]) == {"characters", "requirements"}  # check points live in the tracks only
+    assert set(data["metrics"]) == {"characters", "requirements", "solidity"}  # check points live in the tracks only
     assert data["characters"][0]["path"][0] == {"position": [2.0, 0.0], "time": 1.0, "reached": 1.55, "error": 0.25}
 
 

@@ -10,7 +10,8 @@ from pathlib import Path
 from compiler.compiled import CompiledStory
 from runtime.render.export import export_bvh
 from runtime.files import atomic_write_text
-from runtime.timeline import Timeline
+from runtime.render.report import overlap_words, part_words
+from runtime.timeline import Solidity, Timeline
 
 
 def compile_story(path: str, *, quiet: bool = False) -> CompiledStory:
@@ -67,7 +68,30 @@ def summary(timeline: Timeline, seconds: float) -> str:
     props = [e for e in timeline.events if e.kind == "prop_collision"]
     for e in props:
         lines.append(f"  {e.who:<10} hit by {e.other} at {e.time:.1f}s")
+    radii = {(c.name, p): r for c in timeline.characters for p, r in zip(c.part_names, c.part_radii)}
+    lines.extend(solidity_lines(m.solidity, radii))
     return "\n".join(lines)
+
+
+def solidity_lines(s: Solidity | None, radii: dict[tuple[str, str], float] | None = None) -> list[str]:
+    """The summary's solidity figures, and a warning line for each kind of overlap the scene has."""
+    if s is None:
+        return ["  solidity: not measured"]
+    radii = radii or {}
+    lines = [f"  solidity: bodies overlap > 2 cm in {s.frames_over_2cm} of {s.frames} frames, > 5 cm in "
+             f"{s.frames_over_5cm}; a body inside a prop in {s.prop_frames} frames, > 5 cm in {s.prop_frames_over_5cm}"]
+    if s.frames_over_2cm and s.deepest is not None:
+        d = s.deepest
+        deep = s.frames_over_5cm > 0
+        lines.append(f"warning: bodies overlap deeper than {'5' if deep else '2'} cm in "
+                     f"{s.frames_over_5cm if deep else s.frames_over_2cm} of {s.frames} frames "
+                     f"(deepest {100 * d.depth_m:.1f} cm: {overlap_words(d, radii)} at {d.time:.1f} s)")
+    if s.prop_frames and s.deepest_in_prop is not None:
+        p = s.deepest_in_prop
+        lines.append(f"warning: a body is inside a prop in {s.prop_frames} of {s.frames} frames, deeper than 5 cm in "
+                     f"{s.prop_frames_over_5cm} (deepest {100 * p.depth_m:.1f} cm: {p.who}'s {part_words(p.part)} "
+                     f"in {p.prop} at {p.time:.1f} s)")
+    return lines
 
 
 def timer() -> float:

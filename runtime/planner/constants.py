@@ -33,6 +33,20 @@ PENETRATION_STEP = 10
 """Penetration is tested every this many ticks (6 Hz) and at the last frame: bodies move slowly,
 and a brutal overlap lasts longer than a sixth of a second."""
 
+# ---- honest numbers (issue 10 item 5: what the summary, the metrics and the report count) ----------
+
+SOLID_TOUCH_DEPTH = 0.02
+"""Frames where any parts of two characters interpenetrate deeper than this (metres) are counted as
+"over 2 cm" (ours, issue 10): the capsules are coarser than the drawn bodies by a centimetre or two, so
+below it a touch is not a visible overlap; above it a viewer sees a fist or a thigh go in."""
+SOLID_DEEP_DEPTH = 0.05
+"""Frames deeper than this (metres) are "over 5 cm": issue 10's target (at most 1 % of a story's frames;
+no body ever more than 5 cm inside a prop), and the depth ``plan`` warns of.  Also what
+``CharacterMetrics.penetration_frames`` counts for each character (any part, any other character)."""
+SOLID_BOX_ITERATIONS = 48
+"""Golden-section steps of the capsule-in-box depth (``solidity.segment_box_depth``): 0.618^48 of a
+segment (< 1 m) is under 1e-9 m, far below the 0.1 mm the record keeps (ours)."""
+
 HIT_STEP = 3
 """Striking parts are swept between samples this many ticks apart (20 Hz, swept segments: a fist at
 10 m/s moves 17 cm between samples and is tested along the whole way)."""

@@ -1,22 +1,20 @@
-"""The plan's metrics: per character, what it dealt and took, what its searches cost; requirements.
+"""The plan's metrics: per character, what it dealt and took, what its searches cost; requirements;
+how solid the drawn bodies were (``solidity``).
 
-``metrics_of`` reads the simulated actors, the events and the built tracks
-once the story is planned (``plan.assemble``); the result is the timeline's
-``metrics``.
+``metrics_of`` reads the simulated actors, the events, the built tracks and
+the prop tracks once the story is planned (``plan.assemble``); the result is
+the timeline's ``metrics``.
 """
 
 from __future__ import annotations
 
-import numpy as np
-
 from runtime.timeline import BlowDetail, CharacterMetrics, Metrics, RequirementOutcome
 
-from . import constants as K
-from .geometry import segment_distance
+from .solidity import solidity
 
 
-def metrics_of(story, by_name, events, outcomes, tracks) -> Metrics:  # type: ignore[no-untyped-def]
-    penetration = _penetration_frames(story, tracks, by_name)
+def metrics_of(story, by_name, events, outcomes, tracks, props=()) -> Metrics:  # type: ignore[no-untyped-def]
+    solid, penetration = solidity(tracks, props, story.frame_rate, _frames(tracks))
     hits = [(e.who, e.other, e.detail.damage) for e in events if e.kind == "hit" and isinstance(e.detail, BlowDetail)]
     chars = {}
     for c in story.characters:
@@ -43,24 +41,8 @@ def metrics_of(story, by_name, events, outcomes, tracks) -> Metrics:  # type: ig
             reqs.append(RequirementOutcome(who=c.name, kind=req.kind, tags=req.tags, start=req.start, end=req.end,
                                            at=req.at, by=req.by, met=status.get((c.name, k)) == "met",
                                            line=req.line))
-    return Metrics(characters=chars, requirements=tuple(reqs))
+    return Metrics(characters=chars, requirements=tuple(reqs), solidity=solid)
 
 
-def _penetration_frames(story, tracks, by_name) -> dict[str, int]:  # type: ignore[no-untyped-def]
-    """Frames each character's core capsules overlap an opponent's deeper than ``PENETRATION_DEPTH``."""
-    idx = {t.name: t for t in tracks}
-    names = [c.name for c in story.characters]
-    frames = dict.fromkeys(names, 0)
-    for i, a in enumerate(names):
-        for b in names[i + 1:]:
-            if b not in [o.name for o in story.character(a).opponents]:
-                continue
-            ta, tb = idx[a], idx[b]
-            va, vb = by_name[a].view, by_name[b].view
-            ca, cb = ta.capsules[:, va.core].astype(np.float64), tb.capsules[:, vb.core].astype(np.float64)
-            d = segment_distance(ca[:, :, None, 0], ca[:, :, None, 1], cb[:, None, :, 0], cb[:, None, :, 1])
-            depth = va.radii[va.core][None, :, None] + vb.radii[vb.core][None, None, :] - d
-            bad = (depth > K.PENETRATION_DEPTH).any(axis=(1, 2)) & ta.visible & tb.visible
-            frames[a] += int(bad.sum())
-            frames[b] += int(bad.sum())
-    return frames
+def _frames(tracks) -> int:  # type: ignore[no-untyped-def]
+    return max((t.capsules.shape[0] for t in tracks), default=0)

@@ -117,7 +117,7 @@ def assemble(story: CompiledStory, outcomes: list[ComponentResult], end_tick: in
     tracks = [build_track(by_name[c.name], end_tick, fps, frame_count) for c in story.characters]
     events = story_events(story, outcomes)
     props = prop_tracks(story, frame_count)
-    metrics = metrics_of(story, by_name, events, outcomes, tracks)
+    metrics = metrics_of(story, by_name, events, outcomes, tracks, props)
     return Timeline(
         title=story.title, source=story.source, seed=story.seed, fps=fps, frame_count=frame_count,
         length=story.length, scenes=story.scenes, camera=story.camera, characters=tracks, props=props,

@@ -20,7 +20,7 @@ from typing import Any
 
 from compiler.compiled import CompiledStory, to_data
 from runtime.files import atomic_write_text
-from runtime.timeline import CharacterMetrics, Metrics, Timeline
+from runtime.timeline import CharacterMetrics, Metrics, Overlap, Solidity, Timeline
 
 from .caption import time_code
 from .plots import display_colour
@@ -133,10 +133,76 @@ def requirement_rows(metrics: Metrics) -> list[dict[str, Any]]:
     return rows
 
 
+PART_WORDS = {"lower_arm": "forearm", "upper_arm": "upper arm", "upper_torso": "upper torso",
+              "lower_torso": "lower torso"}
+"""How a capsule's part name reads in a sentence (``right_lower_arm``: "right forearm")."""
+
+
+def part_words(part: str) -> str:
+    for key, words in PART_WORDS.items():
+        if part.endswith(key):
+            return (part[: -len(key)].replace("_", " ") + words).strip()
+    return part.replace("_", " ")
+
+
+def overlap_words(o: Overlap, radii: dict[tuple[str, str], float] | None = None) -> str:
+    """ "HERO's right forearm in BRUTE's upper torso": the thinner part in the thicker one."""
+    radii = radii or {}
+    first, second = (o.a, o.part_a), (o.b, o.part_b)
+    if radii.get(first, 0.0) > radii.get(second, 0.0):
+        first, second = second, first
+    return f"{first[0]}'s {part_words(first[1])} in {second[0]}'s {part_words(second[1])}"
+
+
+def _percent(n: int, total: int) -> str:
+    return f"{100.0 * n / total:.1f} %" if total else "—"
+
+
+def solidity_view(timeline: Timeline) -> dict[str, Any] | None:
+    """The page's "Solid bodies" panel: a verdict (``ok``, ``warn``: over 2 cm or touching a prop, ``bad``:
+    over 5 cm), the counts with their share of the frames, and the deepest overlaps in words."""
+    s: Solidity | None = timeline.metrics.solidity
+    if s is None:
+        return None
+    radii = {(c.name, p): r for c in timeline.characters for p, r in zip(c.part_names, c.part_radii)}
+    if s.frames_over_5cm or s.prop_frames_over_5cm:
+        level = "bad"
+    elif s.frames_over_2cm or s.prop_frames:
+        level = "warn"
+    else:
+        level = "ok"
+    parts = []
+    if s.frames_over_2cm:
+        n, cm = (s.frames_over_5cm, 5) if s.frames_over_5cm else (s.frames_over_2cm, 2)
+        parts.append(f"bodies pass into each other deeper than {cm} cm in {n} of {s.frames} frames "
+                     f"({_percent(n, s.frames)})")
+    if s.prop_frames:
+        parts.append(f"a body is inside a prop in {s.prop_frames} frames ({s.prop_frames_over_5cm} deeper than 5 cm)")
+    headline = ("; ".join(parts) + ".") if parts else "No body passes into another or into a prop by more than 2 cm."
+    headline = headline[0].upper() + headline[1:]
+    deepest = None
+    if s.deepest is not None:
+        d = s.deepest
+        deepest = {"depth": f"{100 * d.depth_m:.1f} cm", "words": overlap_words(d, radii), "time": time_code(d.time),
+                   "frame": d.frame}
+    in_prop = None
+    if s.deepest_in_prop is not None:
+        p = s.deepest_in_prop
+        in_prop = {"depth": f"{100 * p.depth_m:.1f} cm", "words": f"{p.who}'s {part_words(p.part)} in {p.prop}",
+                   "time": time_code(p.time), "frame": p.frame}
+    rows = [("frames with bodies overlapping deeper than 2 cm", s.frames_over_2cm, _percent(s.frames_over_2cm, s.frames)),
+            ("frames with bodies overlapping deeper than 5 cm", s.frames_over_5cm, _percent(s.frames_over_5cm, s.frames)),
+            ("frames with a body inside a prop", s.prop_frames, _percent(s.prop_frames, s.frames)),
+            ("frames with a body deeper than 5 cm inside a prop", s.prop_frames_over_5cm,
+             _percent(s.prop_frames_over_5cm, s.frames))]
+    return {"level": level, "headline": headline, "deepest": deepest, "in_prop": in_prop, "frames": s.frames,
+            "rows": [{"label": label, "count": n, "share": share, "bad": n > 0} for label, n, share in rows]}
+
+
 STAT_COLUMNS: tuple[tuple[str, Callable[[CharacterMetrics], float]], ...] = (
     ("damage dealt", lambda m: m.damage_dealt), ("damage taken", lambda m: m.damage_taken),
     ("hits landed", lambda m: m.hits_landed), ("hits taken", lambda m: m.hits_taken),
-    ("penetration frames", lambda m: m.penetration_frames),
+    ("frames > 5 cm in another body", lambda m: m.penetration_frames),
     ("actions per node before pruning", lambda m: m.actions_before_pruning),
     ("after pruning", lambda m: m.actions_after_pruning), ("nodes searched", lambda m: m.nodes),
 )
@@ -189,6 +255,7 @@ def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStor
         checkpoints=checkpoint_rows(timeline), requirements=requirement_rows(timeline.metrics),
         stat_columns=[label for label, _ in STAT_COLUMNS], stats=stat_rows(timeline),
         events=event_rows(timeline), timings=timing_rows, files=files, live=live,
+        solidity=solidity_view(timeline),
     )
 
 

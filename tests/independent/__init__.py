@@ -37,6 +37,7 @@ def measure(directory: str | Path) -> dict[str, Any]:
         "frames": scene.frame_count, "fps": scene.fps, "length": scene.length,
         "characters": [c.name for c in scene.characters],
         "interpenetration": pen, "planner_penetration_frames": planner_pen,
+        "planner_solidity": scene.metrics.get("solidity"),
         "contacts": contact_depths(scene),
         "props": props_inside(scene),
         "bvh": bvh_check(scene),

@@ -23,8 +23,14 @@ def table(m: dict[str, Any]) -> str:
     L.append(f"interpenetration: frames > 2 cm {pen['frames_over_2cm']}, > 5 cm {pen['frames_over_5cm']} "
              f"({100 * pen['share_over_5cm']:.1f} %); deepest "
              + _fmt_deep(pen["deepest"], ("a", "part_a", "b", "part_b")))
-    L.append(f"  planner's own count (penetration_frames): {m['planner_penetration_frames']}; "
-             f"its criterion recomputed (opponents, head/torso only, > 6 cm): {pen['planner_criterion_frames']}")
+    L.append(f"  planner's own count per character (penetration_frames): {m['planner_penetration_frames']}; "
+             f"ours (any part, any other character, > 5 cm): {pen['character_frames_over_5cm']}; "
+             f"the old criterion (opponents, head/torso only, > 6 cm): {pen['planner_criterion_frames']}")
+    sol = m.get("planner_solidity")
+    if sol:
+        dp = sol.get("deepest") or {}
+        L.append(f"  planner's own solidity: > 2 cm {sol['frames_over_2cm']}, > 5 cm {sol['frames_over_5cm']}, deepest "
+                 f"{100 * dp.get('depth_m', 0):.1f} cm; in prop {sol['prop_frames']} (> 5 cm {sol['prop_frames_over_5cm']})")
     for p in pen["pairs"][:8]:
         if p["frames_over_2cm"] == 0:
             continue

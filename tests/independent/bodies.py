@@ -111,6 +111,7 @@ def interpenetration(scene: Scene) -> dict[str, Any]:
     pairs = []
     n_planner_crit = 0
     planner_frames: dict[str, int] = {c.name: 0 for c in scene.characters}
+    deep_frames = {c.name: np.zeros(F, bool) for c in scene.characters}
     for i, ca in enumerate(scene.characters):
         for cb in scene.characters[i + 1:]:
             r = pair_depths(scene, ca, cb)
@@ -126,6 +127,8 @@ def interpenetration(scene: Scene) -> dict[str, Any]:
             planner_frames[ca.name] += int(crit.sum())
             planner_frames[cb.name] += int(crit.sum())
             n_planner_crit += int(crit.sum())
+            deep_frames[ca.name] |= r.depth > 0.05
+            deep_frames[cb.name] |= r.depth > 0.05
             pairs.append({
                 "a": ca.name, "b": cb.name, "relation": r.relation,
                 "frames_over_2cm": int((r.depth > 0.02).sum()), "frames_over_5cm": int((r.depth > 0.05).sum()),
@@ -149,6 +152,7 @@ def interpenetration(scene: Scene) -> dict[str, Any]:
         "share_over_5cm": round(float((best > 0.05).sum()) / max(F, 1), 4),
         "deepest": deepest,
         "planner_criterion_frames": planner_frames,
+        "character_frames_over_5cm": {n: int(v.sum()) for n, v in deep_frames.items()},
         "pairs": sorted(pairs, key=lambda p: -p["frames_over_5cm"]),
         "per_frame_depth": best,
     }
