@@ -9,7 +9,9 @@ after it (``knockout.story``):
   the story's first ``PLAN_SECONDS`` seconds with every character at depth
   ``PLAN_DEPTH`` (short and shallow so that planning every story stays a matter
   of seconds): each character's actions, event counts by kind, metrics
-  rounded, check points and requirements.  It changes whenever the planner or
+  rounded (``penetration_frames``: frames its body is more than 5 cm inside
+  another's), check points and requirements, and the scene's solidity (frames
+  of bodies through bodies and props, the deepest).  It changes whenever the planner or
   a motion library changes what the characters do; regenerate it then.
 
 ``python -m tests.regenerate_golden`` rewrites both; ``--compiled`` or
@@ -86,9 +88,16 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
             "checkpoints": [{"index": i, "reached": _r(cp.reached, 3), "error_m": _r(cp.error, 3)}
                             for i, cp in enumerate(track.path)],
         }
+    sol = tl.metrics.solidity
+    solid = None if sol is None else {
+        "frames_over_2cm": sol.frames_over_2cm, "frames_over_5cm": sol.frames_over_5cm,
+        "deepest_m": _r(sol.deepest.depth_m if sol.deepest else None, 3),
+        "prop_frames": sol.prop_frames, "prop_frames_over_5cm": sol.prop_frames_over_5cm,
+        "deepest_in_prop_m": _r(sol.deepest_in_prop.depth_m if sol.deepest_in_prop else None, 3),
+    }
     return {
         "story": story.name, "seconds": short.length, "depth": depth,
-        "characters": chars,
+        "characters": chars, "solidity": solid,
         "events": dict(sorted(Counter(e.kind for e in tl.events).items())),
         "requirements": [{"who": r.who, "kind": r.kind, "tags": list(r.tags), "met": r.met}
                          for r in tl.metrics.requirements],

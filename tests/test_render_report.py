@@ -55,6 +55,7 @@ def test_report_degrades_without_story_or_metrics() -> None:
     html = render_report(tl, ReportFiles(), story=None)
     assert "No compiled story" in html and "No check points" in html and "No requirements recorded" in html
     assert "No video was rendered" in html
+    assert "Solid bodies" in html and "Not measured" in html  # no solidity: said so, not a clean bill
     assert html.count("—") > 10  # every missing number said so
 
 

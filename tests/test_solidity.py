@@ -130,7 +130,7 @@ def test_summary_and_report_say_it() -> None:
     assert "warning: a body is inside a prop in 2 of 8 frames, deeper than 5 cm in 1" in text
     assert "BRUTE's right hand in WALL" in text
     html = render_report(tl, ReportFiles())
-    assert 'id="solidity-section" class="bad"' in html
+    assert 'id="solidity-section" class="level-bad"' in html
     assert "deeper than 5 cm in 4 of 8 frames" in html and "20.0 cm" in html and "BRUTE&#39;s right hand in WALL" in html
     # a thinner part reads as in the thicker one
     tl.characters[1].capsules[:] = tl.characters[1].capsules[0]  # BRUTE stays away
@@ -146,7 +146,7 @@ def test_clean_and_unmeasured_scenes() -> None:
     lines = solidity_lines(s)
     assert len(lines) == 1 and "warning" not in lines[0]
     tl.metrics = dataclasses.replace(tl.metrics, solidity=s)
-    assert 'class="ok"' in render_report(tl, ReportFiles())
+    assert 'class="level-ok"' in render_report(tl, ReportFiles())
     assert solidity_lines(None) == ["  solidity: not measured"]
     tl.metrics = Metrics()
     assert "Not measured" in render_report(tl, ReportFiles())
