@@ -8,6 +8,7 @@ H.264 decodes), every figure, and the tables.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 import shutil
@@ -18,6 +19,7 @@ import numpy as np
 import pytest
 
 from runtime.errors import RenderUnavailable
+from runtime.planner.solidity import solidity
 from runtime.render import render_timeline
 from runtime.render.report import ReportFiles, Timings, render_report
 from runtime.render.sample import sample_story, sample_timeline
@@ -79,12 +81,15 @@ document.getElementById('f').addEventListener('load', () => {
       const i = d.getElementById(id); r.images[id] = !!i && i.complete && i.naturalWidth > 0;
     }
     r.tables = {};
-    for (const id of ['cast', 'checkpoints', 'requirements', 'stats']) {
+    for (const id of ['cast', 'checkpoints', 'requirements', 'stats', 'solidity']) {
       const t = d.getElementById(id); r.tables[id] = t ? t.rows.length : 0;
     }
     r.video = v ? {ready: v.readyState, duration: v.duration, width: v.videoWidth, error: v.error && v.error.code} : null;
     r.scripts = d.querySelectorAll('script').length;
     r.title = d.getElementById('title').textContent;
+    const sol = d.getElementById('solidity-section');
+    r.solidity = sol ? {level: sol.className, headline: d.getElementById('solidity-headline').textContent,
+                        top: sol.getBoundingClientRect().top < d.getElementById('video-section').getBoundingClientRect().top} : null;
     out.textContent = JSON.stringify(r);
   }
   if (v && v.readyState < 1) {
@@ -107,6 +112,8 @@ def chromium() -> str:
 def test_report_opens_in_a_browser(tmp_path: Path) -> None:
     browser = chromium()
     tl = sample_timeline(1.0, 10.0, title="Browser <script>test</script>")
+    solid, _ = solidity(tl.characters, tl.props, tl.fps, tl.frame_count)
+    tl.metrics = dataclasses.replace(tl.metrics, solidity=solid)
     try:
         render_timeline(tl, tmp_path / "out", size=(96, 54), jobs=1, progress=False, story=sample_story(tl), glb=False)
     except RenderUnavailable as e:
@@ -124,7 +131,9 @@ def test_report_opens_in_a_browser(tmp_path: Path) -> None:
     r = json.loads(found.group(1).replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", '"'))
     assert r["images"] == {"path-plot": True, "action-plot": True, "contact-sheet": True}
     assert r["tables"]["cast"] == 3 and r["tables"]["checkpoints"] == 7 and r["tables"]["stats"] == 3
-    assert r["tables"]["requirements"] == 3
+    assert r["tables"]["requirements"] == 3 and r["tables"]["solidity"] == 5
+    assert r["solidity"]["top"] and r["solidity"]["level"] == "level-ok"  # the sample's bodies keep apart
+    assert "No body passes into another" in r["solidity"]["headline"]
     assert r["video"]["error"] is None and r["video"]["ready"] >= 1 and r["video"]["width"] == 96
     assert r["video"]["duration"] == pytest.approx(tl.length, abs=0.05)
     assert r["scripts"] == 0 and r["title"] == "Browser <script>test</script>"

@@ -40,7 +40,8 @@ def write_plan(timeline: Timeline, story: CompiledStory, out: Path, *, timings: 
 
 
 def summary(timeline: Timeline, seconds: float) -> str:
-    """A short plain-text account of a planned scene."""
+    """A short plain-text account of a planned scene, ending with its solidity and a ``warning:`` line for
+    bodies through bodies and for bodies in props when there are any."""
     m = timeline.metrics
     lines = [f"{timeline.title}: {timeline.length:g} s planned in {seconds:.1f} s "
              f"({seconds / max(timeline.length, 1e-9):.2f}x real time)"]
