@@ -108,6 +108,10 @@ def _count(n: int, word: str) -> str:
 
 def run_compile(args: argparse.Namespace) -> int:
     path = args.file
+    if args.output is not None and args.output != "-":
+        from .outputs import check_output_file
+
+        check_output_file(args.output, [path], what="compiled story")
     try:
         result, errors, warnings = _compile(path)
     except Exception as e:

@@ -184,6 +184,8 @@ def _export(args: argparse.Namespace) -> int:
     from runtime.motion import rotations as R
     from runtime.motion.skeleton import Motion, floor_to_world
 
+    from .outputs import check_output_dir
+
     lib = _load(args)
     folder = Path(args.bvh)
     want = set(args.tag)
@@ -192,6 +194,7 @@ def _export(args: argparse.Namespace) -> int:
         from runtime.errors import LibraryError
 
         raise LibraryError(f"no action of {lib.name!r} carries all of the tags {', '.join(sorted(want))}")
+    check_output_dir(folder, [f"{a.name}.bvh" for a in chosen], what="BVH clips")
     folder.mkdir(parents=True, exist_ok=True)
     theta = -np.pi / 2  # clips start at the origin facing +Z, as BVH tools expect
     c, s = np.cos(theta), np.sin(theta)

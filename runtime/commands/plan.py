@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -25,7 +24,10 @@ def run(args: argparse.Namespace) -> int:
 
     from .common import compile_story, summary, timer, write_plan
 
+    from .outputs import check_output_dir, plan_names
+
     story = compile_story(args.file)
+    out = check_output_dir(args.out, plan_names(c.name for c in story.characters), [args.file])
     from runtime.motion.libraries import load_libraries
     libs = load_libraries(c.library for c in story.characters)
     t0 = timer()
@@ -34,7 +36,6 @@ def run(args: argparse.Namespace) -> int:
     timeline = plan_story(story, libs, limits=limits, jobs=args.jobs or None, progress=bar)
     bar.close()
     seconds = timer() - t0
-    out = Path(args.out)
     write_plan(timeline, story, out, timings={"planning_seconds": round(seconds, 3),
                                               "real_time_factor": round(seconds / max(story.length, 1e-9), 4)})
     print(summary(timeline, seconds))

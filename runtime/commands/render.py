@@ -65,10 +65,16 @@ def run(args: argparse.Namespace) -> int:
         render_story(args.story, Path(args.out or "out"), size=size, jobs=args.jobs, preview=args.preview,
                      depth=args.depth, progress=not args.quiet, glb=not args.no_glb)
         return 0
+    from .outputs import check_output_dir, render_names
+
     source = Path(args.timeline)
     timeline = load_timeline(source)
     story = load_story_beside(source)
     out = Path(args.out) if args.out else source.parent
+    names = render_names((c.name for c in timeline.characters), timeline.source, glb=not args.no_glb)
+    if out.resolve() == source.parent.resolve():  # re-rendering in place rewrites its own timeline and story
+        names = [n for n in names if n not in ("timeline.json", "timeline.npz", "story.json")]
+    check_output_dir(out, names, [source, source.with_suffix(".npz"), source.parent / "story.json"])
     result = render_timeline(timeline, out, size=size, jobs=args.jobs, progress=not args.quiet, story=story,
                              preview=args.preview, glb=not args.no_glb)
     print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
@@ -85,8 +91,10 @@ def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | Non
     from runtime.render import render_timeline
 
     from .common import compile_story, summary, timer
+    from .outputs import check_output_dir, render_names
 
     story = compile_story(path)
+    check_output_dir(out, render_names((c.name for c in story.characters), story.source, glb=glb), [path])
     from runtime.motion.libraries import load_libraries
     libs = load_libraries(c.library for c in story.characters)
     bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks", enabled=progress)

@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 from dsl.errors import StagefightError
+from runtime.errors import RuntimeFailure
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -45,22 +46,28 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     size = parse_size(args.size)
     seen: tuple[float, int] | None = None
+    if path.is_dir():
+        raise RuntimeFailure(f"{path}: is a folder, not a .story file")
+    if args.once and not path.is_file():
+        raise RuntimeFailure(f"{path}: no such file")
     print(f"watching {path} (Ctrl-C to stop); previews go to {out}/", file=sys.stderr)
     while True:
         stamp = _stamp(path)
         if stamp is not None and stamp != seen:
             seen = stamp
             started = time.perf_counter()
+            failed = True
             try:
                 result = render_story(str(path), out, size=size, jobs=None, preview=True, depth=args.depth,
                                       progress=True, glb=False, live_report=True)
                 print(f"rendered in {time.perf_counter() - started:.1f} s: {result.report}", file=sys.stderr)
+                failed = False
             except StagefightError as e:
                 print(e.format(), file=sys.stderr)
             except Exception as e:  # a watch must outlive any one bad edit
                 print(f"stagefight: could not render this version ({type(e).__name__}: {e})", file=sys.stderr)
             if args.once:
-                return 0
+                return 2 if failed else 0
         elif stamp is None and seen is not None:
             print(f"{path}: missing; waiting for it to come back", file=sys.stderr)
             seen = None

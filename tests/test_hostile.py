@@ -1,0 +1,161 @@
+"""Hostile use of the command line (issue 16): every misuse is a located error (exit 2) before any
+work, and no input is ever lost or left broken.
+
+One case per kind: each asserts the exact exit code, the error's words, and that the files that
+were there before are still there, unchanged.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from runtime.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+SHORT = ROOT / "tests" / "stories" / "short.story"
+
+pytestmark = pytest.mark.usefixtures("built_in_libraries")
+
+
+def cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    """(exit code, stdout, stderr) of the command in this process; argparse's exits count too."""
+    try:
+        code = main(list(argv))
+    except SystemExit as e:
+        code = int(e.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def story(tmp_path: Path, name: str = "s.story", text: str | None = None) -> Path:
+    p = tmp_path / name
+    p.write_text(SHORT.read_text(encoding="utf-8") if text is None else text, encoding="utf-8")
+    return p
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+# ---- 1. outputs: never overwrite an input; refuse a bad -o before any work ----------------------
+
+
+def test_compile_onto_its_own_story_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path)
+    before = snapshot(tmp_path)
+    code, out, err = cli(capsys, "compile", str(s), "-o", str(s))
+    assert code == 2
+    assert f"{s}: is the input file; writing the compiled story there would overwrite it" in err
+    assert snapshot(tmp_path) == before
+
+
+def test_compile_onto_a_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path)
+    code, _, err = cli(capsys, "compile", str(s), "-o", str(tmp_path))
+    assert code == 2
+    assert f"{tmp_path}: is a folder; cannot write the compiled story there" in err
+
+
+def test_render_a_story_named_story_json_into_its_own_folder_is_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path, "story.json")
+    before = snapshot(tmp_path)
+    code, _, err = cli(capsys, "render", str(s), "-o", str(tmp_path), "-q")
+    assert code == 2
+    assert f"{s}: is an input of this run; writing the outputs into {tmp_path} would overwrite it" in err
+    assert "planning" not in err
+    assert snapshot(tmp_path) == before
+
+
+def test_plan_a_story_named_story_json_into_its_own_folder_is_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path, "story.json")
+    before = snapshot(tmp_path)
+    code, _, err = cli(capsys, "plan", str(s), "-o", str(tmp_path))
+    assert code == 2
+    assert "is an input of this run" in err
+    assert snapshot(tmp_path) == before
+
+
+def test_out_naming_an_existing_file_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path)
+    target = tmp_path / "notes.txt"
+    target.write_text("keep me\n", encoding="utf-8")
+    before = snapshot(tmp_path)
+    code, out, err = cli(capsys, "plan", str(s), "-o", str(target))
+    assert code == 2
+    assert f"{target}: is a file, not a folder; cannot write the outputs there" in err
+    assert out == ""  # nothing planned, no summary
+    assert snapshot(tmp_path) == before
+
+
+def test_out_below_a_file_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path)
+    target = tmp_path / "notes.txt"
+    target.write_text("keep me\n", encoding="utf-8")
+    code, _, err = cli(capsys, "render", str(s), "-o", str(target / "sub" / "dir"), "-q")
+    assert code == 2
+    assert f"{target} is a file, so no folder can be made below it" in err
+    assert target.read_text(encoding="utf-8") == "keep me\n"
+
+
+@pytest.mark.skipif(hasattr(os, "geteuid") and os.geteuid() == 0, reason="root writes into read-only folders")
+def test_out_read_only_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path)
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        code, _, err = cli(capsys, "plan", str(s), "-o", str(ro))
+    finally:
+        ro.chmod(0o755)
+    assert code == 2
+    assert "is not writable; cannot write the outputs" in err
+
+
+def test_out_read_only_folder_is_refused_even_as_root(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    """As root every folder is writable, so the check is exercised through os.access."""
+    s = story(tmp_path)
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode, **kw: False if Path(p) == ro else real(p, mode, **kw))
+    code, _, err = cli(capsys, "plan", str(s), "-o", str(ro / "new"))
+    assert code == 2
+    assert f"{ro / 'new'}: {ro} is not writable; cannot write the outputs" in err
+    assert list(ro.iterdir()) == []
+
+
+def test_a_character_name_too_long_for_a_file_name_is_refused_before_planning(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    name = "R" * 240
+    s = story(tmp_path, text=SHORT.read_text(encoding="utf-8").replace("RED", name))
+    out_dir = tmp_path / "out"
+    code, out, err = cli(capsys, "plan", str(s), "-o", str(out_dir))
+    assert code == 2
+    assert f"{out_dir / (name + '.bvh')}: the file name is too long for this file system" in err
+    assert "shorten the name" in err
+    assert out == ""
+    assert not out_dir.exists()  # nothing half-written
+
+
+def test_export_onto_a_file_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    target = tmp_path / "clips"
+    target.write_text("x", encoding="utf-8")
+    code, _, err = cli(capsys, "motions", "export", "boxing", "--bvh", str(target), "--tag", "jab")
+    assert code == 2
+    assert f"{target}: is a file, not a folder; cannot write the BVH clips there" in err
+    assert target.read_text(encoding="utf-8") == "x"
+
+
+def test_rerender_in_place_is_allowed_to_rewrite_its_timeline(tmp_path: Path) -> None:
+    """`render --from DIR/timeline.json` writes into DIR by default: its own timeline is not an input to protect."""
+    from runtime.commands.outputs import check_output_dir, render_names
+
+    (tmp_path / "timeline.json").write_text("{}", encoding="utf-8")
+    names = [n for n in render_names(["A"], "x.story") if n not in ("timeline.json", "timeline.npz", "story.json")]
+    assert check_output_dir(tmp_path, names, [tmp_path / "timeline.json"]) == tmp_path
