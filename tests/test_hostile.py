@@ -159,3 +159,53 @@ def test_rerender_in_place_is_allowed_to_rewrite_its_timeline(tmp_path: Path) ->
     (tmp_path / "timeline.json").write_text("{}", encoding="utf-8")
     names = [n for n in render_names(["A"], "x.story") if n not in ("timeline.json", "timeline.npz", "story.json")]
     assert check_output_dir(tmp_path, names, [tmp_path / "timeline.json"]) == tmp_path
+
+
+# ---- 2. options in range, named in the error, before any work ----------------------------------
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["plan", "S", "--depth", "0"], "argument --depth: 0 is out of range (1 to 6, the range of a character's intelligence)"),
+    (["plan", "S", "--depth", "-3"], "argument --depth: -3 is out of range (1 to 6"),
+    (["plan", "S", "--depth", "99"], "argument --depth: 99 is out of range (1 to 6"),
+    (["plan", "S", "--depth", "x"], "argument --depth: 'x' is not a whole number"),
+    (["plan", "S", "--depth", "9" * 400], "argument --depth: 99999999999999999999... is out of range"),
+    (["render", "S", "--depth", "0"], "argument --depth: 0 is out of range"),
+    (["watch", "S", "--depth", "7"], "argument --depth: 7 is out of range"),
+    (["plan", "S", "--jobs", "0"], "argument --jobs: 0 is out of range (1 to 256)"),
+    (["plan", "S", "--jobs", "-1"], "argument --jobs: -1 is out of range (1 to 256)"),
+    (["render", "S", "--jobs", "0"], "argument --jobs: 0 is out of range (1 to 256)"),
+    (["experiment", "chase", "--jobs", "-1"], "argument --jobs: -1 is out of range"),
+    (["experiment", "chase", "--seeds", "0"], "argument --seeds: 0 is out of range (1 to 1000000)"),
+    (["motions", "import", "a.bvh", "--as", "mine", "--scale", "0"],
+     "argument --scale: 0 is out of range (more than 0 to 1e+06 metres per file unit)"),
+    (["motions", "import", "a.bvh", "--as", "mine", "--scale", "-1"], "argument --scale: -1 is out of range"),
+    (["motions", "import", "a.bvh", "--as", "mine", "--scale", "nan"], "argument --scale: 'nan' is not a finite number"),
+    (["watch", "S", "--interval", "-1"], "argument --interval: -1 is out of range (0.05 to 3600 seconds)"),
+    (["watch", "S", "--interval", "nan"], "argument --interval: 'nan' is not a finite number"),
+    (["bench", "plan", "--depths", "2", "0"], "argument --depths: 0 is out of range"),
+    (["bench", "plan", "--seconds", "inf"], "argument --seconds: 'inf' is not a finite number"),
+    (["bench", "plan", "--jobs", "0"], "argument --jobs: 0 is out of range"),
+    (["bench", "render", "--frames", "0"], "argument --frames: 0 is out of range"),
+    (["bench", "render", "--characters", "-2"], "argument --characters: -2 is out of range"),
+    (["bench", "render", "--repeat", "0"], "argument --repeat: 0 is out of range"),
+    (["bench", "bvh", "--joints", "0"], "argument --joints: 0 is out of range"),
+])
+def test_an_option_out_of_range_is_refused_naming_it(argv: list[str], message: str, tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path)
+    argv = [str(s) if a == "S" else a for a in argv]
+    code, out, err = cli(capsys, *argv)
+    assert code == 2
+    assert message in err
+    assert "internal error" not in err
+    assert out == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.story"]  # nothing written
+
+
+def test_a_bad_size_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path)
+    code, _, err = cli(capsys, "render", str(s), "--size", "0x0", "-o", str(tmp_path / "o"))
+    assert code == 2
+    assert "size 0x0 is out of range (16x16 to 7680x4320)" in err
+    assert not (tmp_path / "o").exists()

@@ -14,6 +14,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from . import options
+
 BVH_FRAMES = 10_000
 """Frames of the benchmark's BVH file: 83 s at 120 fps, a long motion-capture take."""
 BVH_JOINTS = 31
@@ -28,11 +30,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     r = stages.add_parser("render", help="frames per second of the renderer for 2 and 40 characters",
                           description="Renders synthetic timelines (walking, jabbing capsule figures) to an MP4 "
                                       "in a temporary folder and reports the speed, start-up excluded.")
-    r.add_argument("--characters", type=int, nargs="+", default=[2, 40], metavar="N")
+    r.add_argument("--characters", type=options.count, nargs="+", default=[2, 40], metavar="N")
     r.add_argument("--sizes", nargs="+", default=["960x540"], metavar="WxH")
-    r.add_argument("--jobs", type=int, nargs="+", default=[1], metavar="N", help="worker processes to compare")
-    r.add_argument("--frames", type=int, default=90, metavar="N", help="frames per measurement (default 90)")
-    r.add_argument("--repeat", type=int, default=1, metavar="N",
+    r.add_argument("--jobs", type=options.jobs, nargs="+", default=[1], metavar="N", help="worker processes to compare")
+    r.add_argument("--frames", type=options.count, default=90, metavar="N", help="frames per measurement (default 90)")
+    r.add_argument("--repeat", type=options.count, default=1, metavar="N",
                    help="measure N times and keep the fastest (robust to other load on the machine)")
     r.add_argument("--no-video", action="store_true", help="draw frames only, no H.264 encoding")
     r.add_argument("--json", action="store_true", help="print the results as JSON")
@@ -42,10 +44,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                        "each depth and reports nodes evaluated per second and planning seconds per "
                                        "second of animation.")
     pl.add_argument("--story", default=None, metavar="FILE", help="the story to plan (default: stories/knockout.story)")
-    pl.add_argument("--depths", type=int, nargs="+", default=[2, 3, 4], metavar="N")
-    pl.add_argument("--seconds", type=float, default=None, metavar="S",
+    pl.add_argument("--depths", type=options.depth, nargs="+", default=[2, 3, 4], metavar="N")
+    pl.add_argument("--seconds", type=options.seconds, default=None, metavar="S",
                     help="plan only the first S seconds of the story (default: all of it)")
-    pl.add_argument("--jobs", type=int, default=0, metavar="N", help="worker processes (default: all cores)")
+    pl.add_argument("--jobs", type=options.jobs, default=None, metavar="N", help="worker processes (default: all cores)")
     pl.add_argument("--exact", action="store_true", help="every variant at every ply (see stagefight plan --exact)")
     pl.add_argument("--json", action="store_true", help="print the results as JSON")
     pl.set_defaults(run=run_plan)
@@ -53,9 +55,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                            description="Writes a random motion of a 31-joint chain (default 10,000 frames at 120 fps) "
                                        "to a BVH file in a temporary folder and reads it back, and reports the "
                                        "seconds each takes (the reader's fast path: one np.loadtxt of the frames).")
-    bv.add_argument("--frames", type=int, default=BVH_FRAMES, metavar="N", help=f"frames (default {BVH_FRAMES:,})")
-    bv.add_argument("--joints", type=int, default=BVH_JOINTS, metavar="N", help=f"joints (default {BVH_JOINTS})")
-    bv.add_argument("--repeat", type=int, default=3, metavar="N",
+    bv.add_argument("--frames", type=options.count, default=BVH_FRAMES, metavar="N", help=f"frames (default {BVH_FRAMES:,})")
+    bv.add_argument("--joints", type=options.count, default=BVH_JOINTS, metavar="N", help=f"joints (default {BVH_JOINTS})")
+    bv.add_argument("--repeat", type=options.count, default=3, metavar="N",
                     help="measure N times and keep the fastest (default 3; robust to other load on the machine)")
     bv.add_argument("--json", action="store_true", help="print the results as JSON")
     bv.set_defaults(run=run_bvh)

@@ -16,6 +16,8 @@ from pathlib import Path
 
 from compiler.compiled import CompiledStory
 
+from . import options
+
 CHOICES = ("intelligence", "chase", "path", "pruning", "cost", "all")
 STORIES = Path(__file__).resolve().parents[2] / "stories"
 
@@ -34,12 +36,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                     "a table on stdout, a plot (PNG) and the table (CSV, Markdown, JSON) in DIR. "
                     "Sizes: see docs/results.md (--quick: a smaller run of each).")
     p.add_argument("name", choices=CHOICES, metavar="NAME", help="intelligence, chase, path, pruning, cost or all")
-    p.add_argument("--seeds", type=int, default=None, metavar="N", help="seeds per configuration (default: per experiment)")
+    p.add_argument("--seeds", type=options.count, default=None, metavar="N", help="seeds per configuration (default: per experiment)")
     p.add_argument("--quick", action="store_true", help="smaller sizes (fewer seeds, shorter scenes)")
     p.add_argument("--json", action="store_true", help="print the numbers as JSON instead of the table")
     p.add_argument("-o", "--out", default="out/experiments", metavar="DIR",
                    help="where the plots and tables go (default: out/experiments)")
-    p.add_argument("--jobs", type=int, default=0, metavar="N", help="worker processes (default: all cores)")
+    p.add_argument("--jobs", type=options.jobs, default=None, metavar="N", help="worker processes (default: all cores)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(run=run)
 

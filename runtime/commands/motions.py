@@ -17,6 +17,8 @@ import sys
 from collections import Counter, defaultdict
 from pathlib import Path
 
+from . import options
+
 __all__ = ["register"]
 
 
@@ -41,7 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     i.add_argument("--as", dest="as_name", required=True, metavar="NAME", help="the library's name")
     i.add_argument("--annotations", action="append", default=[], metavar="FILE",
                    help="an annotation file for one of the sessions (repeatable)")
-    i.add_argument("--scale", type=float, metavar="F", help="metres per file unit (default: the units rule)")
+    i.add_argument("--scale", type=options.scale, metavar="F", help="metres per file unit (default: the units rule)")
     i.add_argument("--vocabulary", choices=("boxing", "sword", "running"),
                    help="whose action tags to label with (default: guessed from the skeleton and names)")
     i.add_argument("--parts", metavar="FILE", help="a body-part override file")

@@ -4,14 +4,16 @@ from __future__ import annotations
 
 import argparse
 
+from . import options
+
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("plan", help="compile and plan a story (timeline, BVH per character, summary)",
                        description="Compile a .story file and plan every character's actions by min-max search.")
     p.add_argument("file", help="the .story file")
     p.add_argument("-o", "--out", default="out", help="output folder (default: out)")
-    p.add_argument("--jobs", type=int, default=0, help="worker processes for independent groups (default: all cores)")
-    p.add_argument("--depth", type=int, default=None, help="override every character's intelligence (tree depth)")
+    p.add_argument("--jobs", type=options.jobs, default=None, help="worker processes for independent groups (default: all cores)")
+    p.add_argument("--depth", type=options.depth, default=None, help="override every character's intelligence (tree depth)")
     p.add_argument("--folded", action="store_true", help="plan with the baseline objective of [1] (for comparisons)")
     p.add_argument("--exact", action="store_true",
                    help="search every variant at every ply (slower; by default far plies take one clip per kind)")

@@ -8,6 +8,8 @@ from pathlib import Path
 
 from runtime.errors import RuntimeFailure
 
+from . import options
+
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("render", help="compile, plan and render a story: video, report, BVH, glTF",
@@ -18,9 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--from", dest="timeline", metavar="TIMELINE", help="re-render DIR/timeline.json without planning")
     p.add_argument("-o", "--out", metavar="DIR", help="output folder (default: out/, or the timeline's folder with --from)")
     p.add_argument("--size", default="960x540", metavar="WxH", help="video size (default 960x540)")
-    p.add_argument("--jobs", type=int, default=None, metavar="N", help="worker processes (default: fastest here)")
+    p.add_argument("--jobs", type=options.jobs, default=None, metavar="N", help="worker processes (default: fastest here)")
     p.add_argument("--preview", action="store_true", help="half size, at most 15 fps, no antialiasing: a quick look")
-    p.add_argument("--depth", type=int, default=None, metavar="N",
+    p.add_argument("--depth", type=options.depth, default=None, metavar="N",
                    help="plan every character at this depth instead of its intelligence (faster when smaller)")
     p.add_argument("--no-glb", action="store_true", help="skip the glTF export")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")

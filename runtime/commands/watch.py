@@ -15,6 +15,8 @@ from pathlib import Path
 from dsl.errors import StagefightError
 from runtime.errors import RuntimeFailure
 
+from . import options
+
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("watch", help="re-render a preview of a story whenever it is saved",
@@ -23,8 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("file", help="the .story file")
     p.add_argument("-o", "--out", default="out/preview", metavar="DIR", help="output folder (default: out/preview)")
     p.add_argument("--size", default="960x540", metavar="WxH", help="full size; the preview is half of it")
-    p.add_argument("--depth", type=int, default=None, metavar="N", help="plan every character at this depth")
-    p.add_argument("--interval", type=float, default=0.5, metavar="S", help="seconds between checks (default 0.5)")
+    p.add_argument("--depth", type=options.depth, default=None, metavar="N", help="plan every character at this depth")
+    p.add_argument("--interval", type=options.interval, default=0.5, metavar="S", help="seconds between checks (default 0.5)")
     p.add_argument("--once", action="store_true", help="render once and stop (for scripts and tests)")
     p.set_defaults(run=run)
 
