@@ -209,3 +209,63 @@ def test_a_bad_size_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert code == 2
     assert "size 0x0 is out of range (16x16 to 7680x4320)" in err
     assert not (tmp_path / "o").exists()
+
+
+# ---- 3. library names cannot shadow; a library gone from the cache is a clear error -----------
+
+
+@pytest.fixture
+def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, built_in_libraries: None) -> Path:
+    """A cache of its own for imports, sharing the project's built-in libraries and sessions (as links)."""
+    from runtime.motion.cachedir import cache_root
+
+    real = cache_root()
+    root = tmp_path / "cache"
+    (root / "libraries").mkdir(parents=True)
+    (root / "sessions").symlink_to(real / "sessions")
+    for f in (real / "libraries").iterdir():
+        if f.stem in ("boxing", "sword", "running"):
+            (root / "libraries" / f.name).symlink_to(f)
+    monkeypatch.setenv("STAGEFIGHT_CACHE", str(root))
+    return root
+
+
+@pytest.mark.parametrize(("name", "message"), [
+    ("boxer", "'boxer' is the role word of the built-in library 'boxing': every story's 'boxer' would mean the import"),
+    ("swordsman", "'swordsman' is the role word of the built-in library 'sword'"),
+    ("runner", "'runner' is the role word of the built-in library 'running'"),
+    ("boxing", "'boxing' is a built-in library; import under another name"),
+    ("outboxer", "'outboxer' is a built-in name of the story language (a fighting style)"),
+    ("infighter", "'infighter' is a built-in name of the story language (a fighting style)"),
+    ("Boxer", "'Boxer' is not a library name"),
+])
+def test_an_import_cannot_shadow_a_built_in_name(name: str, message: str, tmp_path: Path, cache: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    from tests.motionkit import write_session
+
+    src, _ = write_session(tmp_path / "src", "boxing", name="b")
+    code, out, err = cli(capsys, "motions", "import", str(src), "--as", name)
+    assert code == 2
+    assert message in err
+    assert not (cache / "imports").exists()
+    # and the shipped story still compiles as it did
+    code, out, err = cli(capsys, "check", str(ROOT / "stories" / "knockout.story"))
+    assert code == 0, err
+
+
+def test_an_imported_library_whose_files_were_removed_is_an_error(tmp_path: Path, cache: Path,
+                                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    from tests.motionkit import write_session
+
+    src, _ = write_session(tmp_path / "src", "boxing", name="b")
+    code, _, err = cli(capsys, "motions", "import", str(src), "--as", "mybox")
+    assert code == 0, err
+    s = story(tmp_path, text=SHORT.read_text(encoding="utf-8").replace("boxer, infighter", "mybox, infighter"))
+    assert cli(capsys, "check", str(s))[0] == 0
+    (cache / "imports" / "mybox" / "b.bvh").unlink()
+    for argv in (["check", str(s)], ["compile", str(s)], ["plan", str(s), "-o", str(tmp_path / "out")]):
+        code, out, err = cli(capsys, *argv)
+        assert code == 2, argv
+        assert "library 'mybox': an input file is missing" in err and "import it again" in err
+        assert "internal error" not in err
+    assert not (tmp_path / "out").exists()

@@ -15,6 +15,8 @@ import os
 import sys
 from typing import TextIO
 
+from dsl.errors import StagefightError
+
 EXIT_OK = 0
 EXIT_ERRORS = 2
 EXIT_INTERNAL = 3
@@ -77,6 +79,10 @@ def run_check(args: argparse.Namespace) -> int:
     for path in args.files:
         try:
             result, errors, warnings = _compile(path)
+        except StagefightError as e:  # not the story's text: a library it names is missing or broken
+            write(sys.stderr, f"{path}: {e.format()}")
+            status = max(status, EXIT_ERRORS)
+            continue
         except Exception as e:  # a bug must not look like a traceback to an animator
             status = max(status, _internal(path, e))
             continue
@@ -114,6 +120,9 @@ def run_compile(args: argparse.Namespace) -> int:
         check_output_file(args.output, [path], what="compiled story")
     try:
         result, errors, warnings = _compile(path)
+    except StagefightError as e:
+        write(sys.stderr, f"{path}: {e.format()}")
+        return EXIT_ERRORS
     except Exception as e:
         return _internal(path, e)
     show(path, errors, warnings)

@@ -116,8 +116,10 @@ def _score(name: str, cache: str | None) -> None:
 
 
 def _import(args: argparse.Namespace) -> int:
-    from runtime.motion.libraries import import_library
+    from compiler.constants import BUILTIN_STYLES
+    from runtime.motion.libraries import check_import_name, import_library
 
+    check_import_name(args.as_name, reserved=BUILTIN_STYLES)
     lib = import_library(args.as_name, args.files, annotations=args.annotations, scale=args.scale,
                          vocabulary=args.vocabulary, overrides=args.parts, cache_dir=args.cache)
     durations = [(a.frames - 1) / lib.fps for a in lib.actions]

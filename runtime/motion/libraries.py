@@ -36,9 +36,9 @@ from .cache import Inputs, imported_names, library_names
 from .cachedir import cache_root
 from .library import MotionLibrary
 from .store import read_library, save_library, summary
-from .vocabulary import BUILTIN
+from .vocabulary import BUILTIN, ROLE_WORDS
 
-__all__ = ["Inputs", "Progress", "build_from", "build_library", "cached_summary", "import_library", "imported_names",
+__all__ = ["Inputs", "Progress", "build_from", "build_library", "cached_summary", "check_import_name", "import_library", "imported_names",
            "load_libraries",
            "inputs_for", "library_names", "load_library", "read_library", "save_library",
            "summary"]
@@ -110,6 +110,23 @@ def build_from(spec: Inputs, *, progress: Progress | None = None) -> MotionLibra
     return lib
 
 
+def check_import_name(name: str, reserved: Iterable[str] = ()) -> None:
+    """Refuse a name an import may not take: not a library name, a built-in library, a role word
+    (``boxer``, ``swordsman``, ``runner``: a story's CAST line would then mean the import), or one of
+    ``reserved`` (the command line adds the story language's built-in style names)."""
+    if not cache.NAME.match(name):
+        raise LibraryError(f"{name!r} is not a library name: lowercase letters, digits and _, starting with a letter")
+    if name in BUILTIN:
+        raise LibraryError(f"{name!r} is a built-in library; import under another name")
+    if name in ROLE_WORDS:
+        raise LibraryError(f"{name!r} is the role word of the built-in library {ROLE_WORDS[name]!r}: every story's "
+                           f"{name!r} would mean the import; import under another name",
+                           hint=f"for example: --as my_{name}")
+    if name in set(reserved):
+        raise LibraryError(f"{name!r} is a built-in name of the story language (a fighting style); "
+                           "import under another name", hint=f"for example: --as my_{name}")
+
+
 def import_library(name: str, files: Sequence[str | os.PathLike[str]], *,
                    annotations: Sequence[str | os.PathLike[str]] = (), scale: float | None = None,
                    vocabulary: str | None = None, overrides: str | os.PathLike[str] | None = None,
@@ -120,10 +137,7 @@ def import_library(name: str, files: Sequence[str | os.PathLike[str]], *,
     (by file name), else the BVH file in the same position.  Nothing is
     written unless every file reads.
     """
-    if not cache.NAME.match(name):
-        raise LibraryError(f"{name!r} is not a library name: lowercase letters, digits and _, starting with a letter")
-    if name in BUILTIN:
-        raise LibraryError(f"{name!r} is a built-in library; import under another name")
+    check_import_name(name)
     if not files:
         raise LibraryError("no BVH files to import")
     if vocabulary is not None and vocabulary not in BUILTIN:
