@@ -40,12 +40,35 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(BaseException):
+    """SIGTERM arrived: unwinds like Ctrl-C (every pool of workers is ended on the way out)."""
+
+
+def _on_sigterm(signum: int, _frame: object) -> None:
+    fanout = sys.modules.get("runtime.planner.fanout")  # loaded only if workers may be running
+    if fanout is not None:
+        fanout.terminate_all()
+    raise Terminated(signum)
+
+
+def _handle_sigterm() -> object:
+    """In the main thread of the command (not when called from a thread, as some tests do); returns
+    the handler it replaced, or None."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _on_sigterm)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "run", None):
         parser.print_help()
         return 2
+    previous = _handle_sigterm()
     try:
         return int(args.run(args) or 0)
     except StagefightError as e:
@@ -54,6 +77,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("stagefight: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("stagefight: terminated", file=sys.stderr)
+        return 143
     except BrokenPipeError:
         return 0
     except Exception as e:  # a bug of ours, not the user's: one line, and the traceback on request
@@ -62,6 +88,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"stagefight: internal error: {type(e).__name__}: {e} (this is a bug in stagefight; "
               "run again with STAGEFIGHT_DEBUG=1 for the traceback)", file=sys.stderr)
         return 3
+    finally:
+        if previous is not None:
+            import signal
+
+            signal.signal(signal.SIGTERM, previous)  # type: ignore[arg-type]
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -8,6 +8,10 @@ were there before are still there, unchanged.
 from __future__ import annotations
 
 import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -269,3 +273,61 @@ def test_an_imported_library_whose_files_were_removed_is_an_error(tmp_path: Path
         assert "library 'mybox': an input file is missing" in err and "import it again" in err
         assert "internal error" not in err
     assert not (tmp_path / "out").exists()
+
+
+# ---- 4. a killed or interrupted run ends its workers --------------------------------------------
+
+
+def _children(pid: int) -> list[int]:
+    kids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            kids.append(int(stat.parent.name))
+    return kids
+
+
+def _running(pid: int) -> bool:
+    """Alive and not a zombie (a dead worker whose new parent has not reaped it yet is gone)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state not in ("Z", "X")
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL])
+def test_a_killed_plan_leaves_no_worker_running(sig: signal.Signals, tmp_path: Path) -> None:
+    proc = subprocess.Popen([sys.executable, "-m", "runtime.cli", "plan", "tests/stories/crowd.story",
+                             "-o", str(tmp_path / "out"), "--jobs", "2"], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        kids: list[int] = []
+        while len(kids) < 2 and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.2)
+            kids = _children(proc.pid)
+        assert len(kids) >= 2, "the plan never started its workers"
+        time.sleep(2.0)
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    expected = {signal.SIGTERM: 143, signal.SIGINT: 130, signal.SIGKILL: -signal.SIGKILL}[sig]
+    assert proc.returncode == expected, err
+    if sig == signal.SIGTERM:
+        assert "stagefight: terminated" in err
+    if sig != signal.SIGKILL:
+        assert "internal error" not in err and "Traceback" not in err
+    deadline = time.monotonic() + 5
+    while any(_running(k) for k in kids) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert [k for k in kids if _running(k)] == []
+    assert not (tmp_path / "out" / "timeline.json").exists()  # nothing under a final name

@@ -18,6 +18,13 @@ nothing large travels and nothing is edited to make it picklable.
 
 Where fork is missing (``available()`` is False) callers do the work in this
 process; every use gives the same results either way.
+
+No worker outlives its run.  A worker ignores SIGINT (the parent, which gets it too, ends it),
+takes SIGTERM's default (it dies), and dies with its parent: on Linux by ``PR_SET_PDEATHSIG``,
+elsewhere (and as a second guard) a thread polls ``os.getppid()``.  In the parent,
+``terminate_all()`` (called by the command line's SIGTERM handler) ends every live pool's workers
+at once, and a pool closed while an exception is on its way out (Ctrl-C, SIGTERM) terminates its
+workers instead of waiting for their tasks.
 """
 
 from __future__ import annotations
@@ -27,6 +34,11 @@ import itertools
 import multiprocessing as mp
 import os
 import pickle
+import signal
+import sys
+import threading
+import time
+import weakref
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from typing import Any, TypeVar
@@ -37,6 +49,12 @@ R = TypeVar("R")
 _INHERITED: dict[int, Any] = {}
 """What each live ``Workers`` hands its workers, by token: set before they fork, so theirs too."""
 _TOKENS = itertools.count()
+_LIVE: weakref.WeakSet[Workers] = weakref.WeakSet()
+"""Every pool not yet closed, for ``terminate_all``."""
+PARENT_POLL_SECONDS = 0.5
+"""How often a worker checks that its parent is alive (ours: a dead parent's workers stop within a second)."""
+PR_SET_PDEATHSIG = 1
+"""Linux prctl(2) option: the signal a process gets when its parent dies."""
 
 
 def available() -> bool:
@@ -55,21 +73,78 @@ class Workers:
     def __init__(self, count: int, inherited: Any) -> None:
         self._token = next(_TOKENS)
         _INHERITED[self._token] = inherited  # before the first submit: the workers fork then
-        self._pool = ProcessPoolExecutor(max_workers=count, mp_context=mp.get_context("fork"))
+        self._pool = ProcessPoolExecutor(max_workers=count, mp_context=mp.get_context("fork"),
+                                         initializer=_worker_start, initargs=(os.getpid(),))
+        self._terminated = False
+        _LIVE.add(self)
 
     def submit(self, task: Callable[..., R], *args: Any) -> Future[R]:
         """Run ``task(inherited, *args)`` in a worker; ``task`` must be a module-level function."""
         return self._pool.submit(_call, self._token, task, *args)
 
+    def terminate(self) -> None:
+        """End the workers now (their tasks are lost); ``close`` then returns at once."""
+        self._terminated = True
+        processes = list((getattr(self._pool, "_processes", None) or {}).values())
+        for p in processes:
+            try:
+                p.terminate()
+            except (OSError, ValueError):
+                pass
+        for p in processes:
+            try:
+                p.join(timeout=1.0)
+            except (OSError, ValueError, AssertionError):
+                pass
+
     def close(self) -> None:
-        self._pool.shutdown(wait=True)
+        """Wait for the tasks and end the workers; while an exception propagates (Ctrl-C, SIGTERM) end them now."""
+        if sys.exc_info()[0] is not None and not self._terminated:
+            self.terminate()
+        if self._terminated:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+        else:
+            self._pool.shutdown(wait=True)
+        _LIVE.discard(self)
         _INHERITED.pop(self._token, None)
 
     def __enter__(self) -> Workers:
         return self
 
-    def __exit__(self, *exc: object) -> None:
+    def __exit__(self, kind: object, *exc: object) -> None:
+        if kind is not None:
+            self.terminate()
         self.close()
+
+
+def terminate_all() -> None:
+    """End the workers of every live pool (the command line calls this on SIGTERM, before it exits)."""
+    for pool in list(_LIVE):
+        pool.terminate()
+
+
+def _worker_start(parent: int) -> None:
+    """In a new worker: leave SIGINT to the parent, die on SIGTERM, and die with the parent."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler, inherited by fork
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the prctl: nobody will collect our work
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True, name="stagefight-parent-watch").start()
+
+
+def _watch_parent(parent: int) -> None:
+    while True:
+        time.sleep(PARENT_POLL_SECONDS)
+        if os.getppid() != parent:
+            os._exit(1)
 
 
 def _call(token: int, task: Callable[..., R], *args: Any) -> R:
