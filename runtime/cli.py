@@ -62,7 +62,20 @@ def _handle_sigterm() -> object:
     return signal.signal(signal.SIGTERM, _on_sigterm)
 
 
+def _degrade_streams() -> None:
+    """stdout and stderr never raise UnicodeEncodeError: what their encoding (``LC_ALL=C``,
+    ``PYTHONIOENCODING=ascii``) cannot show is written as a backslash escape.  Files are always UTF-8."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            try:
+                reconfigure(errors="backslashreplace")
+            except (ValueError, OSError):  # a closed or detached stream: nothing to print there anyway
+                pass
+
+
 def main(argv: list[str] | None = None) -> int:
+    _degrade_streams()
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "run", None):

@@ -7,6 +7,7 @@ were there before are still there, unchanged.
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -331,3 +332,56 @@ def test_a_killed_plan_leaves_no_worker_running(sig: signal.Signals, tmp_path: P
         time.sleep(0.2)
     assert [k for k in kids if _running(k)] == []
     assert not (tmp_path / "out" / "timeline.json").exists()  # nothing under a final name
+
+
+# ---- 5. any locale; watch --once tells its failure ---------------------------------------------
+
+TITLE = "Rüdiger’s Kampf — 東京"
+
+
+@pytest.mark.parametrize("env", [{"LC_ALL": "C"}, {"PYTHONIOENCODING": "ascii"},
+                                 {"LC_ALL": "C", "LANG": "C", "PYTHONIOENCODING": "ascii", "PYTHONUTF8": "0"}])
+def test_a_non_ascii_title_in_any_locale(env: dict[str, str], tmp_path: Path) -> None:
+    s = story(tmp_path, text=SHORT.read_text(encoding="utf-8").replace("Short Exchange", TITLE))
+    environ = {**os.environ, **env}
+
+    def run(*argv: str) -> subprocess.CompletedProcess[bytes]:
+        return subprocess.run([sys.executable, "-m", "runtime.cli", *argv], cwd=ROOT, env=environ,
+                              capture_output=True, timeout=300)
+
+    done = run("check", str(s))
+    assert done.returncode == 0, done.stderr
+    done = run("compile", str(s))
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout.decode("utf-8"))["title"] == TITLE  # the JSON is UTF-8, not escaped
+    out = tmp_path / "out"
+    done = run("plan", str(s), "-o", str(out), "--jobs", "1")
+    assert done.returncode == 0, done.stderr
+    assert b"UnicodeEncodeError" not in done.stderr and b"internal error" not in done.stderr
+    assert json.loads((out / "timeline.json").read_text(encoding="utf-8"))["title"] == TITLE
+    assert json.loads((out / "story.json").read_text(encoding="utf-8"))["title"] == TITLE
+    if env.get("PYTHONIOENCODING") == "ascii":
+        assert "R\\xfcdiger".encode() in done.stdout  # the summary degrades with escapes
+
+
+def test_watch_once_on_a_broken_story_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path, text="Title: Broken\nLength: soon\n")
+    code, _, err = cli(capsys, "watch", str(s), "--once", "-o", str(tmp_path / "out"))
+    assert code == 2
+    assert f"{s}:2:" in err and "error:" in err
+    assert not (tmp_path / "out").exists()
+    assert s.read_text(encoding="utf-8") == "Title: Broken\nLength: soon\n"
+
+
+def test_watch_on_a_folder_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = cli(capsys, "watch", str(tmp_path), "--once")
+    assert code == 2
+    assert f"{tmp_path}: is a folder, not a .story file" in err
+
+
+def test_watch_once_on_a_missing_file_exits_2_at_once(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    started = time.monotonic()
+    code, _, err = cli(capsys, "watch", str(tmp_path / "gone.story"), "--once")
+    assert code == 2
+    assert f"{tmp_path / 'gone.story'}: no such file" in err
+    assert time.monotonic() - started < 5

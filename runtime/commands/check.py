@@ -130,7 +130,13 @@ def run_compile(args: argparse.Namespace) -> int:
         return EXIT_ERRORS
     text = result.story.to_json()
     if args.output is None or args.output == "-":
-        sys.stdout.write(text)
+        buffer = getattr(sys.stdout, "buffer", None)
+        if buffer is not None:  # the compiled story is UTF-8 whatever the terminal's encoding
+            sys.stdout.flush()
+            buffer.write(text.encode("utf-8"))
+            buffer.flush()
+        else:
+            sys.stdout.write(text)
         return EXIT_OK
     from runtime.files import atomic_write_text
 
