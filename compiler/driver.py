@@ -30,6 +30,7 @@ from .compiled import CompiledStory
 from .diagnostics import Diagnostics
 from .libraries import LibraryCatalog
 from .lower import lower
+from .ranges import check_ranges
 from .resolve import resolve
 from .validate import validate
 
@@ -51,6 +52,10 @@ def compile_source(text: str, filename: str = "<story>", *, catalog: LibraryCata
     source = normalise(text)
     story, syntax_errors = parse_partial(source, filename)
     diag = Diagnostics()
+    check_ranges(story, diag)
+    if diag.errors:  # no stage after this one computes with a number out of range
+        _raise(syntax_errors + list(diag.errors), sorted(diag.warnings, key=lambda w: w.sort_key()),
+               filename, source)
     resolved = resolve(story, catalog, diag)
     validate(story, resolved, diag, complete=not diag.errors and not syntax_errors)
     errors = list(diag.errors)
@@ -58,16 +63,22 @@ def compile_source(text: str, filename: str = "<story>", *, catalog: LibraryCata
         errors = [e for e in errors if not _maybe_defined_on_a_broken_line(e)]
     errors = syntax_errors + errors
     warnings = sorted(diag.warnings, key=lambda w: w.sort_key())
+    if errors:
+        _raise(errors, warnings, filename, source)
+    for w in warnings:
+        w.located(filename=filename, source=source)
+    return CompileResult(lower(resolved), warnings)
+
+
+def _raise(errors: list[StoryError], warnings: list[StoryWarning], filename: str, source: str) -> None:
     for e in [*errors, *warnings]:
         e.located(filename=filename, source=source)
-    if errors:
-        errors = sorted(errors, key=lambda e: e.sort_key())
-        if len(errors) > MAX_ERRORS + 1:
-            rest = errors[MAX_ERRORS]
-            errors = errors[:MAX_ERRORS] + [StoryError(
-                f"too many errors ({MAX_ERRORS}); stopping here", span=rest.span, filename=filename, source=source)]
-        raise StoryErrors(errors, warnings)
-    return CompileResult(lower(resolved), warnings)
+    errors = sorted(errors, key=lambda e: e.sort_key())
+    if len(errors) > MAX_ERRORS + 1:
+        rest = errors[MAX_ERRORS]
+        errors = errors[:MAX_ERRORS] + [StoryError(
+            f"too many errors ({MAX_ERRORS}); stopping here", span=rest.span, filename=filename, source=source)]
+    raise StoryErrors(errors, warnings)
 
 
 def _maybe_defined_on_a_broken_line(e: StoryError) -> bool:

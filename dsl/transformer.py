@@ -102,7 +102,7 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
         if float(seconds) >= 60:
             raise _fail(f'"{tok}" has {seconds} seconds; a minute has 60', self._tspan(tok),
                         hint=f'write "{int(minutes) + int(float(seconds)) // 60}:{int(float(seconds)) % 60:02d}"')
-        return ast.Time(int(minutes) * 60 + float(seconds), span=self._span(meta))
+        return ast.Time(float(minutes) * 60 + float(seconds), span=self._span(meta))
 
     def seconds_time(self, meta: Any, children: Sequence[Token]) -> ast.Time:
         (tok,) = children
@@ -163,7 +163,7 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
     def seed_value(self, meta: Any, children: Sequence[Token]) -> ast.Number:
         (tok,) = children
         value = self._float(tok)
-        if value != int(value) or value < 0 or "." in str(tok):
+        if not value.is_integer() or value < 0 or "." in str(tok):
             raise _fail(f'a seed is a whole number, 0 or more, not "{tok}"', self._tspan(tok))
         return ast.Number(value, str(tok), span=self._tspan(tok))
 
@@ -477,7 +477,7 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
 
     def checkpoint_number(self, meta: Any, children: Sequence[ast.Number]) -> ast.CheckPointRef:
         (number,) = children
-        if number.value != int(number.value) or number.value < 1:
+        if not float(number.value).is_integer() or number.value < 1:
             raise _fail(f'check points are counted 1, 2, 3, ..., not "{number.text}"', number.span)
         return ast.CheckPointRef(int(number.value), span=self._span(meta))
 

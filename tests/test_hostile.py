@@ -385,3 +385,52 @@ def test_watch_once_on_a_missing_file_exits_2_at_once(tmp_path: Path, capsys: py
     assert code == 2
     assert f"{tmp_path / 'gone.story'}: no such file" in err
     assert time.monotonic() - started < 5
+
+
+# ---- 6. numbers out of range in a story: located errors, not hangs or exit 3 --------------------
+
+BIG = "9" * 400
+
+
+@pytest.mark.parametrize(("old", "new", "line", "column", "message"), [
+    ("Length: 2s", "Length: 100000000000000000000 minutes", 4, 9,
+     "the story's Length is 0.1 s to 60 minutes, not 6e+21 s"),
+    ("Length: 2s", f"Length: {BIG}s", 4, 9, "the story's Length is 0.1 s to 60 minutes, not a number too large"),
+    ("Length: 2s", "Length: 0.001s", 4, 9, "the story's Length is 0.1 s to 60 minutes, not 0.001 s"),
+    ("Seed: 2", "Seed: 123456789012345678901234567890", 3, 7,
+     "a seed is a whole number from 0 to 4294967295, not 123456789012... (30 characters)"),
+    ("Seed: 2", f"Seed: {BIG}", 3, 7, "a seed is a whole number"),
+    ("at (1, 0)", f"at ({BIG}, 0)", 9, 47, "the point (a number too large to read, 0) is too far: x and y are at most 10000 m either way"),
+    ("at (1, 0)", "at (20000, 0)", 9, 47, "the point (20000, 0) is too far"),
+    ("intelligence 1", f"intelligence {BIG}", 9, 41, "the number 999999999999... (400 characters) is out of range"),
+    ("path (1, 1)", f"path (1, 1) at {BIG}:00", 14, 40, "the time a number too large to read is past the longest story"),
+    ("path (1, 1)", "path (1, 1) at 100000:00", 14, 40, "the time 6e+06 s is past the longest story (60 minutes)"),
+])
+def test_a_number_out_of_range_is_a_located_error(old: str, new: str, line: int, column: int, message: str,
+                                                  tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    text = SHORT.read_text(encoding="utf-8")
+    assert old in text
+    s = story(tmp_path, text=text.replace(old, new))
+    for argv in (["check", str(s)], ["plan", str(s), "-o", str(tmp_path / "out")]):
+        code, out, err = cli(capsys, *argv)
+        assert code == 2, err
+        assert f"{s}:{line}:{column}: error: {message}" in err
+        assert "internal error" not in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_crowd_of_5000_digits_is_a_located_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path, text=("Title: C\nSeed: 1\nLength: 10s\nMotions: boxing\n\nCROWD SPIRAL:\n"
+                              f"    {'9' * 5000} pairs of boxers, infighter against outboxer, intelligence 3\n"
+                              "    on a spiral around (0, 0) from 2 m to 12 m\n\nSCENE 1 - X\n\n"
+                              "CAMERA orbits (0, 0) at 18 m.\n"))
+    code, _, err = cli(capsys, "check", str(s))
+    assert code == 2
+    assert f"{s}:7:5: error: the number 999999999999... (5000 characters) is out of range (at most 1e+09)" in err
+
+
+def test_the_largest_seed_compiles_exactly(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s = story(tmp_path, text=SHORT.read_text(encoding="utf-8").replace("Seed: 2", "Seed: 4294967295"))
+    code, out, err = cli(capsys, "compile", str(s))
+    assert code == 0, err
+    assert json.loads(out)["seed"] == 4294967295
