@@ -77,7 +77,10 @@ def _degrade_streams() -> None:
 def main(argv: list[str] | None = None) -> int:
     _degrade_streams()
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # --help, --version, or a usage error (exit 2, the option named): the code, returned
+        return e.code if isinstance(e.code, int) else 2
     if not getattr(args, "run", None):
         parser.print_help()
         return 2
