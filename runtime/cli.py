@@ -40,12 +40,51 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(BaseException):
+    """SIGTERM arrived: unwinds like Ctrl-C (every pool of workers is ended on the way out)."""
+
+
+def _on_sigterm(signum: int, _frame: object) -> None:
+    fanout = sys.modules.get("runtime.planner.fanout")  # loaded only if workers may be running
+    if fanout is not None:
+        fanout.terminate_all()
+    raise Terminated(signum)
+
+
+def _handle_sigterm() -> object:
+    """In the main thread of the command (not when called from a thread, as some tests do); returns
+    the handler it replaced, or None."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _on_sigterm)
+
+
+def _degrade_streams() -> None:
+    """stdout and stderr never raise UnicodeEncodeError: what their encoding (``LC_ALL=C``,
+    ``PYTHONIOENCODING=ascii``) cannot show is written as a backslash escape.  Files are always UTF-8."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            try:
+                reconfigure(errors="backslashreplace")
+            except (ValueError, OSError):  # a closed or detached stream: nothing to print there anyway
+                pass
+
+
 def main(argv: list[str] | None = None) -> int:
+    _degrade_streams()
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # --help, --version, or a usage error (exit 2, the option named): the code, returned
+        return e.code if isinstance(e.code, int) else 2
     if not getattr(args, "run", None):
         parser.print_help()
         return 2
+    previous = _handle_sigterm()
     try:
         return int(args.run(args) or 0)
     except StagefightError as e:
@@ -54,6 +93,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("stagefight: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("stagefight: terminated", file=sys.stderr)
+        return 143
     except BrokenPipeError:
         return 0
     except Exception as e:  # a bug of ours, not the user's: one line, and the traceback on request
@@ -62,6 +104,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"stagefight: internal error: {type(e).__name__}: {e} (this is a bug in stagefight; "
               "run again with STAGEFIGHT_DEBUG=1 for the traceback)", file=sys.stderr)
         return 3
+    finally:
+        if previous is not None:
+            import signal
+
+            signal.signal(signal.SIGTERM, previous)  # type: ignore[arg-type]
 
 
 if __name__ == "__main__":  # pragma: no cover

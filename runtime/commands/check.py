@@ -15,6 +15,8 @@ import os
 import sys
 from typing import TextIO
 
+from dsl.errors import StagefightError
+
 EXIT_OK = 0
 EXIT_ERRORS = 2
 EXIT_INTERNAL = 3
@@ -77,6 +79,10 @@ def run_check(args: argparse.Namespace) -> int:
     for path in args.files:
         try:
             result, errors, warnings = _compile(path)
+        except StagefightError as e:  # not the story's text: a library it names is missing or broken
+            write(sys.stderr, f"{path}: {e.format()}")
+            status = max(status, EXIT_ERRORS)
+            continue
         except Exception as e:  # a bug must not look like a traceback to an animator
             status = max(status, _internal(path, e))
             continue
@@ -108,8 +114,15 @@ def _count(n: int, word: str) -> str:
 
 def run_compile(args: argparse.Namespace) -> int:
     path = args.file
+    if args.output is not None and args.output != "-":
+        from .outputs import check_output_file
+
+        check_output_file(args.output, [path], what="compiled story")
     try:
         result, errors, warnings = _compile(path)
+    except StagefightError as e:
+        write(sys.stderr, f"{path}: {e.format()}")
+        return EXIT_ERRORS
     except Exception as e:
         return _internal(path, e)
     show(path, errors, warnings)
@@ -117,7 +130,13 @@ def run_compile(args: argparse.Namespace) -> int:
         return EXIT_ERRORS
     text = result.story.to_json()
     if args.output is None or args.output == "-":
-        sys.stdout.write(text)
+        buffer = getattr(sys.stdout, "buffer", None)
+        if buffer is not None:  # the compiled story is UTF-8 whatever the terminal's encoding
+            sys.stdout.flush()
+            buffer.write(text.encode("utf-8"))
+            buffer.flush()
+        else:
+            sys.stdout.write(text)
         return EXIT_OK
     from runtime.files import atomic_write_text
 

@@ -17,6 +17,8 @@ import sys
 from collections import Counter, defaultdict
 from pathlib import Path
 
+from . import options
+
 __all__ = ["register"]
 
 
@@ -41,7 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     i.add_argument("--as", dest="as_name", required=True, metavar="NAME", help="the library's name")
     i.add_argument("--annotations", action="append", default=[], metavar="FILE",
                    help="an annotation file for one of the sessions (repeatable)")
-    i.add_argument("--scale", type=float, metavar="F", help="metres per file unit (default: the units rule)")
+    i.add_argument("--scale", type=options.scale, metavar="F", help="metres per file unit (default: the units rule)")
     i.add_argument("--vocabulary", choices=("boxing", "sword", "running"),
                    help="whose action tags to label with (default: guessed from the skeleton and names)")
     i.add_argument("--parts", metavar="FILE", help="a body-part override file")
@@ -114,8 +116,10 @@ def _score(name: str, cache: str | None) -> None:
 
 
 def _import(args: argparse.Namespace) -> int:
-    from runtime.motion.libraries import import_library
+    from compiler.constants import BUILTIN_STYLES
+    from runtime.motion.libraries import check_import_name, import_library
 
+    check_import_name(args.as_name, reserved=BUILTIN_STYLES)
     lib = import_library(args.as_name, args.files, annotations=args.annotations, scale=args.scale,
                          vocabulary=args.vocabulary, overrides=args.parts, cache_dir=args.cache)
     durations = [(a.frames - 1) / lib.fps for a in lib.actions]
@@ -184,6 +188,8 @@ def _export(args: argparse.Namespace) -> int:
     from runtime.motion import rotations as R
     from runtime.motion.skeleton import Motion, floor_to_world
 
+    from .outputs import check_output_dir
+
     lib = _load(args)
     folder = Path(args.bvh)
     want = set(args.tag)
@@ -192,6 +198,7 @@ def _export(args: argparse.Namespace) -> int:
         from runtime.errors import LibraryError
 
         raise LibraryError(f"no action of {lib.name!r} carries all of the tags {', '.join(sorted(want))}")
+    check_output_dir(folder, [f"{a.name}.bvh" for a in chosen], what="BVH clips")
     folder.mkdir(parents=True, exist_ok=True)
     theta = -np.pi / 2  # clips start at the origin facing +Z, as BVH tools expect
     c, s = np.cos(theta), np.sin(theta)

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
+
+from . import options
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -11,8 +12,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                        description="Compile a .story file and plan every character's actions by min-max search.")
     p.add_argument("file", help="the .story file")
     p.add_argument("-o", "--out", default="out", help="output folder (default: out)")
-    p.add_argument("--jobs", type=int, default=0, help="worker processes for independent groups (default: all cores)")
-    p.add_argument("--depth", type=int, default=None, help="override every character's intelligence (tree depth)")
+    p.add_argument("--jobs", type=options.jobs, default=None, help="worker processes for independent groups (default: all cores)")
+    p.add_argument("--depth", type=options.depth, default=None, help="override every character's intelligence (tree depth)")
     p.add_argument("--folded", action="store_true", help="plan with the baseline objective of [1] (for comparisons)")
     p.add_argument("--exact", action="store_true",
                    help="search every variant at every ply (slower; by default far plies take one clip per kind)")
@@ -25,7 +26,10 @@ def run(args: argparse.Namespace) -> int:
 
     from .common import compile_story, summary, timer, write_plan
 
+    from .outputs import check_output_dir, plan_names
+
     story = compile_story(args.file)
+    out = check_output_dir(args.out, plan_names(c.name for c in story.characters), [args.file])
     from runtime.motion.libraries import load_libraries
     libs = load_libraries(c.library for c in story.characters)
     t0 = timer()
@@ -34,7 +38,6 @@ def run(args: argparse.Namespace) -> int:
     timeline = plan_story(story, libs, limits=limits, jobs=args.jobs or None, progress=bar)
     bar.close()
     seconds = timer() - t0
-    out = Path(args.out)
     write_plan(timeline, story, out, timings={"planning_seconds": round(seconds, 3),
                                               "real_time_factor": round(seconds / max(story.length, 1e-9), 4)})
     print(summary(timeline, seconds))

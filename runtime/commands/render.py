@@ -8,6 +8,8 @@ from pathlib import Path
 
 from runtime.errors import RuntimeFailure
 
+from . import options
+
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("render", help="compile, plan and render a story: video, report, BVH, glTF",
@@ -18,9 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--from", dest="timeline", metavar="TIMELINE", help="re-render DIR/timeline.json without planning")
     p.add_argument("-o", "--out", metavar="DIR", help="output folder (default: out/, or the timeline's folder with --from)")
     p.add_argument("--size", default="960x540", metavar="WxH", help="video size (default 960x540)")
-    p.add_argument("--jobs", type=int, default=None, metavar="N", help="worker processes (default: fastest here)")
+    p.add_argument("--jobs", type=options.jobs, default=None, metavar="N", help="worker processes (default: fastest here)")
     p.add_argument("--preview", action="store_true", help="half size, at most 15 fps, no antialiasing: a quick look")
-    p.add_argument("--depth", type=int, default=None, metavar="N",
+    p.add_argument("--depth", type=options.depth, default=None, metavar="N",
                    help="plan every character at this depth instead of its intelligence (faster when smaller)")
     p.add_argument("--no-glb", action="store_true", help="skip the glTF export")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
@@ -65,10 +67,16 @@ def run(args: argparse.Namespace) -> int:
         render_story(args.story, Path(args.out or "out"), size=size, jobs=args.jobs, preview=args.preview,
                      depth=args.depth, progress=not args.quiet, glb=not args.no_glb)
         return 0
+    from .outputs import check_output_dir, render_names
+
     source = Path(args.timeline)
     timeline = load_timeline(source)
     story = load_story_beside(source)
     out = Path(args.out) if args.out else source.parent
+    names = render_names((c.name for c in timeline.characters), timeline.source, glb=not args.no_glb)
+    if out.resolve() == source.parent.resolve():  # re-rendering in place rewrites its own timeline and story
+        names = [n for n in names if n not in ("timeline.json", "timeline.npz", "story.json")]
+    check_output_dir(out, names, [source, source.with_suffix(".npz"), source.parent / "story.json"])
     result = render_timeline(timeline, out, size=size, jobs=args.jobs, progress=not args.quiet, story=story,
                              preview=args.preview, glb=not args.no_glb)
     print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
@@ -85,8 +93,10 @@ def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | Non
     from runtime.render import render_timeline
 
     from .common import compile_story, summary, timer
+    from .outputs import check_output_dir, render_names
 
     story = compile_story(path)
+    check_output_dir(out, render_names((c.name for c in story.characters), story.source, glb=glb), [path])
     from runtime.motion.libraries import load_libraries
     libs = load_libraries(c.library for c in story.characters)
     bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks", enabled=progress)
