@@ -228,15 +228,62 @@ def action(r: "_Resolver", beat: ast.Beat, c: ast.Action, time: float, crowd: st
         r.emit(need(n, c.modality, by_library[m.library], w, None, beat))
 
 
+_COMPASS = ("north", "south", "east", "west")
+_HEIGHT_WORDS = {"above": "from above", "below": "from below", "eye level": "at eye level"}
+
+
+def camera_options(options: tuple[ast.CameraOption, ...], shot: str | None, whole: bool) -> dict[str, object]:
+    """The camera's distance, viewpoint, elevation and height from ``from the side at 4 m`` (each said
+    once; ``from above`` and a height or another angle contradict each other: an error at the second)."""
+    out: dict[str, object] = {"distance": None, "viewpoint": None, "elevation": "above" if shot == "above" else None,
+                              "height": None}
+    said: dict[str, ast.CameraOption] = {}
+    for o in options:
+        if o.kind == "distance":
+            key, value = "distance", o.distance.metres if o.distance else 0.0
+            if value <= 0:
+                fail("the camera's distance must be more than 0 m", o)
+        elif o.kind == "height":
+            key, value = "height", o.distance.metres if o.distance else 0.0
+            if value <= 0:
+                fail("the camera's height must be more than 0 m", o, hint="for a low angle write: from below")
+        elif o.kind == "eye_level":
+            key, value = "height", "eye level"
+        elif o.viewpoint in ("above", "below"):
+            key, value = "height", o.viewpoint
+        else:
+            key, value = "viewpoint", o.viewpoint
+            if whole and value not in _COMPASS:
+                fail(f'the whole scene is not seen "from {"the " if value == "side" or value == "front" else ""}'
+                     f'{value}" (it has no one to stand beside)', o,
+                     hint="write a compass side (from the north, south, east or west) or from above")
+        if key in said or (key == "height" and shot == "above"):
+            first = said.get(key)
+            before = "the view from above" if first is None else f"line {first.span.line}, column {first.span.column}"
+            fail(f"the camera's {'height' if key == 'height' else key} is said twice (first: {before})", o,
+                 hint="keep one of them")
+        said[key] = o
+        if key == "height" and isinstance(value, str):
+            out["elevation"] = value
+        else:
+            out[key] = q(value) if isinstance(value, float) else value
+    return out
+
+
 def camera_follow(r: "_Resolver", beat: ast.Beat, c: ast.CameraFollow, time: float, crowd: str | None) -> None:
-    _at_a_time(beat, "a camera move")
+    _at_a_time(beat, "a cut" if c.cut else "a camera move")
     names = tuple(dict.fromkeys(r.names(c.targets, crowd)))
-    r.emit(CameraShot(time, "follow", names, None, None, c.span))
+    o = camera_options(c.options, c.shot, whole=False)
+    size = c.shot if c.shot in ("close-up", "medium", "wide") else None
+    r.emit(CameraShot(time, "follow", names, None, o["distance"], c.span, size, o["viewpoint"],  # type: ignore[arg-type]
+                      o["elevation"], o["height"]))  # type: ignore[arg-type]
 
 
 def camera_whole(r: "_Resolver", beat: ast.Beat, c: ast.CameraWhole, time: float, crowd: str | None) -> None:
-    _at_a_time(beat, "a camera move")
-    r.emit(CameraShot(time, "whole", (), None, None, c.span))
+    _at_a_time(beat, "a cut" if c.cut else "a camera move")
+    o = camera_options(c.options, None, whole=True)
+    r.emit(CameraShot(time, "whole", (), None, o["distance"], c.span, None, o["viewpoint"],  # type: ignore[arg-type]
+                      o["elevation"], o["height"]))  # type: ignore[arg-type]
 
 
 def camera_orbit(r: "_Resolver", beat: ast.Beat, c: ast.CameraOrbit, time: float, crowd: str | None) -> None:

@@ -226,6 +226,15 @@ class Prop:
         return (self.start[0] + s * dx, self.start[1] + s * dy)
 
 
+_OMIT_DEFAULT = {"omit_default": True}
+"""Field metadata: ``to_data`` leaves the field out while it holds its default, so stories that do
+not use it compile to the same text as before it existed (``from_data`` fills the default back)."""
+
+CameraShotSize = Literal["close-up", "medium", "wide"]
+CameraViewpoint = Literal["side", "front", "behind", "north", "south", "east", "west"]
+CameraElevation = Literal["above", "below", "eye level"]
+
+
 @dataclass(frozen=True)
 class CameraDirective:
     start: float
@@ -235,7 +244,16 @@ class CameraDirective:
     center: Point | None = None
     """Orbit centre."""
     distance: float | None = None
-    """Orbit radius in metres."""
+    """Orbit radius in metres; for ``follow`` and ``whole``, the camera's distance (``at 4 m``)."""
+    shot: CameraShotSize | None = dataclasses.field(default=None, metadata=_OMIT_DEFAULT)
+    """``follow``: how much of the targets fills the frame (None: their whole bodies, as ``wide``)."""
+    viewpoint: CameraViewpoint | None = dataclasses.field(default=None, metadata=_OMIT_DEFAULT)
+    """Where the camera stands: ``side`` (side-on to the line between the first two targets, or the
+    single target's profile), ``front``/``behind`` (the first target's), or a compass side."""
+    elevation: CameraElevation | None = dataclasses.field(default=None, metadata=_OMIT_DEFAULT)
+    """``above`` (looking down), ``below`` (a low angle), ``eye level``; None: the mode's usual angle."""
+    height: float | None = dataclasses.field(default=None, metadata=_OMIT_DEFAULT)
+    """The camera's height above the floor in metres (``at a height of 3 m``)."""
 
 
 @dataclass(frozen=True)
@@ -314,7 +332,8 @@ def to_data(value: Any, tp: Any = None) -> Any:
     """
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         hints = _hints(type(value))
-        return {f.name: to_data(getattr(value, f.name), hints.get(f.name)) for f in dataclasses.fields(value)}
+        return {f.name: to_data(getattr(value, f.name), hints.get(f.name)) for f in dataclasses.fields(value)
+                if not (f.metadata.get("omit_default") and getattr(value, f.name) == f.default)}
     if isinstance(value, (tuple, list)):
         args = typing.get_args(tp) if tp is not None else ()
         if len(args) == 2 and args[1] is Ellipsis:

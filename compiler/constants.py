@@ -88,7 +88,7 @@ DEFAULT_INTELLIGENCE = 3
 MIN_INTELLIGENCE = 1
 MAX_INTELLIGENCE = 6
 
-RESERVED_NAMES = frozenset({"CAMERA", "AT", "FROM", "WHEN", "EACH", "THE", "AND"})
+RESERVED_NAMES = frozenset({"CAMERA", "CUT", "AT", "FROM", "WHEN", "EACH", "THE", "AND"})
 """Capitalised words the beats read as keywords; no character, prop or crowd may be called so."""
 
 # --------------------------------------------------------------------------

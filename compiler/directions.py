@@ -13,7 +13,9 @@ from typing import Literal, Union
 
 from dsl.errors import Span
 
-from .compiled import CombinationRecord, CompetitiveTerms, CooperativeTerms, Prop, Scene
+from .compiled import (
+    CameraElevation, CameraShotSize, CameraViewpoint, CombinationRecord, CompetitiveTerms, CooperativeTerms, Prop, Scene,
+)
 from .libraries import LibraryInfo
 
 Point = tuple[float, float]
@@ -129,6 +131,10 @@ class CameraShot:
     center: Point | None
     distance: float | None
     span: Span
+    shot: CameraShotSize | None = None
+    viewpoint: CameraViewpoint | None = None
+    elevation: CameraElevation | None = None
+    height: float | None = None
 
 
 Direction = Union[Opposition, PhaseChange, PathStep, Need, CameraShot]

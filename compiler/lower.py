@@ -39,7 +39,8 @@ def lower(resolved: Resolved) -> CompiledStory:
         title=resolved.title, author=resolved.author, source=resolved.source, seed=resolved.seed,
         length=q(resolved.length), frame_rate=q(resolved.frame_rate), default_library=resolved.default_library,
         characters=tuple(characters), props=resolved.props, scenes=resolved.scenes,
-        camera=tuple(CameraDirective(d.start, d.mode, d.targets, d.center, d.distance) for d in camera),
+        camera=tuple(CameraDirective(d.start, d.mode, d.targets, d.center, d.distance, d.shot, d.viewpoint,
+                                     d.elevation, d.height) for d in camera),
         table=resolved.table,
     )
 

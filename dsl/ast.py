@@ -459,13 +459,35 @@ class IntelligenceChange:
 
 
 @dataclass(frozen=True)
+class CameraOption:
+    """How the camera stands: ``from the side`` / ``from above`` (``viewpoint``), ``at 4 m``
+    (``distance``), ``at eye level`` (``eye_level``), ``at a height of 3 m`` (``height``)."""
+
+    kind: Literal["viewpoint", "distance", "eye_level", "height"]
+    viewpoint: str | None = None
+    """``side``, ``front``, ``behind``, ``above``, ``below``, ``north``, ``south``, ``east``, ``west``."""
+    distance: Distance | None = None
+    span: Span = field(kw_only=True)
+
+
+@dataclass(frozen=True)
 class CameraFollow:
+    """``CAMERA follows HERO and BRUTE from the side at 4 m.`` / ``CAMERA shows a close-up of BRUTE.``
+    / ``CUT TO a close-up of BRUTE.`` (``shot``: ``close-up``, ``medium``, ``wide``, ``above``)."""
+
     targets: Subject
+    options: tuple[CameraOption, ...] = ()
+    shot: str | None = None
+    shot_span: Span | None = None
+    cut: bool = False
+    """Written ``CUT TO``."""
     span: Span = field(kw_only=True)
 
 
 @dataclass(frozen=True)
 class CameraWhole:
+    options: tuple[CameraOption, ...] = ()
+    cut: bool = False
     span: Span = field(kw_only=True)
 
 
@@ -542,7 +564,7 @@ Node = Union[
     CrowdPairs, SpiralLayout, CircleLayout, GridLayout, CrowdSide, EachPair, Subject,
     CheckPointRef, AtTime, AtPlace, FromTime, WhenReaches, Before, After, Between, AtCheckPoint,
     PathPoint, Fight, FightsLike, Chase, FollowPath, MoveToward, MoveAlong, KnockDown,
-    IntelligenceChange, CameraFollow, CameraWhole, CameraOrbit, Action, Beat, CrowdDef,
+    IntelligenceChange, CameraOption, CameraFollow, CameraWhole, CameraOrbit, Action, Beat, CrowdDef,
     SceneBlock,
 ]
 """Every node type (the closed union)."""

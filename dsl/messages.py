@@ -8,6 +8,7 @@ mean``, and a word in the wrong case is told so.
 
 from __future__ import annotations
 
+import difflib
 import re
 from typing import Iterable
 
@@ -32,6 +33,9 @@ _TERMINAL_WORDS: dict[str, str] = {
     "MODAL": '"must"/"must not"/"never"',
     "CURVE": '"spiral"/"circle"',
     "DIRECTION": '"inward"/"outward"/"clockwise"/"counter-clockwise"',
+    "SHOT": '"close-up"/"medium shot"/"wide shot"/"view from above"',
+    "VIEWPOINT": '"the side"/"the front"/"behind"/"above"/"below"/"the north"',
+    "EYE_LEVEL": '"eye level"',
     "LPAR": "a point like (2, 0)",
     "RPAR": '")" to close the point',
     "COMMA": 'a comma ","',
@@ -57,7 +61,7 @@ _KEYWORD_SPELLING: dict[str, str] = {
     "_AVOIDS": "avoids", "_READS": "reads", "_ESCAPES": "escapes", "_OBEYS": "obeys",
     "_PATHS": "paths", "_OPPONENT": "opponent", "_DIRECTIONS": "directions",
     "_CAMERA": "CAMERA", "_CAST": "CAST", "_STYLE": "STYLE", "_PROP": "PROP", "_TABLE": "TABLE",
-    "_CROWD": "CROWD",
+    "_CROWD": "CROWD", "_CUT": "CUT",
 }
 
 _KEYWORD_FORMS: dict[str, tuple[str, ...]] = {
@@ -67,6 +71,9 @@ _KEYWORD_FORMS: dict[str, tuple[str, ...]] = {
     "_REACHES": ("reach", "reaches"), "_TOWARD": ("toward", "towards"), "MODAL": ("must", "never"),
     "SIDE": ("red", "blue"), "CURVE": ("spiral", "circle"), "ORDINAL": ("last", "first", "second", "third"),
     "RANGE": ("short-range", "long-range"),
+    "SHOT": ("close-up", "medium shot", "wide shot", "view from above", "overhead shot"),
+    "VIEWPOINT": ("side", "front", "behind", "above", "below", "north", "south", "east", "west"),
+    "EYE_LEVEL": ("eye level",), "_CUT": ("cut",),
 }
 """Spellings a misspelt word is compared with, per keyword terminal."""
 
@@ -171,6 +178,45 @@ def _misspelt_keyword(e: UnexpectedInput, start: str, found: str) -> tuple[int, 
     return None
 
 
+_CAMERA_PHRASES: dict[str, tuple[str, ...]] = {
+    "VIEWPOINT": ("the side", "the front", "behind", "above", "below", "the north", "the south", "the east",
+                  "the west"),
+    "SHOT": ("close-up", "close up", "medium shot", "wide shot", "long shot", "view from above", "overhead shot"),
+    "EYE_LEVEL": ("eye level",),
+}
+"""The camera's phrases of several words, compared with as many words of the line as they have."""
+
+
+def _misspelt_camera_words(chunk: str, pos: int, found: str, expected: set[str], start: str,
+                           before: str) -> tuple[int, str, str, str] | None:
+    """``from teh side``, ``a clsoe up of``, ``at eye levle``: the nearest camera phrase to the words at the
+    error; and ``CUTT TO`` (a misspelt CUT read as a name): (start, words, message, suggestion)."""
+    if start in ("beat", "crowd_line") and found.lower() == "to" and before:
+        prev = before.split()[-1]
+        if prev.isupper() and prev != "CUT" and nearest(prev.lower(), ("cut",), cutoff=0.6):
+            at = len(before) - len(prev)
+            return at, prev, f'unknown verb "{prev}"', "CUT TO"
+    phrases = [p for t in expected for p in _CAMERA_PHRASES.get(t, ())]
+    if not phrases or not found[:1].isalpha():
+        return None
+    words = list(re.finditer(r"[A-Za-z'\u2019-]+", chunk[pos:]))
+    best: tuple[float, str, str] | None = None
+    for n in (1, 2, 3):
+        if len(words) < n:
+            break
+        text = chunk[pos:pos + words[n - 1].end()]
+        candidates = [p for p in phrases if len(p.split()) == n]
+        guess = nearest(" ".join(text.lower().split()), candidates, cutoff=0.6) if candidates else None
+        if guess is not None and guess != " ".join(text.lower().split()):
+            score = difflib.SequenceMatcher(None, text.lower(), guess).ratio()
+            if best is None or score > best[0]:
+                best = (score, text, guess)
+    if best is None:
+        return None
+    _, text, guess = best
+    return pos, text, f'expected a camera direction, found "{shorten(text)}"', guess
+
+
 def syntax_error(e: UnexpectedInput, start: str, chunk: str, base: int, locator: Locator) -> StorySyntaxError:
     """Our error for lark's: where, what was found, what was expected, and a suggestion."""
     if isinstance(e, UnexpectedToken):
@@ -196,6 +242,11 @@ def syntax_error(e: UnexpectedInput, start: str, chunk: str, base: int, locator:
         return StorySyntaxError(f"the line ends too early: expected {phrase}", span=span)
     m = _WORD_AT_POSITION.match(chunk, pos)
     found = m.group(0) if m else chunk[pos:pos + 1]
+    camera = _misspelt_camera_words(chunk, pos, found, expected, start, before)
+    if camera is not None:
+        word_start, word, message, suggestion = camera
+        span = locator.span(base + word_start, base + word_start + len(word))
+        return StorySyntaxError(message, span=span, hint=f'did you mean "{suggestion}"?')
     misspelt = _misspelt_keyword(e, start, found)
     if misspelt is not None:
         word_start, word, suggestion = misspelt

@@ -564,11 +564,50 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
         name, _, value = children
         return ast.IntelligenceChange(self._name(name), value, span=self._span(meta))
 
-    def camera_follow(self, meta: Any, children: Sequence[ast.Subject]) -> ast.CameraFollow:
-        return ast.CameraFollow(children[0], span=self._span(meta))
+    def camera_follow(self, meta: Any, children: Sequence[Any]) -> ast.CameraFollow:
+        return ast.CameraFollow(children[0], tuple(children[1:]), span=self._span(meta))
+
+    def cut_to_follow(self, meta: Any, children: Sequence[Any]) -> ast.CameraFollow:
+        return ast.CameraFollow(children[0], tuple(children[1:]), cut=True, span=self._span(meta))
+
+    def camera_shot(self, meta: Any, children: Sequence[Any], cut: bool = False) -> ast.CameraFollow:
+        (shot, shot_span), subject = children[:2]
+        return ast.CameraFollow(subject, tuple(children[2:]), shot, shot_span, cut, span=self._span(meta))
+
+    def cut_to_shot(self, meta: Any, children: Sequence[Any]) -> ast.CameraFollow:
+        return self.camera_shot(meta, children, cut=True)
 
     def camera_whole(self, meta: Any, children: Sequence[Any]) -> ast.CameraWhole:
-        return ast.CameraWhole(span=self._span(meta))
+        return ast.CameraWhole(tuple(children), span=self._span(meta))
+
+    def cut_to_whole(self, meta: Any, children: Sequence[Any]) -> ast.CameraWhole:
+        return ast.CameraWhole(tuple(children), cut=True, span=self._span(meta))
+
+    def shot(self, meta: Any, children: Sequence[Token]) -> tuple[str, Span]:
+        tok = children[-1]
+        words = " ".join(str(tok).lower().replace("\u2019", "'").replace("-", " ").split())
+        if "close" in words:
+            kind = "close-up"
+        elif words.startswith(("medium", "mid")):
+            kind = "medium"
+        elif words.startswith(("wide", "long")):
+            kind = "wide"
+        else:  # overhead shot, top shot, bird's eye view, view from above
+            kind = "above"
+        return kind, self._span(meta)
+
+    def camera_from(self, meta: Any, children: Sequence[Token]) -> ast.CameraOption:
+        word = str(children[0]).lower().split()[-1]
+        return ast.CameraOption("viewpoint", "above" if word == "overhead" else word, span=self._span(meta))
+
+    def camera_distance(self, meta: Any, children: Sequence[Any]) -> ast.CameraOption:
+        return ast.CameraOption("distance", distance=children[0], span=self._span(meta))
+
+    def camera_eye_level(self, meta: Any, children: Sequence[Any]) -> ast.CameraOption:
+        return ast.CameraOption("eye_level", span=self._span(meta))
+
+    def camera_height(self, meta: Any, children: Sequence[Any]) -> ast.CameraOption:
+        return ast.CameraOption("height", distance=children[0], span=self._span(meta))
 
     def camera_orbit(self, meta: Any, children: Sequence[Any]) -> ast.CameraOrbit:
         center, distance = children

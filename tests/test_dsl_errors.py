@@ -83,7 +83,7 @@ def test_suggestions() -> None:
     ("At 0:60, HERO falls.", '"0:60" has 60 seconds; a minute has 60', 'write "1:00"'),
     ("HERO goes to (1, 1) at -3s.", "a time cannot be negative", None),
     ("CAMERA orbits (0, 0) at -6 m.", "a distance cannot be negative", None),
-    ("hero falls.", 'expected a name in capitals like HERO, "CAMERA", "at", "each", "from", ..., found "hero"',
+    ("hero falls.", 'expected a name in capitals like HERO, "CAMERA", "CUT", "at", "each", ..., found "hero"',
      'names of characters, props and crowds are written in capitals: "HERO"'),
     ("HERO fights like a Brawler.", 'expected a style like infighter, found "Brawler"',
      'styles, libraries, actions and colours are written in lower case: "brawler"'),
