@@ -83,7 +83,7 @@ def problems(line: str) -> list[tuple[str, str, str | None]]:
      [("23:31", 'expected a name in capitals like HERO, "each" or "the", found "brute"',
        'names of characters, props and crowds are written in capitals: "BRUTE"')]),
     ("CAMERA follows HERO and BRUTE from the side at 4.",
-     [("23:49", '"4" needs a unit to be a distance', 'write a distance like "4 m" or "4 cm"')]),
+     [("23:48", '"4" needs a unit to be a distance', 'write a distance like "4 m" or "4 cm"')]),
     ("CAMERA follows HERO and BRUTE from the side at 0 m.",
      [("23:45", "the camera's distance must be more than 0 m", None)]),
     ("CAMERA follows HERO and BRUTE from the side from the front.",

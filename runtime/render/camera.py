@@ -1,4 +1,4 @@
-"""Camera work from the story's directives: follow, whole scene, orbit; one pose per frame.
+"""Camera work from the story's directives: follow (and its shots), whole scene, orbit; one pose per frame.
 
 Poses are pyrender's: a camera-to-world matrix, looking down its -Z with +Y
 up.  The camera is placed by a look-at point, a distance, an azimuth (yaw of
@@ -6,17 +6,40 @@ the camera's offset from the point; 0 puts it on world +Z, the floor's south,
 looking north) and an elevation.
 
 * ``follow``: looks at the centre of the named characters (those on stage),
-  from a distance that fits their spread in the frame, from the side of the
-  line between the first two so both read in profile.  Point, distance and
-  azimuth are each smoothed by a critically damped spring, so the camera
-  glides and never overshoots.
+  from a distance that fits them in the frame (their whole bodies; a
+  ``close-up`` their heads and shoulders, a ``medium`` shot from the waist up)
+  or the story's ``at 4 m``.  By default, and ``from the side``, from the side
+  of the line between the first two, so both read in profile: the line is
+  smoothed over a short centred window and looked ahead of by the spring's
+  lag, with no dead zone at close range; while a blow is coming (an attack of
+  a target starts within ``BLOW_LEAD`` s, or is under way) the line is the
+  attacker's to its nearest target and the azimuth spring is stiffer, so the
+  blow is seen across, never along the line.  ``from the front``/``behind``
+  the first target, or from a compass side, when the story says so.  Point,
+  distance and azimuth are each smoothed by a critically damped spring, so the
+  camera glides and never overshoots.
 * ``whole``: a steady wide shot fitting every character on stage during the
-  directive's span, their check points, and props that come near them.
+  directive's span, their check points, and props that come near them; no
+  farther than ``WHOLE_MAX_DISTANCE`` (a fighter stays at least about a
+  seventh of the frame tall): a crowd too wide for that is framed on its
+  busiest group (the most characters, and blows, within reach of one spot).
 * ``orbit``: circles a floor point at a radius (6 m unless given), one turn
   per 24 seconds.
+* Heights: ``from above`` looks down at ``ABOVE_ELEVATION``, ``from below``
+  from ``BELOW_HEIGHT`` m up, ``at eye level`` from ``EYE_LEVEL_HEIGHT`` m,
+  ``at a height of 3 m`` from there.
+
+Props: the camera never stands inside a prop's box (grown by ``PROP_MARGIN``)
+nor where a prop hides every target (eye to hips and to head).  The goal pose
+is tested first, and when blocked the camera slides along its orbit (azimuth
+offsets of 15 degrees, nearest first) and then comes closer; what the springs
+then make of it is tested again, and an eye still inside a box, or with every
+target hidden, is pulled in along its line of sight to the near side of the
+prop (the distance spring then glides back out).  All of it is deterministic.
 
 Directives switch at their start times with a cut (the springs restart on
-their target).  Without directives the camera follows everyone.
+their target); ``CUT TO`` is written for that.  Without directives the camera
+follows everyone.
 """
 
 from __future__ import annotations
@@ -31,10 +54,46 @@ from runtime.timeline import Timeline
 YFOV = np.radians(40.0)
 ELEVATION = np.radians(22.0)
 WHOLE_ELEVATION = np.radians(38.0)
+ABOVE_ELEVATION = np.radians(70.0)
+"""``from above`` / ``a view from above``: steep enough to read the floor pattern of a fight (ours)."""
+BELOW_HEIGHT = 0.45
+"""``from below``: the eye 45 cm above the floor, looking up at the fighters (ours)."""
+EYE_LEVEL_HEIGHT = 1.6
+"""``at eye level``: a standing person's eyes (ours)."""
 LOOK_HEIGHT = 0.9
 ORBIT_PERIOD = 24.0
 ORBIT_RADIUS = 6.0
 MIN_DISTANCE = 3.2
+WHOLE_MAX_DISTANCE = 16.0
+"""A whole-scene shot comes no farther: at 16 m a 1.8 m fighter is ~15 % of the frame's height (40 deg
+field of view), 80 px of a 540 px video; a crowd wider than that is framed on its busiest group (ours)."""
+PROP_MARGIN = 0.3
+"""The eye keeps this far outside a prop's box: more than the 0.25 m near plane, so no box is cut open (ours)."""
+BLOW_LEAD = 0.8
+"""Seconds before an attack starts that the camera turns to see it side on (ours: the springs' settling time)."""
+PROP_LOOKAHEAD = 2.5
+"""Seconds of a moving prop's path the camera keeps clear of ahead of time (ours: the distance spring settles
+in ~2 s; a car at 8 m/s is then 20 m away)."""
+SIGHT_MARGIN = 0.1
+"""A line of sight that passes closer than this to a prop counts as hidden (ours: a body's parts are thicker)."""
+CLOSER_COST = 2.0
+"""Coming a step closer (to 75 %, 55 %, 40 % of the distance) costs as much as turning 30 degrees round the
+orbit: a side-on shot blocked by a wall comes in before it turns far from the side (ours)."""
+LINE_WINDOW = 0.4
+"""Half-width, seconds, of the centred window smoothing the line between the fighters (ours: a body's sway)."""
+
+SHOTS = {
+    # look height, lowest and highest framed point above the floor, padding (m), nearest distance (m)
+    "wide": (LOOK_HEIGHT, 0.0, 1.9, 0.8, MIN_DISTANCE),
+    "medium": (1.25, 0.8, 1.9, 0.35, 1.6),
+    "close-up": (1.5, 1.15, 1.85, 0.2, 0.9),
+}
+"""What a shot frames: ``wide`` the whole body (the follow camera's usual), ``medium`` from the waist up,
+``close-up`` head and shoulders (ours, after the usual screenplay sizes)."""
+SHOT_ELEVATION = {"wide": ELEVATION, "medium": np.radians(10.0), "close-up": np.radians(5.0)}
+
+COMPASS = {"south": 0.0, "east": np.pi / 2, "north": np.pi, "west": -np.pi / 2}
+"""Azimuth of the camera's side of the target (0: world +Z, the floor's south)."""
 
 
 @dataclass(frozen=True)
@@ -54,7 +113,10 @@ class Spring:
 
 POINT_SPRING = Spring(5.0)
 DISTANCE_SPRING = Spring(2.0)
-AZIMUTH_SPRING = Spring(1.2)
+AZIMUTH_SPRING = Spring(1.5)
+BLOW_AZIMUTH_SPRING = Spring(3.0)
+"""Stiffer while a blow is coming, so the side-on view is reached before it lands."""
+ELEVATION_SPRING = Spring(3.0)
 
 
 def look_at(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -70,13 +132,16 @@ def look_at(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
     return m
 
 
+def orbit_offset(azimuth: float, elevation: float) -> np.ndarray:
+    return np.array([np.sin(azimuth) * np.cos(elevation), np.sin(elevation), np.cos(azimuth) * np.cos(elevation)])
+
+
 def orbit_pose(target: np.ndarray, distance: float, azimuth: float, elevation: float) -> np.ndarray:
-    offset = np.array([np.sin(azimuth) * np.cos(elevation), np.sin(elevation), np.cos(azimuth) * np.cos(elevation)])
-    return look_at(target + distance * offset, target)
+    return look_at(target + distance * orbit_offset(azimuth, elevation), target)
 
 
 def fit_distance(points: np.ndarray, centre: np.ndarray, azimuth: float, elevation: float, aspect: float,
-                 pad: float = 0.5) -> float:
+                 pad: float = 0.5, nearest: float = MIN_DISTANCE) -> float:
     """Distance from ``centre`` at which every point (padded by ``pad`` metres) is inside the view."""
     pose = orbit_pose(centre, 1.0, azimuth, elevation)
     rel = np.asarray(points, float) - centre
@@ -86,20 +151,149 @@ def fit_distance(points: np.ndarray, centre: np.ndarray, azimuth: float, elevati
     ty = np.tan(YFOV / 2) * 0.92
     tx = ty * aspect
     need = np.maximum(z + x / tx, z + y / ty) if len(rel) else np.zeros(1)
-    return max(MIN_DISTANCE, float(need.max()))
+    return max(nearest, float(need.max()))
 
 
-def body_points(roots: np.ndarray) -> np.ndarray:
+def body_points(roots: np.ndarray, low: float = 0.0, high: float = 1.9) -> np.ndarray:
     """Feet and head points above floor positions (n, 3): what must stay in frame of a body."""
     feet = roots.copy()
-    feet[:, 1] = 0.0
+    feet[:, 1] = low
     head = roots.copy()
-    head[:, 1] = 1.9
+    head[:, 1] = high
     return np.concatenate([feet, head])
 
 
 def _wrap(a: np.ndarray | float) -> np.ndarray | float:
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
+
+
+def _floor_heading_azimuth(heading: float) -> float:
+    """The azimuth of the camera standing in floor direction ``heading`` (radians, CCW from +x) of a point."""
+    return float(np.arctan2(np.cos(heading), -np.sin(heading)))
+
+
+# ---- props ---------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Boxes:
+    """The props' boxes at one frame, in world coordinates: centres (n, 3), unit axes u, v (n, 3) along
+    the length and width, half sizes (n, 3) along u, up, v."""
+
+    centres: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    half: np.ndarray
+
+    def local(self, p: np.ndarray) -> np.ndarray:
+        """(n, ..., 3) coordinates of points ``p`` (..., 3) in each box's frame (u, up, v)."""
+        rel = np.asarray(p, float)[None] - self.centres.reshape((-1,) + (1,) * (np.ndim(p) - 1) + (3,))
+        u = self.u.reshape(rel.shape[:1] + (1,) * (rel.ndim - 2) + (3,))
+        v = self.v.reshape(u.shape)
+        return np.stack([(rel * u).sum(-1), rel[..., 1], (rel * v).sum(-1)], -1)
+
+    def contains(self, p: np.ndarray, margin: float = 0.0) -> bool:
+        if not len(self.centres):
+            return False
+        loc = self.local(p)
+        return bool(np.any(np.all(np.abs(loc) <= self.half + margin, axis=-1)))
+
+    def entry(self, a: np.ndarray, b: np.ndarray, margin: float = 0.0) -> float:
+        """The first fraction t in [0, 1] of the segment a -> b inside any box (grown by ``margin``); 2 for none."""
+        if not len(self.centres):
+            return 2.0
+        la, lb = self.local(a), self.local(b)
+        d = lb - la
+        half = self.half + margin
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1 = (-half - la) / d
+            t2 = (half - la) / d
+        lo = np.where(d == 0, np.where(np.abs(la) <= half, -np.inf, np.inf), np.minimum(t1, t2))
+        hi = np.where(d == 0, np.where(np.abs(la) <= half, np.inf, -np.inf), np.maximum(t1, t2))
+        t_in = np.maximum(lo.max(-1), 0.0)
+        t_out = np.minimum(hi.min(-1), 1.0)
+        hit = t_in <= t_out
+        return float(t_in[hit].min()) if hit.any() else 2.0
+
+
+def prop_boxes(timeline: Timeline, f: int, moving: bool = True) -> Boxes:
+    cs, us, vs, hs = [], [], [], []
+    for p in timeline.props:
+        if not len(p.centres):
+            continue
+        k = min(f, len(p.centres) - 1)
+        if not moving and np.any(np.abs(p.centres - p.centres[0]) > 1e-6):
+            continue
+        c = p.centres[k].astype(float)
+        h = np.radians(float(p.headings[min(f, len(p.headings) - 1)])) if len(p.headings) else 0.0
+        cs.append([c[0], p.size[2] / 2, -c[1]])
+        us.append([np.cos(h), 0.0, -np.sin(h)])
+        vs.append([-np.sin(h), 0.0, -np.cos(h)])
+        hs.append([p.size[0] / 2, p.size[2] / 2, p.size[1] / 2])
+    z = np.zeros((0, 3))
+    return Boxes(np.array(cs) if cs else z, np.array(us) if us else z, np.array(vs) if vs else z,
+                 np.array(hs) if hs else z)
+
+
+def sight_clear(eye: np.ndarray, boxes: Boxes, targets: np.ndarray) -> bool:
+    """The eye is outside every box (grown by ``PROP_MARGIN``) and sees at least one target point."""
+    if not len(boxes.centres):
+        return True
+    if boxes.contains(eye, PROP_MARGIN):
+        return False
+    return bool(not len(targets) or any(boxes.entry(eye, q, SIGHT_MARGIN) > 1.0 for q in targets))
+
+
+def clear_pose(point: np.ndarray, dist: float, az: float, elev: float, boxes: Boxes, targets: np.ndarray,
+               opposite_first: bool = False, keep: tuple[float, float] | None = None) -> tuple[float, float, tuple[float, float]]:
+    """The nearest (distance, azimuth) to the one asked for whose eye is clear of the props: the same
+    distance at azimuth offsets of 15 degrees (nearest first; the opposite side first when both sides
+    of a line are as good), then closer; ``keep`` (the last frame's choice: distance scale, azimuth offset)
+    while it stays clear, so the goal does not hop between equally good places.  Returns the distance,
+    the azimuth and the choice."""
+    if not len(boxes.centres) or sight_clear(point + dist * orbit_offset(az, elev), boxes, targets):
+        return dist, az, (1.0, 0.0)
+    if keep is not None and sight_clear(point + max(0.8, dist * keep[0]) * orbit_offset(az + keep[1], elev),
+                                        boxes, targets):
+        return max(0.8, dist * keep[0]), float(az + keep[1]), keep
+    steps = [k * np.radians(15.0) for k in range(1, 13)]
+    offsets = [o for k in steps for o in (k, -k)]
+
+    def turn(o: float) -> float:  # in steps of 15 degrees; from a line, its other side is as good
+        a = abs(float(_wrap(o)))
+        return min(a, abs(np.pi - a) + 1e-3) / np.radians(15.0) if opposite_first else a / np.radians(15.0)
+
+    candidates = [(turn(o) + CLOSER_COST * i, n, scale, o)
+                  for i, scale in enumerate((1.0, 0.75, 0.55, 0.4))
+                  for n, o in enumerate(([0.0] if i else []) + offsets)]
+    for _, _, scale, o in sorted(candidates):
+        d = max(0.8, dist * scale)
+        if sight_clear(point + d * orbit_offset(az + o, elev), boxes, targets):
+            return d, float(az + o), (scale, o)
+    return dist, az, (1.0, 0.0)
+
+
+def rise_over(point: np.ndarray, dist: float, az: float, elev: float, boxes: Boxes) -> float:
+    """The elevation at which the eye is above every prop it would be inside (the last resort: the
+    targets themselves are inside a prop, so no line of sight is clear at their height)."""
+    eye = point + dist * orbit_offset(az, elev)
+    if not boxes.contains(eye, PROP_MARGIN):
+        return elev
+    top = float((boxes.centres[:, 1] + boxes.half[:, 1]).max()) + PROP_MARGIN + 0.05
+    return max(elev, float(np.arcsin(np.clip((top - point[1]) / max(dist, 1e-6), -0.95, 0.95))))
+
+
+def _union(boxes: list[Boxes]) -> Boxes:
+    return Boxes(*(np.concatenate([getattr(b, k) for b in boxes]) for k in ("centres", "u", "v", "half")))
+
+
+def pull_in(point: np.ndarray, dist: float, az: float, elev: float, boxes: Boxes) -> float:
+    """The distance along the line of sight from ``point`` at which the eye is just short of the first prop."""
+    eye = point + dist * orbit_offset(az, elev)
+    t = boxes.entry(point, eye, PROP_MARGIN)
+    if t > 1.0 or boxes.contains(point, PROP_MARGIN):  # clear, or the look point itself is inside: no help
+        return dist
+    return max(0.3, dist * t - 0.05)
 
 
 class CameraPlanner:
@@ -114,7 +308,8 @@ class CameraPlanner:
         self.directives = tuple(directives)
         self.names = [c.name for c in timeline.characters]
         frames = max(timeline.frame_count, 1)
-        roots, vis = [], []
+        self.frames = frames
+        roots, vis, heads, heading = [], [], [], []
         for c in timeline.characters:
             if c.joints.size:
                 r = c.joints[:, 0].astype(float)
@@ -124,10 +319,20 @@ class CameraPlanner:
                 r = np.zeros((frames, 3))
             r = _fit_length(r, frames)
             roots.append(r)
+            if c.capsules.size and "head" in c.part_names:
+                hd = _fit_length(c.capsules[:, c.part_names.index("head")].mean(1).astype(float), frames)
+            else:
+                hd = r + np.array([0.0, 0.8, 0.0])
+            heads.append(hd)
+            heading.append(_headings(c, r, frames))
             v = c.visible if len(c.visible) else np.ones(frames, bool)
             vis.append(_fit_length(v.astype(bool), frames))
         self.roots = np.stack(roots, 0) if roots else np.zeros((0, frames, 3))
+        self.heads = np.stack(heads, 0) if heads else np.zeros((0, frames, 3))
+        self.headings = np.stack(heading, 0) if heading else np.zeros((0, frames))
         self.visible = np.stack(vis, 0) if vis else np.zeros((0, frames), bool)
+        self.attacks = self._attack_windows()
+        self._lines: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
 
     def directive_at(self, t: float) -> tuple[int, CameraDirective]:
         k = 0
@@ -143,36 +348,63 @@ class CameraPlanner:
         fps = self.tl.fps
         current = -1
         state: dict[str, np.ndarray] = {}
-        whole_pose = np.eye(4)
+        whole: tuple[np.ndarray, float, float, float] = (np.zeros(3), 1.0, 0.0, 0.0)
         orbit_centre: tuple[float, float] = (0.0, 0.0)
+        keep: tuple[float, float] | None = None
         prev_t = 0.0
         for n, f in enumerate(frames):
             t = f / fps
             k, d = self.directive_at(t)
             cut = k != current
             current = k
+            ff = min(int(f), self.frames - 1)
+            boxes = prop_boxes(self.tl, ff)
             if d.mode == "orbit":
                 if cut:
                     orbit_centre = d.center or self._centre(f)
                 target = np.array([orbit_centre[0], LOOK_HEIGHT, -orbit_centre[1]])
                 az = 2 * np.pi * (t - d.start) / ORBIT_PERIOD
-                out[n] = orbit_pose(target, d.distance or ORBIT_RADIUS, az, ELEVATION)
+                dist = d.distance or ORBIT_RADIUS
+                dist = pull_in(target, dist, az, ELEVATION, boxes)
+                out[n] = orbit_pose(target, dist, az, rise_over(target, dist, az, ELEVATION, boxes))
             elif d.mode == "whole":
                 if cut:
-                    whole_pose = self._whole(d, k)
-                out[n] = whole_pose
+                    whole = self._whole(d, k)
+                point, dist, az, elev = whole
+                dist = pull_in(point, dist, az, elev, boxes)
+                out[n] = orbit_pose(point, dist, az, rise_over(point, dist, az, elev, boxes))
             else:
-                point, dist, az = self._follow_target(d, f, state.get("az"))
+                point, dist, az, elev, omega, targets = self._follow_target(d, ff, state.get("az"))
+                dist, az, choice = clear_pose(point, dist, az, elev, self._ahead_boxes(ff), targets,
+                                              opposite_first=d.viewpoint in (None, "side"),
+                                              keep=None if cut else keep)
+                keep = choice if choice != (1.0, 0.0) else None
                 if cut:
                     state = {"p": point, "vp": np.zeros(3), "d": np.array(dist), "vd": np.zeros(()),
-                             "az": np.array(az), "vaz": np.zeros(())}
+                             "az": np.array(az), "vaz": np.zeros(()), "e": np.array(elev), "ve": np.zeros(())}
                 else:
                     dt = t - prev_t
                     state["p"], state["vp"] = POINT_SPRING.step(state["p"], state["vp"], point, dt)
                     state["d"], state["vd"] = DISTANCE_SPRING.step(state["d"], state["vd"], np.array(dist), dt)
                     goal = state["az"] + _wrap(az - state["az"])
-                    state["az"], state["vaz"] = AZIMUTH_SPRING.step(state["az"], state["vaz"], goal, dt)
-                out[n] = orbit_pose(state["p"], float(state["d"]), float(state["az"]), ELEVATION)
+                    state["az"], state["vaz"] = Spring(omega).step(state["az"], state["vaz"], goal, dt)
+                    state["e"], state["ve"] = ELEVATION_SPRING.step(state["e"], state["ve"], np.array(elev), dt)
+                p, dd, a, e = state["p"], float(state["d"]), float(state["az"]), float(state["e"])
+                eye = p + dd * orbit_offset(a, e)
+                # (targets that are all inside a prop cannot be seen from anywhere: then only keep out of it)
+                seeable = any(not boxes.contains(q) for q in targets)
+                if not sight_clear(eye, boxes, targets) and (seeable or boxes.contains(eye, PROP_MARGIN)):
+                    near = pull_in(p, dd, a, e, boxes) if seeable else dd
+                    while seeable and near > 0.8 and not sight_clear(p + near * orbit_offset(a, e), boxes, targets):
+                        near *= 0.85  # the centre is seen, but a target's line of sight still grazes a prop
+                    if near < dd:
+                        state["d"], state["vd"] = np.array(near), np.zeros(())
+                        dd = near
+                    up = rise_over(p, dd, a, e, boxes)
+                    if up > e:
+                        state["e"], state["ve"] = np.array(up), np.zeros(())
+                        e = up
+                out[n] = orbit_pose(p, dd, a, e)
             prev_t = t
         return out.astype(np.float32)
 
@@ -187,37 +419,137 @@ class CameraPlanner:
         p = self.roots[:, min(f, self.roots.shape[1] - 1)].mean(0)
         return (float(p[0]), float(-p[2]))
 
-    def _follow_target(self, d: CameraDirective, f: int, current_az: np.ndarray | None) -> tuple[np.ndarray, float, float]:
-        f = min(f, self.roots.shape[1] - 1) if len(self.roots) else 0
+    def _ahead_boxes(self, f: int) -> Boxes:
+        """The props' boxes from frame ``f`` to ``PROP_LOOKAHEAD`` s later (a moving prop's path), so the
+        springs have time to take the camera out of a prop's way before it comes."""
+        step = max(1, int(round(0.25 * self.tl.fps)))
+        moving = any(len(p.centres) and np.any(np.abs(p.centres - p.centres[0]) > 1e-6) for p in self.tl.props)
+        if not moving:
+            return prop_boxes(self.tl, f)
+        frames = range(f, min(self.frames, f + int(PROP_LOOKAHEAD * self.tl.fps) + 1), step)
+        return _union([prop_boxes(self.tl, k) for k in frames])
+
+    def _attack_windows(self) -> np.ndarray:
+        """(characters, frames) bool: an attack of the character starts within ``BLOW_LEAD`` s or is under way."""
+        out = np.zeros((len(self.names), self.frames), bool)
+        fps = self.tl.fps
+        for i, c in enumerate(self.tl.characters):
+            for a in c.actions:
+                if a.category == "attack":
+                    f0 = max(0, int(np.floor((a.start - BLOW_LEAD) * fps)))
+                    f1 = min(self.frames, int(np.ceil(a.end * fps)) + 1)
+                    out[i, f0:f1] = True
+        for e in self.tl.events:
+            if e.kind in ("hit", "blocked") and e.who in self.names:
+                i = self.names.index(e.who)
+                f = int(round(e.time * fps))
+                out[i, max(0, f - int(BLOW_LEAD * fps)):min(self.frames, f + 2)] = True
+        return out
+
+    def _line_angles(self, idx: list[int]) -> tuple[np.ndarray, np.ndarray]:
+        """Per frame, the floor angle (world x-z, radians, mod pi) of the line the camera should see side on,
+        smoothed over ``LINE_WINDOW``; and whether a blow is coming between the targets."""
+        key = tuple(self.names[i] for i in idx)
+        if key in self._lines:
+            return self._lines[key]
+        F = self.frames
+        vec = np.zeros((F, 2))
+        blow = np.zeros(F, bool)
+        for f in range(F):
+            on = [i for i in idx if self.visible[i, f]] or idx
+            pts = self.roots[on, f][:, [0, 2]]
+            if len(on) < 2:
+                h = self.headings[on[0], f] if on else 0.0
+                line = np.array([np.cos(h), -np.sin(h)])
+                w = 0.3
+            else:
+                attackers = [i for i in on if self.attacks[i, f]]
+                if attackers:
+                    a = attackers[0]
+                    pa = self.roots[a, f][[0, 2]]
+                    others = [i for i in on if i != a]
+                    b = min(others, key=lambda i: float(np.linalg.norm(self.roots[i, f][[0, 2]] - pa)))
+                    line = self.roots[b, f][[0, 2]] - pa
+                    blow[f] = True
+                elif len(on) == 2:
+                    line = pts[1] - pts[0]
+                else:
+                    flat = pts - pts.mean(0)
+                    _, sv, vt = np.linalg.svd(flat, full_matrices=False)
+                    line = vt[0] * max(sv[0] - (sv[1] if len(sv) > 1 else 0.0), 1e-3)
+                n = float(np.linalg.norm(line))
+                if n < 0.05:  # on top of each other: the first one's facing
+                    h = self.headings[on[0], f]
+                    line, n = np.array([np.cos(h), -np.sin(h)]), 1.0
+                line = line / n
+                w = 1.0
+            ang = np.arctan2(line[1], line[0])
+            vec[f] = w * np.array([np.cos(2 * ang), np.sin(2 * ang)])  # axial: a line, not a direction
+        half = max(1, int(round(LINE_WINDOW * self.tl.fps)))
+        kernel = np.ones(2 * half + 1)
+        padded = np.concatenate([np.repeat(vec[:1], half, 0), vec, np.repeat(vec[-1:], half, 0)])
+        sm = np.stack([np.convolve(padded[:, j], kernel, mode="valid") for j in range(2)], 1)
+        angles = 0.5 * np.arctan2(sm[:, 1], sm[:, 0])
+        self._lines[key] = (angles, blow)
+        return angles, blow
+
+    def _follow_target(self, d: CameraDirective, f: int, current_az: np.ndarray | None
+                       ) -> tuple[np.ndarray, float, float, float, float, np.ndarray]:
+        """The goal: look point, distance, azimuth, elevation, the azimuth spring's omega and the target points."""
         idx = self._indices(d.targets)
         on = [i for i in idx if self.visible[i, f]] or idx
         if not on:
-            return np.array([0.0, LOOK_HEIGHT, 0.0]), MIN_DISTANCE * 2, 0.0
+            return np.array([0.0, LOOK_HEIGHT, 0.0]), MIN_DISTANCE * 2, 0.0, ELEVATION, AZIMUTH_SPRING.omega, np.zeros((0, 3))
+        shot = d.shot or "wide"
+        look, low, high, pad, nearest = SHOTS[shot]
         pts = self.roots[on, f].copy()
-        pts[:, 1] = LOOK_HEIGHT
+        pts[:, 1] = look
         centre = pts.mean(0)
+        targets = np.concatenate([self.roots[on, f], self.heads[on, f]])
         az = float(current_az) if current_az is not None else 0.0
-        if len(pts) >= 2:
-            flat = pts[:, [0, 2]] - centre[[0, 2]]
-            _, s, vt = np.linalg.svd(flat, full_matrices=False)
-            if s[0] > 0.4:  # a clear line between them: look at it side on
-                axis = vt[0]
-                side = np.array([-axis[1], axis[0]])
-                cand = np.arctan2(side[0], side[1])
-                options = np.array([cand, cand + np.pi])
-                ref = az if current_az is not None else 0.0
-                az = float(options[np.argmin(np.abs(_wrap(options - ref)))])
-        dist = fit_distance(body_points(pts), centre, az, ELEVATION, self.aspect, pad=0.8)
-        return centre, dist, az
+        omega = AZIMUTH_SPRING.omega
+        vp = d.viewpoint
+        if vp in COMPASS:
+            az = COMPASS[vp]
+        elif vp in ("front", "behind"):
+            h = float(self.headings[on[0], f])
+            az = _floor_heading_azimuth(h if vp == "front" else h + np.pi)
+        elif vp == "side" or len(on) >= 2:
+            angles, blow = self._line_angles(idx)
+            lead_omega = BLOW_AZIMUTH_SPRING.omega if blow[f] else AZIMUTH_SPRING.omega
+            omega = lead_omega
+            ahead = min(self.frames - 1, f + int(round(2.0 / lead_omega * self.tl.fps)))  # the spring's lag
+            ang = angles[ahead] if not (blow[f] and not blow[ahead]) else angles[f]
+            if len(on) < 2:  # a profile: the line is the target's facing
+                ang = float(angles[ahead])
+            axis = np.array([np.cos(ang), np.sin(ang)])  # world (x, z)
+            side = np.array([-axis[1], axis[0]])
+            cand = float(np.arctan2(side[0], side[1]))
+            options = np.array([cand, cand + np.pi])
+            ref = az if current_az is not None else 0.0
+            az = float(options[np.argmin(np.abs(_wrap(options - ref)))])
+        elev = SHOT_ELEVATION[shot]
+        if d.elevation == "above":
+            elev = ABOVE_ELEVATION
+        if d.distance:
+            dist = float(d.distance)
+        else:
+            dist = fit_distance(body_points(pts, low, high), centre, az, elev, self.aspect, pad=pad, nearest=nearest)
+        height = {"below": BELOW_HEIGHT, "eye level": EYE_LEVEL_HEIGHT}.get(d.elevation or "", d.height)
+        if height is not None:
+            elev = float(np.arcsin(np.clip((height - look) / max(dist, 1e-6), -0.95, 0.95)))
+        return centre, dist, az, elev, omega, targets
 
-    def _whole(self, d: CameraDirective, k: int) -> np.ndarray:
+    def _whole(self, d: CameraDirective, k: int) -> tuple[np.ndarray, float, float, float]:
         fps = self.tl.fps
         end = self.directives[k + 1].start if k + 1 < len(self.directives) else self.tl.length
         f0 = int(np.floor(d.start * fps))
         f1 = max(f0 + 1, int(np.ceil(end * fps)))
+        sl = slice(min(f0, self.roots.shape[1] - 1), f1)
+        az = COMPASS.get(d.viewpoint or "south", 0.0)
+        elev = ABOVE_ELEVATION if d.elevation == "above" else WHOLE_ELEVATION
         pts = []
         for i, c in enumerate(self.tl.characters):
-            sl = slice(min(f0, self.roots.shape[1] - 1), f1)
             on = self.visible[i, sl]
             if on.any():
                 pts.append(self.roots[i, sl][on])
@@ -234,13 +566,62 @@ class CameraPlanner:
             if near.any():
                 q = np.clip(w[near], lo - 4, hi + 4)
                 allp = np.concatenate([allp, q])
+        centre, dist = self._fit_box(allp, az, elev)
+        if d.distance:
+            dist = float(d.distance)
+        elif dist > WHOLE_MAX_DISTANCE:
+            busy = self._busiest(sl)
+            centre, dist = self._fit_box(busy, az, elev)
+            dist = min(dist, WHOLE_MAX_DISTANCE)
+        targets = np.concatenate([self.roots[:, sl.start], self.heads[:, sl.start]]) if len(self.roots) else np.zeros((0, 3))
+        dist, az, _ = clear_pose(centre, dist, az, elev, prop_boxes(self.tl, sl.start, moving=False), targets)
+        return centre, dist, az, elev
+
+    def _fit_box(self, allp: np.ndarray, az: float, elev: float) -> tuple[np.ndarray, float]:
         allp = allp.copy()
         allp[:, 1] = LOOK_HEIGHT
         lo, hi = allp.min(0), allp.max(0)
         centre = (lo + hi) / 2
         corners = np.array([[x, LOOK_HEIGHT, z] for x in (lo[0], hi[0]) for z in (lo[2], hi[2])])
-        dist = fit_distance(body_points(corners), centre, 0.0, WHOLE_ELEVATION, self.aspect, pad=0.5)
-        return orbit_pose(centre, dist, 0.0, WHOLE_ELEVATION)
+        return centre, fit_distance(body_points(corners), centre, az, elev, self.aspect, pad=0.5)
+
+    def _busiest(self, sl: slice) -> np.ndarray:
+        """The floor points of the busiest group of a span: sampled every half second, the spot with the
+        most characters (and blows, twice) within ``WHOLE_MAX_DISTANCE`` / 3, and the points near it."""
+        fps = self.tl.fps
+        step = max(1, int(round(0.5 * fps)))
+        samples = range(sl.start, min(sl.stop, self.frames), step)
+        pts = [self.roots[i, f] for f in samples for i in range(len(self.names)) if self.visible[i, f]]
+        if not pts:
+            return self.roots[:, sl.start]
+        P = np.array(pts)
+        weight = np.ones(len(P))
+        for e in self.tl.events:
+            if e.kind == "hit" and e.who in self.names and sl.start <= e.time * fps < sl.stop:
+                i = self.names.index(e.who)
+                P = np.concatenate([P, self.roots[i, min(int(e.time * fps), self.frames - 1)][None]])
+                weight = np.concatenate([weight, [2.0]])
+        radius = WHOLE_MAX_DISTANCE / 3
+        flat = P[:, [0, 2]]
+        d2 = ((flat[:, None] - flat[None]) ** 2).sum(-1)
+        score = ((d2 <= radius * radius) * weight[None]).sum(1)
+        best = int(np.argmax(score))  # the first of the best: deterministic
+        return P[d2[best] <= radius * radius]
+
+
+def _headings(c: object, roots: np.ndarray, frames: int) -> np.ndarray:
+    """(frames,) floor heading (radians, CCW from +x) of a character: from its hips when its joints are
+    known (forward is the left-to-right hip line turned a quarter turn), else its direction of travel."""
+    joints = getattr(c, "joints", np.zeros((0, 0, 3)))
+    names = getattr(getattr(c, "skeleton", None), "names", ())
+    if joints.size and "LeftUpLeg" in names and "RightUpLeg" in names:
+        j = _fit_length(joints.astype(float), frames)
+        right = j[:, names.index("RightUpLeg")] - j[:, names.index("LeftUpLeg")]
+        rx, ry = right[:, 0], -right[:, 2]  # floor coordinates
+        return np.arctan2(rx, -ry)  # right (rx, ry) turned +90 deg: forward (-ry, rx)
+    fl = np.stack([roots[:, 0], -roots[:, 2]], 1)
+    step = np.diff(fl, axis=0, prepend=fl[:1])
+    return np.arctan2(step[:, 1], step[:, 0])
 
 
 def _fit_length(a: np.ndarray, frames: int) -> np.ndarray:

@@ -34,7 +34,15 @@ def main() -> int:
     args = ap.parse_args()
     w, h = (int(v) for v in args.size.split("x"))
     tl = Timeline.load(f"{args.out}/timeline.json")
-    cam = CameraPlanner(tl, w / h)
+    print(json.dumps(measure(tl, w / h, args.t0, args.t1), indent=1))
+    return 0
+
+
+def measure(tl: Timeline, aspect: float = 16 / 9, t0: float | None = None, t1: float | None = None) -> dict:
+    """The camera's poses against the scene (see the module's text); ``blow_angles_deg``: the angle to the
+    line at each hit and blocked blow between two targets, and ``min_angle_before_blows_deg`` the smallest
+    in the half second before each."""
+    cam = CameraPlanner(tl, aspect)
     F = tl.frame_count
     poses = cam.poses(np.arange(F)).astype(float)
     eye = poses[:, :3, 3]
@@ -87,10 +95,10 @@ def main() -> int:
     bad_along = along < ALONG_LINE_DEG
     hits = [e for e in tl.events if e.kind == "hit"]
     sel = np.ones(F, bool)
-    if args.t0 is not None:
-        sel &= t >= args.t0
-    if args.t1 is not None:
-        sel &= t <= args.t1
+    if t0 is not None:
+        sel &= t >= t0
+    if t1 is not None:
+        sel &= t <= t1
 
     def spans(m: np.ndarray) -> list:
         idx = np.flatnonzero(m)
@@ -106,10 +114,17 @@ def main() -> int:
         "hits_seen_along_the_line": [round(e.time, 2) for e in hits if bad_along[min(int(round(e.time * tl.fps)), F - 1)]],
         "hits": [round(e.time, 2) for e in hits],
     })
-    if args.t0 is not None or args.t1 is not None:
+    blows = [e for e in tl.events if e.kind in ("hit", "blocked") and sel[min(int(round(e.time * tl.fps)), F - 1)]]
+    res["blow_angles_deg"] = [None if np.isnan(along[min(int(round(e.time * tl.fps)), F - 1)]) else
+                              round(float(along[min(int(round(e.time * tl.fps)), F - 1)]), 1) for e in blows]
+    before = [along[max(0, int(round((e.time - 0.5) * tl.fps))):min(int(round(e.time * tl.fps)), F - 1) + 1] for e in blows]
+    res["min_angle_before_blows_deg"] = [None if np.all(np.isnan(b)) else round(float(np.nanmin(b)), 1) for b in before]
+    steps = np.linalg.norm(np.diff(eye, axis=0), axis=1)
+    same = np.array([cam.directive_at(x)[0] for x in t])
+    res["largest_eye_step_m"] = round(float(steps[same[1:] == same[:-1]].max()), 3) if F > 1 else 0.0
+    if t0 is not None or t1 is not None:
         res["angle_to_line_deg_in_range"] = [None if np.isnan(x) else round(float(x), 1) for x in along[sel][::3]]
-    print(json.dumps(res, indent=1))
-    return 0
+    return res
 
 
 if __name__ == "__main__":
