@@ -504,7 +504,11 @@ class CameraPlanner:
         look, low, high, pad, nearest = SHOTS[shot]
         pts = self.roots[on, f].copy()
         pts[:, 1] = look
-        centre = pts.mean(0)
+        # the look point leads by the point spring's lag (2 / omega for a steady walk), so a moving target
+        # stays in the middle of a close shot instead of trailing towards its edge
+        ahead = min(self.frames - 1, f + int(round(2.0 / POINT_SPRING.omega * self.tl.fps)))
+        centre = self.roots[on, ahead].mean(0)
+        centre[1] = look
         targets = np.concatenate([self.roots[on, f], self.heads[on, f]])
         az = float(current_az) if current_az is not None else 0.0
         omega = AZIMUTH_SPRING.omega
