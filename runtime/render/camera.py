@@ -391,8 +391,9 @@ class CameraPlanner:
                     state["e"], state["ve"] = ELEVATION_SPRING.step(state["e"], state["ve"], np.array(elev), dt)
                 p, dd, a, e = state["p"], float(state["d"]), float(state["az"]), float(state["e"])
                 eye = p + dd * orbit_offset(a, e)
-                # (targets that are all inside a prop cannot be seen from anywhere: then only keep out of it)
-                seeable = any(not boxes.contains(q) for q in targets)
+                # (a target inside a prop, run over by a car, cannot be framed better by diving in: then the
+                # camera only keeps out of the box)
+                seeable = not any(boxes.contains(q) for q in targets)
                 if not sight_clear(eye, boxes, targets) and (seeable or boxes.contains(eye, PROP_MARGIN)):
                     near = pull_in(p, dd, a, e, boxes) if seeable else dd
                     while seeable and near > 0.8 and not sight_clear(p + near * orbit_offset(a, e), boxes, targets):
