@@ -1,7 +1,8 @@
-# The camera takes direction as a screenplay gives it (docs/language.md, "Camera"): a side-on
-# two-shot at 4 m, cuts at times to a close-up, a view from above, a medium shot over a shoulder
-# and the whole scene. A wall stands on the fighters' south side, where the side-on camera would
-# go first: it takes the north side instead.
+# Fig. 8 (left) of Shum et al., directed: an out-boxer against an in-fighter, shot as a screenplay
+# directs the camera (docs/language.md, "Camera"; issue 10 item 4): a side-on two-shot at 4 m, then
+# cuts at times to a close-up of RIVAL, a view from above, a medium shot from behind HERO and the
+# whole scene from the north. A wall stands on the fighters' south side, where the side-on camera
+# would go first: watch it take the north side instead, the wall behind the fighters.
 Title: Cut To
 Seed: 3
 Length: 16s
