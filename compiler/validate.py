@@ -2,7 +2,8 @@
 
 Errors: a character fighting, chasing or knocking down itself; check point
 times going backwards; a check point that does not exist; a beat that names a
-character before it enters.  Warnings: a time past the story's ``Length``; a
+character before it enters; a character that starts inside a prop or inside
+another character's body.  Warnings: a time past the story's ``Length``; a
 check point no character can reach in time at its library's top speed.
 """
 
@@ -18,6 +19,11 @@ from dsl.errors import Span
 from .diagnostics import Diagnostics
 from .directions import Need, Opposition, Resolved
 from .paths import assemble, locate
+
+BODY_RADIUS = 0.2
+"""Metres a standing body takes round its start point on the floor, for the start checks: a torso's
+radius (~0.15 m) and a little of the arms held in guard (ours).  Two starts closer than twice it, or a
+start within it of a prop's box, put one body inside another, or inside the prop."""
 
 
 def clock(seconds: float) -> str:
@@ -38,6 +44,7 @@ def validate(story: ast.Story, resolved: Resolved, diag: Diagnostics, *, complet
     _themselves(resolved, diag)
     _path_times(resolved, paths, diag)
     _entrances(resolved, paths, diag)
+    _starts(story, resolved, diag)
     if not complete:
         return
     _checkpoint_refs(resolved, paths, diag)
@@ -99,6 +106,43 @@ def _entrances(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
                 seen.add((name, cp.span))
                 diag.error(f"{name} enters at {clock(enters[name])}, too late for a check point at {clock(cp.time)}",
                            cp.span)
+
+
+def _start_spans(story: ast.Story, resolved: Resolved) -> dict[str, Span]:
+    """Where each character's start is written: a CAST line's ``at (x, y)``, else where it is defined."""
+    spans = {m.name: m.span for m in resolved.members}
+    for cm in story.cast:
+        if cm.at is not None and cm.name.text in spans:
+            spans[cm.name.text] = cm.at.span
+    return spans
+
+
+def _inside_box(point: tuple[float, float], centre: tuple[float, float], size: tuple[float, float, float],
+                heading: float, grow: float) -> bool:
+    dx, dy = point[0] - centre[0], point[1] - centre[1]
+    c, s = math.cos(math.radians(heading)), math.sin(math.radians(heading))
+    u, v = dx * c + dy * s, -dx * s + dy * c
+    return abs(u) < size[0] / 2 + grow and abs(v) < size[1] / 2 + grow
+
+
+def _starts(story: ast.Story, resolved: Resolved, diag: Diagnostics) -> None:
+    """A start inside a prop's box (where it stands, or where a moving one waits), or inside another body."""
+    spans = _start_spans(story, resolved)
+    members = resolved.members
+    for i, m in enumerate(members):
+        at = f"({m.start[0]:g}, {m.start[1]:g})"
+        for p in resolved.props:
+            if _inside_box(m.start, p.start, p.size, p.heading, BODY_RADIUS):
+                diag.error(f"{m.name} starts at {at}, inside {p.name}", spans[m.name],
+                           hint=f"start {m.name} at least {BODY_RADIUS:g} m outside {p.name}'s "
+                                f"{p.size[0]:g} m by {p.size[1]:g} m box")
+                break
+        for o in members[:i]:
+            d = math.dist(m.start, o.start)
+            if d < 2 * BODY_RADIUS:
+                diag.error(f"{m.name} starts at {at}, {d:.2f} m from {o.name}'s start: inside {o.name}'s body",
+                           spans[m.name], hint=f"start them at least {2 * BODY_RADIUS:g} m apart")
+                break
 
 
 def _times(node: Any) -> Iterator[ast.Time]:

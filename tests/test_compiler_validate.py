@@ -111,3 +111,44 @@ def test_reachability_uses_the_librarys_top_speed() -> None:
     assert problems(beat, SLOW) == [
         (1, 42, "warning: HERO cannot reach (4, 0) by 0:02: 4.0 m in 2.0 s needs 2.0 m/s, and the boxing motions "
                 "reach 1 m/s (nor can BRUTE)")]
+
+
+# ---- start positions: not inside a prop, not inside another body ---------------------------------
+
+def start_problems(cast: str, props: str = "") -> list[tuple[int, int, str, str | None]]:
+    src = f"Title: T\nLength: 40s\nCAST:\n{cast}{props}EXT. STREET\nHERO and BRUTE fight.\n"
+    try:
+        compile_source(src, "t.story", catalog=BUILTIN)
+    except StoryErrors as e:
+        return [(x.span.line, x.span.column, x.message, x.hint) for x in e.errors if x.span]
+    return []
+
+
+def test_a_start_inside_a_standing_prop_is_an_error_at_its_position():
+    errs = start_problems("    HERO: boxer, at (0, 0).\n    BRUTE: boxer, at (3, 0.5).\n",
+                          "PROP WALL: box 6 m by 0.3 m by 2.5 m, at (3, 0.6).\n")
+    assert len(errs) == 1
+    line, column, message, hint = errs[0]
+    assert (line, column) == (5, 22)  # BRUTE's "(3, 0.5)"
+    assert message == "BRUTE starts at (3, 0.5), inside WALL"
+    assert hint is not None and "outside WALL" in hint
+
+
+def test_a_start_where_a_moving_prop_waits_is_an_error():
+    errs = start_problems("    HERO: boxer, at (0, 0).\n    BRUTE: boxer, at (-15, 14).\n",
+                          "PROP CAR: box 4.5 m by 1.8 m, from (-15, 14) to (25, 14) at 8 m/s, from 0:30.\n")
+    assert [e[2] for e in errs] == ["BRUTE starts at (-15, 14), inside CAR"]
+
+
+def test_a_start_inside_another_body_is_an_error():
+    errs = start_problems("    HERO: boxer, at (0, 0).\n    BRUTE: boxer, at (0.3, 0).\n")
+    assert len(errs) == 1
+    line, column, message, hint = errs[0]
+    assert (line, column) == (5, 22)
+    assert message == "BRUTE starts at (0.3, 0), 0.30 m from HERO's start: inside HERO's body"
+    assert hint == "start them at least 0.4 m apart"
+
+
+def test_starts_clear_of_props_and_bodies_are_fine():
+    assert start_problems("    HERO: boxer, at (0, 0).\n    BRUTE: boxer, at (1.2, 0).\n",
+                          "PROP WALL: box 6 m by 0.3 m by 2.5 m, at (0, 0.9).\n") == []
