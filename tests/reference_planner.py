@@ -379,17 +379,37 @@ class Reference:
             else:
                 out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
         bad = []
+        walled = []
         step = K.PENETRATION_STEP
         k = 1
         while True:
             t = min(T + k * step, te)
             bad.append(self.penetrates(n, c, t))
+            walled.append(self.in_prop(n, c, t))
             if T + k * step >= te:
                 break
             k += 1
         out["penetration"] = not any(bad)
         out["penetration_last"] = not bad[-1]
+        out["props"] = not any(walled)
+        out["props_last"] = not walled[-1]
         return out
+
+    def in_prop(self, n: Node, c: int, t: int) -> bool:
+        """Any capsule of c (its ends and its middle, grown by its radius) deeper than PROP_CONTACT_DEPTH
+        inside a standing prop's box (on the floor, its height or unbounded)."""
+        radii = self.pl[c].view.radii
+        heights = self.g.prop_heights or [math.inf] * len(self.g.standing_props)
+        for (cx, cy, hl, hw, hd), height in zip(self.g.standing_props, heights):
+            for k, a0, a1 in self.caps(c, n.ps[c], t):
+                r = float(radii[k])
+                for q in (a0, a1, [(a0[i] + a1[i]) / 2 for i in range(3)]):
+                    du = (q[0] - cx) * math.cos(hd) + (q[1] - cy) * math.sin(hd)
+                    dv = -(q[0] - cx) * math.sin(hd) + (q[1] - cy) * math.cos(hd)
+                    inside = min(hl + r - abs(du), hw + r - abs(dv), height + r - q[2])
+                    if inside > K.PROP_CONTACT_DEPTH:
+                        return True
+        return False
 
     def penetrates(self, n: Node, c: int, t: int) -> bool:
         pv = self.pl[c].view
@@ -446,7 +466,8 @@ class Reference:
             self.start(ch, c, a, T)
             children.append((a, ch, self.verdicts(ch, c, T)))
         keep = list(range(len(children)))
-        for rule, fb in (("penetration", "penetration_last"), ("facing", None), ("range", None), ("logic", None)):
+        for rule, fb in (("penetration", "penetration_last"), ("props", "props_last"), ("facing", None), ("range", None),
+                         ("logic", None)):
             passed = [k for k in keep if children[k][2][rule]]
             if passed:
                 keep = passed

@@ -54,6 +54,9 @@ class Record:
     """Who struck the blow that forced it (None: chosen, or forced by a prop)."""
     sim: np.ndarray | None = None
     """(n, J, 3) floor-space joints simulated after the blow that forced this response."""
+    offset: np.ndarray | None = None
+    """(n, 2) floor displacement of the whole body at each tick from ``start`` (held after its last row):
+    a body thrown by a moving prop (``props.throw``); None: none."""
 
 
 @dataclass
@@ -120,8 +123,10 @@ class Actor:
     history: list[int] = field(default_factory=list)
     """Every action begun, in order."""
     records: list[Record] = field(default_factory=list)
-    struck_by_props: set[str] = field(default_factory=set)
-    """Moving props that have knocked it down already (each strikes once)."""
+    offset: np.ndarray | None = None
+    """The current action's ``Record.offset`` (a throw by a moving prop), or None."""
+    thrown_by: str | None = None
+    """The moving prop whose throw the current action is (it is not tested against that prop again)."""
     stats: SearchTotals = field(default_factory=SearchTotals)
 
     @property
@@ -141,21 +146,29 @@ class Actor:
         u, v, phi = (float(a) for a in self.view.root[self.action, self.frame(t)])
         c, s = math.cos(self.heading), math.sin(self.heading)
         x, y = place(u, v, self.x, self.y, c, s)
+        if self.offset is not None:
+            o = self.offset[min(max(t - self.start, 0), len(self.offset) - 1)]
+            x, y = x + float(o[0]), y + float(o[1])
         return x, y, self.heading + phi
 
     def begin(self, action: int, t: int, *, forced: bool = False, cause: int = -1, cause_name: str | None = None,
-              sim: np.ndarray | None = None) -> Record:
+              sim: np.ndarray | None = None, offset: np.ndarray | None = None,
+              at: tuple[float, float, float] | None = None) -> Record:
+        """Begin ``action`` at tick t, placed where the body is now (or at ``at``: x, y, heading)."""
         x, y, h = self.pose(t) if self.records or self.duration else (self.x, self.y, self.heading)
         if self.records:
             last = self.records[-1]
             if t < last.end or last.end < 0:
                 last.cut = t < last.end
             last.end = t
+        if at is not None:
+            x, y, h = at
         self.action, self.start, self.duration = action, t, int(self.view.dur[action])
         self.x, self.y, self.heading = x, y, h
         self.forced, self.cause, self.landed = forced, cause, False
+        self.offset, self.thrown_by = offset, None
         self.history.append(action)
-        rec = Record(action, t, t + self.duration, x, y, h, forced=forced, cause=cause_name, sim=sim)
+        rec = Record(action, t, t + self.duration, x, y, h, forced=forced, cause=cause_name, sim=sim, offset=offset)
         self.records.append(rec)
         return rec
 
@@ -168,7 +181,8 @@ class Actor:
         return out
 
 
-def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, standing_props) -> Game:  # type: ignore[no-untyped-def]
+def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, standing_props,  # type: ignore[no-untyped-def]
+               prop_heights: tuple[float, ...] = ()) -> Game:
     """The game of ``decider`` at tick ``t`` (the decider is player 0)."""
     members: list[Actor] = [decider]
     side = {decider.name: +1}
@@ -218,7 +232,7 @@ def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, stand
         for o, _ in a.active_opponents(t, actors):
             if o.name in index:
                 enemies[i, index[o.name]] = enemies[index[o.name], i] = True
-    return Game(players, root, t, 0, tuple(standing_props), enemies)
+    return Game(players, root, t, 0, tuple(standing_props), enemies, prop_heights=tuple(prop_heights))
 
 
 def _cause_index(a: Actor, index: dict[str, int], actors: dict[str, Actor]) -> int:

@@ -106,6 +106,33 @@ IMPULSE_TRANSFER = 0.25
 """Share of the striking part's speed given to the struck joint (reconstructed)."""
 PROP_IMPULSE_TRANSFER = 0.5
 """Share of a moving prop's speed given to the lower torso of the character it strikes (reconstructed)."""
-PROP_STEP = 2
-"""Moving props are tested against the characters every this many ticks (30 Hz) and at the end of
-each span: a car at 8 m/s moves 27 cm between tests, less than a body is wide (ours)."""
+PROP_STEP = 1
+"""Moving props are tested against every capsule of every character at every tick: a car at 8 m/s
+moves 13 cm a tick, so a body is met at most that deep (at 2 ticks it was 27 cm; ours)."""
+PROP_THROW_ASIDE = 0.5
+"""A body struck by a moving prop takes the prop's speed along its motion and this share of it
+aside, away from the prop's centre line: a pedestrian struck by a car's front is carried and
+thrown off to the side it stood on, and at 8 m/s clears a 1.8 m car's half-width in ~0.3 s
+(reconstructed: the paper's car throws the enemy, it gives no numbers)."""
+PROP_THROW_ASIDES = (0.5, 0.25, 0.8, 0.1)
+"""The shares aside tried in turn (``PROP_THROW_ASIDE`` first) when a throw lands a body in another's
+(two fighters struck together fly apart, not into each other), then the same on the other side (ours)."""
+PROP_FRICTION = 7.0
+"""Deceleration of a thrown body sliding and tumbling on the floor, m/s^2 (a friction coefficient
+of ~0.7, a body on asphalt; reconstructed)."""
+PROP_CLEARANCE = 0.01
+"""A thrown body is kept this far outside a prop's box, metres (1 cm: clear, not glued; ours)."""
+PROP_FALL_SPEED = 3.0
+"""A moving prop faster than this (m/s) knocks a body down (fall, else lose_balance, else stagger);
+slower, it staggers it (stagger, lose_balance, fall): a walking pace pushes, a car at speed fells (ours)."""
+PROP_TRAVEL_FRAMES = 18
+"""A response clip's direction is its root travel over its first this many ticks (0.3 s: the
+stumble or fall's first step, before it lands; ours)."""
+PROP_TRAVEL_MIN = 0.1
+"""A response whose root travels less than this (m) in those ticks has no direction: it is kept at
+the body's heading and chosen only when no travelling one fits (``PROP_STILL_PENALTY``; ours)."""
+PROP_CONTACT_DEPTH = 0.01
+"""Pruning: an action whose capsules (any part) go deeper than this into a standing prop's box is
+blocked, like penetration (1 cm: a hand may touch a wall, a body may not lean into it; ours)."""
+PROP_STILL_PENALTY = 1.0e3
+"""Added to the posture distance of a response without direction (ours: any travelling one wins)."""

@@ -104,6 +104,8 @@ class Game:
     """(cx, cy, half_length, half_width, heading) boxes that block movement."""
     enemies: np.ndarray | None = None
     """(C, C) who can strike whom; by default players of different sides."""
+    prop_heights: tuple[float, ...] = ()
+    """Each standing prop's height, metres, in ``standing_props``' order (none given: as tall as a body reaches)."""
     folded: bool = False
     """The baseline of [1]: cooperative terms folded into the single min-max objective
     (S_comp takes side * (F_comp + F_coop), S_coop stays 0) instead of the paper's separate sum."""

@@ -3,7 +3,9 @@
 Each joint is a particle (Verlet integration), bones are distance
 constraints, a PD controller pulls every particle toward the pose the
 motion would have had, the support foot is pinned to the floor, and the
-floor holds everything above it.  A blow adds its velocity to the struck
+floor holds everything above it; a prop's box, when given, holds every
+particle outside it the same way (each sweep pushes a particle that is
+inside out through the nearest face; a moving box pushes it along).  A blow adds its velocity to the struck
 joint (and, less, to its neighbours).  After ``PHYSICS_TICKS`` the posture
 (root-relative, in the body's heading frame) and its velocities are compared
 with the first frames of the library's response motions of the kind the blow
@@ -17,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import constants as K
+from .props import Box
 
 DT = 1.0 / K.TICKS_PER_SECOND
 KP = 120.0
@@ -29,11 +32,14 @@ GRAVITY = 9.81
 
 
 def simulate(positions: np.ndarray, previous: np.ndarray, targets: np.ndarray, parents: tuple[int, ...],
-             struck: int, impulse: np.ndarray, support: int | None, ticks: int = K.PHYSICS_TICKS) -> np.ndarray:
+             struck: int, impulse: np.ndarray, support: int | None, ticks: int = K.PHYSICS_TICKS,
+             box: Box | None = None, margin: np.ndarray | None = None) -> np.ndarray:
     """Particle trajectories (ticks + 1, J, 3) from ``positions`` (J, 3) after adding ``impulse`` (m/s) at ``struck``.
 
     ``previous`` is the pose one tick before (it sets the velocities),
-    ``targets`` (ticks + 1, J, 3) the poses the PD controller pulls toward.
+    ``targets`` (ticks + 1, J, 3) the poses the PD controller pulls toward;
+    ``box`` (its ``centres`` one per tick, ticks + 1) a prop the particles,
+    each of radius ``margin`` (J,), stay out of.
     """
     J = positions.shape[0]
     x = positions.astype(np.float64).copy()
@@ -52,6 +58,12 @@ def simulate(positions: np.ndarray, previous: np.ndarray, targets: np.ndarray, p
     bp = np.array([p for _, p in bones], np.int64)
     rest = np.linalg.norm(positions[bi] - positions[bp], axis=1)
     pin = positions[support].copy() if support is not None else None
+    # unpinned (a body thrown by a prop), the summed corrections of a joint with many bones would overshoot
+    # and diverge: each joint takes the mean of its bones' corrections instead (Jacobi averaging)
+    degree = np.bincount(np.concatenate([bi, bp]), minlength=J).astype(np.float64) if pin is None else None
+    scale = (1.0 / np.maximum(degree, 1.0))[:, None] if degree is not None else None
+    if box is not None:  # contact: the particles start outside the box they met
+        x = box_constraint(x, box, 0, np.zeros(J) if margin is None else margin)
     out = [x.copy()]
     for k in range(1, ticks + 1):
         vel = (x - x_prev) / DT
@@ -65,13 +77,50 @@ def simulate(positions: np.ndarray, previous: np.ndarray, targets: np.ndarray, p
             length = np.linalg.norm(d, axis=1)
             length = np.where(length < 1e-9, 1e-9, length)
             corr = (0.5 * (length - rest) / length)[:, None] * d
-            np.subtract.at(x, bi, corr)
-            np.add.at(x, bp, corr)
+            if scale is None:
+                np.subtract.at(x, bi, corr)
+                np.add.at(x, bp, corr)
+            else:
+                delta = np.zeros_like(x)
+                np.subtract.at(delta, bi, corr)
+                np.add.at(delta, bp, corr)
+                x = x + delta * scale
             if pin is not None:
                 x[support] = pin
             x[:, 2] = np.maximum(x[:, 2], 0.0)
+            if box is not None:
+                x = box_constraint(x, box, k, np.zeros(J) if margin is None else margin)
         out.append(x.copy())
     return np.stack(out)
+
+
+def box_constraint(x: np.ndarray, box: Box, k: int, margin: np.ndarray) -> np.ndarray:
+    """Particles (J, 3) with every one inside ``box`` at its tick k (grown by its margin) moved out
+    through the nearest face (front, back, either side or the top)."""
+    cx, cy = box.centres[k]
+    dx, dy = x[:, 0] - cx, x[:, 1] - cy
+    u = dx * box.ca + dy * box.sa
+    v = -dx * box.sa + dy * box.ca
+    du = box.hl + margin - np.abs(u)
+    dv = box.hw + margin - np.abs(v)
+    dh = box.height + margin - x[:, 2]
+    inside = (du > 0) & (dv > 0) & (dh > 0)
+    if not inside.any():
+        return x
+    x = x.copy()
+    face = np.argmin(np.stack([du, dv, dh], axis=1), axis=1)
+    u = np.where(inside & (face == 0), u + np.sign(u + 1e-12) * du, u)
+    v = np.where(inside & (face == 1), v + np.sign(v + 1e-12) * dv, v)
+    x[:, 2] = np.where(inside & (face == 2), x[:, 2] + dh, x[:, 2])
+    x[:, 0] = cx + u * box.ca - v * box.sa
+    x[:, 1] = cy + u * box.sa + v * box.ca
+    return x
+
+
+def response_costs(sim_rel: np.ndarray, sim_vel: np.ndarray, starts: np.ndarray, start_vel: np.ndarray) -> np.ndarray:
+    """``match_response``'s distance (n,) with one simulated posture per candidate: ``sim_rel`` and
+    ``sim_vel`` (n, J, 3), each in its candidate's own heading frame."""
+    return ((starts - sim_rel) ** 2).sum(axis=(1, 2)) + 0.01 * ((start_vel - sim_vel) ** 2).sum(axis=(1, 2))
 
 
 def heading_frame(points: np.ndarray, root: np.ndarray, heading: float) -> np.ndarray:

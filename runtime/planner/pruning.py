@@ -5,6 +5,9 @@
    its root enter a standing prop); if every action does, keep those that are
    penetration-free at their last frame.  A catch is judged only until it
    lands (ours: a grab ends in contact, and the runaway then stumbles).
+   Props (``prop_blocks``): no capsule of the mover, any part, may be deeper
+   than ``PROP_CONTACT_DEPTH`` inside a standing prop's box during the action;
+   the same fallback (free at the last frame, then dropped).
 2. Facing: at the action's last frame the nearest opponent must be within
    ``FACING_LIMIT_DEG`` of the heading (not asked of a runaway).
 3. Out of range: no attack when the nearest opponent is farther than the
@@ -27,7 +30,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from . import constants as K
-from .batch import Batch, capsules_at, pose2d
+from .batch import Batch, capsules_at, frame_of, pose2d
 from .contact import first_hits
 from .game import NEVER, Game
 from .geometry import place, segment_distance, wrap_angle
@@ -75,6 +78,7 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
     full, last = penetration(game, b, c, T, te, parent)
     out["penetration"] = full
     out["penetration_last"] = last
+    out["props"], out["props_last"] = prop_blocks(game, b, c, T, te)
     return out
 
 
@@ -83,6 +87,7 @@ def prune(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray) -> np
     m = rule_masks(game, b, c, T, parent)
     keep = np.ones(b.n, bool)
     keep = _apply(keep, m["penetration"], parent, fallback=m["penetration_last"])
+    keep = _apply(keep, m["props"], parent, fallback=m["props_last"])
     for name in ("facing", "range", "logic"):
         keep = _apply(keep, m[name], parent)
     return keep
@@ -182,6 +187,62 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
     full = ~(bad_any | bad_e)
     last = ~bad_e
     return full, last
+
+
+def prop_blocks(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(clear of every standing prop during the whole action, clear at its last frame) for the mover.
+
+    Samples as ``penetration`` does (every ``PENETRATION_STEP`` ticks strictly inside the action, and
+    its last frame); at each, every capsule of the mover (its two ends and its middle, each grown by
+    the part's radius) against each prop's box standing on the floor: deeper than
+    ``PROP_CONTACT_DEPTH`` blocks.  A sample whose root is farther from the box's footprint than the
+    body reaches (``body_extent``) is clear without the exact test.
+    """
+    n = b.n
+    full = np.ones(n, bool)
+    last = np.ones(n, bool)
+    if n == 0 or not game.standing_props:
+        return full, last
+    players = game.players
+    pv = players[c].view
+    step = K.PENETRATION_STEP
+    dur = b.dur[:, c]
+    counts = np.maximum((dur - 1) // step, 0)
+    rows_g = np.repeat(np.arange(n), counts)
+    k_g = np.arange(rows_g.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    rows = np.concatenate([rows_g, np.arange(n)])
+    tk = np.concatenate([T[rows_g] + (k_g + 1) * step, te])
+    f = frame_of(b, c, tk, rows)
+    act = b.act[rows, c]
+    r = pv.root[act, f]
+    x, y = place(r[:, 0], r[:, 1], b.px[rows, c], b.py[rows, c], np.cos(b.th[rows, c]), np.sin(b.th[rows, c]))
+    reach = pv.body_extent[act, f]
+    bad = np.zeros(rows.size, bool)
+    radii = np.concatenate([pv.radii, pv.radii, pv.radii])
+    for cx, cy, hl, hw, hd, height in _boxes(game):
+        ca, sa = math.cos(hd), math.sin(hd)
+        du = (x - cx) * ca + (y - cy) * sa
+        dv = -(x - cx) * sa + (y - cy) * ca
+        ex, ey = np.maximum(np.abs(du) - hl, 0.0), np.maximum(np.abs(dv) - hw, 0.0)
+        near = np.flatnonzero(ex * ex + ey * ey < reach * reach)
+        if near.size == 0:
+            continue
+        caps = capsules_at(b, players, c, tk[near], rows=rows[near])
+        pts = np.concatenate([caps[:, :, 0], caps[:, :, 1], 0.5 * (caps[:, :, 0] + caps[:, :, 1])], axis=1)
+        pu = (pts[..., 0] - cx) * ca + (pts[..., 1] - cy) * sa
+        pw = -(pts[..., 0] - cx) * sa + (pts[..., 1] - cy) * ca
+        depth = np.minimum(np.minimum(hl + radii - np.abs(pu), hw + radii - np.abs(pw)), height + radii - pts[..., 2])
+        bad[near] |= (depth > K.PROP_CONTACT_DEPTH).any(axis=1)
+    bad_any = np.zeros(n, bool)
+    np.logical_or.at(bad_any, rows, bad)
+    return ~bad_any, ~bad[rows_g.size:]
+
+
+def _boxes(game: Game) -> list[tuple[float, float, float, float, float, float]]:
+    """The standing props as (centre x, y, half length, half width, heading, height); without
+    ``Game.prop_heights`` a prop is as tall as any body reaches."""
+    heights = game.prop_heights or (math.inf,) * len(game.standing_props)
+    return [(*p, h) for p, h in zip(game.standing_props, heights)]
 
 
 def _landing(game: Game, b: Batch, c: int, rows: np.ndarray, T: np.ndarray, te: np.ndarray) -> np.ndarray:

@@ -35,9 +35,10 @@ from .batch import root_batch
 from .contact import Hits, first_hits, response_tag
 from .directions import Directions
 from .game import Game, Player, PlayerState
-from .geometry import place3, turn3
+from .geometry import place3, segment_distance, turn3
 from .libview import LibView
-from .physics import heading_frame, match_response, simulate
+from .physics import heading_frame, match_response, response_costs, simulate
+from .props import Box, capsule_points, slide, throw, throw_side
 from .search import SearchLimits, SubtreePool, search
 
 
@@ -124,6 +125,8 @@ class Simulation:
             (p.start[0], p.start[1], p.size[0] / 2, p.size[1] / 2, math.radians(p.heading))
             for p in story.props if p.end is None or p.speed <= 0
         )
+        self.standing_heights = tuple(p.size[2] for p in story.props if p.end is None or p.speed <= 0)
+        self.standing_boxes = [Box.of(p, np.zeros(1)) for p in story.props if p.end is None or p.speed <= 0]
         self.events: list[Event] = []
         self.directions = Directions(story, self.order, self.events)
         self.last_contact = 0
@@ -175,7 +178,7 @@ class Simulation:
 
     def choose(self, a: Actor, t: int) -> int:
         """The action ``a`` chooses at tick ``t`` by its game tree (its variant is picked on beginning)."""
-        game = build_game(a, t, self.actors, requirement_rules, self.standing)
+        game = build_game(a, t, self.actors, requirement_rules, self.standing, self.standing_heights)
         game.folded = self.limits.folded
         phase = a.char.phase_at(t / K.TICKS_PER_SECOND)
         # the limits' depth overrides every character's intelligence in its phase
@@ -195,10 +198,23 @@ class Simulation:
         return int(min(group, key=lambda g: (last[int(g)], int(g))))
 
     def begin(self, a: Actor, act: int, t: int, *, forced: bool = False, cause: Actor | None = None,
-              sim: np.ndarray | None = None) -> None:
+              sim: np.ndarray | None = None, offset: np.ndarray | None = None,
+              at: tuple[float, float, float] | None = None) -> None:
+        if offset is None and self.standing_boxes:
+            offset = self.clear_of_standing(a, act, t, at)
         a.begin(act, t, forced=forced, cause=-1 if cause is None else cause.index,
-                cause_name=None if cause is None else cause.name, sim=sim)
+                cause_name=None if cause is None else cause.name, sim=sim, offset=offset, at=at)
         self.directions.began(a, act, t, forced, cause)
+
+    def clear_of_standing(self, a: Actor, act: int, t: int, at: tuple[float, float, float] | None) -> np.ndarray | None:
+        """The scene's safety net for standing props: the offset that slides the action ``act`` begun at
+        tick t clear of every standing box (``props.slide``), or None when it never enters one (pruning
+        keeps chosen actions out; forced responses and the rule's fallback may not be)."""
+        x, y, h = at if at is not None else (a.pose(t) if a.records or a.duration else (a.x, a.y, a.heading))
+        frames = np.arange(int(a.view.dur[act]) + 1)
+        caps = place3(a.view.caps[act, frames], x, y, math.cos(h), math.sin(h))
+        pts, r = capsule_points(caps, a.view.radii)
+        return slide(pts, r, self.standing_boxes)
 
     # ---- blows and props ---------------------------------------------------
     def exec_game(self) -> tuple[Game, list[Actor]]:
@@ -278,7 +294,10 @@ class Simulation:
         lib = a.view.lib
         f = np.clip(t - a.start, 0, a.duration)
         pts = lib.joints[lib.offsets[a.action] + f].astype(np.float64)
-        return place3(pts, a.x, a.y, math.cos(a.heading), math.sin(a.heading))
+        pts = place3(pts, a.x, a.y, math.cos(a.heading), math.sin(a.heading))
+        if a.offset is not None:
+            pts[..., :2] += a.offset[np.minimum(f, len(a.offset) - 1)][:, None]
+        return pts
 
     def physical_response(self, vic: Actor, tag: str, t: int, struck: int, impulse: np.ndarray) -> tuple[int, np.ndarray]:
         lib = vic.view.lib
@@ -298,6 +317,8 @@ class Simulation:
         return int(clips[k]), sim
 
     def first_prop_collision(self, lo: int, hi: int) -> tuple[int, Actor, Prop] | None:
+        """The earliest tick in [lo, hi] where a moving prop's box meets any capsule of any character
+        (every tick, ``PROP_STEP``), with who and which prop; None when none does."""
         best = None
         if not self.moving_props or lo > hi:
             return None
@@ -309,21 +330,12 @@ class Simulation:
             tt = tk[tk >= start]
             if tt.size == 0:
                 continue
-            centres = np.array([p.position_at(x / K.TICKS_PER_SECOND) for x in tt])
-            hd = math.radians(p.heading)
-            ca, sa = math.cos(hd), math.sin(hd)
-            hl, hw, height = p.size[0] / 2, p.size[1] / 2, p.size[2]
+            box = Box.of(p, tt)
             for a in self.order:
-                if not a.entered or p.name in a.struck_by_props:
+                if not a.entered or a.thrown_by == p.name:
                     continue
-                caps = self.caps_at(a, tt)  # (n, P, 2, 3)
-                r = a.view.radii[None, :, None]
-                dx = caps[..., 0] - centres[:, None, None, 0]
-                dy = caps[..., 1] - centres[:, None, None, 1]
-                du = dx * ca + dy * sa
-                dv = -dx * sa + dy * ca
-                inside = (np.abs(du) < hl + r) & (np.abs(dv) < hw + r) & (caps[..., 2] < height + r)
-                hit = inside.any(axis=(1, 2))
+                pts, r = capsule_points(self.caps_at(a, tt), a.view.radii)
+                hit = (box.depth(pts, r) > 0.0).any(axis=1)
                 if hit.any():
                     t = int(tt[int(np.argmax(hit))])
                     if best is None or t < best[0]:
@@ -331,22 +343,109 @@ class Simulation:
         return best
 
     def caps_at(self, a: Actor, t: np.ndarray) -> np.ndarray:
-        """Floor-space capsules (n, P, 2, 3) of the actor's current action at ticks t."""
+        """Floor-space capsules (n, P, 2, 3) of the actor's current action at ticks t (a throw's offset included)."""
         f = np.clip(t - a.start, 0, a.duration)
-        return place3(a.view.caps[a.action, f], a.x, a.y, math.cos(a.heading), math.sin(a.heading))
+        caps = place3(a.view.caps[a.action, f], a.x, a.y, math.cos(a.heading), math.sin(a.heading))
+        if a.offset is not None:
+            caps[..., :2] += a.offset[np.minimum(f, len(a.offset) - 1)][:, None, None]
+        return caps
 
     def prop_collision(self, a: Actor, p: Prop, t: int) -> None:
-        a.struck_by_props.add(p.name)
+        """A moving prop strikes ``a`` at tick t: the impulse along its motion through Jakobsen's particles
+        (the box a constraint), the response chosen by strength and matched by posture with its heading
+        turned so that it falls along the throw, and the body carried clear of the box (``props.throw``).
+
+        The throw goes to the side of the prop's centre line the body stood on, with
+        ``PROP_THROW_ASIDE`` of the prop's speed; when that lands it in another body (two fighters struck
+        together), the other shares of ``PROP_THROW_ASIDES`` and then the other side are tried, and the
+        throw that overlaps the others least is taken (the first on ties)."""
         self.events.append(Event(t / K.TICKS_PER_SECOND, "prop_collision", a.name, p.name, PropCollisionDetail(p.speed)))
-        tag = None
-        for cand in ("fall", "lose_balance", "stagger"):
-            if a.view.with_tag(cand).size:
-                tag = cand
-                break
-        if tag is None:
+        order = ("fall", "lose_balance", "stagger") if p.speed >= K.PROP_FALL_SPEED else ("stagger", "lose_balance", "fall")
+        tag = next((c for c in order if a.view.with_tag(c).size), None)
+        if tag is None:  # a library without responses: the collision is logged, the body plays on
+            a.thrown_by = p.name
             return
-        hd = math.radians(p.heading)
-        impulse = np.array([math.cos(hd), math.sin(hd), 0.0]) * p.speed * K.PROP_IMPULSE_TRANSFER
-        lower = [q.joint_a for q in a.view.lib.parts if q.name == "lower_torso"]
-        clip, sim = self.physical_response(a, tag, t, lower[0] if lower else 0, impulse)
-        self.begin(a, clip, t, forced=True, sim=sim)
+        n = max(K.PHYSICS_TICKS, K.RESPONSE_BLEND_TICKS)
+        box = Box.of(p, np.arange(t, t + n + 1))
+        x, y, _ = a.pose(t)
+        side = throw_side(box, (x, y))
+        best = None
+        for sd in (side, -side):
+            for aside in K.PROP_THROW_ASIDES:
+                plan = self.throw_plan(a, p, t, tag, sd, aside)
+                if best is None or plan[0] < best[0] - 1e-9:
+                    best = plan
+                if best[0] <= 0.0:
+                    break
+            if best is not None and best[0] <= 0.0:
+                break
+        assert best is not None
+        _, clip, hc, sim, offset = best
+        self.begin(a, clip, t, forced=True, sim=sim, offset=offset, at=(x, y, hc))
+        a.thrown_by = p.name
+
+    def throw_plan(self, a: Actor, p: Prop, t: int, tag: str, side: float,
+                   aside: float) -> tuple[float, int, float, np.ndarray, np.ndarray]:
+        """One throw of ``a`` by ``p`` at tick t toward ``side`` with ``aside`` of the speed:
+        (its deepest overlap with the other characters, m, 0 if none; the response clip; its heading;
+        the simulated particles; the floor offset over the clip)."""
+        lib = a.view.lib
+        radii = a.view.radii
+        n = max(K.PHYSICS_TICKS, K.RESPONSE_BLEND_TICKS)
+        span = np.arange(t, t + n + 1)
+        box = Box.of(p, span)
+        x, y, h = a.pose(t)
+        # Jakobsen's particles: the impulse along the prop's motion at the lower torso, the PD pulling toward
+        # the current pose as the throw would carry it, the box holding every particle outside
+        pts, r = capsule_points(self.caps_at(a, span), radii)
+        carry = throw(pts, r, box, side, aside)
+        now, prev = self.joints_at(a, np.array([t, t - 1]))
+        targets = self.joints_at(a, span)
+        targets[..., :2] += carry[:, None]
+        along = np.array([box.ca, box.sa, 0.0])
+        impulse = along * p.speed * K.PROP_IMPULSE_TRANSFER
+        lower = [q.joint_a for q in lib.parts if q.name == "lower_torso"]
+        margin = np.zeros(lib.skeleton.joint_count)
+        for q in lib.parts:
+            for j in (q.joint_a, q.joint_b):
+                if j is not None and j >= 0:
+                    margin[j] = max(margin[j], q.radius)
+        sim = simulate(now, prev, targets, lib.skeleton.parents, lower[0] if lower else 0, impulse, None, n,
+                       box=box, margin=margin)
+        # the response: each candidate turned so that its first root travel runs along the throw
+        clips = a.view.with_tag(tag)
+        throw_dir = math.atan2(box.sa + side * box.ca * aside, box.ca - side * box.sa * aside)
+        heads, penalty = [], []
+        for c in clips:
+            f = min(K.PROP_TRAVEL_FRAMES, int(a.view.dur[c]))
+            u, v = (float(q) for q in a.view.root[c, f, :2])
+            moves = math.hypot(u, v) > K.PROP_TRAVEL_MIN
+            heads.append(throw_dir - math.atan2(v, u) if moves else h)
+            penalty.append(0.0 if moves else K.PROP_STILL_PENALTY)
+        root = np.array([x, y])
+        rel = np.stack([heading_frame(sim[-1], root, hc) for hc in heads])
+        vel = np.stack([heading_frame(sim[-1], root, hc) - heading_frame(sim[-2], root, hc) for hc in heads]) * K.TICKS_PER_SECOND
+        first = lib.joints[lib.offsets[clips]].astype(np.float64)
+        second = lib.joints[lib.offsets[clips] + 1].astype(np.float64)
+        cost = response_costs(rel, vel, first, (second - first) * K.TICKS_PER_SECOND) + np.array(penalty)
+        k = int(np.argmin(cost))
+        clip, hc = int(clips[k]), float(heads[k])
+        # the body carried clear of the box over the whole response
+        frames = np.arange(int(a.view.dur[clip]) + 1)
+        caps = place3(a.view.caps[clip, frames], x, y, math.cos(hc), math.sin(hc))
+        pts, r = capsule_points(caps, radii)
+        offset = throw(pts, r, Box.of(p, t + frames), side, aside)
+        caps[..., :2] += offset[:, None, None]
+        deepest = 0.0
+        for o in self.order:
+            if o is a or not o.entered:
+                continue
+            theirs = self.caps_at(o, t + frames)
+            near = np.linalg.norm(caps[:, :, None, 0, :2] - theirs[:, None, :, 0, :2], axis=-1).min(axis=(1, 2)) < 2.0
+            if not near.any():
+                continue
+            d = segment_distance(caps[near][:, :, None, 0], caps[near][:, :, None, 1],
+                                 theirs[near][:, None, :, 0], theirs[near][:, None, :, 1])
+            depth = radii[None, :, None] + o.view.radii[None, None, :] - d
+            deepest = max(deepest, float(depth.max()))
+        return deepest, clip, hc, sim, offset

@@ -97,6 +97,12 @@ def _placed(a: Actor, r: Record, tt: np.ndarray) -> dict[str, np.ndarray]:
     root = np.stack([x, lib.root_height[rows].astype(np.float64), -y], -1)
     rots = lib.rotations[rows].astype(np.float64).copy()
     rots[:, 0] = R.qmul(R.yaw(np.full(rows.size, r.heading)), rots[:, 0])
+    if r.offset is not None:  # a body thrown by a moving prop: the whole pose carried along
+        o = r.offset[np.clip(tt - r.start, 0, len(r.offset) - 1)]
+        joints[..., :2] += o[:, None]
+        caps[..., :2] += o[:, None, None]
+        root[:, 0] += o[:, 0]
+        root[:, 2] -= o[:, 1]
     return dict(joints=joints, caps=caps, rots=rots, root=root)
 
 

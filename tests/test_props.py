@@ -1,0 +1,80 @@
+"""Props are solid: the standing-prop pruning rule (equal to the reference), a moving prop's throw,
+the particles' box constraint, and the scene's safety net."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from runtime.planner import constants as K
+from runtime.planner.physics import box_constraint
+from runtime.planner.props import Box, capsule_points, throw
+from runtime.planner.search import SearchLimits, search
+
+from .planner_scenes import duel
+from .reference_planner import reference_search
+from .test_planner_reference import _same
+
+
+def walled(y: float, height: float = 2.5, heading: float = 0.0, **kw):  # type: ignore[no-untyped-def]
+    """A duel along +x with a 3 m by 0.3 m wall centred at (0.5, y)."""
+    g = duel(0.9, **kw)
+    return dataclasses.replace(g, standing_props=((0.5, y, 1.5, 0.15, heading),), prop_heights=(height,))
+
+
+@pytest.mark.parametrize("depth", [1, 2])
+@pytest.mark.parametrize("y", [0.35, 0.5, -0.45])
+def test_walled_duels_match_reference(depth: int, y: float) -> None:
+    g = walled(y)
+    _same(search(g, SearchLimits(depth)), reference_search(g, depth))
+
+
+def kept(g) -> int:  # type: ignore[no-untyped-def]
+    """Actions kept by pruning at the root of a one-ply search."""
+    return search(g, SearchLimits(1)).stats.after
+
+
+def test_the_rule_prunes_arms_not_only_roots() -> None:
+    """A wall 0.35 m beside the fighter: its root is 0.2 m from the wall's face, within the old root
+    rule's 0.25 m margin only with a wall nearer still; its arms and torso reach in, and are pruned."""
+    assert kept(walled(0.35)) < kept(duel(0.9))
+    assert kept(walled(3.0)) == kept(duel(0.9))  # a wall out of reach changes nothing
+
+
+def test_a_low_prop_is_measured_by_its_height() -> None:
+    """Without a height the box is as tall as a body reaches; a 0.2 m kerb blocks less than a wall."""
+    tall = search(walled(0.6), SearchLimits(2)).stats
+    kerb = search(walled(0.6, height=0.05), SearchLimits(2)).stats
+    assert kerb.after >= tall.after
+
+
+def test_throw_carries_a_body_clear_of_a_moving_box() -> None:
+    n = 40
+    tt = np.arange(n)
+    speed = 8.0
+    centres = np.stack([-2.0 + speed * tt / K.TICKS_PER_SECOND, np.zeros(n)], axis=1)
+    box = Box(centres, 1.0, 0.0, 2.25, 0.9, 1.5, speed)
+    # a standing body at the origin: a vertical capsule of radius 0.15 m, already 0.1 m inside the front face
+    caps = np.zeros((n, 1, 2, 3))
+    caps[:, 0, 0, :] = (0.25 - 0.1 + 0.0, 0.1, 0.2)
+    caps[:, 0, 1, :] = (0.25 - 0.1 + 0.0, 0.1, 1.5)
+    pts, r = capsule_points(caps, np.array([0.15]))
+    off = throw(pts, r, box, side=1.0)
+    moved = pts.copy()
+    moved[..., :2] += off[:, None]
+    assert (box.depth(moved, r) <= 0.0).all()
+    assert off[-1, 1] > 0.9  # thrown aside, to the side it stood on (left of the motion)
+    assert off[-1, 0] > 1.0  # and along the car's motion
+
+
+def test_box_constraint_holds_particles_outside() -> None:
+    box = Box(np.array([[0.0, 0.0]]), 1.0, 0.0, 1.0, 0.5, 1.0, 0.0)
+    x = np.array([[0.9, 0.0, 0.5], [0.0, 0.45, 0.5], [0.0, 0.0, 0.95], [3.0, 3.0, 0.1]])
+    y = box_constraint(x, box, 0, np.full(4, 0.05))
+    assert y[0, 0] == pytest.approx(1.05)
+    assert y[1, 1] == pytest.approx(0.55)
+    assert y[2, 2] == pytest.approx(1.05)
+    assert (y[3] == x[3]).all()
+    assert (box.depth(y[None], np.full(4, 0.05)) <= 1e-9).all()
