@@ -10,7 +10,7 @@ import pytest
 
 from runtime.planner import constants as K
 from runtime.planner.physics import box_constraint
-from runtime.planner.props import Box, capsule_points, throw
+from runtime.planner.props import Box, capsule_points, slide, throw
 from runtime.planner.search import SearchLimits, search
 
 from .planner_scenes import duel
@@ -78,3 +78,58 @@ def test_box_constraint_holds_particles_outside() -> None:
     assert y[2, 2] == pytest.approx(1.05)
     assert (y[3] == x[3]).all()
     assert (box.depth(y[None], np.full(4, 0.05)) <= 1e-9).all()
+
+
+def _deepest_in_props(tl) -> float:  # type: ignore[no-untyped-def]
+    """The deepest any capsule point (ends, middle; grown by the radius) is inside any prop, over every frame."""
+    worst = 0.0
+    for pt in tl.props:
+        for ch in tl.characters:
+            caps = np.asarray(ch.capsules, np.float64)  # world (x, h, -y)
+            floor = np.stack([caps[..., 0], -caps[..., 2], caps[..., 1]], axis=-1)
+            r = np.array(ch.part_radii)
+            for f in range(caps.shape[0]):
+                if not ch.visible[f]:
+                    continue
+                box = Box(np.asarray(pt.centres[f:f + 1], np.float64), float(np.cos(np.radians(pt.headings[f]))),
+                          float(np.sin(np.radians(pt.headings[f]))), pt.size[0] / 2, pt.size[1] / 2, pt.size[2], 0.0)
+                pts, rr = capsule_points(floor[f:f + 1], r)
+                worst = max(worst, float(box.depth(pts, rr).max()))
+    return worst
+
+
+def test_a_car_knocks_down_and_throws_clear_whoever_it_meets() -> None:
+    """The scene test's crowd: a car at 8 m/s drives through the pair at 1 s.  Each struck body falls
+    within a second of its collision, and no frame has a body more than 5 cm inside the car."""
+    from runtime.planner import plan_story
+
+    from .test_planner_scene import crowd
+    from .toylib import build_toy_library
+
+    tl = plan_story(crowd(1), {"toy": build_toy_library()})
+    hits = [e for e in tl.events if e.kind == "prop_collision"]
+    assert hits
+    for e in hits:
+        ch = next(c for c in tl.characters if c.name == e.who)
+        assert any(a.forced and e.time - 1e-6 <= a.start <= e.time + 1.0 for a in ch.actions)
+    assert _deepest_in_props(tl) <= 0.05
+
+
+def test_slide_stops_a_body_at_the_wall_and_keeps_it_there() -> None:
+    """A body walking 1 m north into a wall whose face is 0.5 m away stops at the face (within 1 cm)."""
+    wall = Box(np.array([[0.0, 0.75]]), 1.0, 0.0, 3.0, 0.15, 2.5, 0.0)
+    n = 30
+    caps = np.zeros((n, 1, 2, 3))
+    y = np.linspace(0.0, 1.0, n)
+    caps[:, 0, 0] = np.stack([np.zeros(n), y, np.full(n, 0.2)], axis=1)
+    caps[:, 0, 1] = np.stack([np.zeros(n), y, np.full(n, 1.5)], axis=1)
+    pts, r = capsule_points(caps, np.array([0.15]))
+    off = slide(pts, r, [wall])
+    assert off is not None
+    moved = pts.copy()
+    moved[..., :2] += off[:, None]
+    assert wall.depth(moved, r).max() <= K.PROP_CONTACT_DEPTH + 1e-9
+    assert (off[:, 0] == 0).all() and off[-1, 1] < -0.5  # pushed back south, never sideways
+    far = pts.copy()
+    far[..., 1] -= 3.0
+    assert slide(far, r, [wall]) is None
