@@ -133,3 +133,14 @@ def test_slide_stops_a_body_at_the_wall_and_keeps_it_there() -> None:
     far = pts.copy()
     far[..., 1] -= 3.0
     assert slide(far, r, [wall]) is None
+
+
+def test_a_check_point_behind_a_wall_is_approached_round_it() -> None:
+    from runtime.planner.props import detour
+
+    wall = ((0.0, 0.9, 3.0, 0.15, 0.0),)
+    m = K.PROP_DETOUR_MARGIN
+    assert detour((0.0, 0.0), (0.0, 2.0), wall) == pytest.approx((3.0 + m, 0.75 - m))  # a near corner first
+    assert detour((3.0 + m, 0.75 - m), (0.0, 2.0), wall) == pytest.approx((3.0 + m, 1.05 + m))  # then round
+    assert detour((3.0 + m, 1.05 + m), (0.0, 2.0), wall) == (0.0, 2.0)  # then straight at it
+    assert detour((0.0, -1.0), (0.0, -2.0), wall) == (0.0, -2.0)  # a clear way is left alone

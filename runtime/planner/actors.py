@@ -22,6 +22,7 @@ from . import constants as K
 from .game import NEVER, Game, Player, PlayerState, Rule
 from .geometry import place
 from .libview import LibView
+from .props import detour
 from .search import SearchStats
 
 MAX_PLAYERS = 4
@@ -216,7 +217,7 @@ def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, stand
         players.append(Player(
             name=a.name, side=side[a.name], view=a.view, comp=phase.competitive, coop=phase.cooperative,
             role=role, opponents=tuple(opps),
-            path_xy=np.array([cp.position for cp in path], float).reshape(-1, 2),
+            path_xy=_round_props(a, t, standing_props),
             path_t=np.array([ticks(cp.time) for cp in path], np.int64),
             path_needs=np.array([bool(cp.actions) for cp in path], bool),
             rules=tuple(rules_of(a, index, actors)),
@@ -233,6 +234,18 @@ def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, stand
             if o.name in index:
                 enemies[i, index[o.name]] = enemies[index[o.name], i] = True
     return Game(players, root, t, 0, tuple(standing_props), enemies, prop_heights=tuple(prop_heights))
+
+
+def _round_props(a: Actor, t: int, standing_props) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """The actor's check points as its path term aims at them: the one it heads for now, when a standing
+    prop is in the way and it asks for no action there, replaced by a corner round it (``props.detour``)."""
+    path = a.char.path
+    xy = np.array([cp.position for cp in path], float).reshape(-1, 2)
+    k = a.path.checkpoint
+    if standing_props and k < len(path) and not path[k].actions:
+        x, y, _ = a.pose(t)
+        xy[k] = detour((x, y), (float(xy[k, 0]), float(xy[k, 1])), tuple(standing_props))
+    return xy
 
 
 def _cause_index(a: Actor, index: dict[str, int], actors: dict[str, Actor]) -> int:

@@ -131,6 +131,13 @@ stumble or fall's first step, before it lands; ours)."""
 PROP_TRAVEL_MIN = 0.1
 """A response whose root travels less than this (m) in those ticks has no direction: it is kept at
 the body's heading and chosen only when no travelling one fits (``PROP_STILL_PENALTY``; ours)."""
+PROP_DETOUR_MARGIN = 0.6
+"""A check point behind a standing prop is approached round it: the path term aims at the corner of
+the prop's footprint grown by this much (m) that is in sight and shortest, until the way is clear
+(a body's half width and a step to spare, so the corner itself is free of the box; ours)."""
+PROP_DETOUR_SIGHT = 0.25
+"""The way to a check point is blocked when it passes within this much (m) of a standing prop's
+footprint: a body's half width (ours)."""
 PROP_CONTACT_DEPTH = 0.01
 """Pruning: an action whose capsules (any part) go deeper than this into a standing prop's box is
 blocked, like penetration (1 cm: a hand may touch a wall, a body may not lean into it; ours)."""

@@ -140,3 +140,53 @@ def slide(pts: np.ndarray, r: np.ndarray, boxes: list[Box]) -> np.ndarray | None
             moved = True
         out[k] = o
     return out if moved else None
+
+
+def _crosses(p: np.ndarray, q: np.ndarray, box: tuple[float, float, float, float, float], grow: float) -> bool:
+    """Does the floor segment p-q pass through the footprint of ``box`` (cx, cy, hl, hw, heading) grown by ``grow``?"""
+    cx, cy, hl, hw, hd = box
+    c, s = math.cos(hd), math.sin(hd)
+    def loc(a: np.ndarray) -> tuple[float, float]:
+        return (a[0] - cx) * c + (a[1] - cy) * s, -(a[0] - cx) * s + (a[1] - cy) * c
+    (u0, v0), (u1, v1) = loc(p), loc(q)
+    lo, hi = 0.0, 1.0
+    for a0, da, lim in ((u0, u1 - u0, hl + grow), (v0, v1 - v0, hw + grow)):
+        if abs(da) < 1e-12:
+            if abs(a0) >= lim:
+                return False
+            continue
+        t0, t1 = (-lim - a0) / da, (lim - a0) / da
+        lo, hi = max(lo, min(t0, t1)), min(hi, max(t0, t1))
+        if lo >= hi:
+            return False
+    return True
+
+
+def detour(start: tuple[float, float], goal: tuple[float, float],
+           boxes: tuple[tuple[float, float, float, float, float], ...]) -> tuple[float, float]:
+    """Where to head for ``goal`` from ``start`` round the standing props: the goal itself when the way is
+    clear (nothing within ``PROP_DETOUR_SIGHT`` of the footprint on the way), else the corner of the first
+    blocking footprint, grown by ``PROP_DETOUR_MARGIN``, that is in sight and makes the shorter way (a one-corner visibility detour; the body is re-aimed at every decision)."""
+    p, q = np.asarray(start, float), np.asarray(goal, float)
+    g, sight = K.PROP_DETOUR_MARGIN, K.PROP_DETOUR_SIGHT
+    for box in boxes:
+        if not _crosses(p, q, box, sight):
+            continue
+        cx, cy, hl, hw, hd = box
+        c, s = math.cos(hd), math.sin(hd)
+        if _crosses(p, p, box, sight):  # already at the wall: the pruning rule and the slide keep it out
+            return goal
+        best, best_len = None, math.inf
+        for su, sv in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+            u, v = su * (hl + g), sv * (hw + g)
+            corner = np.array([cx + u * c - v * s, cy + u * s + v * c])
+            if _crosses(p, corner, box, sight) or float(np.linalg.norm(corner - p)) < K.CHECKPOINT_RADIUS / 2:
+                continue  # hidden, or reached (the next corner, or the goal, is the aim from there)
+            length = float(np.linalg.norm(corner - p) + np.linalg.norm(q - corner))
+            if _crosses(corner, q, box, sight):  # the goal is still hidden from it: a corner that sees it is better
+                length += 1.0e3
+            if length < best_len:
+                best, best_len = corner, length
+        if best is not None:
+            return float(best[0]), float(best[1])
+    return goal
