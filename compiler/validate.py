@@ -126,7 +126,8 @@ def _inside_box(point: tuple[float, float], centre: tuple[float, float], size: t
 
 
 def _starts(story: ast.Story, resolved: Resolved, diag: Diagnostics) -> None:
-    """A start inside a prop's box (where it stands, or where a moving one waits), or inside another body."""
+    """A start inside a prop's box (where it stands, or where a moving one waits), or inside another body
+    (of two crowd fighters, the crowd's own layout warning speaks instead)."""
     spans = _start_spans(story, resolved)
     members = resolved.members
     for i, m in enumerate(members):
@@ -138,6 +139,8 @@ def _starts(story: ast.Story, resolved: Resolved, diag: Diagnostics) -> None:
                                 f"{p.size[0]:g} m by {p.size[1]:g} m box")
                 break
         for o in members[:i]:
+            if m.crowd is not None and o.crowd is not None:
+                continue  # a crowd's layout packing its own fighters is a warning of its own (resolve)
             d = math.dist(m.start, o.start)
             if d < 2 * BODY_RADIUS:
                 diag.error(f"{m.name} starts at {at}, {d:.2f} m from {o.name}'s start: inside {o.name}'s body",

@@ -114,7 +114,7 @@ def test_colours_are_distinct_in_cast_order() -> None:
 
 
 def test_default_facing() -> None:
-    s = story("HERO fights BRUTE.\nALLY goes to (0, 5).", cast=CAST + "    ALLY: boxer, at (0, 0).\n    LONER: boxer, at (9, 9).\n")
+    s = story("HERO fights BRUTE.\nALLY goes to (0, 5).", cast=CAST + "    ALLY: boxer, at (0, -3).\n    LONER: boxer, at (9, 9).\n")
     assert (char(s, "HERO").facing, char(s, "HERO").facing_target) == (None, "BRUTE")
     assert (char(s, "BRUTE").facing, char(s, "BRUTE").facing_target) == (None, "HERO")
     assert char(s, "ALLY").facing == 90.0 and char(s, "LONER").facing == 0.0
