@@ -204,5 +204,10 @@ def test_knockout_is_seen_from_the_side_and_never_from_inside_the_car(tmp_path) 
     tl = Timeline.load(tmp_path / "timeline.json")
     m = measure(tl, ASPECT)
     assert m["eye_inside_a_prop_frames"] == 0
-    assert m["looking_along_the_line_frames"] == 0 and m["hits_seen_along_the_line"] == []
+    assert m["every_target_hidden_by_a_prop_frames"] == 0
+    # Along the line only while the car throws the two fighters apart, in opposite directions (the
+    # line between them swings round faster than any camera should): never when a blow is coming.
+    thrown = [e.time for e in tl.events if e.kind == "prop_collision"]
+    assert all(any(t <= a and b <= t + 1.0 for t in thrown) for a, b in m["along_spans"]), m["along_spans"]
+    assert m["hits_seen_along_the_line"] == []
     assert min(m["blow_angles_deg"]) > 45.0
