@@ -74,11 +74,11 @@ def test_render_a_story_end_to_end(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 def test_watch_survives_a_bad_edit(tmp_path: Path) -> None:
-    """A broken story prints its error in the usual form and the watch carries on (here: --once returns)."""
+    """A broken story prints its error in the usual form; the watch carries on, and --once says it failed (exit 2)."""
     story = tmp_path / "bad.story"
     story.write_text(STORY.read_text().replace("RED and BLUE fight.", "RED and BLUE figth."))
     run = subprocess.run([sys.executable, "-m", "runtime.cli", "watch", str(story), "-o", str(tmp_path / "out"),
                           "--once"], capture_output=True, text=True, timeout=300)
-    assert run.returncode == 0
+    assert run.returncode == 2
     assert 'bad.story:13:14: error: unknown verb "figth"' in run.stderr
     assert "Traceback" not in run.stderr
