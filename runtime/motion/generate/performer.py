@@ -39,13 +39,6 @@ def body_to_world(body: np.ndarray, point: np.ndarray | tuple[float, ...]) -> np
     return np.array([x + c * bx + s * bz, by, z - s * bx + c * bz])
 
 
-def world_to_body(body: np.ndarray, point: np.ndarray) -> np.ndarray:
-    x, z, psi = body
-    dx, dz = point[0] - x, point[2] - z
-    c, s = np.cos(psi), np.sin(psi)
-    return np.array([c * dx - s * dz, point[1], s * dx + c * dz])
-
-
 @dataclass
 class Performer:
     """One actor performing one take."""

@@ -134,11 +134,6 @@ def body_dir_to_chest(pose: Pose, direction: Vec) -> Vec:
     return tuple(float(x) for x in v / np.linalg.norm(v))
 
 
-def chest_to_body(pose: Pose, point: Vec) -> Vec:
-    p, q = chest_frame(pose)
-    return tuple(float(x) for x in p + R.rotate(q, np.asarray(point, float)))
-
-
 def shoulder_in_body(pose: Pose, side: str) -> np.ndarray:
     """Approximate shoulder joint (LeftArm / RightArm) of a pose, body frame."""
     sx = 1.0 if side == "l" else -1.0
