@@ -2,13 +2,24 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 STORIES = ROOT / "stories"
-SHARED_DATA = ROOT.parent / "shared" / "data"
+SHARED_DATA = Path(os.environ.get("STAGEFIGHT_SHARED_DATA") or ROOT.parent / "shared" / "data")
+"""The optional real data (../shared/data beside the project; ``$STAGEFIGHT_SHARED_DATA`` points
+elsewhere, e.g. from a git worktree)."""
+
+
+@pytest.fixture
+def bandai_dir() -> Path:
+    d = SHARED_DATA / "bandai"
+    if not d.is_dir():
+        pytest.skip(f"the Bandai Namco takes are not present at {d} (only in the developers' workspace)")
+    return d
 
 
 @pytest.fixture

@@ -141,7 +141,7 @@ def test_partial_annotations_amend_the_analysis() -> None:
 def test_sessions_must_share_a_skeleton() -> None:
     box, _ = short_session("boxing")
     sword, _ = short_session("sword")
-    with pytest.raises(LibraryError, match="share one skeleton"):
+    with pytest.raises(LibraryError, match="takes of different skeletons"):
         build_library("mixed", [box, sword], [None, None])
 
 

@@ -85,9 +85,10 @@ def _score(name: str, cache: str | None) -> None:
     from runtime.errors import LibraryError
     from runtime.motion import analyzer, bvh
     from runtime.motion.annotations import read_resampled
-    from runtime.motion.build import FPS, guess_vocabulary
+    from runtime.motion.bodyparts import map_body_parts
+    from runtime.motion.build import FPS, guess_vocabulary, merge_takes
     from runtime.motion.libraries import inputs_for
-    from runtime.motion.signals import signals
+    from runtime.motion.signals import facing_calibration, signals
 
     spec = inputs_for(name, cache_dir=cache)
     pairs = [(b, a) for b, a in zip(spec.bvh, spec.annotations) if a is not None]
@@ -97,9 +98,12 @@ def _score(name: str, cache: str | None) -> None:
     print("analyzer scores (boundaries within 5 frames; labels = base tags):")
     print(f"  {'session':24s} {'actions':>7s} {'found':>6s} {'precision':>9s} {'recall':>7s} {'labels':>7s} {'category':>8s}")
     voc = None
-    for b, a in pairs:
-        m = bvh.load(b, scale=spec.scale, fps=FPS)
-        sig = signals(m)
+    loaded = [bvh.load(b, scale=spec.scale, fps=FPS) for b, _ in pairs]
+    loaded = merge_takes(name, loaded, [b.name for b, _ in pairs])
+    parts = map_body_parts(loaded[0].skeleton, spec.overrides) if spec.overrides else None
+    head_forward = facing_calibration(loaded, parts or map_body_parts(loaded[0].skeleton))
+    for (b, a), m in zip(pairs, loaded):
+        sig = signals(m, parts, head_forward=head_forward)
         voc = voc or spec.vocabulary or guess_vocabulary(name, [m], sig.parts, [b.name])
         truth = read_resampled(a, FPS, float(m.meta.get("file_fps", FPS)), m.frame_count, None)
         pred = analyzer.analyze(m, vocabulary=voc, sig=sig)

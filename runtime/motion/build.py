@@ -38,14 +38,19 @@ from .combination import combination_table
 from .features import to_action_frame
 from .graph import pose_features, plan_graph, to_networkx
 from .library import ActionInfo, BodyPart, MotionLibrary
-from .signals import Signals, signals
-from .skeleton import Motion, resample
+from .signals import Signals, facing_calibration, signals
+from .skeleton import Motion, Skeleton, resample
 from .vocabulary import ATTACK_RANGE, BUILTIN, DEFENCE_RANGE, FORCED_ONLY, WEAPON_MARGIN
 
-__all__ = ["FPS", "Progress", "amend", "build_library", "guess_vocabulary", "top_speed"]
+__all__ = ["FPS", "Progress", "amend", "build_library", "guess_vocabulary", "merge_takes", "top_speed"]
 
 FPS = 60.0
 """Every library runs at the paper's 60 frames per second."""
+BONE_TOLERANCE = 0.02
+"""Takes of one performer: every bone agrees with the first take's within this fraction of its length
+(issue 12: the Bandai takes agree within 0.1 %; a different performer differs by far more)."""
+BONE_SLACK = 0.002
+"""... plus this many metres (bones of zero length, mocap rounding)."""
 LOCOMOTION_MIN = 0.10
 """A transition counts as locomotion for ``top_speed`` when it travels at least this far, metres."""
 
@@ -55,9 +60,9 @@ Progress = LineProgress
 def guess_vocabulary(name: str, motions: Sequence[Motion], parts: Sequence[BodyPart], words: Sequence[str] = ()) -> str:
     """Which built-in vocabulary an imported library's actions are labelled with.
 
-    A sword part means ``sword``; else a word in the library's or its files' names
-    (``sword``/``fenc``/``saber`` -> sword, ``run``/``walk``/``jog``/``chase`` ->
-    running, ``box``/``punch``/``fight`` -> boxing); else ``running`` when the root
+    A sword part means ``sword``; else a word in the library's or its files' names, the
+    first that matches of ``sword``/``fenc``/``saber`` -> sword, ``box``/``punch``/``fight``/``kick``
+    -> boxing (a fighter's takes include walks), ``run``/``walk``/``jog``/``chase`` -> running; else ``running`` when the root
     moves faster than 1 m/s on average, ``boxing`` otherwise.
     """
     if name in BUILTIN:
@@ -66,8 +71,8 @@ def guess_vocabulary(name: str, motions: Sequence[Motion], parts: Sequence[BodyP
         return "sword"
     text = " ".join([name, *words]).lower()
     for keys, voc in ((("sword", "fenc", "saber", "sabre", "katana"), "sword"),
-                      (("run", "walk", "jog", "chase", "sprint"), "running"),
-                      (("box", "punch", "fight", "kick"), "boxing")):
+                      (("box", "punch", "fight", "kick"), "boxing"),
+                      (("run", "walk", "jog", "chase", "sprint"), "running")):
         if any(k in text for k in keys):
             return voc
     dist = sum(float(np.linalg.norm(np.diff(m.root_positions[:, [0, 2]], axis=0), axis=1).sum()) for m in motions)
@@ -135,11 +140,8 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
         raise LibraryError(f"library {name!r}: no motion sessions to build it from")
     if len(annotations) != len(motions):
         raise ValueError("one annotation list (or None) per motion")
+    motions = merge_takes(name, motions, sources)
     sk = motions[0].skeleton
-    for m in motions[1:]:
-        if not m.skeleton.same_as(sk):
-            raise LibraryError(f"library {name!r}: all sessions of a library must share one skeleton "
-                               f"({m.name or 'a session'} differs from {motions[0].name or 'the first'})")
     parts = tuple(parts) if parts is not None else map_body_parts(sk)
     names = tuple(p.name for p in parts)
     sources = list(sources) if sources is not None else [m.name or f"session{k + 1}" for k, m in enumerate(motions)]
@@ -151,11 +153,11 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
     rows: dict[str, list[np.ndarray]] = {k: [] for k in ("root", "capsules", "joints", "rotations", "root_height")}
     starts, ends, keys = [], [], []
     anchor_of = _anchors(sk, parts)
+    motions = [m if abs(m.fps - FPS) <= 1e-9 else resample(m, FPS) for m in motions]
+    head_forward = facing_calibration(motions, parts)
     for k, m in enumerate(motions):
         say(f"building {name}: analysing session {k + 1}/{len(motions)} ({m.frame_count} frames)")
-        if abs(m.fps - FPS) > 1e-9:
-            m = resample(m, FPS)
-        sig = signals(m, parts)
+        sig = signals(m, parts, head_forward=head_forward)
         for ann in _actions_of(sig, annotations[k], voc):
             got = _cut(sig, ann, parts, anchor_of, sources[k])
             if got is None:
@@ -213,6 +215,55 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
     for w in plan.warnings:
         say(f"building {name}: warning: {w}")
     return lib
+
+
+def merge_takes(name: str, motions: Sequence[Motion], sources: Sequence[str] | None = None) -> list[Motion]:
+    """The sessions on one skeleton: takes of one performer whose headers differ only in what a take
+    may change.
+
+    Takes merge when they have the same joints (names and parents) and every bone (each joint's offset
+    from its parent, the root's excepted: its position channels replace it) agrees with the first
+    take's within ``BONE_TOLERANCE`` of its length (plus ``BONE_SLACK`` for bones near zero length).
+    The merged skeleton is the first take's; each End Site takes the longest offset any take gives it
+    (exporters write 0 for some takes, 5-10 cm for others); the root's offset is the first take's.
+    Otherwise the takes are of different skeletons, and the error says which joint or bone differs.
+    """
+    if len(motions) < 2:
+        return list(motions)
+    label = list(sources) if sources is not None else [m.name or f"session {k + 1}" for k, m in enumerate(motions)]
+    first = motions[0].skeleton
+    for k, m in enumerate(motions[1:], start=1):
+        sk = m.skeleton
+        what = f"library {name!r}: {label[k]} and {label[0]} are takes of different skeletons"
+        if sk.names != first.names or sk.parents != first.parents:
+            extra = sorted(set(sk.names) ^ set(first.names))
+            why = (f"joints {', '.join(extra[:6])} are in one and not the other" if extra
+                   else "their joints hang differently")
+            raise LibraryError(f"{what}: {why} ({sk.joint_count} and {first.joint_count} joints)",
+                               hint="import the takes of each performer as a library of their own")
+        a, b = np.asarray(first.offsets)[1:], np.asarray(sk.offsets)[1:]
+        la = np.linalg.norm(a, axis=1)
+        gap = np.linalg.norm(a - b, axis=1)
+        bad = np.flatnonzero(gap > BONE_TOLERANCE * la + BONE_SLACK)
+        if bad.size:
+            j = int(bad[np.argmax(gap[bad] / np.maximum(la[bad], 1e-9))]) + 1
+            lb = float(np.linalg.norm(b[j - 1]))
+            raise LibraryError(f"{what}: the bone to {first.names[j]!r} is {la[j - 1] * 100:.1f} cm in one and "
+                               f"{lb * 100:.1f} cm in the other (or points another way); takes of one performer "
+                               f"agree within {BONE_TOLERANCE:.0%}",
+                               hint="import the takes of each performer as a library of their own")
+        if [j for j, _ in sk.end_sites] != [j for j, _ in first.end_sites]:
+            raise LibraryError(f"{what}: their End Sites sit on different joints")
+    ends = []
+    for e, (j, off) in enumerate(first.end_sites):
+        offs = [m.skeleton.end_sites[e][1] for m in motions]
+        ends.append((j, max(offs, key=lambda o: (float(np.linalg.norm(o)), o))))
+    merged = Skeleton(first.names, first.parents, np.asarray(first.offsets), first.rotation_orders, tuple(ends),
+                      first.root_position_order)
+    if all(m.skeleton.same_as(merged) and m.skeleton.end_sites == merged.end_sites for m in motions):
+        return list(motions)
+    return [Motion(merged, m.fps, m.root_positions, m.rotations, m.name, dict(m.meta))
+            for m in motions]
 
 
 def top_speed(lib: MotionLibrary) -> float:

@@ -36,6 +36,7 @@ from runtime.errors import MotionFileError
 from runtime.files import atomic_write_text
 
 from . import rotations as R
+from .bodyparts import joint_roles
 from .skeleton import Motion, Skeleton, fk, resample
 
 __all__ = ["UNIT_FACTORS", "dumps", "load", "loads", "save", "skeleton_from_data", "units_factor"]
@@ -51,6 +52,18 @@ UNIT_FACTORS: dict[str, float] = {
 
 TYPICAL_HIP_HEIGHT = 0.95
 """Metres: the standing hip height of an adult, the target of the units rule."""
+
+MAX_LENGTH = 1e7
+"""No OFFSET or position channel is larger than this in any unit (10 km in millimetres): the file's
+numbers are broken (issue 16: offsets of 1e298 imported, then crashed the planner)."""
+MAX_ANGLE = 1e5
+"""Degrees: no rotation channel is larger (CMU's unwrapped angles reach a few hundred)."""
+MAX_FRAME_TIME = 1.0
+"""Seconds: a frame time above this is not motion capture (issue 16: 100000 tried to allocate 34 GiB)."""
+MAX_DURATION = 3600.0
+"""Seconds: a take lasts at most an hour (at 60 fps its arrays stay within a few hundred megabytes)."""
+UP_SAMPLES = 200
+"""Frames (evenly spread) on which the up axis is measured."""
 
 MAX_DEPTH = 300
 """Joints nested deeper than this are refused (real skeletons stay below 100)."""
@@ -114,6 +127,9 @@ class _Hierarchy:
             raise self.fail(f"{_show(tok)} is not a number ({context})", line) from None
         if not np.isfinite(value):
             raise self.fail(f"{_show(tok)} is not a finite number ({context})", line)
+        if abs(value) > MAX_LENGTH:
+            raise self.fail(f"{_show(tok)} is too large for a length ({context}): no skeleton measures more "
+                            f"than {MAX_LENGTH:g} in any unit", line)
         return value
 
     def parse(self) -> None:
@@ -331,13 +347,22 @@ def loads(text: str, *, name: str, scale: float | None = None, fps: float | None
     if not (np.isfinite(frame_time) and frame_time > 0):
         raise MotionFileError(f"the frame time must be a positive number of seconds, not {_show(time_text)}",
                               path=path, line=time_line)
+    if frame_time > MAX_FRAME_TIME:
+        raise MotionFileError(f"a frame time of {_show(time_text)} seconds is too long for motion capture "
+                              f"(at most {MAX_FRAME_TIME:g} s a frame)", path=path, line=time_line)
+    if frame_time * frame_count > MAX_DURATION:
+        raise MotionFileError(f"{_count(frame_count, 'frame')} of {_show(time_text)} seconds last "
+                              f"{frame_time * frame_count / 3600:.1f} hours; a take may last at most "
+                              f"{MAX_DURATION / 3600:g} hour(s)", path=path, line=time_line)
     if frame_time < 1e-5:
         raise MotionFileError(f"a frame time of {_show(time_text)} seconds is too short for motion capture "
                               "(over 100,000 frames a second)", path=path, line=time_line)
     data = body[2:]
     joints = hier.joints
     n_channels = sum(len(j.channels) for j in joints)
+    rotation_columns = np.array([c.endswith("rotation") for j in joints for c in j.channels], dtype=bool)
     table = _frame_table(data, n_channels, path)
+    _check_frame_values(table, rotation_columns, data, path)
     if len(data) != frame_count:
         what = "only " if len(data) < frame_count else ""
         tail = " (the file is truncated?)" if len(data) < frame_count else ""
@@ -388,26 +413,39 @@ def _frame_table(data: list[tuple[int, str]], n_channels: int, path: str) -> np.
     return np.array(rows, dtype=float).reshape(len(rows), n_channels)
 
 
+def _check_frame_values(table: np.ndarray, rotation: np.ndarray, data: list[tuple[int, str]], path: str) -> None:
+    """Refuse frame values no capture has: positions beyond ``MAX_LENGTH``, angles beyond ``MAX_ANGLE``."""
+    if not table.size:
+        return
+    limit = np.where(rotation, MAX_ANGLE, MAX_LENGTH)
+    bad = np.abs(table) > limit
+    if bad.any():
+        row, c = (int(x[0]) for x in np.nonzero(bad))
+        what = "an angle" if rotation[c] else "a position"
+        raise MotionFileError(f"{table[row, c]:.3g} is too large for {what} (value {c + 1} of this frame; at most "
+                              f"{limit[c]:g})", path=path, line=data[row][0])
+
+
 def _build(joints: list[_Joint], end_sites: list[tuple[int, tuple[float, float, float]]],
            table: np.ndarray, fps: float, name: str, scale: float | None) -> Motion:
-    """The Motion of parsed joints and frame values (file units converted to metres)."""
+    """The Motion of parsed joints and frame values (file units converted to metres, +Y up)."""
     n, frames = len(joints), table.shape[0]
     names = _unique_names([j.name for j in joints])
+    renamed = {new: j.name for new, j in zip(names, joints) if new != j.name}
     offsets = np.array([j.offset for j in joints], dtype=float)
     col = 0
     eulers = np.zeros((frames, n, 3))
     orders: list[str] = []
     translations: dict[int, np.ndarray] = {}
-    position_order = "XYZ"
+    position_orders: list[str] = []
     for k, j in enumerate(joints):
         rot = [c[0] for c in j.channels if c.endswith("rotation")]
         pos = [c[0] for c in j.channels if c.endswith("position")]
         order = "".join(rot) + "".join(a for a in "XYZ" if a not in rot)
         orders.append(order)
+        position_orders.append("".join(pos) + "".join(a for a in "XYZ" if a not in pos))
         if pos:
             t = np.broadcast_to(offsets[k], (frames, 3)).copy()
-            if k == 0:
-                position_order = "".join(pos) + "".join(a for a in "XYZ" if a not in pos)
         for c in j.channels:
             axis, kind = c[0], c[1:]
             if kind == "rotation":
@@ -417,9 +455,42 @@ def _build(joints: list[_Joint], end_sites: list[tuple[int, tuple[float, float, 
             col += 1
         if pos:
             translations[k] = t
+    quats = np.empty((frames, n, 4))
+    for order in set(orders):
+        idx = [k for k, o in enumerate(orders) if o == order]
+        quats[:, idx] = R.from_euler(eulers[:, idx], order)
+    parents = [j.parent for j in joints]
+    ends = list(end_sites)
+    position_order = position_orders[0] if 0 in translations else "XYZ"
 
-    sk_file = Skeleton(tuple(names), tuple(j.parent for j in joints), offsets, tuple(orders),
-                       tuple((j, off) for j, off in end_sites), position_order)
+    # a ROOT that never turns and whose only child has position channels (Bandai Namco's joint_Root above
+    # Hips: still in most takes, the floor travel in others, the child carrying the height or all of the
+    # motion): the child becomes the root, the dropped root's placement composed into it (exact: the
+    # child's world transform is kept)
+    dropped: list[str] = []
+    while len(names) > 1:
+        kids = [k for k, p in enumerate(parents) if p == 0]
+        if (len(kids) != 1 or kids[0] not in translations or any(j == 0 for j, _ in ends)
+                or not _never_turns(quats[:, 0])):
+            break
+        c = kids[0]  # == 1: joints are in file order, a parent first
+        t0 = translations.get(0, np.broadcast_to(offsets[0], (frames, 3)))
+        world = t0 + R.rotate(quats[:, 0], translations[c])
+        qc = R.qmul(quats[:, 0], quats[:, c])
+        dropped.append(names[0])
+        names, orders, position_orders = names[1:], orders[1:], position_orders[1:]
+        parents = [-1 if p == 0 else p - 1 for p in parents[1:]]
+        offsets = offsets[1:].copy()
+        ends = [(j - 1, off) for j, off in ends if j != 0]
+        translations = {k - 1: v for k, v in translations.items() if k != 0}
+        translations[c - 1] = world
+        quats = np.ascontiguousarray(quats[:, 1:])
+        quats[:, c - 1] = qc
+        position_order = position_orders[c - 1]
+    n = len(names)
+
+    sk_file = Skeleton(tuple(names), tuple(parents), offsets, tuple(orders),
+                       tuple((j, off) for j, off in ends), position_order)
     if scale is None:
         factor, units = units_factor(sk_file)
         rule = "rest hip height"
@@ -427,6 +498,8 @@ def _build(joints: list[_Joint], end_sites: list[tuple[int, tuple[float, float, 
         factor, units, rule = float(scale), "given", "scale="
     root = translations.get(0, np.broadcast_to(offsets[0], (frames, 3))) * factor
     meta: dict = {"scale": factor, "units": units, "scale_rule": rule}
+    if dropped:
+        meta["dropped_still_roots"] = dropped
     varying = {}
     for k, t in translations.items():
         if k == 0:
@@ -438,17 +511,55 @@ def _build(joints: list[_Joint], end_sites: list[tuple[int, tuple[float, float, 
             varying[names[k]] = round(spread, 6)
     if varying:
         meta["varying_translations"] = varying
-    if names != [j.name for j in joints]:
-        meta["renamed_joints"] = {new: j.name for new, j in zip(names, joints) if new != j.name}
-    sk = Skeleton(tuple(names), sk_file.parents, offsets * factor, tuple(orders),
-                  tuple((j, tuple(float(v) * factor for v in off)) for j, off in end_sites),  # type: ignore[misc]
+    if renamed:
+        meta["renamed_joints"] = renamed
+    sk = Skeleton(tuple(names), tuple(parents), offsets * factor, tuple(orders),
+                  tuple((j, tuple(float(v) * factor for v in off)) for j, off in ends),  # type: ignore[misc]
                   position_order)
-    quats = np.empty((frames, n, 4))
-    for order in set(orders):
-        idx = [k for k, o in enumerate(orders) if o == order]
-        quats[:, idx] = R.from_euler(eulers[:, idx], order)
+    up = _up_axis(sk, root, quats)
+    if up != "+Y":
+        turn = _TO_Y_UP[up]
+        root = R.rotate(np.broadcast_to(turn, (frames, 4)), root)
+        quats[:, 0] = R.qmul(np.broadcast_to(turn, (frames, 4)), quats[:, 0])
+    meta["up_axis"] = up
     meta["rest_pose_first_frame"] = _starts_with_rest_pose(quats, fps)
     return Motion(sk, fps, np.ascontiguousarray(root, dtype=float), quats, name, meta)
+
+
+def _never_turns(q: np.ndarray) -> bool:
+    """Whether a joint's rotation is the same in every frame."""
+    return len(q) > 0 and bool(np.abs(np.abs(np.sum(q * q[:1], axis=-1)) - 1.0).max() <= 1e-9)
+
+
+_TO_Y_UP: dict[str, np.ndarray] = {
+    "+Z": R.about_axis(0, np.array(-np.pi / 2)),
+    "-Z": R.about_axis(0, np.array(np.pi / 2)),
+    "-Y": R.about_axis(0, np.array(np.pi)),
+}
+"""The world turn that brings each other up axis onto +Y (about X, keeping X)."""
+
+
+def _up_axis(sk: Skeleton, root: np.ndarray, quats: np.ndarray) -> str:
+    """Which world axis is up in the file: ``+Y`` unless the head stands above the feet along Z (or -Y).
+
+    Measured on the motion, not on the rest pose (whose bones may lie along any axis): the median over
+    up to ``UP_SAMPLES`` frames of the head (or neck) minus the mean of the feet.  Y-up unless another
+    axis carries more than twice the Y component.  Without head and feet joint names: +Y.
+    """
+    roles = joint_roles(sk)
+    head = [j for j, (_s, r) in roles.items() if r in ("head", "neck")]
+    feet = [j for j, (_s, r) in roles.items() if r in ("ankle", "toe")]
+    if not head or not feet or len(root) == 0:
+        return "+Y"
+    pick = np.unique(np.linspace(0, len(root) - 1, min(len(root), UP_SAMPLES)).round().astype(int))
+    pos, _ = fk(sk, root[pick], quats[pick])
+    v = np.median(pos[:, head].mean(axis=1) - pos[:, feet].mean(axis=1), axis=0)
+    y, z = float(v[1]), float(v[2])
+    if abs(z) > 2.0 * abs(y):
+        return "+Z" if z > 0 else "-Z"
+    if y < 0 and abs(y) > 2.0 * abs(z):
+        return "-Y"
+    return "+Y"
 
 
 def _unique_names(names: list[str]) -> list[str]:

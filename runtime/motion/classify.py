@@ -29,21 +29,25 @@ from a walk).
 
 Every threshold is a named constant in ``RULES`` (lengths in metres and
 speeds in m/s for a body of size 1; heights of fists relative to the
-standing shoulder height).
+standing shoulder height).  Relative to the performer: the features are
+divided by the body's size, so the rules hold for a child as for an adult;
+and a capture made at fewer than 60 frames a second sees a blow's peak
+speed blurred, so the limb speeds are scaled by ``capture_factor`` of its
+frame rate (``rules_for``; exactly ``RULES`` at 60 fps and above).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from .annotations import ActionAnnotation
 from .features import Hand, SegmentFeatures, measure
 from .signals import Signals
 from .vocabulary import BUILTIN
 
-__all__ = ["RULES", "Rules", "classify", "classify_segment"]
+__all__ = ["RULES", "Rules", "capture_factor", "capture_rate", "classify", "classify_segment", "rules_for"]
 
 
 @dataclass(frozen=True)
@@ -193,17 +197,69 @@ class Rules:
 
 RULES = Rules()
 
+LIMB_SPEEDS = ("kick_speed", "punch_speed", "hook_speed", "uppercut_up_speed", "parry_speed", "slash_speed")
+"""The rules' least peak speeds of a fist, a foot or the blade: measured on a capture's frames, a peak
+reads lower at a lower frame rate (``capture_factor``).  Upper bounds (``parry_other``) stay: a blurred
+peak only passes them more easily."""
+LIMB_ACCELERATIONS = ("snap",)
+"""The rules' least peak accelerations (of the head): they read lower still (the factor squared);
+``walk_snap`` is an upper bound and stays."""
+STRIKE_SIGMA = 0.03
+"""Seconds: the fast phase of a blow, a Gaussian pulse of the limb's speed with this standard deviation
+(ours: the Bandai Namco punches and the generated boxers' peak over about 0.07 s at half speed)."""
+RULES_FPS = 60.0
+"""The frame rate the rules were tuned at (the generated sessions; CMU's 120 fps is analysed at 60)."""
+
+
+def capture_factor(fps: float) -> float:
+    """How much of a blow's peak speed a capture at ``fps`` keeps, relative to one at ``RULES_FPS``.
+
+    A central difference over the frames either side averages the speed over two frame times; for a
+    Gaussian pulse of standard deviation ``s`` that keeps ``sqrt(2 pi) s / (2 dt) erf(dt / (s sqrt 2))``
+    of the peak (``dt = 1 / fps``).  Resampling a 30 fps capture to 60 fps interpolates between its
+    frames and restores nothing.  1 at ``RULES_FPS`` and above (so the built-in libraries keep their
+    rules exactly); 0.87 at 30 fps, 0.72 at 20 fps.
+    """
+    if not (fps > 0) or fps >= RULES_FPS:
+        return 1.0
+
+    def kept(f: float) -> float:
+        dt = 1.0 / f
+        return math.sqrt(2 * math.pi) * STRIKE_SIGMA / (2 * dt) * math.erf(dt / (STRIKE_SIGMA * math.sqrt(2)))
+
+    return kept(fps) / kept(RULES_FPS)
+
+
+def rules_for(capture_fps: float | None, rules: Rules = RULES) -> Rules:
+    """``rules`` with the limb speeds (and head accelerations) scaled for a capture made at
+    ``capture_fps`` (``capture_factor``); ``rules`` itself at 60 fps and above or when unknown."""
+    k = capture_factor(capture_fps) if capture_fps else 1.0
+    if k == 1.0:
+        return rules
+    scaled = {f: getattr(rules, f) * k for f in LIMB_SPEEDS}
+    scaled.update({f: getattr(rules, f) * k * k for f in LIMB_ACCELERATIONS})
+    return replace(rules, **scaled)
+
 
 def classify(sig: Signals, segments: Sequence[tuple[int, int]], vocabulary: str = "boxing",
              *, rules: Rules = RULES) -> list[ActionAnnotation]:
     """Label every segment; ``vocabulary`` is ``boxing``, ``sword`` or ``running``."""
     if vocabulary not in BUILTIN:
         raise ValueError(f"unknown vocabulary {vocabulary!r}")
+    if rules is RULES:
+        rules = rules_for(capture_rate(sig))
     out = []
     for s, e in segments:
         base, mods = classify_segment(measure(sig, s, e), vocabulary, rules=rules)
         out.append(ActionAnnotation(s, e, base, BUILTIN[vocabulary][base], tuple(mods)))
     return out
+
+
+def capture_rate(sig: Signals) -> float | None:
+    """The frame rate the session was captured at (its file's, before any resampling)."""
+    meta = sig.motion.meta
+    got = meta.get("resampled_from", meta.get("file_fps"))
+    return float(got) if got else None
 
 
 def classify_segment(f: SegmentFeatures, vocabulary: str = "boxing", *, rules: Rules = RULES) -> tuple[str, list[str]]:

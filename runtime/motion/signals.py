@@ -22,7 +22,7 @@ from .bodyparts import body_size, map_body_parts, part_capsules
 from .library import BodyPart
 from .skeleton import Motion, fk
 
-__all__ = ["LYING_FRACTION", "Signals", "THRESHOLDS", "Thresholds", "signals", "smooth"]
+__all__ = ["LYING_FRACTION", "Signals", "THRESHOLDS", "Thresholds", "facing_calibration", "signals", "smooth"]
 
 
 @dataclass(frozen=True)
@@ -67,6 +67,18 @@ class Thresholds:
 
 
 THRESHOLDS = Thresholds()
+
+UPRIGHT_ANGLE = np.radians(30.0)
+"""A rest pose stands upright when its trunk leans less than this from +Y and its hips and shoulders
+tilt less (ours: T- and A-poses lean a few degrees at most)."""
+TRAVEL_SPEED = 0.5
+"""m/s for a body of size 1: the root travels at a walk or faster (``facing_calibration``) ..."""
+TRAVEL_ANGLE = np.radians(30.0)
+"""... within this of the trunk's forward (walking forward, not sideways or back) ..."""
+TRAVEL_SMOOTH = 0.1
+"""... its floor velocity smoothed with a Gaussian of this many seconds (a stride's sway averaged out) ..."""
+TRAVEL_FRAMES = 0.5
+"""... for this many seconds of the takes at least; else the trunk's forward stands in."""
 
 LYING_FRACTION = 0.5
 """The body is down on the floor (lying, sitting) when its root is lower than this fraction of its
@@ -167,8 +179,13 @@ class Signals:
 
 
 def signals(motion: Motion, parts: tuple[BodyPart, ...] | None = None, *,
-            thresholds: Thresholds = THRESHOLDS) -> Signals:
-    """Measure a session (see ``Signals``); ``parts`` default to ``map_body_parts``."""
+            thresholds: Thresholds = THRESHOLDS, head_forward: np.ndarray | None = None) -> Signals:
+    """Measure a session (see ``Signals``); ``parts`` default to ``map_body_parts``.
+
+    ``head_forward`` is where the face points in the head joint's own frame (``facing_calibration``
+    of all the takes of a library); by default the rest pose's forward when the rest pose stands
+    upright, else measured on this session's motion.
+    """
     sk = motion.skeleton
     if parts is None:
         parts = map_body_parts(sk)
@@ -219,8 +236,13 @@ def signals(motion: Motion, parts: tuple[BodyPart, ...] | None = None, *,
     up = np.array([0.0, 1.0, 0.0])
     fwd = np.cross(lr, up)
     trunk = np.unwrap(_floor_heading(fwd)) if F else np.zeros(0)
-    rest_fwd = _rest_forward(sk, left_hip, right_hip, left_sh, right_sh)
     head_joint = parts[names.index("head")].joint_a
+    if head_forward is not None:
+        rest_fwd = np.asarray(head_forward, dtype=float)
+    elif _rest_upright(sk, left_hip, right_hip, left_sh, right_sh):
+        rest_fwd = _rest_forward(sk, left_hip, right_hip, left_sh, right_sh)
+    else:
+        rest_fwd = _head_forward_of([(pos, glob, fwd)], head_joint, fps, size)
     hf = R.rotate(glob[:, head_joint], np.broadcast_to(rest_fwd, (F, 3)))
     head = _floor_heading(hf)
     head = trunk + _wrap(head - trunk) if F else head
@@ -241,3 +263,74 @@ def _rest_forward(sk, lh: int, rh: int, ls: int, rs: int) -> np.ndarray:  # type
     f = np.cross(lr, np.array([0.0, 1.0, 0.0]))
     n = np.linalg.norm(f)
     return f / n if n > 1e-9 else np.array([0.0, 0.0, 1.0])
+
+
+def _rest_upright(sk, lh: int, rh: int, ls: int, rs: int) -> bool:  # type: ignore[no-untyped-def]
+    """Whether the rest pose stands up along +Y: hips to shoulders within ``UPRIGHT_ANGLE`` of +Y and
+    the left-right axis level within it (a T-pose or an A-pose; Bandai Namco's rest pose lays every
+    bone along X, so its joints' frames say nothing of where the face points)."""
+    pos, _ = fk(sk, np.zeros((1, 3)), R.identity((1, sk.joint_count)))
+    p = pos[0]
+    up = 0.5 * (p[ls] + p[rs]) - 0.5 * (p[lh] + p[rh])
+    lr = _unit(p[lh] - p[rh]) + _unit(p[ls] - p[rs])
+    cos = float(np.cos(UPRIGHT_ANGLE))
+    nu, nl = float(np.linalg.norm(up)), float(np.linalg.norm(lr))
+    return nu > 1e-9 and nl > 1e-9 and up[1] / nu >= cos and abs(lr[1]) / nl <= 1.0 - cos
+
+
+def facing_calibration(motions: "list[Motion] | tuple[Motion, ...]", parts: tuple[BodyPart, ...]) -> np.ndarray | None:
+    """Where the face points in the head joint's frame, measured on all the takes of one performer, or
+    None when the rest pose stands upright (its forward is then the rest pose's, as for the built-in
+    and CMU skeletons).
+
+    The rule: while the body walks or runs forward (the root's floor speed, smoothed over
+    ``TRAVEL_SMOOTH`` s, at least ``TRAVEL_SPEED`` m/s for a body of size 1, within ``TRAVEL_ANGLE`` of
+    the trunk's forward), the face looks where it goes; the mean of the direction of travel in the
+    head's frame over those frames of every take is the face's forward.  Takes with no such travel
+    give the trunk's forward (hips' and shoulders' left-right axis crossed with up) instead.
+    """
+    if not motions:
+        return None
+    sk = motions[0].skeleton
+    names = [p.name for p in parts]
+    left_hip, right_hip = parts[names.index("left_thigh")].joint_a, parts[names.index("right_thigh")].joint_a
+    left_sh, right_sh = parts[names.index("left_upper_arm")].joint_a, parts[names.index("right_upper_arm")].joint_a
+    if _rest_upright(sk, left_hip, right_hip, left_sh, right_sh):
+        return None
+    size = body_size(sk)
+    takes = []
+    for m in motions:
+        pos, glob = fk(m.skeleton, m.root_positions, m.rotations)
+        lr = _unit(pos[:, left_hip] - pos[:, right_hip]) + _unit(pos[:, left_sh] - pos[:, right_sh])
+        takes.append((pos, glob, np.cross(lr, np.array([0.0, 1.0, 0.0]))))
+    return _head_forward_of(takes, parts[names.index("head")].joint_a, motions[0].fps, size)
+
+
+def _head_forward_of(takes: list[tuple[np.ndarray, np.ndarray, np.ndarray]], head: int, fps: float,
+                     size: float) -> np.ndarray:
+    """``facing_calibration``'s rule over (positions, global rotations, trunk forward) of each take."""
+    travel: list[np.ndarray] = []
+    trunk: list[np.ndarray] = []
+    for pos, glob, fwd in takes:
+        F = len(pos)
+        if F == 0:
+            continue
+        f = _unit(fwd * np.array([1.0, 0.0, 1.0]))
+        trunk.append(R.rotate(R.conjugate(glob[:, head]), f))
+        if F < 3:
+            continue
+        v = np.gradient(pos[:, 0], axis=0) * fps
+        v[:, 1] = 0.0
+        v = smooth(v, TRAVEL_SMOOTH * fps)
+        speed = np.linalg.norm(v, axis=-1)
+        d = _unit(v)
+        ok = (speed >= TRAVEL_SPEED * size) & (np.sum(d * f, axis=-1) >= np.cos(TRAVEL_ANGLE))
+        if ok.any():
+            travel.append(R.rotate(R.conjugate(glob[ok, head]), d[ok]))
+    for pool, least in ((travel, TRAVEL_FRAMES * fps), (trunk, 1)):
+        if pool and sum(len(x) for x in pool) >= least:
+            mean = np.concatenate(pool).mean(axis=0)
+            n = float(np.linalg.norm(mean))
+            if n > 1e-6:
+                return mean / n
+    return np.array([0.0, 0.0, 1.0])
