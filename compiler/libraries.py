@@ -24,6 +24,9 @@ class LibraryInfo:
     """Metres per second the fastest locomotion of the library reaches."""
     categories: dict[str, str] | None = None
     """Base tag -> category (attack, defence, transition, reaction), when known."""
+    unusable: str | None = None
+    """Why no character can fight with it (nothing it may choose), when that is so; a story naming it
+    is then an error at the name."""
 
 
 class LibraryCatalog(Protocol):

@@ -168,6 +168,10 @@ class _Resolver:
         info = self.catalog.info(library)
         if info is None:
             fail_unknown("library", f'the motion library "{library}" cannot be found', node)
+        if info.unusable:
+            fail(f'the motion library "{library}" cannot fight: {info.unusable}', node,
+                 hint="import takes with attacks or locomotion in them, or annotate its actions "
+                      "(stagefight motions import --annotations FILE)")
         return info
 
     # ---- styles ----------------------------------------------------------

@@ -68,7 +68,25 @@ class Catalog:
         if summ is None:
             return LibraryInfo(name=name, tags=frozenset(vocabulary.CATEGORIES), top_speed=speed)
         return LibraryInfo(name=name, tags=frozenset(summ["tags"]) | frozenset(vocabulary.CATEGORIES),
-                           top_speed=speed, categories=dict(summ["categories"]))
+                           top_speed=speed, categories=dict(summ["categories"]), unusable=unusable(summ))
+
+
+def unusable(summ: dict) -> str | None:
+    """Why a compiled library (its ``summary``) gives a character nothing to choose, or None.
+
+    The planner chooses every action but the forced reactions (``vocabulary.FORCED_ONLY``: they only
+    follow a hit); a library whose actions are all forced reactions (a real take cut into nothing but
+    falls) leaves it no move at all.
+    """
+    cats = dict(summ.get("categories") or {})
+    if not cats:
+        return "it has no actions"
+    free = sorted(b for b in cats if b not in vocabulary.FORCED_ONLY)
+    if free:
+        return None
+    forced = ", ".join(sorted(cats))
+    return (f"all of its {summ.get('actions', len(cats))} actions are reactions that only follow a hit "
+            f"({forced}); it has no attack, defence or locomotion a character can choose")
 
 
 def default_catalog() -> Catalog:

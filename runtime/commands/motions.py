@@ -121,6 +121,7 @@ def _score(name: str, cache: str | None) -> None:
 
 def _import(args: argparse.Namespace) -> int:
     from compiler.constants import BUILTIN_STYLES
+    from runtime.motion.build import missing_kinds
     from runtime.motion.libraries import check_import_name, import_library
 
     check_import_name(args.as_name, reserved=BUILTIN_STYLES)
@@ -132,12 +133,18 @@ def _import(args: argparse.Namespace) -> int:
           f"(vocabulary {lib.meta.get('vocabulary')})")
     for w in lib.meta.get("warnings", []):
         print(f"warning: {w}")
+    missing = missing_kinds(lib)
+    if missing:
+        print(f"warning: {lib.name} has {', '.join(missing)}: a character fighting with it "
+              + ("cannot be planned (check refuses the story)" if "nothing a character can choose" in missing
+                 else "lacks these moves"))
     return 0
 
 
 def _info(args: argparse.Namespace) -> int:
     import networkx as nx
 
+    from runtime.motion.build import missing_kinds
     from runtime.motion.vocabulary import FORCED_ONLY
 
     lib = _load(args)
@@ -180,6 +187,9 @@ def _info(args: argparse.Namespace) -> int:
     n_def = sum(1 for a in lib.actions if a.defence is not None)
     out.write(f"  combination table: {len(lib.table)} (defence, attack) pairs with S > 0 "
               f"of {n_def} defences x {n_att} attacks\n")
+    missing = missing_kinds(lib)
+    if missing:
+        out.write(f"  missing: {', '.join(missing)}\n")
     for w in lib.meta.get("warnings", []):
         out.write(f"  warning: {w}\n")
     return 0

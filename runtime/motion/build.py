@@ -42,7 +42,7 @@ from .signals import Signals, facing_calibration, signals
 from .skeleton import Motion, Skeleton, resample
 from .vocabulary import ATTACK_RANGE, BUILTIN, DEFENCE_RANGE, FORCED_ONLY, WEAPON_MARGIN
 
-__all__ = ["FPS", "Progress", "amend", "build_library", "guess_vocabulary", "merge_takes", "top_speed"]
+__all__ = ["FPS", "Progress", "amend", "build_library", "guess_vocabulary", "merge_takes", "missing_kinds", "top_speed"]
 
 FPS = 60.0
 """Every library runs at the paper's 60 frames per second."""
@@ -264,6 +264,23 @@ def merge_takes(name: str, motions: Sequence[Motion], sources: Sequence[str] | N
         return list(motions)
     return [Motion(merged, m.fps, m.root_positions, m.rotations, m.name, dict(m.meta))
             for m in motions]
+
+
+def missing_kinds(lib: MotionLibrary) -> list[str]:
+    """What a library lacks to fight with, in words: ``nothing a character can choose`` (every action a
+    forced reaction), ``no attack``, ``no locomotion`` (no transition that travels ``LOCOMOTION_MIN``),
+    ``no reaction`` (the planner then has nothing to play when a blow lands)."""
+    out = []
+    if all(a.base in FORCED_ONLY for a in lib.actions):
+        out.append("nothing a character can choose")
+    if not any(a.category == "attack" for a in lib.actions):
+        out.append("no attack")
+    if not any(a.category == "transition" and float(np.hypot(*a.displacement)) >= LOCOMOTION_MIN
+               for a in lib.actions):
+        out.append("no locomotion")
+    if not any(a.category == "reaction" for a in lib.actions):
+        out.append("no reaction")
+    return out
 
 
 def top_speed(lib: MotionLibrary) -> float:

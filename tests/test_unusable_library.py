@@ -1,0 +1,69 @@
+"""A library with nothing a character can choose: import warns, `motions info` says so, `check` and `plan`
+refuse a story that uses it with a located error (exit 2), never an internal error (issue 12)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from runtime import cli
+from runtime.commands.catalog import unusable
+from runtime.motion import bvh
+from tests.motionkit import write_session
+
+STORY = """Title: Falls Only
+Seed: 1
+Length: 2s
+
+CAST:
+    RED: falls, infighter, at (0, 0), facing BLUE, red.
+    BLUE: boxer, outboxer, at (1, 0), blue.
+
+INT. GYM - DAY
+
+RED and BLUE fight.
+"""
+
+
+@pytest.fixture
+def falls(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> Path:
+    """A cache holding ``falls``: one session annotated as nothing but falls."""
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("STAGEFIGHT_CACHE", str(cache))
+    src, _ = write_session(tmp_path / "src", "boxing", name="falls")
+    frames = bvh.load(src).frame_count
+    ann = tmp_path / "falls.txt"
+    half = frames // 2
+    ann.write_text("# stagefight annotations v1\n# session falls.bvh, 60 fps\n"
+                   f"0 {half} fall reaction\n{half} {frames} fall reaction\n")
+    code = cli.main(["motions", "import", str(src), "--as", "falls", "--annotations", str(ann)])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    assert "nothing a character can choose" in out and "no attack" in out
+    return tmp_path
+
+
+def test_info_says_what_is_missing(falls: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["motions", "info", "falls"]) == 0
+    out = capsys.readouterr().out
+    assert "missing:" in out and "no attack" in out and "no locomotion" in out
+
+
+@pytest.mark.parametrize("command", ["check", "plan"])
+def test_a_story_using_it_is_a_located_error(falls: Path, command: str, capsys: pytest.CaptureFixture[str]) -> None:
+    story = falls / "falls.story"
+    story.write_text(STORY)
+    args = [command, str(story)] + (["-o", str(falls / "out"), "--jobs", "1"] if command == "plan" else [])
+    code = cli.main(args)
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "falls.story:6:" in err and 'the motion library "falls" cannot fight' in err
+    assert "internal error" not in err
+
+
+def test_unusable_rule() -> None:
+    assert unusable({"categories": {"fall": "reaction", "hit_head": "reaction"}, "actions": 3}).startswith(
+        "all of its 3 actions are reactions")
+    assert unusable({"categories": {"fall": "reaction", "get_up": "reaction"}, "actions": 2}) is None
+    assert unusable({"categories": {}, "actions": 0}) == "it has no actions"
