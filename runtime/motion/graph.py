@@ -28,7 +28,11 @@ it.  Pruning, repeated until nothing changes:
    reported.
 
 When that would drop more than half of a (small, imported) library, dead
-ends join their nearest node whatever the distance, with a warning.  Nodes
+ends join their nearest node whatever the distance, with a warning; when
+that still keeps less than half (takes of one performer recorded apart,
+whose poses never meet: a walk cycle, a guard), every node outside the main
+component joins its nearest node inside it, with a warning (the planner's
+cross-fade blends the two poses).  Nodes
 are numbered by the number of choosable actions leaving them, most first
 (node 0 is the guard).
 """
@@ -186,7 +190,8 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
     plan.components = sorted(((len(c), sum(1 for a in range(A) if node[a, 0] in c and node[a, 1] in c))
                               for c in nx.strongly_connected_components(graph0)), reverse=True)
 
-    def prune(join_any: bool) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int, float]], dict[int, str]]:
+    def prune(join_any: bool, bridge: bool = False) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int, float]],
+                                                              dict[int, str]]:
         nd = node.copy()
         keep = np.ones(A, bool)
         joined: list[tuple[int, int, float]] = []
@@ -219,6 +224,16 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
             inside = [int(np.sum(keep & np.isin(nd[:, 0], list(c)) & np.isin(nd[:, 1], list(c)))) for c in comps]
             main = comps[min(range(len(comps)), key=lambda k: (-inside[k], -len(comps[k]), min(comps[k])))] \
                 if comps else set()
+            outside = sorted(set(int(x) for x in nd[keep].ravel()) - set(main))
+            if bridge and outside and main:
+                # takes that never meet the main component's poses (a walk cycle, a guard): each of their
+                # poses joins the nearest pose of the main component
+                for g in outside:
+                    best = min(main, key=lambda h: (group_distance(g, h), h))
+                    nd[nd == g] = best
+                    alias[alias == g] = best
+                    joined.append((g, int(best), group_distance(g, best) / threshold))
+                continue
             for a in np.flatnonzero(keep):
                 if nd[a, 0] not in main or nd[a, 1] not in main:
                     keep[a] = False
@@ -237,6 +252,15 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
                 f"the poses of this library seldom recur: {len(far)} dead end(s) joined to poses up to "
                 f"{max([j[2] for j in far] or [0]):.1f} x the pose threshold away to keep {int(keep2.sum())} of {A} actions")
             nd, keep, joined, dropped = nd2, keep2, joined2, dropped2
+    if keep.sum() < MIN_KEEP * A:
+        nd3, keep3, joined3, dropped3 = prune(True, bridge=True)
+        if keep3.sum() > keep.sum():
+            plan.warnings.append(
+                f"the takes of this library seldom meet: the poses of {len(set(g for g, _, _ in joined3))} "
+                f"node(s) outside the main component joined their nearest pose in it (up to "
+                f"{max([j[2] for j in joined3] or [0]):.1f} x the pose threshold) to keep {int(keep3.sum())} "
+                f"of {A} actions")
+            nd, keep, joined, dropped = nd3, keep3, joined3, dropped3
     # renumber: most choosable actions out first
     used = sorted(set(int(x) for x in nd[keep].ravel()))
     counts = {g: int(np.sum(keep & choosable & (nd[:, 0] == g))) for g in used}
