@@ -1,0 +1,121 @@
+"""Real capture of one performer (Bandai Namco Research's dataset, eight takes in ../shared/data/bandai; CC
+BY-NC 4.0, test data only, never copied into the project) becomes a library two characters fight with
+(issue 12).  Skips when the takes are absent.  Our ground-truth annotations of the takes are in
+tests/data/bandai (ours, shipped; written by eye from stick figures and limb speeds)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from runtime import cli
+from runtime.errors import LibraryError
+from runtime.motion import analyzer, bvh
+from runtime.motion.annotations import read_resampled
+from runtime.motion.bodyparts import map_body_parts
+from runtime.motion.build import FPS, merge_takes
+from runtime.motion.libraries import import_library
+from runtime.motion.signals import facing_calibration, signals
+from runtime.motion.vocabulary import FORCED_ONLY
+
+DATA = Path(__file__).resolve().parent / "data" / "bandai"
+QUIET = lambda _m: None  # noqa: E731
+FIGHT = ("punch", "kick", "walk", "walk-back", "walk-left", "walk-right", "dash")
+
+
+def takes(d: Path, which: tuple[str, ...] | None = None) -> list[Path]:
+    files = sorted(d.glob("*_normal_001.bvh"))
+    return [f for f in files if which is None or f.name.removesuffix("_normal_001.bvh") in which]
+
+
+def test_every_take_reads_with_its_travel(bandai_dir: Path) -> None:
+    for f in takes(bandai_dir):
+        m = bvh.load(f)
+        assert m.meta["dropped_still_roots"] == ["joint_Root"] and m.meta["units"] == "cm", f.name
+        assert m.skeleton.names[0] == "Hips" and m.skeleton.joint_count == 21
+        assert m.meta["up_axis"] == "+Y" and "varying_translations" not in m.meta
+    walk = bvh.load(bandai_dir / "walk_normal_001.bvh")
+    assert np.ptp(walk.root_positions[:, 2]) > 7.0  # eight metres of walking (was frozen at its mean)
+
+
+def test_the_eight_takes_merge_into_a_fighting_library(bandai_dir: Path, tmp_path: Path) -> None:
+    lib = import_library("bandai", takes(bandai_dir), cache_dir=tmp_path, progress=QUIET)
+    assert lib.meta["vocabulary"] == "boxing" and lib.skeleton.joint_count == 21
+    choosable = [a for a in lib.actions if a.base not in FORCED_ONLY]
+    attacks = [a for a in lib.actions if a.attack is not None]
+    assert len(choosable) >= 30 and len(attacks) >= 8
+    assert {"jab", "kick"} <= {a.base for a in attacks}
+    jabs = [a for a in attacks if a.base == "jab"]
+    assert all(a.attack.striking_part == "left_hand" and "front" in a.attack.directions for a in jabs)
+    assert lib.top_speed > 1.0
+    ends = {a.end_node for a in lib.actions}
+    assert ends <= {a.start_node for a in choosable}
+
+
+def test_takes_of_other_performers_do_not_merge(bandai_dir: Path, cmu_dir: Path) -> None:
+    with pytest.raises(LibraryError, match="takes of different skeletons"):
+        merge_takes("mixed", [bvh.load(bandai_dir / "punch_normal_001.bvh"),
+                              bvh.load(cmu_dir / "02_09_swordplay.bvh")])
+
+
+def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str) -> analyzer.Score:
+    files = takes(bandai_dir, which)
+    motions = merge_takes("truth", [bvh.load(f, fps=FPS) for f in files])
+    parts = map_body_parts(motions[0].skeleton)
+    head = facing_calibration(motions, parts)
+    total = None
+    for f, m in zip(files, motions):
+        truth = read_resampled(DATA / f.name.replace(".bvh", ".annotations.txt"), FPS, 30.0, m.frame_count,
+                               vocabulary)
+        s = analyzer.score(analyzer.analyze(m, vocabulary=vocabulary, sig=signals(m, parts, head_forward=head)),
+                           truth)
+        total = s if total is None else total.add(s)
+    assert total is not None
+    return total
+
+
+def test_the_analyzer_against_our_annotations(bandai_dir: Path) -> None:
+    """Floors at today's scores (issue 12 asks 0.9; not reached yet: docs/motion-library.md says why)."""
+    fight = score(bandai_dir, FIGHT, "boxing")
+    assert fight.truth == 32 and fight.category_accuracy >= 0.85 and fight.label_accuracy >= 0.6
+    assert fight.precision >= 0.3 and fight.recall >= 0.4
+    slash = score(bandai_dir, ("slash",), "sword")
+    assert slash.truth == 9 and slash.label_accuracy >= 0.6
+
+
+@pytest.mark.slow
+def test_a_duel_with_the_imported_library(bandai_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """Two fighters of the library land blows in 20 s, throwing them at each other, and export BVH."""
+    from tests.independent.load import load_scene
+
+    monkeypatch.setenv("STAGEFIGHT_CACHE", str(tmp_path / "cache"))
+    assert cli.main(["motions", "import", *map(str, takes(bandai_dir)), "--as", "bandai"]) == 0
+    out = tmp_path / "duel"
+    assert cli.main(["plan", str(DATA / "duel.story"), "-o", str(out), "--jobs", "1"]) == 0
+    capsys.readouterr()
+    events = json.loads((out / "timeline.json").read_text())["events"]
+    assert sum(1 for e in events if e["kind"] == "hit") >= 2
+    scene = load_scene(out)
+    angles = []
+    for c in scene.characters:
+        other = next(o for o in scene.characters if o is not c)
+        for a in c.actions:
+            if a["category"] != "attack" or "kick" in a["tags"]:
+                continue
+            part = ("left" if "left" in a["tags"] else "right") + "_hand"
+            k = c.part_names.index(part)
+            f0, f1 = int(round(a["start"] * scene.fps)), min(int(round(a["end"] * scene.fps)), len(c.capsules) - 1)
+            tip = c.capsules[f0:f1 + 1, k, 1]
+            v = np.gradient(tip, axis=0)
+            i = int(np.argmax(np.linalg.norm(v[:, [0, 2]], axis=1)))
+            d = other.capsules[f0 + i, other.part_names.index("upper_torso")].mean(0) - tip[i]
+            ang = math.degrees(math.atan2(d[2], d[0]) - math.atan2(v[i, 2], v[i, 0]))
+            angles.append(abs((ang + 180) % 360 - 180))
+    assert angles and float(np.median(angles)) < 30.0  # punches go at the opponent (were 80-120 degrees off)
+    for f in out.glob("*.bvh"):
+        assert bvh.load(f).frame_count > 0
