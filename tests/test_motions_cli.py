@@ -84,3 +84,29 @@ def test_catalog_reads_the_measured_speed(tmp_path: Path, monkeypatch: pytest.Mo
     got = mine.info("mybox")
     assert got is not None and "jab" in got.tags and got.categories["jab"] == "attack"
     assert 0 < got.top_speed < DEFAULT_WALK_SPEED
+
+
+def test_annotate_writes_a_draft_that_imports_back(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`motions annotate` (issue 12, item 4): an editable draft of every action, which `import --annotations`
+    takes back unchanged; a wrong line is an error at its line."""
+    src, _ = write_session(tmp_path / "src", "boxing", name="spar")
+    cache = str(tmp_path / "cache")
+    assert run(capsys, "import", str(src), "--as", "spar", "--cache", cache)[0] == 0
+    draft = tmp_path / "spar.txt"
+    code, out, err = run(capsys, "annotate", "spar", "-o", str(draft), "--cache", cache)
+    assert code == 0, err
+    text = draft.read_text()
+    assert "# session spar.bvh, 60 fps" in text and "part=" in text
+    code, out, err = run(capsys, "import", str(src), "--as", "spar2", "--annotations", str(draft), "--cache", cache)
+    assert code == 0, err
+    from runtime.motion.libraries import load_library
+
+    a = load_library("spar", cache_dir=cache, progress=lambda _m: None)
+    b = load_library("spar2", cache_dir=cache, progress=lambda _m: None)
+    assert [x.tags for x in a.actions] == [x.tags for x in b.actions]
+    lines = text.splitlines()
+    k = next(i for i, s in enumerate(lines) if " jab " in s or " hook " in s)
+    lines[k] = lines[k].replace("attack", "atack", 1)
+    draft.write_text("\n".join(lines) + "\n")
+    code, out, err = run(capsys, "import", str(src), "--as", "spar3", "--annotations", str(draft), "--cache", cache)
+    assert code == 2 and f"spar.txt:{k + 1}:" in err

@@ -3,6 +3,7 @@
     stagefight motions build boxing|sword|running [--score]
     stagefight motions import FILES... --as NAME [--annotations FILE]... [--scale F] [--vocabulary V] [--parts FILE]
     stagefight motions info NAME
+    stagefight motions annotate NAME -o FILE|DIR
     stagefight motions export NAME --bvh DIR [--tag TAG]...
 
 Libraries live in the cache and come through the motion package's front door
@@ -54,6 +55,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     n.add_argument("name", metavar="NAME")
     n.add_argument("--cache", metavar="DIR")
     n.set_defaults(run=_info)
+
+    a = msub.add_parser("annotate", help="write an editable draft of a library's actions",
+                        description="Write every action of a library as an annotation file per session (times, "
+                                    "kind, tags, attack and defence fields), to correct by hand and import again "
+                                    "with --annotations.")
+    a.add_argument("name", metavar="NAME")
+    a.add_argument("-o", "--output", required=True, metavar="PATH",
+                   help="the file (a library of one session) or a folder (one file per session)")
+    a.add_argument("--cache", metavar="DIR")
+    a.set_defaults(run=_annotate)
 
     e = msub.add_parser("export", help="write a library's actions as BVH clips",
                         description="Write every action (or those with all the given tags) as a BVH file.")
@@ -192,6 +203,56 @@ def _info(args: argparse.Namespace) -> int:
         out.write(f"  missing: {', '.join(missing)}\n")
     for w in lib.meta.get("warnings", []):
         out.write(f"  warning: {w}\n")
+    return 0
+
+
+def _annotate(args: argparse.Namespace) -> int:
+    from runtime.errors import LibraryError
+    from runtime.files import atomic_write_text
+    from runtime.motion.annotations import ActionAnnotation, HEADER, format_line
+
+    lib = _load(args)
+    sessions: dict[str, list[tuple[int, int, object]]] = {s: [] for s in lib.meta.get("sessions", [])}
+    for a in lib.actions:
+        where, _, span = a.source.rpartition(":")
+        lo, _, hi = span.partition("-")
+        if where and lo.isdigit() and hi.isdigit():
+            sessions.setdefault(where, []).append((int(lo), int(hi), a))
+    sessions = {k: sorted(v, key=lambda t: t[0]) for k, v in sessions.items() if v}
+    if not sessions:
+        raise LibraryError(f"library {lib.name!r} records no session frames for its actions")
+    out = Path(args.output)
+    if len(sessions) > 1 and out.suffix:
+        raise LibraryError(f"library {lib.name!r} has {len(sessions)} sessions: give a folder for their "
+                           f"annotation files, not {out.name}")
+    if len(sessions) > 1:
+        out.mkdir(parents=True, exist_ok=True)
+    for name, acts in sessions.items():
+        lines = [HEADER, f"# session {name}, {lib.fps:g} fps; frames are 0-based, end exclusive",
+                 f"# draft of library {lib.name!r}: correct what is wrong, then "
+                 "stagefight motions import ... --annotations THIS_FILE",
+                 "# start end   base          category [modifiers] [key=value fields]"]
+        at = acts[0][0]
+        if at > 0:
+            lines.append(format_line(ActionAnnotation(0, at, "guard", "transition"))
+                         + "  # not in the library (a rest pose or dropped): check it")
+        for lo, hi, a in acts:
+            if lo > at:
+                lines.append(format_line(ActionAnnotation(at, lo, "guard", "transition"))
+                             + "  # dropped from the motion graph: check it")
+            att, dfc = a.attack, a.defence  # type: ignore[attr-defined]
+            ann = ActionAnnotation(
+                lo, hi, a.base, a.category, tuple(t for t in a.tags[2:]),  # type: ignore[attr-defined]
+                part=att.striking_part if att else None, targets=att.targets if att else (),
+                covers=dfc.positions if dfc else (),
+                directions=att.directions if att else dfc.directions if dfc else (),
+                active=(lo + att.active[0], lo + att.active[1]) if att else None,
+                impact=att.impact_speed if att else None)
+            lines.append(format_line(ann))
+            at = max(at, hi)
+        path = out / (Path(name).stem + ".annotations.txt") if len(sessions) > 1 else out
+        atomic_write_text(path, "\n".join(lines) + "\n")
+    print(f"wrote {len(sessions)} annotation file(s) of {lib.name} to {out}")
     return 0
 
 

@@ -9,6 +9,14 @@ joint below the root that has position channels gets the mean of its
 translations as its offset; ``meta["varying_translations"]`` names the joints
 whose translation moved (bone stretching that the skeleton cannot keep).
 
+Real capture's dialects (docs/motion-files.md): a ROOT that never turns and
+whose only child has position channels (Bandai Namco's ``joint_Root`` above
+``Hips``) is dropped and its placement composed into the child
+(``meta["dropped_still_roots"]``); the up axis is measured on the motion (head
+over feet) and a Z-up file turned Y-up (``meta["up_axis"]``); lengths beyond
+``MAX_LENGTH``, angles beyond ``MAX_ANGLE``, frame times beyond
+``MAX_FRAME_TIME`` and takes beyond ``MAX_DURATION`` are located errors.
+
 Units: lengths are scaled to metres by the rule in ``units_factor`` unless
 ``scale=`` forces a factor; ``meta["scale"]`` and ``meta["units"]`` record the
 choice.  A ``Frame Time`` within 0.05 % of a whole frame rate is snapped to it
