@@ -50,11 +50,11 @@ def test_info_says_what_is_missing(falls: Path, capsys: pytest.CaptureFixture[st
     assert "missing:" in out and "no attack" in out and "no locomotion" in out
 
 
-@pytest.mark.parametrize("command", ["check", "plan"])
+@pytest.mark.parametrize("command", ["check", "plan", "render"])
 def test_a_story_using_it_is_a_located_error(falls: Path, command: str, capsys: pytest.CaptureFixture[str]) -> None:
     story = falls / "falls.story"
     story.write_text(STORY)
-    args = [command, str(story)] + (["-o", str(falls / "out"), "--jobs", "1"] if command == "plan" else [])
+    args = [command, str(story)] + (["-o", str(falls / "out"), "--jobs", "1"] if command != "check" else [])
     code = cli.main(args)
     err = capsys.readouterr().err
     assert code == 2, err
