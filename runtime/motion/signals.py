@@ -8,7 +8,8 @@ the floor and its slower end slower than ``contact_speed``), the mean joint
 speed and acceleration, the body's facing on the floor.  Lengths and speeds
 scale with the body's size (``bodyparts.body_size``: hip height / 0.95 m).
 All of the analyzer's thresholds, those of segmentation included, live in
-``Thresholds``.
+``Thresholds``.  Where the face points comes from the rest pose when it
+stands upright, else from the motion (``facing_calibration``).
 """
 
 from __future__ import annotations
@@ -77,7 +78,7 @@ TRAVEL_ANGLE = np.radians(30.0)
 """... within this of the trunk's forward (walking forward, not sideways or back) ..."""
 TRAVEL_SMOOTH = 0.1
 """... its floor velocity smoothed with a Gaussian of this many seconds (a stride's sway averaged out) ..."""
-TRAVEL_FRAMES = 0.5
+TRAVEL_SECONDS = 0.5
 """... for this many seconds of the takes at least; else the trunk's forward stands in."""
 
 LYING_FRACTION = 0.5
@@ -275,7 +276,7 @@ def _rest_upright(sk, lh: int, rh: int, ls: int, rs: int) -> bool:  # type: igno
     lr = _unit(p[lh] - p[rh]) + _unit(p[ls] - p[rs])
     cos = float(np.cos(UPRIGHT_ANGLE))
     nu, nl = float(np.linalg.norm(up)), float(np.linalg.norm(lr))
-    return nu > 1e-9 and nl > 1e-9 and up[1] / nu >= cos and abs(lr[1]) / nl <= 1.0 - cos
+    return nu > 1e-9 and nl > 1e-9 and up[1] / nu >= cos and abs(lr[1]) / nl <= float(np.sin(UPRIGHT_ANGLE))
 
 
 def facing_calibration(motions: "list[Motion] | tuple[Motion, ...]", parts: tuple[BodyPart, ...]) -> np.ndarray | None:
@@ -327,7 +328,7 @@ def _head_forward_of(takes: list[tuple[np.ndarray, np.ndarray, np.ndarray]], hea
         ok = (speed >= TRAVEL_SPEED * size) & (np.sum(d * f, axis=-1) >= np.cos(TRAVEL_ANGLE))
         if ok.any():
             travel.append(R.rotate(R.conjugate(glob[ok, head]), d[ok]))
-    for pool, least in ((travel, TRAVEL_FRAMES * fps), (trunk, 1)):
+    for pool, least in ((travel, TRAVEL_SECONDS * fps), (trunk, 1)):
         if pool and sum(len(x) for x in pool) >= least:
             mean = np.concatenate(pool).mean(axis=0)
             n = float(np.linalg.norm(mean))
