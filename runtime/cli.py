@@ -25,6 +25,7 @@ COMMAND_MODULES = (
     "runtime.commands.watch",
     "runtime.commands.bench",
     "runtime.commands.experiment",
+    "runtime.commands.lsp",
 )
 
 
