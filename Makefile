@@ -15,8 +15,15 @@ $(VENV)/.installed: $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install -q -e .
 	touch $@
 
+# The test extra pulls in every optional extra (lsp: pygls).  With npm, VS Code's TextMate engine
+# too (editors/vscode), so that tests/test_grammar.py also paints the stories as VS Code does; without
+# npm that one test skips and says so.
 $(VENV)/.test-installed: $(VENV)/.installed
 	$(BIN)/python -m pip install -q -e '.[test]'
+	@if command -v npm >/dev/null 2>&1; then \
+	  npm install --prefix editors/vscode --no-audit --no-fund --silent \
+	    || echo "npm install in editors/vscode failed; the VS Code grammar test will skip"; \
+	else echo "no npm: the VS Code grammar test will skip (the grammar is still tested in Python)"; fi
 	touch $@
 
 install: $(VENV)/.installed

@@ -15,7 +15,10 @@ from __future__ import annotations
 
 import json
 import re
+import shutil
+import subprocess
 from dataclasses import fields, is_dataclass
+from pathlib import Path
 from typing import Any, Iterator
 
 import pytest
@@ -222,3 +225,43 @@ def test_the_scopes_a_reader_sees(tokeniser: Tokeniser) -> None:
     assert scope_at("Title: The Duel", "The") == ["meta.title-page.story", "string.unquoted.title-value.story"]
     assert scope_at("EXT. STREET - NIGHT # rain", "STREET") == ["entity.name.section.scene-heading.story"]
     assert scope_at("EXT. STREET - NIGHT # rain", "rain") == ["comment.line.number-sign.story"]
+
+
+def test_the_extension_declares_the_language_the_grammar_and_the_server() -> None:
+    root = ROOT / "editors" / "vscode"
+    package = json.loads((root / "package.json").read_text(encoding="utf-8"))
+    [language] = package["contributes"]["languages"]
+    [grammar] = package["contributes"]["grammars"]
+    assert language["id"] == grammar["language"] == "story" and language["extensions"] == [".story"]
+    assert (root / grammar["path"]).resolve() == GRAMMAR_FILE
+    assert grammar["scopeName"] == json.loads(GRAMMAR_FILE.read_text(encoding="utf-8"))["scopeName"]
+    assert (root / package["main"]).is_file() and (root / language["configuration"]).is_file()
+    assert "vscode-languageclient" in package["dependencies"]
+    settings = package["contributes"]["configuration"]["properties"]
+    assert settings["stagefight.server.command"]["default"] == "stagefight"
+    assert settings["stagefight.server.args"]["default"] == ["lsp"]
+    source = (root / package["main"]).read_text(encoding="utf-8")
+    assert 'require("vscode-languageclient/node")' in source and "TransportKind.stdio" in source
+
+
+def test_vscode_paints_every_character_as_the_interpreter_does(tokeniser: Tokeniser) -> None:
+    """The same grammar through VS Code's engine (vscode-textmate on Oniguruma), when it is there:
+    ``make test`` installs it with npm (``npm install --prefix editors/vscode``)."""
+    root = ROOT / "editors" / "vscode"
+    node = shutil.which("node")
+    if node is None or not (root / "node_modules" / "vscode-textmate").is_dir() or not (
+            root / "node_modules" / "vscode-oniguruma").is_dir():
+        pytest.skip("vscode-textmate is not installed: run `npm install` in editors/vscode (make test does)")
+    files = [str(p) for p in STORY_FILES]
+    run = subprocess.run([node, str(root / "test" / "tokenise.js"), str(GRAMMAR_FILE), *files],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    painted = json.loads(run.stdout)
+    checked = 0
+    for name in files:
+        lines = Path(name).read_text(encoding="utf-8").split("\n")
+        for n, (line, theirs) in enumerate(zip(lines, painted[name]), start=1):
+            ours = tokeniser.line(line)
+            assert ours == theirs, f"{name}:{n}: {line!r}"
+            checked += len(line)
+    assert checked > 10000
