@@ -331,3 +331,17 @@ def test_the_keywords_come_from_the_grammar() -> None:
     assert {"fights", "chases", "knocks down", "follows the path", "goes to", "flees from"} <= verbs
     for h in HEADINGS:
         assert header_kind(h + "STREET - NIGHT") == "heading", h
+
+
+def test_no_place_in_any_story_breaks_completion_hover_or_definition() -> None:
+    paths = sorted(STORIES.glob("*.story")) + sorted((ROOT / "tests" / "stories").glob("*.story"))
+    for path in paths:
+        text = path.read_text(encoding="utf-8")
+        for broken in (text, text[: len(text) // 2], text.replace(".", "", 3), text.replace(":", " ", 5)):
+            doc = _doc(broken)
+            for i, line in enumerate(broken.split("\n")):
+                for column in {0, len(line) // 2, len(line)}:
+                    p = Position(i, column)
+                    complete(doc, p)
+                    hover(doc, p)
+                    definition(doc, p)
