@@ -224,16 +224,23 @@ def test_typing_fast_publishes_the_last_version_only(client: Client) -> None:
     assert any("figth" in m for m in messages), messages
 
 
-def test_warnings_and_non_ascii_columns_in_utf16(client: Client, tmp_path: Path) -> None:
-    # a character beyond the BMP (two UTF-16 units) before the error moves its column by two
-    text = KNOCKOUT.replace("Title: Knockout in the Street", "Title: Knockout \U0001F94A").replace(
-        "CAMERA follows HERO and BRUTE.", "CAMERA follows HERO and BRUTE. # \U0001F3A5\nHERO \U0001F94A figth.")
+def test_a_name_defined_twice_points_at_the_first(client: Client) -> None:
+    text = KNOCKOUT.replace("    BRUTE: boxer, brawler", "    HERO: boxer, brawler")
+    published = _open(client, STORIES / "knockout.story", text)
+    d = next(d for d in published["diagnostics"] if d["code"] == "DuplicateNameError")
+    assert d["message"] == '"HERO" is already the name of a character\ndefined on line 12'
+    [related] = d["relatedInformation"]
+    assert related["location"]["range"]["start"] == {"line": 11, "character": 4}
+    assert related["message"] == "defined on line 12"
+
+
+def test_columns_are_utf16_units(client: Client, tmp_path: Path) -> None:
+    # a character beyond the BMP is two UTF-16 units (VS Code's columns), one code point
+    text = KNOCKOUT + "HERO \U0001F94A figth.\n"
     published = _open(client, tmp_path / "emoji.story", text)
-    assert published["diagnostics"], published
-    d = published["diagnostics"][0]
-    line = text.split("\n")[d["range"]["start"]["line"]]
-    assert line.startswith("HERO \U0001F94A")
-    assert d["range"]["start"]["character"] in (5, 8)  # the emoji (5) or "figth" after it (5 + 2 + 1)
+    [d] = published["diagnostics"]
+    assert d["message"].startswith('expected a comma ",", an action like falls')
+    assert d["range"] == {"start": {"line": 23, "character": 5}, "end": {"line": 23, "character": 7}}
 
 
 def test_every_story_opens_as_check_reports_it(client: Client) -> None:

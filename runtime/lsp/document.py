@@ -29,6 +29,8 @@ from dsl.errors import Span, StagefightError, StoryError, StoryErrors
 from dsl.parser import normalise, parse_partial
 
 _SUGGESTION = re.compile(r'did you mean "([^"]+)"\?')
+_ELSEWHERE = re.compile(r"\b(?:defined|first|set|is) on line (\d+)\b")
+"""The compiler's hints that point at another line: ``defined on line 12``, ``the first is on line 3``."""
 
 
 @dataclass(frozen=True, order=True)
@@ -57,6 +59,8 @@ class Problem:
     """The error's class (``UnknownNameError``), the diagnostic's code."""
     suggestion: str | None = None
     """The ``did you mean "X"?`` of the hint: the quick fix's replacement."""
+    related_line: int | None = None
+    """0-based: the other line the hint names (where a name was first defined), if any."""
 
 
 @dataclass(frozen=True)
@@ -209,10 +213,12 @@ def _problems(doc: Document, source: str, filename: str, catalog: LibraryCatalog
         where = doc.range_of(span) if span is not None else TextRange(Position(0, 0), Position(0, 1))
         hint = p.hint
         m = _SUGGESTION.search(hint or "")
+        other = _ELSEWHERE.search(hint or "")
         out.append(Problem(
             severity="warning" if p.severity == "warning" else "error",
             message=p.message + (f"\n{hint}" if hint else ""), hint=hint, range=where,
             kind=type(p).__name__, suggestion=m.group(1) if m else None,
+            related_line=int(other.group(1)) - 1 if other else None,
         ))
     out.sort(key=lambda p: (p.range.start, p.message))
     return out

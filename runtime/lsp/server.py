@@ -4,8 +4,8 @@ An editor opens a story and the server answers as ``stagefight check`` would, as
 types: the compiler's errors and warnings as diagnostics (each with its range, its hint and, for a
 ``did you mean "X"?``, a quick fix that writes X), completion, hover and go to definition
 (``runtime.lsp.features``).  Text is synchronised whole (a story is a few kilobytes); diagnostics
-are published 0.3 s after the last change (``DEBOUNCE``), each analysis runs on one worker thread
-(the motion catalog is not shared between threads) and a result for a version the editor has
+are published 0.3 s after the last change (``DEBOUNCE``), each analysis and each answer runs on
+one worker thread (the motion catalog is not shared between threads) and a result for a version the editor has
 already replaced is dropped.  Positions are converted to the units the client negotiated (UTF-16
 unless it asks for another).
 
@@ -31,7 +31,7 @@ from pygls.workspace.position_codec import PositionCodec
 from compiler.libraries import LibraryCatalog
 from runtime import __version__
 
-from .document import Document, Position, TextRange, analyse
+from .document import Document, Position, Problem, TextRange, analyse
 from .features import Item, complete, definition, hover
 
 DEBOUNCE = 0.3
@@ -73,6 +73,12 @@ class StoryServer(LanguageServer):
             self.analyses[uri] = (version, result)
         return result
 
+    async def run(self, work, *args):  # type: ignore[no-untyped-def]
+        """``work(*args)`` on the analysis thread: a completion or hover may ask the catalog about
+        a library no analysis has asked yet, which may build it (seconds), and the catalog is used
+        from that one thread only."""
+        return await asyncio.get_running_loop().run_in_executor(self.worker, work, *args)
+
     async def publish(self, uri: str) -> None:
         version = self.workspace.get_text_document(uri).version
         result = await self.analysis(uri)
@@ -80,7 +86,7 @@ class StoryServer(LanguageServer):
             return  # the editor has a newer text; its own publish follows
         codec = self.workspace.position_codec
         lines = _lines(result.text)
-        diagnostics = [_diagnostic(p, codec, lines) for p in result.problems]
+        diagnostics = [_diagnostic(p, codec, lines, uri) for p in result.problems]
         self.text_document_publish_diagnostics(
             lsp.PublishDiagnosticsParams(uri=uri, diagnostics=diagnostics, version=version))
 
@@ -104,11 +110,18 @@ def _from_client(codec: PositionCodec, lines: Sequence[str], pos: lsp.Position) 
     return Position(server.line, server.character)
 
 
-def _diagnostic(p, codec: PositionCodec, lines: Sequence[str]) -> lsp.Diagnostic:  # type: ignore[no-untyped-def]
+def _diagnostic(p: Problem, codec: PositionCodec, lines: Sequence[str], uri: str) -> lsp.Diagnostic:
     severity = lsp.DiagnosticSeverity.Error if p.severity == "error" else lsp.DiagnosticSeverity.Warning
+    related = None
+    if p.related_line is not None and p.related_line < len(lines):
+        line = lines[p.related_line]
+        start = len(line) - len(line.lstrip())
+        where = TextRange(Position(p.related_line, start), Position(p.related_line, len(line)))
+        related = [lsp.DiagnosticRelatedInformation(
+            location=lsp.Location(uri=uri, range=_range(codec, lines, where)), message=p.hint or "")]
     return lsp.Diagnostic(
         range=_range(codec, lines, p.range), message=p.message, severity=severity, source="stagefight",
-        code=p.kind, data={"suggestion": p.suggestion} if p.suggestion else None,
+        code=p.kind, data={"suggestion": p.suggestion} if p.suggestion else None, related_information=related,
     )
 
 
@@ -144,14 +157,14 @@ def build(catalog: LibraryCatalog) -> StoryServer:
     async def completion(ls: StoryServer, params: lsp.CompletionParams) -> lsp.CompletionList:
         doc = await ls.analysis(params.text_document.uri)
         pos = _from_client(ls.workspace.position_codec, _lines(doc.text), params.position)
-        items = [_completion_item(i, n) for n, i in enumerate(complete(doc, pos))]
+        items = [_completion_item(i, n) for n, i in enumerate(await ls.run(complete, doc, pos))]
         return lsp.CompletionList(is_incomplete=False, items=items)
 
     @server.feature(lsp.TEXT_DOCUMENT_HOVER)
     async def on_hover(ls: StoryServer, params: lsp.HoverParams) -> lsp.Hover | None:
         doc = await ls.analysis(params.text_document.uri)
         codec = ls.workspace.position_codec
-        found = hover(doc, _from_client(codec, _lines(doc.text), params.position))
+        found = await ls.run(hover, doc, _from_client(codec, _lines(doc.text), params.position))
         if found is None:
             return None
         text, span = found
@@ -162,7 +175,7 @@ def build(catalog: LibraryCatalog) -> StoryServer:
     async def on_definition(ls: StoryServer, params: lsp.DefinitionParams) -> lsp.Location | None:
         doc = await ls.analysis(params.text_document.uri)
         codec = ls.workspace.position_codec
-        found = definition(doc, _from_client(codec, _lines(doc.text), params.position))
+        found = await ls.run(definition, doc, _from_client(codec, _lines(doc.text), params.position))
         if found is None:
             return None
         if found.span is not None:
