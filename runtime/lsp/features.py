@@ -332,10 +332,15 @@ def _in_beat(doc: Document, head: str, stripped: str) -> list[Item]:
         return _styles(doc)
     if re.search(r"(,|\band)\s*$", head, re.I) and _only_names_before(head):
         return _names(doc)
-    # a keyword phrase that a subject follows (fights, chases, knocks down, CUT TO, of, ...)
-    for p in inner_phrases("clause") + inner_phrases("prefix"):
-        if p.next == "subject" and _ends_with(head, p.text):
+    # a keyword phrase that a subject follows (fights, chases, knocks down, CUT TO, of, ...), or
+    # an action (a rule's ..._words: "lands a" right hook)
+    for p in inner_phrases("clause") + inner_phrases("prefix") + inner_phrases("qualifier"):
+        if not _ends_with(head, p.text):
+            continue
+        if p.next in ("subject", "NAME"):
             return _names(doc)
+        if p.next is not None and p.next.endswith("_words"):
+            return _actions(doc, library, third=False, rank=1)
     modal = any(_ends_with(head, m) for m in forms("MODAL"))
     if modal:
         return _actions(doc, library, third=False, rank=1)
