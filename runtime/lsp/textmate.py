@@ -165,6 +165,10 @@ def render() -> str:
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     target = Path(args[0]) if args else GRAMMAR_PATH
+    if not target.parent.parent.is_dir():  # an installed copy, not a clone: say where to write
+        print(f"{target.parent.parent} does not exist: give the grammar's path "
+              "(python -m runtime.lsp.textmate PATH)", file=sys.stderr)
+        return 2
     target.parent.mkdir(parents=True, exist_ok=True)
     target.write_text(render(), encoding="utf-8")
     print(f"wrote {target}", file=sys.stderr)
