@@ -309,6 +309,9 @@ def test_completion_follows_the_place() -> None:
     assert {"fights", "chases", "knocks down", "never", "must not", "ducks", "steps back"} <= set(labels)
     assert {"fall", "duck", "step back"} <= set(_labels(KNOCKOUT, "BRUTE must not "))
     assert set(_labels(KNOCKOUT, "At 0:30, HERO knocks down ")) >= {"BRUTE"}
+    assert {"HERO", "CAMERA follows"} <= set(_labels(KNOCKOUT, "At (9, 14), "))
+    assert {"falls", "must not"} <= set(_labels(KNOCKOUT, "When HERO reaches the last check point, BRUTE "))
+    assert {"HERO", "BRUTE"} <= set(_labels(KNOCKOUT, "At 0:20, HERO, "))
     assert "brawler" in _labels(KNOCKOUT, "From 0:20, BRUTE fights like a ")
     assert {"before", "after", "between"} <= set(_labels(KNOCKOUT, "BRUTE falls "))
 

@@ -228,7 +228,7 @@ def _before_scenes(doc: Document, place: Place, stripped: str) -> list[Item]:
     head = place.head
     kind = header_kind(head) if stripped else None
     title = re.match(r"\s*([A-Za-z][A-Za-z ]*?)\s*:", head)
-    if not stripped and place.block is None or (not stripped and not re.match(r"\s", head)):
+    if not stripped and (place.block is None or not re.match(r"\s", head)):
         return _line_openers(doc, first_scene=not doc.story.scenes)
     if kind == "style":
         if re.search(r"(^|\W)like(\s+an?)?\s*$", head, re.I):
@@ -319,10 +319,9 @@ def _beat_openers(doc: Document, rank: int = 1) -> list[Item]:
 
 def _in_beat(doc: Document, head: str, stripped: str) -> list[Item]:
     # the beat after a prefix ("At 0:20, ", "When HERO reaches the last check point, ")
-    opened = re.match(r"\s*(at|from|when)\b[^,]*,\s*(.*)\Z", head, re.I | re.S)
-    if opened and not re.search(r"\bwhen\b", head[:opened.start(2)], re.I) or (
-            opened and re.search(r"check\s*-?points?\b|\d\s*,\s*$", head[:opened.start(2)], re.I)):
-        head = opened.group(2)
+    opened = _PREFIX.match(head)
+    if opened:
+        head = opened.group(1)
         stripped = head.strip()
     if not stripped:
         return _beat_openers(doc)
@@ -330,7 +329,8 @@ def _in_beat(doc: Document, head: str, stripped: str) -> list[Item]:
     library = doc.library_of(names[0] if names else None)
     if re.search(r"(^|\W)like(\s+an?)?\s*$", head, re.I):
         return _styles(doc)
-    if re.search(r"(,|\band)\s*$", head, re.I) and _only_names_before(head):
+    joined = re.match(r"(.*?)(?:,|\band)\s*\Z", head, re.I | re.S)
+    if joined and _only_names_before(joined.group(1)):  # "HERO, " / "HERO and ": another name
         return _names(doc)
     # a keyword phrase that a subject follows (fights, chases, knocks down, CUT TO, of, ...), or
     # an action (a rule's ..._words: "lands a" right hook)
@@ -360,6 +360,10 @@ def _in_beat(doc: Document, head: str, stripped: str) -> list[Item]:
 
 
 _NAME = re.compile(r"[A-Z][A-Z0-9_]*(?![A-Za-z0-9_])")
+_PREFIX = re.compile(r"\s*(?:(?:at|from)\s+(?:\+?\([^)]*\)|[^,(]+)|when\s.*?\bcheck[\s-]?points?\b(?:\s+\d+)?)"
+                     r"\s*,(.*)\Z", re.I | re.S)
+"""A beat's time or place before its comma (``At 0:20,``, ``At (9, 14),``, ``When HERO reaches the
+last check point,``): what follows it is the beat proper."""
 
 
 def subject_names_in(head: str) -> list[str]:
