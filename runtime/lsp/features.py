@@ -104,12 +104,15 @@ class Place:
     """The line before the word being typed."""
     prefix: str
     """The word being typed, up to the cursor."""
+    in_comment: bool = False
+    """The cursor is in a comment: nothing to complete."""
 
 
 def place_of(doc: Document, pos: Position) -> Place:
     lines = re.split(r"\r\n|\r|\n", doc.text)
     current = lines[pos.line] if pos.line < len(lines) else ""
     before = _content(current[:pos.character])
+    in_comment = len(before) < len(current[:pos.character])
     m = re.search(r"[A-Za-z0-9_'\u2019.:/-]*$", before)
     prefix = m.group(0) if m else ""
     # a value being typed (``0:1``, ``(2``) is not a word to complete
@@ -135,7 +138,7 @@ def place_of(doc: Document, pos: Position) -> Place:
         # any other line is an item of the block above it (flush left too, before the scenes)
     if in_scenes:
         block = None  # blocks come before the first scene heading
-    return Place(block, in_scenes, head, prefix)
+    return Place(block, in_scenes, head, prefix, in_comment)
 
 
 # --------------------------------------------------------------------------
@@ -212,6 +215,8 @@ def _ends_with(head: str, phrase: str) -> bool:
 def complete(doc: Document, pos: Position) -> list[Item]:
     """What may be written at ``pos``, best first (the editor filters by the word typed)."""
     place = place_of(doc, pos)
+    if place.in_comment:
+        return []
     head = place.head
     stripped = head.strip()
     if not place.in_scenes:
