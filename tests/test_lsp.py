@@ -357,3 +357,28 @@ def test_no_place_in_any_story_breaks_completion_hover_or_definition() -> None:
                     complete(doc, p)
                     hover(doc, p)
                     definition(doc, p)
+
+
+def test_crowds_and_props_by_name() -> None:
+    text = (ROOT / "tests" / "stories" / "crowd.story").read_text(encoding="utf-8")
+    text += "CAMERA follows SPIRAL_RED_03 and SPIRAL.\n"
+    doc = _doc(text)
+    lines = text.split("\n")
+    last = len(lines) - 2
+    where = definition(doc, Position(last, lines[last].index("SPIRAL.")))
+    assert where is not None and where.span is not None and (where.span.line, where.span.column) == (8, 7)
+    found = hover(doc, Position(last, lines[last].index("SPIRAL.")))
+    assert found is not None and found[0].startswith("**SPIRAL**: crowd of 24 fighters")
+    found = hover(doc, Position(last, lines[last].index("SPIRAL_RED_03")))
+    assert found is not None and "made by the crowd SPIRAL, the red side, pair 3" in found[0]
+    assert "style **infighter**" in found[0]
+    where = definition(doc, Position(last, lines[last].index("SPIRAL_RED_03")))
+    assert where is not None and where.span is not None and where.span.line in (8, 9)  # the crowd
+    # a prop: hover shows its line, definition its name
+    text = KNOCKOUT + "CAMERA follows CAR.\n"
+    doc = _doc(text)
+    row = text.count("\n") - 1
+    found = hover(doc, Position(row, 16))
+    assert found is not None and "PROP CAR: box 4.5 m by 1.8 m" in found[0]
+    where = definition(doc, Position(row, 16))
+    assert where is not None and where.span is not None and (where.span.line, where.span.column) == (15, 6)
