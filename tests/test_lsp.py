@@ -314,6 +314,8 @@ def test_completion_follows_the_place() -> None:
     assert {"HERO", "BRUTE"} <= set(_labels(KNOCKOUT, "At 0:20, HERO, "))
     assert "brawler" in _labels(KNOCKOUT, "From 0:20, BRUTE fights like a ")
     assert {"before", "after", "between"} <= set(_labels(KNOCKOUT, "BRUTE falls "))
+    assert set(_labels(KNOCKOUT, "When HERO ")) == {"reach", "reaches"}
+    assert "down" in _labels(KNOCKOUT, "HERO knocks BRUTE ")[:1]
     assert _labels(KNOCKOUT, "BRUTE falls. # HERO ") == []  # nothing in a comment
     assert "HERO" in _labels(cast, "    ALLY: boxer, #3366ff, facing ")  # a colour is not one
 

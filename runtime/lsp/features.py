@@ -26,7 +26,7 @@ from dsl.errors import Span
 from dsl.parser import TITLE_KEY_NAMES, TITLE_KEYS, grammar
 
 from .document import Document, Position, subject_names
-from .keywords import Phrase, capitalised, forms, inner_phrases, phrases
+from .keywords import Phrase, around_subject, capitalised, forms, inner_phrases, phrases
 
 HEADINGS = ("INT. ", "EXT. ", "EST. ", "INT./EXT. ", "I/E ", "SCENE ")
 """Ours: how a scene heading opens, as screenplays write it (each matches the grammar's HEADING;
@@ -346,6 +346,12 @@ def _in_beat(doc: Document, head: str, stripped: str) -> list[Item]:
             return _names(doc)
         if p.next is not None and p.next.endswith("_words"):
             return _actions(doc, library, third=False, rank=1)
+    # a subject inside a beat, and the keywords that follow it (When HERO reaches the, knocks BRUTE down)
+    after = _after_inner_subject(head)
+    if after:
+        if re.match(r"\s*when\b", head, re.I):  # a prefix takes no qualifier
+            return after
+        return after + _keywords([p for p in inner_phrases("qualifier") if p.words[0] != "and"], rank=2)
     modal = any(_ends_with(head, m) for m in forms("MODAL"))
     if modal:
         return _actions(doc, library, third=False, rank=1)
@@ -362,6 +368,19 @@ def _in_beat(doc: Document, head: str, stripped: str) -> list[Item]:
     qualifiers = [p for p in inner_phrases("qualifier") if p.words[0] != "and"]  # "and" only in between
     return (_keywords(qualifiers, rank=1)
             + _actions(doc, library, third=len(names) == 1, rank=3))
+
+
+def _after_inner_subject(head: str) -> list[Item]:
+    found: list[Phrase] = []
+    for rule in ("clause", "prefix"):
+        for before, phrase in around_subject(rule):
+            pattern = r"(?:^|\s)" + r"\s+".join(re.escape(w) for w in " ".join(before).split()) + r"\s+(.*)\Z"
+            m = None
+            for m in re.finditer(pattern, head, re.I | re.S):
+                pass  # the last occurrence
+            if m is not None and _only_names_before(m.group(1)):
+                found.append(phrase)
+    return _keywords(found, rank=1)
 
 
 _NAME = re.compile(r"[A-Z][A-Z0-9_]*(?![A-Za-z0-9_])")

@@ -239,9 +239,36 @@ def _inner_phrases(rule: str) -> tuple[Phrase, ...]:
     return tuple(Phrase(w, n, r) for (w, n, r) in out)
 
 
+@lru_cache(maxsize=None)
+def around_subject(rule: str) -> tuple[tuple[tuple[str, ...], Phrase], ...]:
+    """(the keywords before a subject, the phrase after it) for each subject inside an expansion
+    of ``rule`` with keywords on both sides: ``when`` HERO ``reaches the``, ``knocks`` BRUTE
+    ``down``, ``hits`` BRUTE ``with a``."""
+    out: dict[tuple[tuple[str, ...], tuple[str, ...], str | None, str], None] = {}
+    for symbols, alias in _expansions(rule):
+        for i, s in enumerate(symbols):
+            if s != "subject":
+                continue
+            j = i
+            while j > 0 and is_keyword(symbols[j - 1]):
+                j -= 1
+            if j == i:
+                continue
+            before, _ = _spell(symbols, j)
+            after, end = _spell(symbols, i + 1)
+            if not after:
+                continue
+            nxt = symbols[end] if end < len(symbols) else None
+            for b in itertools.islice(itertools.product(*before), MAX_FORMS):
+                for a in itertools.islice(itertools.product(*after), MAX_FORMS):
+                    out.setdefault((tuple(b), tuple(a), nxt, alias), None)
+    return tuple((b, Phrase(a, n, r)) for (b, a, n, r) in out)
+
+
 def capitalised(text: str) -> str:
     """A phrase as it opens a line (``at`` -> ``At``; ``CAMERA follows`` stays)."""
     return text[:1].upper() + text[1:]
 
 
-__all__ = ["forms", "word_of", "phrases", "inner_phrases", "Phrase", "capitalised", "is_keyword"]
+__all__ = ["forms", "word_of", "phrases", "inner_phrases", "around_subject", "Phrase", "capitalised",
+           "is_keyword"]
