@@ -201,6 +201,13 @@ def test_a_session_as_an_editor_has_it(client: Client) -> None:
                                                       "position": _at(BROKEN, "HERO and BRUTE follow", 10)})
     assert loc["range"]["start"] == _at(BROKEN, "BRUTE: boxer")
 
+    # the outline: styles, characters, props, scenes
+    symbols = client.request("textDocument/documentSymbol", {"textDocument": {"uri": uri}})
+    assert [(s["name"], s["detail"]) for s in symbols] == [
+        ("brawler", "style"), ("HERO", "character"), ("BRUTE", "character"), ("CAR", "prop"),
+        ("EXT. STREET - NIGHT", "scene")]
+    assert symbols[1]["selectionRange"] == {"start": _at(BROKEN, "HERO: boxer"), "end": _at(BROKEN, "HERO: boxer", 4)}
+
     # the editor fixes the name: the error goes at once (after the debounce)
     client.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": 2},
                                              "contentChanges": [{"text": KNOCKOUT}]})

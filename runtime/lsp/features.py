@@ -540,6 +540,35 @@ def _hover_action(doc: Document, node: ast.ActionWords, beat: object) -> str | N
 
 
 # --------------------------------------------------------------------------
+# Outline
+
+
+@dataclass(frozen=True)
+class Symbol:
+    """One entry of the story's outline: a style, character, prop, crowd or scene."""
+
+    name: str
+    kind: str
+    span: Span
+    """The whole construct."""
+    name_span: Span
+    """Its name (or heading)."""
+
+
+def outline(doc: Document) -> list[Symbol]:
+    """The story's definitions and scenes, in the order written."""
+    out = [Symbol(d.name.text, "style", d.span, d.name.span) for d in doc.story.styles]
+    out += [Symbol(cm.name.text, "character", cm.span, cm.name.span) for cm in doc.story.cast]
+    out += [Symbol(p.name.text, "prop", p.span, p.name.span) for p in doc.story.props]
+    out += [Symbol(c.name.text, "crowd", c.span, c.name.span) for c in doc.story.crowds]
+    for scene in doc.story.scenes:
+        heading = Span(scene.span.line, scene.span.column, scene.span.line,
+                       scene.span.column + len(doc.line(scene.span.line - 1).strip()), scene.span.file)
+        out.append(Symbol(doc.line(scene.span.line - 1).strip() or scene.heading, "scene", scene.span, heading))
+    return sorted(out, key=lambda s: (s.span.line, s.span.column))
+
+
+# --------------------------------------------------------------------------
 # Definition
 
 
@@ -575,4 +604,4 @@ def definition(doc: Document, pos: Position) -> Location | None:
     return None
 
 
-__all__ = ["complete", "hover", "definition", "Item", "Location", "place_of", "header_kind", "HEADINGS"]
+__all__ = ["complete", "hover", "definition", "outline", "Item", "Location", "Symbol", "place_of", "header_kind", "HEADINGS"]

@@ -32,7 +32,7 @@ from compiler.libraries import LibraryCatalog
 from runtime import __version__
 
 from .document import Document, Position, Problem, TextRange, analyse
-from .features import Item, complete, definition, hover
+from .features import Item, complete, definition, hover, outline
 
 DEBOUNCE = 0.3
 """Seconds of quiet after a change before the story is compiled again (ours: below what a typist
@@ -47,6 +47,12 @@ _KINDS = {
     "style": lsp.CompletionItemKind.Class, "library": lsp.CompletionItemKind.Module,
     "action": lsp.CompletionItemKind.Function, "colour": lsp.CompletionItemKind.Color,
     "team": lsp.CompletionItemKind.EnumMember, "title key": lsp.CompletionItemKind.Property,
+}
+
+
+_SYMBOLS = {
+    "style": lsp.SymbolKind.Class, "character": lsp.SymbolKind.Variable, "prop": lsp.SymbolKind.Struct,
+    "crowd": lsp.SymbolKind.Module, "scene": lsp.SymbolKind.Namespace,
 }
 
 
@@ -184,6 +190,14 @@ def build(catalog: LibraryCatalog) -> StoryServer:
         start = lsp.Position(line=line, character=0)
         return lsp.Location(uri=from_fs_path(str(Path(found.path).resolve())) or found.path,
                             range=lsp.Range(start=start, end=start))
+
+    @server.feature(lsp.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
+    async def document_symbol(ls: StoryServer, params: lsp.DocumentSymbolParams) -> list[lsp.DocumentSymbol]:
+        doc = await ls.analysis(params.text_document.uri)
+        codec = ls.workspace.position_codec
+        return [lsp.DocumentSymbol(name=s.name, kind=_SYMBOLS[s.kind], range=_span_range(doc, codec, s.span),
+                                   selection_range=_span_range(doc, codec, s.name_span), detail=s.kind)
+                for s in await ls.run(outline, doc)]
 
     @server.feature(lsp.TEXT_DOCUMENT_CODE_ACTION,
                     lsp.CodeActionOptions(code_action_kinds=[lsp.CodeActionKind.QuickFix]))
