@@ -33,7 +33,26 @@ from .messages import describe_terminal, shorten, syntax_error
 from .transformer import Locator, StoryTransformer
 
 MAX_ERRORS = 50
-"""A file with more broken lines than this is reported up to here (binary junk, the wrong file)."""
+"""Errors reported at most: the first ``MAX_ERRORS - 1`` in source order and a last one that says how many
+more there are and where ("... and 250 more errors, lines 60 to 340"), so ``check`` (which shows 50
+problems) never cuts the count off.  Every line is still parsed, so the count is true."""
+
+# Limits of the input (issue 16), each checked before the story is compiled, and each beyond its limit
+# a located error that names it.  Ours, each far beyond any story the language is for: the shipped
+# stories are under 2 KB, with lines under 100 characters, a few dozen beats and no ``like`` chain
+# longer than 2.
+MAX_COUNTED_ERRORS = 1_000
+"""Broken lines counted at most: past these the parser stops and says which lines it did not read (a
+million characters of junk in short lines would take minutes to parse line by line)."""
+MAX_STORY_CHARS = 1_000_000
+"""Characters in a story file at most: a million, some 10,000 beats (a 50 MB file read for minutes)."""
+MAX_LINE_CHARS = 2_000
+"""Characters in one logical line (a beat, a CAST line with its continuations) at most: a beat naming one
+character 20,000 times (60 KB) took minutes, every pair of names being compared."""
+MAX_BEATS = 3_600
+"""Beats in a story at most, counting crowds' beats: one a second for the longest story (60 minutes)."""
+MAX_LIKE_DEPTH = 100
+"""Styles in one ``STYLE a, like b`` chain at most (3001 chained styles overflowed the compiler's stack)."""
 
 TAB_WIDTH = 8
 
@@ -219,7 +238,10 @@ class _LineParser:
         try:
             tree = grammar().parse(chunk, start=start)
         except UnexpectedInput as e:
-            self.errors.append(syntax_error(e, start, chunk, base, self.locator))
+            if len(self.errors) >= MAX_ERRORS:  # past what is shown: counted (and located), not worded
+                self.errors.append(StorySyntaxError("not shown", span=self.locator.span(base, base + 1)))
+            else:
+                self.errors.append(syntax_error(e, start, chunk, base, self.locator))
             return None
         self.transformer.base = base
         try:
@@ -262,6 +284,8 @@ class _Assembler:
         self.scenes: list[ast.SceneBlock] = []
         self.scene_beats: list[list[ast.Beat]] = []
         self.block: _Block | None = None
+        self.stopped_at: int | None = None
+        """The line the walk stopped at, past ``MAX_COUNTED_ERRORS`` errors (None: it read every line)."""
 
     # ---- the walk ----------------------------------------------------
 
@@ -275,10 +299,14 @@ class _Assembler:
             while pending is not None and self.continues(logical, pending, route):
                 logical.lines.append(pending)
                 pending = next(lines, None)
-            if len(self.p.errors) >= MAX_ERRORS:
-                self.p.error(f"too many errors ({MAX_ERRORS}); stopping here", first.start, first.start + 1,
-                             hint="is this a .story file?")
+            if len(self.p.errors) >= MAX_COUNTED_ERRORS:
+                self.stopped_at = first.number
                 break
+            if logical.end - logical.start > MAX_LINE_CHARS:
+                self.p.error(f"this line is {logical.end - logical.start} characters long; a line (with its "
+                             f"continuations) is at most {MAX_LINE_CHARS:,}", first.start, first.start + 1,
+                             hint="split it into several sentences")
+                continue
             self.handle(route, logical)
         self.close_block()
         scenes = tuple(replace(s, beats=tuple(b)) for s, b in zip(self.scenes, self.scene_beats))
@@ -435,12 +463,85 @@ class _Assembler:
                 hint="indent its lines under the header"))
 
 
+# --------------------------------------------------------------------------
+# 5. The limits of the input
+
+
+def _too_long(text: str, filename: str) -> StoryError:
+    """The error of a story longer than ``MAX_STORY_CHARS``, at the line where it passes the limit."""
+    locator = Locator(text, filename)
+    return StorySyntaxError(f"the story is {len(text):,} characters long; a story file is at most "
+                            f"{MAX_STORY_CHARS:,} characters (it passes the limit on this line)",
+                            span=locator.span(MAX_STORY_CHARS, MAX_STORY_CHARS + 1),
+                            hint="is this a .story file? Split a long film into several stories")
+
+
+def _beats(story: ast.Story) -> list[ast.Beat]:
+    beats = [b for scene in story.scenes for b in scene.beats]
+    beats.extend(b for crowd in story.crowds for b in crowd.beats)
+    return sorted(beats, key=lambda b: (b.span.line, b.span.column))
+
+
+def _limit_errors(story: ast.Story) -> list[StoryError]:
+    """Too many beats, and ``like`` chains too deep (before the compiler follows them)."""
+    errors: list[StoryError] = []
+    beats = _beats(story)
+    if len(beats) > MAX_BEATS:
+        errors.append(StorySyntaxError(f"the story has {len(beats):,} beats; a story has at most {MAX_BEATS:,} "
+                                       "(this is the first beyond the limit)", span=beats[MAX_BEATS].span,
+                                       hint="split the story into several"))
+    likes: dict[str, str | None] = {}
+    for d in story.styles:
+        likes.setdefault(d.name.text, d.like.text if d.like is not None else None)
+    depth: dict[str, int] = {}  # styles in the chain from each style down, the style itself included
+    for d in story.styles:
+        chain: list[str] = []
+        name: str | None = d.name.text
+        while name is not None and name in likes and name not in depth and name not in chain:
+            chain.append(name)
+            name = likes[name]
+        below = depth.get(name, 0) if name is not None and name not in chain else 0  # a circle: the compiler's
+        for k, n in enumerate(reversed(chain)):
+            depth[n] = below + k + 1
+    for d in story.styles:
+        if d.like is not None and depth.get(d.name.text, 0) > MAX_LIKE_DEPTH:
+            errors.append(StorySyntaxError(
+                f'the style "{d.name.text}" is like a chain of {depth[d.name.text]:,} styles; a chain of '
+                f"styles each like the next is at most {MAX_LIKE_DEPTH} long", span=d.like.span,
+                hint="make this style like one nearer the start of the chain"))
+            break
+    return errors
+
+
+def _capped(errors: list[StoryError], stopped_at: int | None, last_line: int) -> list[StoryError]:
+    """At most ``MAX_ERRORS``: the first ones and a last that counts the rest and says where they are
+    (and which lines were not read, if the walk stopped)."""
+    if len(errors) <= MAX_ERRORS:
+        return errors
+    shown, rest = errors[:MAX_ERRORS - 1], errors[MAX_ERRORS - 1:]
+    lines = [e.span.line for e in rest if e.span is not None]
+    where = f", lines {min(lines)} to {max(lines)}" if lines else ""
+    unread = ""
+    if stopped_at is not None:
+        unread = f"; lines {stopped_at} to {last_line} were not read" if stopped_at < last_line \
+            else f"; line {stopped_at} was not read"
+    return [*shown, StorySyntaxError(f"... and {len(rest)} more errors{where} (not shown){unread}",
+                                     span=rest[0].span, hint="is this a .story file?")]
+
+
 def parse_partial(text: str, filename: str = "<story>") -> tuple[ast.Story, list[StoryError]]:
-    """The story made of the lines that parse, and the errors of those that do not (in source order)."""
+    """The story made of the lines that parse, and the errors of those that do not (in source order).
+
+    A text longer than ``MAX_STORY_CHARS`` is not parsed at all (one error, an empty story)."""
     text = normalise(text)
-    assembler = _Assembler(text, filename)
-    story = assembler.run()
-    errors = sorted(assembler.p.errors, key=lambda e: e.sort_key())
+    if len(text) > MAX_STORY_CHARS:
+        story = _Assembler("", filename).run()
+        errors = [_too_long(text, filename)]
+    else:
+        assembler = _Assembler(text, filename)
+        story = assembler.run()
+        errors = sorted([*assembler.p.errors, *_limit_errors(story)], key=lambda e: e.sort_key())
+        errors = _capped(errors, assembler.stopped_at, text.count("\n") + 1)
     for e in errors:
         e.located(filename=filename, source=text)
     return story, errors

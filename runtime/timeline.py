@@ -23,6 +23,7 @@ Units: seconds, metres, degrees; world axes as ``runtime.motion.skeleton``
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from dataclasses import dataclass, field
@@ -403,7 +404,9 @@ class Timeline:
 
     # ---- files --------------------------------------------------------
 
-    def to_json(self) -> str:
+    def to_json(self, arrays_sha256: str | None = None) -> str:
+        """The JSON half; ``arrays_sha256`` (``save`` gives it) ties it to its ``.npz`` half."""
+
         def plain(obj: Any) -> dict:
             return {
                 k: to_data(v)
@@ -427,6 +430,8 @@ class Timeline:
             "events": to_data(self.events),
             "metrics": to_data(self.metrics),
         }
+        if arrays_sha256 is not None:
+            payload["arrays_sha256"] = arrays_sha256
         return json.dumps(payload, sort_keys=True, indent=1, ensure_ascii=False) + "\n"
 
     def arrays(self) -> dict[str, np.ndarray]:
@@ -446,8 +451,9 @@ class Timeline:
         directory.mkdir(parents=True, exist_ok=True)
         json_path = directory / f"{stem}.json"
         npz_path = directory / f"{stem}.npz"
-        atomic_write_bytes(npz_path, npz_bytes(self.arrays()))
-        atomic_write_bytes(json_path, self.to_json().encode("utf-8"))
+        arrays = npz_bytes(self.arrays())
+        atomic_write_bytes(npz_path, arrays)
+        atomic_write_bytes(json_path, self.to_json(hashlib.sha256(arrays).hexdigest()).encode("utf-8"))
         return json_path, npz_path
 
     @classmethod
@@ -460,6 +466,10 @@ class Timeline:
             raise ValueError(f"{json_path}: a timeline of format version {data.get('version')}; this stagefight "
                              f"reads version {VERSION} only: plan the story again (stagefight plan)")
         npz_path = json_path.with_suffix(".npz")
+        digest = data.get("arrays_sha256")
+        if digest is not None and hashlib.sha256(npz_path.read_bytes()).hexdigest() != digest:
+            raise ValueError(f"{npz_path} does not belong to {json_path.name} (another plan's arrays, or changed "
+                             "since): plan the story again (stagefight plan)")
         with np.load(npz_path) as z:
             arrays = {k: z[k] for k in z.files}
         chars = []

@@ -55,8 +55,8 @@ def test_every_broken_line_is_reported_up_to_a_limit() -> None:
     with pytest.raises(StoryErrors) as e:
         parse("SCENE 1\n" + "@\n" * (MAX_ERRORS + 30), "s.story")
     errors = e.value.errors
-    assert len(errors) == MAX_ERRORS + 1
-    assert errors[-1].message == f"too many errors ({MAX_ERRORS}); stopping here"
+    assert len(errors) == MAX_ERRORS  # the first 49 and one that counts the rest truthfully (issue 16)
+    assert errors[-1].message == "... and 31 more errors, lines 51 to 81 (not shown)"
     assert [x.span.line for x in errors[:3] if x.span] == [2, 3, 4]
 
 

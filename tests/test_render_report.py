@@ -21,7 +21,7 @@ import pytest
 from runtime.errors import RenderUnavailable
 from runtime.planner.solidity import solidity
 from runtime.render import render_timeline
-from runtime.render.report import ReportFiles, Timings, render_report
+from runtime.render.report import ReportFiles, render_report
 from runtime.render.sample import sample_story, sample_timeline
 from runtime.timeline import Metrics, Timeline
 
@@ -38,13 +38,13 @@ def test_story_text_never_becomes_markup() -> None:
 
 def test_report_shows_cast_styles_checkpoints_and_metrics() -> None:
     tl = sample_timeline(4.0, 10.0)
-    html = render_report(tl, ReportFiles(video="v.mp4", path_plot="paths.png"), story=sample_story(tl),
-                         timings=Timings(planning_seconds=1.25))
+    html = render_report(tl, ReportFiles(video="v.mp4", path_plot="paths.png", timings="timings.json"),
+                         story=sample_story(tl))
     assert "outboxer, intelligence 2" in html and "brawler, intelligence 4" in html
     assert "missed" in html and "reached" in html  # check points both ways
     assert "must not" in html and "fall" in html
     assert "5120" in html  # nodes searched
-    assert "1.25 s" in html  # planning time
+    assert 'href="timings.json"' in html  # timings only there (issue 16: the same page for the same story)
     assert 'src="v.mp4"' in html and "http" not in html.replace("http-equiv", "")  # nothing from the network
 
 

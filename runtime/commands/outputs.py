@@ -10,12 +10,20 @@ Each refuses, with a ``RuntimeFailure`` naming the path (exit 2), an output that
 inputs (never overwrite a story), an existing file where a folder is wanted, a folder below a
 file, a folder that cannot be written, and a file name too long for the file system (counting
 the temporary name ``runtime.files.atomic_write_bytes`` writes first).  Nothing is created here.
+
+``locked(folder)`` then holds the folder for the run: a lock file ``.stagefight.lock`` in it,
+held with ``flock`` (released by the kernel when the process ends, however it ends, so a killed
+run never leaves a stale lock).  A second run into a folder held by another refuses at once
+(exit 2), naming the other run's process and command; it never waits.
 """
 
 from __future__ import annotations
 
+import fcntl
 import os
-from collections.abc import Iterable
+import sys
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from runtime.errors import RuntimeFailure
@@ -25,6 +33,8 @@ TEMP_NAME_EXTRA = len(".") + len(".") + 8 + len(".tmp")
 DEFAULT_NAME_MAX = 255
 """The longest file name in bytes where the file system does not say (ext4, btrfs, xfs, APFS, NTFS)."""
 DEFAULT_PATH_MAX = 4096
+LOCK_NAME = ".stagefight.lock"
+"""The lock file a run holds in its output folder while it writes there (removed at the end)."""
 
 
 def _same(a: Path, b: Path) -> bool:
@@ -139,8 +149,63 @@ def render_names(characters: Iterable[str], source: str | None, *, glb: bool = T
     from runtime.render.export import safe_name
 
     stem = safe_name(Path(source).stem) if source else "scene"
-    names = [*plan_names(characters), f"{stem}.mp4", f".{stem}.partial.mp4", "poster.png", "contact-sheet.png",
+    names = [*plan_names(characters), f"{stem}.mp4", f".{stem}.XXXXXXXX.partial.mp4", LOCK_NAME, "poster.png", "contact-sheet.png",
              "paths.png", "actions.png", "report.html"]
     if glb:
         names.append("scene.glb")
     return names
+
+
+def _holder(lock: Path) -> str:
+    """Who holds ``lock``, from what it wrote there: "process 123 (stagefight render x.story)"."""
+    try:
+        words = lock.read_text(encoding="utf-8", errors="replace").strip().split("\n", 1)
+    except OSError:
+        return "another process"
+    if not words or not words[0].isdigit():
+        return "another process"
+    command = f" ({words[1].strip()})" if len(words) > 1 and words[1].strip() else ""
+    return f"process {words[0]}{command}"
+
+
+@contextmanager
+def locked(folder: str | os.PathLike[str]) -> Iterator[Path]:
+    """Hold ``folder`` for this run (made if missing); refuse with exit 2 when another run holds it.
+
+    The lock is ``flock`` on ``folder/.stagefight.lock``: the kernel drops it when this process ends,
+    so a lock file left by a killed run is taken over.  At the end the file is removed, and so is the
+    folder if this run made it and left nothing in it (a run refused later, e.g. by a story error)."""
+    out = Path(folder)
+    made = not out.exists()
+    out.mkdir(parents=True, exist_ok=True)
+    lock = out / LOCK_NAME
+    while True:
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise RuntimeFailure(f"{out}: {_holder(lock)} is writing into this folder now",
+                                 hint="wait for it to finish, or choose another folder with -o") from None
+        try:  # the holder before us may have removed the file after we opened it: lock the one on disk
+            same = os.path.samestat(os.fstat(fd), os.stat(lock))
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    try:
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n{' '.join(['stagefight', *sys.argv[1:]])[:500]}\n".encode("utf-8", "replace"))
+        yield out
+    finally:
+        try:
+            lock.unlink()  # while still holding it, so no one locks a file that is going away unseen
+        except FileNotFoundError:
+            pass
+        os.close(fd)
+        if made:
+            try:
+                out.rmdir()
+            except OSError:  # not empty: the run wrote something
+                pass

@@ -26,20 +26,21 @@ def run(args: argparse.Namespace) -> int:
 
     from .common import compile_story, summary, timer, write_plan
 
-    from .outputs import check_output_dir, plan_names
+    from .outputs import check_output_dir, locked, plan_names
 
     story = compile_story(args.file)
     out = check_output_dir(args.out, plan_names(c.name for c in story.characters), [args.file])
-    from runtime.motion.libraries import load_libraries
-    libs = load_libraries(c.library for c in story.characters)
-    t0 = timer()
-    bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks")
-    limits = SearchLimits(depth=args.depth, exact=args.exact, folded=args.folded)
-    timeline = plan_story(story, libs, limits=limits, jobs=args.jobs or None, progress=bar)
-    bar.close()
-    seconds = timer() - t0
-    write_plan(timeline, story, out, timings={"planning_seconds": round(seconds, 3),
-                                              "real_time_factor": round(seconds / max(story.length, 1e-9), 4)})
+    with locked(out):
+        from runtime.motion.libraries import load_libraries
+        libs = load_libraries(c.library for c in story.characters)
+        t0 = timer()
+        bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks")
+        limits = SearchLimits(depth=args.depth, exact=args.exact, folded=args.folded)
+        timeline = plan_story(story, libs, limits=limits, jobs=args.jobs or None, progress=bar)
+        bar.close()
+        seconds = timer() - t0
+        write_plan(timeline, story, out, timings={"planning_seconds": round(seconds, 3),
+                                                  "real_time_factor": round(seconds / max(story.length, 1e-9), 4)})
     print(summary(timeline, seconds))
     print(f"wrote {out / 'timeline.json'}, {out / 'story.json'} and {len(timeline.characters)} BVH files in {out}/")
     return 0

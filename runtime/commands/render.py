@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import zipfile
 from pathlib import Path
 
 from runtime.errors import RuntimeFailure
@@ -29,31 +30,61 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(run=run)
 
 
+TIMELINE_PROBLEMS = (ValueError, KeyError, TypeError, IndexError, AttributeError, OSError, EOFError,
+                     zipfile.BadZipFile)
+"""What reading a damaged timeline.json or timeline.npz raises (json, numpy, zipfile, the typed records)."""
+
+
 def load_timeline(path: Path):  # type: ignore[no-untyped-def]
+    """The timeline in ``path`` and the ``.npz`` beside it, or a ``RuntimeFailure`` (exit 2) naming what is wrong:
+    missing, truncated, corrupt, arrays of another plan (the JSON holds the arrays' SHA-256), or arrays
+    whose shapes do not fit the JSON's cast and frames."""
     from runtime.timeline import Timeline
 
     if not path.is_file():
         raise RuntimeFailure(f"{path}: no such timeline")
-    if not path.with_suffix(".npz").is_file():
-        raise RuntimeFailure(f"{path}: its arrays ({path.with_suffix('.npz').name}) are missing beside it")
+    npz = path.with_suffix(".npz")
+    if not npz.is_file():
+        raise RuntimeFailure(f"{path}: its arrays ({npz.name}) are missing beside it")
     try:
-        return Timeline.load(path)
-    except (ValueError, KeyError, OSError) as e:
-        raise RuntimeFailure(f"{path}: cannot read the timeline: {e}") from e
+        timeline = Timeline.load(path)
+    except TIMELINE_PROBLEMS as e:
+        raise RuntimeFailure(f"{path}: cannot read the timeline: {e}",
+                             hint="plan the story again (stagefight plan STORY -o DIR)") from e
+    for c in timeline.characters:
+        for name in ("joints", "capsules", "root_positions", "rotations", "visible"):
+            a = getattr(c, name)
+            if a.ndim == 0 or a.shape[0] != timeline.frame_count:
+                raise RuntimeFailure(f"{npz}: {c.name}'s {name} has {a.shape[0] if a.ndim else 0} frames, the "
+                                     f"timeline {timeline.frame_count}: the arrays do not belong to {path.name}",
+                                     hint="plan the story again (stagefight plan STORY -o DIR)")
+        if c.joints.ndim != 3 or c.joints.shape[1] != len(c.skeleton.names) or c.capsules.ndim != 4 \
+                or c.capsules.shape[1] != len(c.part_names):
+            raise RuntimeFailure(f"{npz}: {c.name}'s joints or body parts do not fit the skeleton in {path.name}",
+                                 hint="plan the story again (stagefight plan STORY -o DIR)")
+    return timeline
 
 
-def load_story_beside(path: Path):  # type: ignore[no-untyped-def]
-    """The compiled story in ``story.json`` beside a timeline, or None (with a warning if unreadable)."""
+def load_story_beside(path: Path, timeline):  # type: ignore[no-untyped-def]
+    """The compiled story in ``story.json`` beside a timeline, or None (with a warning if unreadable);
+    a story of another plan (title, seed, source or cast differ from the timeline's) is refused."""
     from compiler.compiled import CompiledStory
 
     candidate = path.parent / "story.json"
     if not candidate.is_file():
         return None
     try:
-        return CompiledStory.from_json(candidate.read_text(encoding="utf-8"))
-    except (ValueError, KeyError, TypeError) as e:
+        story = CompiledStory.from_json(candidate.read_text(encoding="utf-8"))
+    except (ValueError, KeyError, TypeError, AttributeError, IndexError, OSError) as e:
         print(f"warning: {candidate}: not used ({e})", file=sys.stderr)
         return None
+    mine = (timeline.title, timeline.seed, timeline.source, [c.name for c in timeline.characters])
+    theirs = (story.title, story.seed, story.source, [c.name for c in story.characters])
+    if mine != theirs:
+        what = [w for w, a, b in zip(("title", "seed", "source", "cast"), mine, theirs) if a != b]
+        raise RuntimeFailure(f"{candidate}: does not belong to {path.name} (its {', '.join(what)} differ)",
+                             hint="plan the story again, or move the other plan's story.json away")
+    return story
 
 
 def run(args: argparse.Namespace) -> int:
@@ -67,18 +98,19 @@ def run(args: argparse.Namespace) -> int:
         render_story(args.story, Path(args.out or "out"), size=size, jobs=args.jobs, preview=args.preview,
                      depth=args.depth, progress=not args.quiet, glb=not args.no_glb)
         return 0
-    from .outputs import check_output_dir, render_names
+    from .outputs import check_output_dir, locked, render_names
 
     source = Path(args.timeline)
     timeline = load_timeline(source)
-    story = load_story_beside(source)
+    story = load_story_beside(source, timeline)
     out = Path(args.out) if args.out else source.parent
     names = render_names((c.name for c in timeline.characters), timeline.source, glb=not args.no_glb)
     if out.resolve() == source.parent.resolve():  # re-rendering in place rewrites its own timeline and story
         names = [n for n in names if n not in ("timeline.json", "timeline.npz", "story.json")]
     check_output_dir(out, names, [source, source.with_suffix(".npz"), source.parent / "story.json"])
-    result = render_timeline(timeline, out, size=size, jobs=args.jobs, progress=not args.quiet, story=story,
-                             preview=args.preview, glb=not args.no_glb)
+    with locked(out):
+        result = render_timeline(timeline, out, size=size, jobs=args.jobs, progress=not args.quiet, story=story,
+                                 preview=args.preview, glb=not args.no_glb)
     print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
           f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")
     print(f"report: {result.report}")
@@ -93,20 +125,22 @@ def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | Non
     from runtime.render import render_timeline
 
     from .common import compile_story, summary, timer
-    from .outputs import check_output_dir, render_names
+    from .outputs import check_output_dir, locked, render_names
 
     story = compile_story(path)
     check_output_dir(out, render_names((c.name for c in story.characters), story.source, glb=glb), [path])
-    from runtime.motion.libraries import load_libraries
-    libs = load_libraries(c.library for c in story.characters)
-    bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks", enabled=progress)
-    start = timer()
-    timeline = plan_story(story, libs, limits=SearchLimits(depth=depth), jobs=jobs, progress=bar)
-    bar.close()
-    planning = timer() - start
-    timings = {"planning_seconds": round(planning, 3), "real_time_factor": round(planning / max(story.length, 1e-9), 4)}
-    result = render_timeline(timeline, out, size=size, jobs=jobs, progress=progress, story=story, preview=preview,
-                             glb=glb, live_report=live_report, timings=timings)
+    with locked(out):
+        from runtime.motion.libraries import load_libraries
+        libs = load_libraries(c.library for c in story.characters)
+        bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks", enabled=progress)
+        start = timer()
+        timeline = plan_story(story, libs, limits=SearchLimits(depth=depth), jobs=jobs, progress=bar)
+        bar.close()
+        planning = timer() - start
+        timings = {"planning_seconds": round(planning, 3),
+                   "real_time_factor": round(planning / max(story.length, 1e-9), 4)}
+        result = render_timeline(timeline, out, size=size, jobs=jobs, progress=progress, story=story, preview=preview,
+                                 glb=glb, live_report=live_report, timings=timings)
     print(summary(timeline, planning))
     print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
           f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")

@@ -6,12 +6,22 @@ the frames in order.  Workers use the ``spawn`` start method and make one
 renderer each: a forked child of a process that ever made an EGL renderer
 hangs, and one renderer per process is all pyrender 0.1.45 handles safely
 (``runtime.render.gl``).
+
+No worker outlives its run (as the planner's, ``runtime.planner.fanout``): a worker ignores SIGINT
+(Ctrl-C reaches the whole process group; the parent ends the pool), takes SIGTERM's default, and
+dies with its parent, by ``PR_SET_PDEATHSIG`` on Linux and a thread that polls ``os.getppid()``.
+The pool is ended (not waited for) when the frames stop being asked for: an exception in the
+caller, Ctrl-C or SIGTERM.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
+import sys
+import threading
+import time
 from dataclasses import dataclass
 from typing import Any, Iterator
 
@@ -60,9 +70,37 @@ class FrameRenderer:
 # ---- workers ----------------------------------------------------------------
 
 _WORKER: dict[str, Any] = {}
+PARENT_POLL_SECONDS = 0.5
+"""How often a worker checks that its parent is alive (ours, as the planner's: gone within a second)."""
+PR_SET_PDEATHSIG = 1
+"""Linux prctl(2) option: the signal a process gets when its parent dies."""
 
 
-def _init_worker(job: FrameJob, threads: int | None) -> None:
+def _die_with(parent: int) -> None:
+    """In a new worker: leave SIGINT to the parent, die on SIGTERM, and die with the parent."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the prctl
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True, name="stagefight-parent-watch").start()
+
+
+def _watch_parent(parent: int) -> None:
+    while True:
+        time.sleep(PARENT_POLL_SECONDS)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def _init_worker(job: FrameJob, threads: int | None, parent: int) -> None:
+    _die_with(parent)
     if threads:
         os.environ["LP_NUM_THREADS"] = str(threads)  # llvmpipe's rasteriser threads, read at context creation
     _WORKER["job"] = job
@@ -97,5 +135,10 @@ def iter_frames(job: FrameJob, jobs: int = 1, *, worker_threads: int | None = No
         return
     ctx = multiprocessing.get_context("spawn")
     chunk = max(1, min(8, n // (jobs * 4)))
-    with ctx.Pool(jobs, initializer=_init_worker, initargs=(job, worker_threads)) as pool:
+    pool = ctx.Pool(jobs, initializer=_init_worker, initargs=(job, worker_threads, os.getpid()))
+    try:
         yield from pool.imap(_render_one, range(n), chunksize=chunk)
+        pool.close()
+    finally:
+        pool.terminate()  # at once, whether the frames are all done or the caller stopped asking
+        pool.join()

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import json
 import os
+import tempfile
 import time
+from contextlib import closing
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -26,7 +28,7 @@ from .camera import CameraPlanner
 from .export import export_bvh, export_glb, safe_name
 from .frames import FrameJob, iter_frames
 from .plots import action_plot, path_plot
-from .report import ReportFiles, Timings, write_report
+from .report import ReportFiles, write_report
 from runtime.progress import ProgressBar
 
 from .video import VideoWriter, contact_sheet, write_png
@@ -103,6 +105,13 @@ def _poster_index(timeline: Timeline, frames: np.ndarray) -> int:
     return int(np.argmin(np.abs(frames / timeline.fps - t)))
 
 
+def saved_and_loaded(timeline: Timeline) -> Timeline:
+    """``timeline`` as ``Timeline.load`` reads it back once saved (float32 arrays, rounded JSON), by way of
+    a temporary folder: what a render draws, whether it was planned just now or read with ``--from``."""
+    with tempfile.TemporaryDirectory(prefix="stagefight-timeline-") as tmp:
+        return Timeline.load(timeline.save(tmp)[0])
+
+
 def render_timeline(
     timeline: Timeline,
     out_dir: str | os.PathLike[str],
@@ -121,13 +130,18 @@ def render_timeline(
     ``preview`` halves the size and renders at most 15 frames per second without antialiasing;
     ``jobs`` is the number of worker processes (None: the fastest for this machine).  Workers
     are spawned, so a script calling this with ``jobs`` > 1 needs the ``if __name__ == "__main__":``
-    guard (the ``stagefight`` command has it).  ``timings`` (e.g. ``planning_seconds``) go to the
-    report and to ``timings.json``; the saved timeline never holds timings, so its bytes depend on
-    the story and seed alone.
+    guard (the ``stagefight`` command has it).  ``timings`` (e.g. ``planning_seconds``) go to
+    ``timings.json`` only: neither the saved timeline nor the report holds a timing, so their bytes
+    depend on the story and seed alone.
     """
     t_start = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    # Render what the saved files hold (arrays as float32, JSON rounded), not the planner's floats, so
+    # `render --from DIR/timeline.json` draws the same frames, byte for byte (issue 16), and so does a
+    # planner whose last bits differ with --jobs.
+    timeline = saved_and_loaded(timeline)
+    story = CompiledStory.from_json(story.to_json()) if story is not None else None
     if preview:
         size = (max(16, size[0] // 4 * 2), max(16, size[1] // 4 * 2))
     check_size(size)
@@ -143,8 +157,8 @@ def render_timeline(
     kept: dict[int, np.ndarray] = {}
     bar = ProgressBar(len(frames), f"rendering {video_path.name}", unit="frames", enabled=progress)
     t_video = time.perf_counter()
-    with VideoWriter(video_path, size, fps) as writer:
-        for k, image in enumerate(iter_frames(job, jobs)):
+    with VideoWriter(video_path, size, fps) as writer, closing(iter_frames(job, jobs)) as drawn:
+        for k, image in enumerate(drawn):  # closing: an exception here ends the workers at once
             writer.write(image)
             if k in keep or k == poster_k:
                 kept[k] = image.copy()
@@ -176,10 +190,9 @@ def render_timeline(
         video=video_path.name, poster=poster.name, contact_sheet=sheet.name, path_plot=plot_paths.name,
         action_plot=plot_actions.name, timeline=timeline_json.name, story=story_path.name if story_path else None,
         glb=glb_path.name if glb_path else None,
-        bvh={p.stem: p.name for p in bvh_paths},
+        bvh={p.stem: p.name for p in bvh_paths}, timings="timings.json",
     )
-    report = write_report(out / "report.html", timeline, files, story=story, size=size, video_fps=fps, live=live_report,
-                          timings=Timings(**spent))
+    report = write_report(out / "report.html", timeline, files, story=story, size=size, video_fps=fps, live=live_report)
     report_seconds = time.perf_counter() - t_report
     return RenderResult(
         out_dir=out, video=video_path, poster=poster, contact_sheet=sheet, report=report, timeline=timeline_json,

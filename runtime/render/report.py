@@ -5,8 +5,9 @@ text of a story (titles, names, headings) ever becomes markup.  It links
 only files beside it (the video, PNGs, exports) and loads nothing from the
 network.  It reads the timeline's typed records (``runtime.timeline``) by
 attribute; a timeline made by hand may have no metrics or check points, and
-the page says so ("—", "not recorded").  Timings come beside the timeline
-(``Timings``), never in it.  The cast comes from the ``CompiledStory`` when
+the page says so ("—", "not recorded").  Timings are never on the page (nor
+in the timeline): they live in ``timings.json``, which the page links, so the same story and seed
+give the same page, byte for byte.  The cast comes from the ``CompiledStory`` when
 there is one (styles and intelligence per phase); otherwise from the timeline.
 """
 
@@ -39,17 +40,8 @@ class ReportFiles:
     story: str | None = None
     glb: str | None = None
     bvh: dict[str, str] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class Timings:
-    """How long making the scene took (as in ``timings.json``); None: not measured.  Never part of the
-    timeline, whose bytes must not depend on the clock."""
-
-    planning_seconds: float | None = None
-    rendering_seconds: float | None = None
-    real_time_factor: float | None = None
-    """Planning seconds per second of the scene."""
+    timings: str | None = None
+    """``timings.json``: how long planning and rendering took (kept off the page, which must not depend on the clock)."""
 
 
 LATE_AFTER = 0.5
@@ -229,8 +221,7 @@ def event_rows(timeline: Timeline) -> list[dict[str, Any]]:
 
 
 def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStory | None = None,
-                  size: tuple[int, int] | None = None, video_fps: float | None = None, live: bool = False,
-                  timings: Timings | None = None) -> str:
+                  size: tuple[int, int] | None = None, video_fps: float | None = None, live: bool = False) -> str:
     """The report's HTML text."""
     import jinja2
 
@@ -238,12 +229,6 @@ def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStor
         loader=jinja2.FileSystemLoader(str(Path(__file__).parent / "templates")),
         autoescape=True, undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
     )
-    spent = timings or Timings()
-    timing_rows = [
-        ("planning", _number(spent.planning_seconds) + (" s" if spent.planning_seconds is not None else "")),
-        ("rendering", _number(spent.rendering_seconds) + (" s" if spent.rendering_seconds is not None else "")),
-        ("real-time factor", _number(spent.real_time_factor)),
-    ]
     return env.get_template("report.html.j2").render(
         title=timeline.title,
         author=story.author if story is not None else None,
@@ -254,7 +239,7 @@ def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStor
         cast=cast_rows(timeline, story), has_story=story is not None,
         checkpoints=checkpoint_rows(timeline), requirements=requirement_rows(timeline.metrics),
         stat_columns=[label for label, _ in STAT_COLUMNS], stats=stat_rows(timeline),
-        events=event_rows(timeline), timings=timing_rows, files=files, live=live,
+        events=event_rows(timeline), files=files, live=live,
         solidity=solidity_view(timeline),
     )
 

@@ -5,13 +5,15 @@ libx264, yuv420p, ``+faststart`` so browsers start playing before the end
 arrives.  Sizes are even (yuv420p needs it) and passed with
 ``macro_block_size=2``, so 640x360 stays 640x360 (imageio's default of 16
 would pad it to 368).  An interrupted render leaves no broken video: frames
-go to ``.NAME.partial.mp4``, renamed when ffmpeg has finished.
+go to ``.NAME.XXXXXXXX.partial.mp4`` (a name of this writer's own, so two renders into one folder
+never write one file), renamed when ffmpeg has finished.
 """
 
 from __future__ import annotations
 
 import io
 import os
+import tempfile
 from pathlib import Path
 from types import TracebackType
 from typing import Any
@@ -32,14 +34,24 @@ class VideoWriter:
 
         self.path = Path(path)
         self.size = size
-        self.partial = self.path.with_name(f".{self.path.stem}.partial{self.path.suffix}")
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._gen: Any = imageio_ffmpeg.write_frames(
-            str(self.partial), size, fps=float(fps), codec="libx264", pix_fmt_in="rgb24", pix_fmt_out="yuv420p",
-            quality=None, macro_block_size=2, ffmpeg_log_level="error",
-            output_params=["-crf", str(crf), "-preset", "superfast", "-movflags", "+faststart"],
-        )
-        self._gen.send(None)
+        fd, partial = tempfile.mkstemp(prefix=f".{self.path.stem}.", suffix=f".partial{self.path.suffix}",
+                                       dir=self.path.parent)
+        os.close(fd)  # ffmpeg writes over it (-y)
+        self.partial = Path(partial)
+        try:
+            mask = os.umask(0)
+            os.umask(mask)
+            os.chmod(self.partial, 0o666 & ~mask)  # mkstemp makes 0600; the video gets the usual mode
+            self._gen: Any = imageio_ffmpeg.write_frames(
+                str(self.partial), size, fps=float(fps), codec="libx264", pix_fmt_in="rgb24", pix_fmt_out="yuv420p",
+                quality=None, macro_block_size=2, ffmpeg_log_level="error",
+                output_params=["-crf", str(crf), "-preset", "superfast", "-movflags", "+faststart"],
+            )
+            self._gen.send(None)
+        except BaseException:
+            self.partial.unlink(missing_ok=True)
+            raise
         self.frames = 0
 
     def write(self, frame: np.ndarray) -> None:
