@@ -5,12 +5,13 @@ from __future__ import annotations
 import json
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 from compiler.compiled import CompiledStory
 from runtime.render.export import export_bvh
 from runtime.files import atomic_write_text
-from runtime.render.report import overlap_words, part_words
+from runtime.render.report import TakeRow, overlap_words, part_words
 from runtime.timeline import Solidity, Timeline
 
 
@@ -72,6 +73,16 @@ def summary(timeline: Timeline, seconds: float) -> str:
     radii = {(c.name, p): r for c in timeline.characters for p, r in zip(c.part_names, c.part_radii)}
     lines.extend(solidity_lines(m.solidity, radii))
     return "\n".join(lines)
+
+
+def takes_lines(scores: Sequence[TakeRow]) -> list[str]:
+    """The summary's account of ``--takes N``: every take's seed and score, the kept one marked."""
+    lines = [f"  takes: {len(scores)} planned (take 1 with the story's seed); kept take "
+             f"{next((s.take for s in scores if s.kept), 0)}, the most directions kept, then the most blows landed"]
+    for s in scores:
+        lines.append(f"    take {s.take:<3} seed {s.seed:<10} directions kept {s.directions_kept} of {s.directions}, "
+                     f"blows landed {s.blows_landed}{'   <- kept' if s.kept else ''}")
+    return lines
 
 
 def solidity_lines(s: Solidity | None, radii: dict[tuple[str, str], float] | None = None) -> list[str]:

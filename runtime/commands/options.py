@@ -23,6 +23,9 @@ MAX_SCALE = 1e6
 """``motions import --scale`` in metres per file unit: ours; a wider range only makes infinities downstream."""
 MAX_COUNT = 1_000_000
 """Frames, joints, repeats, seeds and characters of the bench and experiment commands, at most: ours."""
+MAX_TAKES = 64
+"""``--takes`` at most: ours; every take is a whole plan of the story, so 64 takes of a long story already
+take a day, and a typo (``--takes 1000``) is refused instead."""
 MAX_SECONDS = 24 * 3600.0
 """``bench plan --seconds`` at most: a day of animation (the story's own Length is checked by the compiler)."""
 
@@ -81,3 +84,5 @@ interval = real_range(MIN_INTERVAL, MAX_INTERVAL, what=" seconds")
 scale = real_range(0.0, MAX_SCALE, open_low=True, what=" metres per file unit")
 count = int_range(1, MAX_COUNT)
 seconds = real_range(0.0, MAX_SECONDS, open_low=True, what=" seconds")
+takes = int_range(1, MAX_TAKES)
+"""``--takes``: variants of the story planned, each with its own seed (runtime/planner/takes.py)."""

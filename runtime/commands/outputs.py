@@ -136,20 +136,20 @@ def check_output_dir(folder: str | os.PathLike[str], names: Iterable[str],
     return out
 
 
-def plan_names(characters: Iterable[str]) -> list[str]:
-    """Every file name ``stagefight plan`` writes for a cast of these character names."""
+def plan_names(characters: Iterable[str], *, takes: bool = False) -> list[str]:
+    """Every file name ``stagefight plan`` writes for a cast of these character names (``takes.json`` with --takes)."""
     from runtime.render.export import safe_name
 
-    return ["timeline.json", "timeline.npz", "story.json", "timings.json",
+    return ["timeline.json", "timeline.npz", "story.json", "timings.json", *(["takes.json"] if takes else []),
             *(f"{safe_name(name)}.bvh" for name in characters)]
 
 
-def render_names(characters: Iterable[str], source: str | None, *, glb: bool = True) -> list[str]:
+def render_names(characters: Iterable[str], source: str | None, *, glb: bool = True, takes: bool = False) -> list[str]:
     """Every file name ``stagefight render`` writes for this cast, planned from the story file ``source``."""
     from runtime.render.export import safe_name
 
     stem = safe_name(Path(source).stem) if source else "scene"
-    names = [*plan_names(characters), f"{stem}.mp4", f".{stem}.XXXXXXXX.partial.mp4", LOCK_NAME, "poster.png", "contact-sheet.png",
+    names = [*plan_names(characters, takes=takes), f"{stem}.mp4", f".{stem}.XXXXXXXX.partial.mp4", LOCK_NAME, "poster.png", "contact-sheet.png",
              "paths.png", "actions.png", "report.html"]
     if glb:
         names.append("scene.glb")

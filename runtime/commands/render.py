@@ -25,6 +25,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--preview", action="store_true", help="half size, at most 15 fps, no antialiasing: a quick look")
     p.add_argument("--depth", type=options.depth, default=None, metavar="N",
                    help="plan every character at this depth instead of its intelligence (faster when smaller)")
+    p.add_argument("--takes", type=options.takes, default=None, metavar="N",
+                   help="plan N takes (seeds derived from the story's) in parallel and render the one that keeps the "
+                        "most directions, then lands the most blows (1 to 64)")
     p.add_argument("--no-glb", action="store_true", help="skip the glTF export")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
@@ -87,6 +90,26 @@ def load_story_beside(path: Path, timeline):  # type: ignore[no-untyped-def]
     return story
 
 
+def load_takes_beside(path: Path, timeline):  # type: ignore[no-untyped-def]
+    """The takes in ``takes.json`` beside a timeline planned with ``--takes`` (empty without one); refused when
+    it does not say that this timeline's seed was the kept take."""
+    from runtime.render.report import read_takes
+
+    candidate = path.parent / "takes.json"
+    if not candidate.is_file():
+        return []
+    try:
+        rows = read_takes(candidate)
+    except ValueError as e:
+        raise RuntimeFailure(f"{candidate}: cannot read the takes: {e}",
+                             hint="plan the story again, or move takes.json away") from e
+    kept = [r for r in rows if r.kept]
+    if len(kept) != 1 or kept[0].seed != timeline.seed:
+        raise RuntimeFailure(f"{candidate}: does not belong to {path.name} (its kept take is not this timeline's "
+                             f"seed {timeline.seed})", hint="plan the story again, or move takes.json away")
+    return rows
+
+
 def run(args: argparse.Namespace) -> int:
     from runtime.render import parse_size, render_timeline
 
@@ -96,21 +119,27 @@ def run(args: argparse.Namespace) -> int:
             raise RuntimeFailure("nothing to render", hint="usage: stagefight render FILE.story -o DIR, "
                                                            "or stagefight render --from DIR/timeline.json")
         render_story(args.story, Path(args.out or "out"), size=size, jobs=args.jobs, preview=args.preview,
-                     depth=args.depth, progress=not args.quiet, glb=not args.no_glb)
+                     depth=args.depth, progress=not args.quiet, glb=not args.no_glb, takes=args.takes)
         return 0
+    if args.takes:
+        raise RuntimeFailure("--takes plans a story; --from renders a timeline already planned",
+                             hint="stagefight render FILE.story --takes N -o DIR")
     from .outputs import check_output_dir, locked, render_names
 
     source = Path(args.timeline)
     timeline = load_timeline(source)
     story = load_story_beside(source, timeline)
+    takes = load_takes_beside(source, timeline)
     out = Path(args.out) if args.out else source.parent
-    names = render_names((c.name for c in timeline.characters), timeline.source, glb=not args.no_glb)
+    names = render_names((c.name for c in timeline.characters), timeline.source, glb=not args.no_glb,
+                         takes=bool(takes))
     if out.resolve() == source.parent.resolve():  # re-rendering in place rewrites its own timeline and story
-        names = [n for n in names if n not in ("timeline.json", "timeline.npz", "story.json")]
-    check_output_dir(out, names, [source, source.with_suffix(".npz"), source.parent / "story.json"])
+        names = [n for n in names if n not in ("timeline.json", "timeline.npz", "story.json", "takes.json")]
+    check_output_dir(out, names, [source, source.with_suffix(".npz"), source.parent / "story.json",
+                                  source.parent / "takes.json"])
     with locked(out):
         result = render_timeline(timeline, out, size=size, jobs=args.jobs, progress=not args.quiet, story=story,
-                                 preview=args.preview, glb=not args.no_glb)
+                                 preview=args.preview, glb=not args.no_glb, takes=takes)
     print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
           f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")
     print(f"report: {result.report}")
@@ -118,30 +147,40 @@ def run(args: argparse.Namespace) -> int:
 
 
 def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | None, preview: bool,
-                 depth: int | None, progress: bool, glb: bool = True, live_report: bool = False):  # type: ignore[no-untyped-def]
-    """Compile, plan and render one story into ``out``; returns the render result."""
+                 depth: int | None, progress: bool, glb: bool = True, live_report: bool = False,
+                 takes: int | None = None):  # type: ignore[no-untyped-def]
+    """Compile, plan (``takes`` takes, or once) and render one story into ``out``; returns the render result."""
     from runtime.planner import TICKS_PER_SECOND, SearchLimits, plan_story
     from runtime.progress import ProgressBar
     from runtime.render import render_timeline
 
-    from .common import compile_story, summary, timer
+    from .common import compile_story, summary, takes_lines, timer
     from .outputs import check_output_dir, locked, render_names
+    from .plan import plan_takes
 
     story = compile_story(path)
-    check_output_dir(out, render_names((c.name for c in story.characters), story.source, glb=glb), [path])
+    check_output_dir(out, render_names((c.name for c in story.characters), story.source, glb=glb,
+                                       takes=bool(takes)), [path])
     with locked(out):
         from runtime.motion.libraries import load_libraries
         libs = load_libraries(c.library for c in story.characters)
-        bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks", enabled=progress)
         start = timer()
-        timeline = plan_story(story, libs, limits=SearchLimits(depth=depth), jobs=jobs, progress=bar)
-        bar.close()
+        rows = []
+        if takes:
+            story, timeline, rows = plan_takes(story, libs, takes, limits=SearchLimits(depth=depth), jobs=jobs,
+                                               progress=progress)
+        else:
+            bar = ProgressBar(story.length * TICKS_PER_SECOND, "planning", unit="ticks", enabled=progress)
+            timeline = plan_story(story, libs, limits=SearchLimits(depth=depth), jobs=jobs, progress=bar)
+            bar.close()
         planning = timer() - start
         timings = {"planning_seconds": round(planning, 3),
                    "real_time_factor": round(planning / max(story.length, 1e-9), 4)}
         result = render_timeline(timeline, out, size=size, jobs=jobs, progress=progress, story=story, preview=preview,
-                                 glb=glb, live_report=live_report, timings=timings)
+                                 glb=glb, live_report=live_report, timings=timings, takes=rows)
     print(summary(timeline, planning))
+    if rows:
+        print("\n".join(takes_lines(rows)))
     print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
           f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")
     print(f"report: {result.report}")

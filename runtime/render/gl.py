@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import functools
 import importlib.metadata
 import os
 import re
@@ -372,7 +373,7 @@ class GLScene:
         pr = self.pyrender
         self.width, self.height = width, height
         self.renderer = offscreen(width, height)
-        self.scene = pr.Scene(bg_color=[*BACKGROUND, 1.0], ambient_light=[0.42, 0.44, 0.5])
+        self.scene = _ordered_lights_scene(pr)(bg_color=[*BACKGROUND, 1.0], ambient_light=[0.42, 0.44, 0.5])
         shapes: dict[str, Shape] = {}
         self._dynamic: dict[str, Any] = {}
         nodes: list[tuple[int, int, Any]] = []
@@ -393,8 +394,8 @@ class GLScene:
         self.scene.stagefight_order = [n for _, _, n in sorted(nodes, key=lambda t: t[:2])]
         key = pr.DirectionalLight(color=[1.0, 0.97, 0.92], intensity=1.05)
         fill = pr.DirectionalLight(color=[0.75, 0.8, 1.0], intensity=0.3)
-        self.scene.add(key, pose=_light_pose(np.array([-0.45, -0.8, -0.4])))
-        self.scene.add(fill, pose=_light_pose(np.array([0.6, -0.35, 0.7])))
+        self.scene.stagefight_lights = [self.scene.add(key, pose=_light_pose(np.array([-0.45, -0.8, -0.4]))),
+                                        self.scene.add(fill, pose=_light_pose(np.array([0.6, -0.35, 0.7])))]
         self.camera = pr.PerspectiveCamera(yfov=yfov, aspectRatio=width / height, znear=0.25, zfar=400.0)
         self.camera_node = self.scene.add(self.camera, pose=np.eye(4))
 
@@ -434,6 +435,24 @@ class GLScene:
         else:  # OSMesa draws into its own buffer
             colour = _read_pixels(self.width, self.height)
         return np.ascontiguousarray(colour)
+
+
+@functools.lru_cache(maxsize=1)
+def _ordered_lights_scene(pr: Any) -> type:
+    """pyrender's Scene with its lights in the order they were added (``stagefight_lights``).
+
+    pyrender's ``light_nodes`` is a union of sets of nodes hashed by identity, so the shader summed
+    the key and the fill light in an order that changed from process to process, and the float sums
+    differed in the last bit: a pixel one level apart here and there, which the video encoder then
+    spread over the following frames (issue 16: identical runs gave different MP4s)."""
+
+    class OrderedLights(pr.Scene):  # type: ignore[misc, name-defined]
+        @property
+        def light_nodes(self) -> Any:
+            order = getattr(self, "stagefight_lights", None)
+            return list(order) if order is not None else super().light_nodes
+
+    return OrderedLights
 
 
 DRAW_ORDER = ("body", "props", "reached", "ring", "shadows", "path", "grid-major", "grid", "floor")

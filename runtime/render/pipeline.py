@@ -13,6 +13,7 @@ import json
 import os
 import tempfile
 import time
+from collections.abc import Sequence
 from contextlib import closing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,7 +29,7 @@ from .camera import CameraPlanner
 from .export import export_bvh, export_glb, safe_name
 from .frames import FrameJob, iter_frames
 from .plots import action_plot, path_plot
-from .report import ReportFiles, write_report
+from .report import ReportFiles, TakeRow, takes_json, write_report
 from runtime.progress import ProgressBar
 
 from .video import VideoWriter, contact_sheet, write_png
@@ -124,6 +125,7 @@ def render_timeline(
     glb: bool = True,
     live_report: bool = False,
     timings: dict | None = None,
+    takes: Sequence[TakeRow] = (),
 ) -> RenderResult:
     """Render ``timeline`` into ``out_dir``: video, poster, contact sheet, report and exports.
 
@@ -132,7 +134,8 @@ def render_timeline(
     are spawned, so a script calling this with ``jobs`` > 1 needs the ``if __name__ == "__main__":``
     guard (the ``stagefight`` command has it).  ``timings`` (e.g. ``planning_seconds``) go to
     ``timings.json`` only: neither the saved timeline nor the report holds a timing, so their bytes
-    depend on the story and seed alone.
+    depend on the story and seed alone.  ``takes`` (``--takes N``) go to ``takes.json`` and the
+    report's Takes panel.
     """
     t_start = time.perf_counter()
     out = Path(out_dir)
@@ -184,6 +187,10 @@ def render_timeline(
     t_report = time.perf_counter()
     spent = {**(timings or {}), "rendering_seconds": round(rendering, 3)}
     atomic_write_text(out / "timings.json", json.dumps(spent, indent=1, sort_keys=True) + "\n")
+    if takes:
+        atomic_write_text(out / "takes.json", takes_json(takes))
+    else:
+        (out / "takes.json").unlink(missing_ok=True)  # an earlier --takes run's: not this timeline's
     plot_paths = path_plot(timeline, out / "paths.png")
     plot_actions = action_plot(timeline, out / "actions.png")
     files = ReportFiles(
@@ -192,7 +199,8 @@ def render_timeline(
         glb=glb_path.name if glb_path else None,
         bvh={p.stem: p.name for p in bvh_paths}, timings="timings.json",
     )
-    report = write_report(out / "report.html", timeline, files, story=story, size=size, video_fps=fps, live=live_report)
+    report = write_report(out / "report.html", timeline, files, story=story, size=size, video_fps=fps, live=live_report,
+                          takes=takes)
     report_seconds = time.perf_counter() - t_report
     return RenderResult(
         out_dir=out, video=video_path, poster=poster, contact_sheet=sheet, report=report, timeline=timeline_json,

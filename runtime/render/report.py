@@ -13,9 +13,10 @@ there is one (styles and intelligence per phase); otherwise from the timeline.
 
 from __future__ import annotations
 
+import json
 import os
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, astuple, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +43,48 @@ class ReportFiles:
     bvh: dict[str, str] = field(default_factory=dict)
     timings: str | None = None
     """``timings.json``: how long planning and rendering took (kept off the page, which must not depend on the clock)."""
+
+
+@dataclass(frozen=True)
+class TakeRow:
+    """One take of ``--takes N`` (``runtime.planner.takes.TakeScore``'s fields), for the page's Takes panel
+    and ``takes.json``."""
+
+    take: int
+    seed: int
+    directions_kept: int
+    directions: int
+    blows_landed: int
+    kept: bool = False
+
+
+TAKES_FORMAT = "stagefight.takes"
+TAKES_VERSION = 1
+
+
+def takes_json(rows: Sequence[TakeRow]) -> str:
+    """``takes.json``: every take's seed and score, and which was kept (no timing: the same takes, the same bytes)."""
+    payload = {"format": TAKES_FORMAT, "version": TAKES_VERSION, "takes": [asdict(r) for r in rows]}
+    return json.dumps(payload, sort_keys=True, indent=1) + "\n"
+
+
+def read_takes(path: str | os.PathLike[str]) -> list[TakeRow]:
+    """The takes of a ``takes.json``; raises ValueError when it is not one."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        if data.get("format") != TAKES_FORMAT or data.get("version") != TAKES_VERSION:
+            raise ValueError("not a stagefight takes file of this version")
+        rows = [TakeRow(**r) for r in data["takes"]]
+    except (OSError, TypeError, KeyError, AttributeError) as e:
+        raise ValueError(f"not a takes file ({e})") from e
+    if not all(isinstance(v, int) for r in rows for v in astuple(r)):
+        raise ValueError("a take's numbers are not whole numbers")
+    return rows
+
+
+def take_rows(rows: Sequence[TakeRow]) -> list[dict[str, Any]]:
+    return [{"take": r.take, "seed": r.seed, "directions": f"{r.directions_kept} of {r.directions}",
+             "blows": r.blows_landed, "kept": r.kept} for r in rows]
 
 
 LATE_AFTER = 0.5
@@ -221,7 +264,8 @@ def event_rows(timeline: Timeline) -> list[dict[str, Any]]:
 
 
 def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStory | None = None,
-                  size: tuple[int, int] | None = None, video_fps: float | None = None, live: bool = False) -> str:
+                  size: tuple[int, int] | None = None, video_fps: float | None = None, live: bool = False,
+                  takes: Sequence[TakeRow] = ()) -> str:
     """The report's HTML text."""
     import jinja2
 
@@ -240,7 +284,7 @@ def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStor
         checkpoints=checkpoint_rows(timeline), requirements=requirement_rows(timeline.metrics),
         stat_columns=[label for label, _ in STAT_COLUMNS], stats=stat_rows(timeline),
         events=event_rows(timeline), files=files, live=live,
-        solidity=solidity_view(timeline),
+        solidity=solidity_view(timeline), takes=take_rows(takes),
     )
 
 
