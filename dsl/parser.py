@@ -482,8 +482,10 @@ def _beats(story: ast.Story) -> list[ast.Beat]:
     return sorted(beats, key=lambda b: (b.span.line, b.span.column))
 
 
-def _limit_errors(story: ast.Story) -> list[StoryError]:
-    """Too many beats, and ``like`` chains too deep (before the compiler follows them)."""
+def _limited(story: ast.Story) -> tuple[ast.Story, list[StoryError]]:
+    """Too many beats, and ``like`` chains too deep (before the compiler follows them).  A style whose
+    chain is too long loses its ``like`` in the story returned, so a compiler reading the partial story
+    (``check`` reports what it can) never follows a chain past the limit."""
     errors: list[StoryError] = []
     beats = _beats(story)
     if len(beats) > MAX_BEATS:
@@ -503,14 +505,17 @@ def _limit_errors(story: ast.Story) -> list[StoryError]:
         below = depth.get(name, 0) if name is not None and name not in chain else 0  # a circle: the compiler's
         for k, n in enumerate(reversed(chain)):
             depth[n] = below + k + 1
-    for d in story.styles:
-        if d.like is not None and depth.get(d.name.text, 0) > MAX_LIKE_DEPTH:
-            errors.append(StorySyntaxError(
-                f'the style "{d.name.text}" is like a chain of {depth[d.name.text]:,} styles; a chain of '
-                f"styles each like the next is at most {MAX_LIKE_DEPTH} long", span=d.like.span,
-                hint="make this style like one nearer the start of the chain"))
-            break
-    return errors
+    deep = [d for d in story.styles if d.like is not None and depth.get(d.name.text, 0) > MAX_LIKE_DEPTH]
+    if deep:
+        d = deep[0]
+        assert d.like is not None
+        errors.append(StorySyntaxError(
+            f'the style "{d.name.text}" is like a chain of {depth[d.name.text]:,} styles; a chain of '
+            f"styles each like the next is at most {MAX_LIKE_DEPTH} long", span=d.like.span,
+            hint="make this style like one nearer the start of the chain"))
+        cut = {id(x) for x in deep}
+        story = replace(story, styles=tuple(replace(x, like=None) if id(x) in cut else x for x in story.styles))
+    return story, errors
 
 
 def _capped(errors: list[StoryError], stopped_at: int | None, last_line: int) -> list[StoryError]:
@@ -539,8 +544,8 @@ def parse_partial(text: str, filename: str = "<story>") -> tuple[ast.Story, list
         errors = [_too_long(text, filename)]
     else:
         assembler = _Assembler(text, filename)
-        story = assembler.run()
-        errors = sorted([*assembler.p.errors, *_limit_errors(story)], key=lambda e: e.sort_key())
+        story, limits = _limited(assembler.run())
+        errors = sorted([*assembler.p.errors, *limits], key=lambda e: e.sort_key())
         errors = _capped(errors, assembler.stopped_at, text.count("\n") + 1)
     for e in errors:
         e.located(filename=filename, source=text)

@@ -434,3 +434,255 @@ def test_the_largest_seed_compiles_exactly(tmp_path: Path, capsys: pytest.Captur
     code, out, err = cli(capsys, "compile", str(s))
     assert code == 0, err
     assert json.loads(out)["seed"] == 4294967295
+
+
+# ---- 7. one run per folder: the second refuses, naming the first; no broken video ----------------
+
+
+def test_a_second_run_into_a_held_folder_refuses_naming_the_first(tmp_path: Path,
+                                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    from runtime.commands.outputs import LOCK_NAME, locked
+
+    s = story(tmp_path)
+    out = tmp_path / "out"
+    with locked(out):
+        (out / "keep.txt").write_text("mine", encoding="utf-8")
+        for argv in (["plan", str(s), "-o", str(out), "--jobs", "1"], ["render", str(s), "-o", str(out), "-q"]):
+            code, stdout, err = cli(capsys, *argv)
+            assert code == 2, err
+            assert f"{out}: process {os.getpid()} (stagefight" in err and "is writing into this folder now" in err
+            assert "wait for it to finish, or choose another folder with -o" in err
+            assert "planning" not in err and "internal error" not in err
+            assert sorted(p.name for p in out.iterdir()) == [LOCK_NAME, "keep.txt"]  # nothing written
+    assert sorted(p.name for p in out.iterdir()) == ["keep.txt"]  # the lock is gone with its run
+
+
+def test_a_lock_file_left_by_a_killed_run_is_taken_over(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from runtime.commands.outputs import LOCK_NAME
+
+    s = story(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / LOCK_NAME).write_text("999999\nstagefight plan x.story\n", encoding="utf-8")  # no one holds it
+    code, _, err = cli(capsys, "plan", str(s), "-o", str(out), "--jobs", "1")
+    assert code == 0, err
+    assert (out / "timeline.json").is_file() and not (out / LOCK_NAME).exists()
+
+
+def test_a_refused_run_removes_the_folder_it_made(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The lock makes the folder; a run refused after that (here a library missing) leaves none behind."""
+    s = story(tmp_path, text=SHORT.read_text(encoding="utf-8").replace("Motions: boxing", "Motions: nosuchlib"))
+    code, _, err = cli(capsys, "plan", str(s), "-o", str(tmp_path / "out"))
+    assert code == 2
+    assert not (tmp_path / "out").exists()
+
+
+def _video_ok(path: Path) -> bool:
+    import imageio_ffmpeg
+
+    try:
+        frames = imageio_ffmpeg.read_frames(str(path))
+        next(frames)
+        return sum(1 for _ in frames) > 0
+    except (RuntimeError, OSError, StopIteration):
+        return False
+
+
+@pytest.mark.slow
+def test_two_renders_into_one_folder_at_once(tmp_path: Path) -> None:
+    """Issue 16: one died on its .partial.mp4 and the other left an MP4 ffmpeg could not read, under exit 0."""
+    s = story(tmp_path)
+    out = tmp_path / "out"
+    argv = [sys.executable, "-m", "runtime.cli", "render", str(s), "-o", str(out), "-q", "--no-glb",
+            "--size", "160x90"]
+    procs = [subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for _ in range(2)]
+    results = [(p.wait(timeout=600), *p.communicate()) for p in procs]
+    codes = sorted(code for code, _, _ in results)
+    assert codes == [0, 2], results
+    refused = next(err for code, _, err in results if code == 2)
+    assert "is writing into this folder now" in refused and "internal error" not in refused
+    assert _video_ok(out / "s.mp4")
+    assert not list(out.glob(".*partial*")) and not (out / ".stagefight.lock").exists()
+
+
+# ---- 8. input limits: located errors before any work, never a RecursionError or a hang -----------
+
+
+def _check_story(tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str) -> tuple[Path, str]:
+    s = story(tmp_path, text=text)
+    started = time.monotonic()
+    code, _, err = cli(capsys, "check", str(s))
+    assert code == 2, err
+    assert "internal error" not in err and "RecursionError" not in err
+    assert time.monotonic() - started < 30
+    return s, err
+
+
+def test_a_story_file_too_large_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    text = SHORT.read_text(encoding="utf-8") + ("# padding\n" * 120_000)
+    s, err = _check_story(tmp_path, capsys, text)
+    line = text[:1_000_000].count("\n") + 1
+    assert f"{s}:{line}:" in err
+    assert f"error: the story is {len(text):,} characters long; a story file is at most 1,000,000 characters" in err
+
+
+def test_a_line_too_long_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A beat naming one character 20 000 times took 192 s (every pair of names compared)."""
+    beat = "RED" + " and RED" * 20_000 + " fight."
+    s, err = _check_story(tmp_path, capsys, SHORT.read_text(encoding="utf-8").replace("RED and BLUE fight.", beat))
+    assert f"{s}:13:1: error: this line is {len(beat):,} characters long".replace(",", "") in err.replace(",", "")
+    assert "a line (with its continuations) is at most 2,000" in err
+
+
+def test_too_many_beats_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    text = SHORT.read_text(encoding="utf-8") + "RED and BLUE fight.\n" * 3_700
+    s, err = _check_story(tmp_path, capsys, text)
+    first_beyond = 13 + 3_600  # the story's 3 beats, then the added ones from line 16
+    assert f"{s}:{first_beyond - 0}:1: error: the story has 3,703 beats; a story has at most 3,600" in err
+
+
+def test_a_like_chain_too_deep_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """3001 STYLE blocks chained by `like` gave RecursionError (exit 3)."""
+    styles = "".join(f"STYLE s{i}, like s{i + 1}:\n    keeps 1 m from the opponent, weight 2\n\n" for i in range(3000)) \
+        + "STYLE s3000:\n    keeps 1 m from the opponent, weight 2\n\n"
+    text = SHORT.read_text(encoding="utf-8").replace("CAST:", styles + "CAST:")
+    s, err = _check_story(tmp_path, capsys, text)
+    assert f"{s}:7:16: error: the style \"s0\" is like a chain of 3,001 styles; a chain of styles each like " \
+           "the next is at most 100 long" in err
+
+
+def test_a_like_chain_of_100_compiles(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    styles = "".join(f"STYLE s{i}, like s{i + 1}:\n    keeps 1 m from the opponent, weight 2\n\n" for i in range(99)) \
+        + "STYLE s99:\n    keeps 1 m from the opponent, weight 2\n\n"
+    s = story(tmp_path, text=SHORT.read_text(encoding="utf-8").replace("CAST:", styles + "CAST:"))
+    code, _, err = cli(capsys, "check", str(s))
+    assert code == 0, err
+
+
+def test_hundreds_of_broken_lines_are_counted_truthfully(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """300 broken lines: 50 were reported, then "and 1 more problem"."""
+    text = SHORT.read_text(encoding="utf-8") + "@ broken\n" * 300
+    s, err = _check_story(tmp_path, capsys, text)
+    assert err.count(": error: ") == 50
+    assert f"{s}:65:1: error: ... and 251 more errors, lines 65 to 315 (not shown)" in err
+    assert "more problem" not in err
+
+
+def test_a_file_of_junk_is_refused_quickly_and_says_what_it_did_not_read(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    s, err = _check_story(tmp_path, capsys, "x ~ ?\n" * 150_000)
+    assert "... and 951 more errors, lines 50 to 1000 (not shown); lines 1001 to 150001 were not read" in err
+
+
+# ---- 9. render --from: the same bytes, and a pair that does not belong is refused ---------------
+
+
+@pytest.fixture(scope="module")
+def planned(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """short.story planned once (seed 2) and once with seed 3, side by side."""
+    base = tmp_path_factory.mktemp("planned")
+    for seed in (2, 3):
+        s = base / f"seed{seed}.story"
+        s.write_text(SHORT.read_text(encoding="utf-8").replace("Seed: 2", f"Seed: {seed}"), encoding="utf-8")
+        assert main(["plan", str(s), "-o", str(base / f"seed{seed}"), "--jobs", "1"]) == 0
+    return base
+
+
+def _copy_plan(planned: Path, tmp_path: Path, seed: int = 2) -> Path:
+    import shutil
+
+    d = tmp_path / "plan"
+    shutil.copytree(planned / f"seed{seed}", d)
+    return d
+
+
+@pytest.mark.parametrize("damage", ["truncated npz", "garbage npz", "other plan's npz", "npz missing",
+                                    "truncated json", "json of another format", "other plan's story.json",
+                                    "takes.json of another timeline", "broken takes.json"])
+def test_render_from_refuses_a_timeline_that_does_not_belong(damage: str, planned: Path, tmp_path: Path,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    d = _copy_plan(planned, tmp_path)
+    npz, js = d / "timeline.npz", d / "timeline.json"
+    expected = {
+        "truncated npz": f"{npz} does not belong to timeline.json",
+        "garbage npz": f"{npz} does not belong to timeline.json",
+        "other plan's npz": f"{npz} does not belong to timeline.json",
+        "npz missing": f"{js}: its arrays (timeline.npz) are missing beside it",
+        "truncated json": f"{js}: cannot read the timeline",
+        "json of another format": f"{js}: cannot read the timeline: {js}: not a stagefight timeline",
+        "other plan's story.json": f"{d / 'story.json'}: does not belong to timeline.json (its seed and source differ from the timeline's)",
+        "takes.json of another timeline": f"{d / 'takes.json'}: does not belong to timeline.json",
+        "broken takes.json": f"{d / 'takes.json'}: cannot read the takes",
+    }[damage]
+    if damage == "truncated npz":
+        npz.write_bytes(npz.read_bytes()[:200])
+    elif damage == "garbage npz":
+        npz.write_bytes(b"PK\x03\x04" + b"\x00" * 100)
+    elif damage == "other plan's npz":
+        npz.write_bytes((planned / "seed3" / "timeline.npz").read_bytes())
+    elif damage == "npz missing":
+        npz.unlink()
+    elif damage == "truncated json":
+        js.write_text(js.read_text(encoding="utf-8")[:500], encoding="utf-8")
+    elif damage == "json of another format":
+        js.write_text('{"format": "x"}', encoding="utf-8")
+    elif damage == "other plan's story.json":
+        (d / "story.json").write_bytes((planned / "seed3" / "story.json").read_bytes())
+    elif damage == "takes.json of another timeline":
+        from runtime.render.report import TakeRow, takes_json
+
+        (d / "takes.json").write_text(takes_json([TakeRow(1, 7, 1, 2, 3, kept=True)]), encoding="utf-8")
+    else:
+        (d / "takes.json").write_text("{", encoding="utf-8")
+    before = snapshot(d)
+    code, _, err = cli(capsys, "render", "--from", str(js), "-o", str(tmp_path / "out"), "-q")
+    assert code == 2, err
+    assert expected in err, err
+    assert "internal error" not in err and "Traceback" not in err
+    assert snapshot(d) == before and not (tmp_path / "out").exists()
+
+
+def test_render_from_refuses_arrays_that_do_not_fit(planned: Path, tmp_path: Path,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """Arrays of the right digest but the wrong frames (a timeline.json edited by hand, its digest with it)."""
+    import hashlib
+
+    import numpy as np
+
+    from runtime.files import npz_bytes
+
+    d = _copy_plan(planned, tmp_path)
+    with np.load(d / "timeline.npz") as z:
+        arrays = {k: z[k][:10] for k in z.files}
+    data = npz_bytes(arrays)
+    (d / "timeline.npz").write_bytes(data)
+    doc = json.loads((d / "timeline.json").read_text(encoding="utf-8"))
+    doc["arrays_sha256"] = hashlib.sha256(data).hexdigest()
+    (d / "timeline.json").write_text(json.dumps(doc), encoding="utf-8")
+    code, _, err = cli(capsys, "render", "--from", str(d / "timeline.json"), "-o", str(tmp_path / "out"), "-q")
+    assert code == 2, err
+    assert "has 10 frames, the timeline 60: the arrays do not belong to timeline.json" in err
+
+
+@pytest.mark.slow
+def test_identical_renders_and_render_from_give_the_same_bytes(tmp_path: Path) -> None:
+    """Issue 16: the poster differed by a pixel level, report.html embedded timings, --from did not reproduce
+    the render.  Two renders (one and two workers, so two processes and two hash seeds) and a --from of the
+    first: every file the same but timings.json."""
+    s = story(tmp_path)
+
+    def run(*argv: str, seed: str) -> None:
+        done = subprocess.run([sys.executable, "-m", "runtime.cli", *argv, "-q", "--size", "320x180"], cwd=ROOT,
+                              env={**os.environ, "PYTHONHASHSEED": seed}, capture_output=True, text=True, timeout=900)
+        assert done.returncode == 0, done.stderr
+
+    run("render", str(s), "-o", str(tmp_path / "a"), "--jobs", "1", seed="1")
+    run("render", str(s), "-o", str(tmp_path / "b"), "--jobs", "2", seed="2")
+    run("render", "--from", str(tmp_path / "a" / "timeline.json"), "-o", str(tmp_path / "c"), seed="3")
+    a = {k: v for k, v in snapshot(tmp_path / "a").items() if k != "timings.json"}
+    for other in ("b", "c"):
+        b = {k: v for k, v in snapshot(tmp_path / other).items() if k != "timings.json"}
+        assert sorted(a) == sorted(b)
+        assert [k for k in a if a[k] != b[k]] == [], other
+    assert "planning_seconds" not in (tmp_path / "a" / "report.html").read_text(encoding="utf-8")

@@ -85,7 +85,8 @@ def load_story_beside(path: Path, timeline):  # type: ignore[no-untyped-def]
     theirs = (story.title, story.seed, story.source, [c.name for c in story.characters])
     if mine != theirs:
         what = [w for w, a, b in zip(("title", "seed", "source", "cast"), mine, theirs) if a != b]
-        raise RuntimeFailure(f"{candidate}: does not belong to {path.name} (its {', '.join(what)} differ)",
+        words = " and ".join([", ".join(what[:-1]), what[-1]] if len(what) > 1 else what)
+        raise RuntimeFailure(f"{candidate}: does not belong to {path.name} (its {words} differ from the timeline's)",
                              hint="plan the story again, or move the other plan's story.json away")
     return story
 
