@@ -686,3 +686,51 @@ def test_identical_renders_and_render_from_give_the_same_bytes(tmp_path: Path) -
         assert sorted(a) == sorted(b)
         assert [k for k in a if a[k] != b[k]] == [], other
     assert "planning_seconds" not in (tmp_path / "a" / "report.html").read_text(encoding="utf-8")
+
+
+def _descendants(pid: int) -> list[int]:
+    found, todo = [], [pid]
+    while todo:
+        kids = _children(todo.pop())
+        found.extend(kids)
+        todo.extend(kids)
+    return found
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL])
+def test_a_killed_render_leaves_no_worker_running(sig: signal.Signals, tmp_path: Path) -> None:
+    """The renderer's spawned workers (and ffmpeg) end with the run, as the planner's do."""
+    s = story(tmp_path, text=SHORT.read_text(encoding="utf-8").replace("Length: 2s", "Length: 20s"))
+    proc = subprocess.Popen([sys.executable, "-m", "runtime.cli", "render", str(s), "-o", str(tmp_path / "out"),
+                             "--jobs", "2", "--depth", "1", "--size", "320x180", "-q"], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 300
+        workers: list[int] = []
+        while time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.2)
+            workers = [k for k in _children(proc.pid)
+                       if "multiprocessing" in Path(f"/proc/{k}/cmdline").read_bytes().decode(errors="replace")
+                       and "resource_tracker" not in Path(f"/proc/{k}/cmdline").read_bytes().decode(errors="replace")]
+            if len(workers) >= 2:
+                break
+        assert len(workers) >= 2, "the render never started its workers"
+        time.sleep(3.0)  # drawing frames
+        everyone = _descendants(proc.pid)
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    expected = {signal.SIGTERM: 143, signal.SIGINT: 130, signal.SIGKILL: -signal.SIGKILL}[sig]
+    assert proc.returncode == expected, err
+    if sig != signal.SIGKILL:
+        assert "internal error" not in err and "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    deadline = time.monotonic() + 5
+    while any(_running(k) for k in everyone) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert [k for k in everyone if _running(k)] == []
+    assert not (tmp_path / "out" / "s.mp4").exists()  # nothing under a final name
