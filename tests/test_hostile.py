@@ -478,14 +478,12 @@ def test_a_refused_run_removes_the_folder_it_made(tmp_path: Path, capsys: pytest
 
 
 def _video_ok(path: Path) -> bool:
+    """ffmpeg decodes the whole file without a complaint ("Invalid mvhd time scale" was the issue's)."""
     import imageio_ffmpeg
 
-    try:
-        frames = imageio_ffmpeg.read_frames(str(path))
-        next(frames)
-        return sum(1 for _ in frames) > 0
-    except (RuntimeError, OSError, StopIteration):
-        return False
+    done = subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-v", "error", "-i", str(path), "-f", "null", "-"],
+                          capture_output=True, text=True, timeout=120)
+    return done.returncode == 0 and not done.stderr.strip()
 
 
 @pytest.mark.slow
