@@ -46,9 +46,10 @@ MAX_COUNTED_ERRORS = 1_000
 million characters of junk in short lines would take minutes to parse line by line)."""
 MAX_STORY_CHARS = 1_000_000
 """Characters in a story file at most: a million, some 10,000 beats (a 50 MB file read for minutes)."""
-MAX_LINE_CHARS = 2_000
+MAX_LINE_CHARS = 10_000
 """Characters in one logical line (a beat, a CAST line with its continuations) at most: a beat naming one
-character 20,000 times (60 KB) took minutes, every pair of names being compared."""
+character 20,000 times (160 KB) took 192 s, every pair of names being compared; at this limit a beat
+names some 1,400 characters, under a second.  A line of a 5000-digit number still gets its own error."""
 MAX_BEATS = 3_600
 """Beats in a story at most, counting crowds' beats: one a second for the longest story (60 minutes)."""
 MAX_LIKE_DEPTH = 100

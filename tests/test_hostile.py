@@ -530,7 +530,7 @@ def test_a_line_too_long_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixtu
     beat = "RED" + " and RED" * 20_000 + " fight."
     s, err = _check_story(tmp_path, capsys, SHORT.read_text(encoding="utf-8").replace("RED and BLUE fight.", beat))
     assert f"{s}:13:1: error: this line is {len(beat):,} characters long".replace(",", "") in err.replace(",", "")
-    assert "a line (with its continuations) is at most 2,000" in err
+    assert "a line (with its continuations) is at most 10,000" in err
 
 
 def test_too_many_beats_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -732,3 +732,14 @@ def test_a_killed_render_leaves_no_worker_running(sig: signal.Signals, tmp_path:
         time.sleep(0.2)
     assert [k for k in everyone if _running(k)] == []
     assert not (tmp_path / "out" / "s.mp4").exists()  # nothing under a final name
+
+
+def test_a_folder_where_the_lock_goes_is_refused_before_any_work(tmp_path: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    from runtime.commands.outputs import LOCK_NAME
+
+    s = story(tmp_path)
+    (tmp_path / "out" / LOCK_NAME).mkdir(parents=True)
+    code, _, err = cli(capsys, "plan", str(s), "-o", str(tmp_path / "out"))
+    assert code == 2
+    assert f"{tmp_path / 'out' / LOCK_NAME}: is a folder; the run writes a file of that name" in err

@@ -140,7 +140,7 @@ def plan_names(characters: Iterable[str], *, takes: bool = False) -> list[str]:
     """Every file name ``stagefight plan`` writes for a cast of these character names (``takes.json`` with --takes)."""
     from runtime.render.export import safe_name
 
-    return ["timeline.json", "timeline.npz", "story.json", "timings.json", *(["takes.json"] if takes else []),
+    return ["timeline.json", "timeline.npz", "story.json", "timings.json", *(["takes.json"] if takes else []), LOCK_NAME,
             *(f"{safe_name(name)}.bvh" for name in characters)]
 
 
@@ -149,7 +149,7 @@ def render_names(characters: Iterable[str], source: str | None, *, glb: bool = T
     from runtime.render.export import safe_name
 
     stem = safe_name(Path(source).stem) if source else "scene"
-    names = [*plan_names(characters, takes=takes), f"{stem}.mp4", f".{stem}.XXXXXXXX.partial.mp4", LOCK_NAME, "poster.png", "contact-sheet.png",
+    names = [*plan_names(characters, takes=takes), f"{stem}.mp4", f".{stem}.XXXXXXXX.partial.mp4", "poster.png", "contact-sheet.png",
              "paths.png", "actions.png", "report.html"]
     if glb:
         names.append("scene.glb")
