@@ -35,7 +35,8 @@ from .transformer import Locator, StoryTransformer
 MAX_ERRORS = 50
 """Errors reported at most: the first ``MAX_ERRORS - 1`` in source order and a last one that says how many
 more there are and where ("... and 250 more errors, lines 60 to 340"), so ``check`` (which shows 50
-problems) never cuts the count off.  Every line is still parsed, so the count is true."""
+problems) never cuts the count off.  The lines after the 50th error are still parsed (up to
+``MAX_COUNTED_ERRORS`` errors), so the count is true, or says which lines were not read."""
 
 # Limits of the input (issue 16), each checked before the story is compiled, and each beyond its limit
 # a located error that names it.  Ours, each far beyond any story the language is for: the shipped
@@ -304,7 +305,7 @@ class _Assembler:
                 self.stopped_at = first.number
                 break
             if logical.end - logical.start > MAX_LINE_CHARS:
-                self.p.error(f"this line is {logical.end - logical.start} characters long; a line (with its "
+                self.p.error(f"this line is {logical.end - logical.start:,} characters long; a line (with its "
                              f"continuations) is at most {MAX_LINE_CHARS:,}", first.start, first.start + 1,
                              hint="split it into several sentences")
                 continue
