@@ -677,7 +677,7 @@ def test_identical_renders_and_render_from_give_the_same_bytes(tmp_path: Path) -
 
     run("render", str(s), "-o", str(tmp_path / "a"), "--jobs", "1", seed="1")
     run("render", str(s), "-o", str(tmp_path / "b"), "--jobs", "2", seed="2")
-    run("render", "--from", str(tmp_path / "a" / "timeline.json"), "-o", str(tmp_path / "c"), seed="3")
+    run("render", "--from", str(tmp_path / "a"), "-o", str(tmp_path / "c"), seed="3")  # --from DIR
     a = {k: v for k, v in snapshot(tmp_path / "a").items() if k != "timings.json"}
     for other in ("b", "c"):
         b = {k: v for k, v in snapshot(tmp_path / other).items() if k != "timings.json"}

@@ -18,7 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                                    "DIR gets the MP4, poster, contact sheet, report.html, timeline.json, story.json, "
                                    "one BVH per character and scene.glb.")
     p.add_argument("story", nargs="?", metavar="FILE", help="a .story file: compile, plan and render it")
-    p.add_argument("--from", dest="timeline", metavar="TIMELINE", help="re-render DIR/timeline.json without planning")
+    p.add_argument("--from", dest="timeline", metavar="TIMELINE", help="re-render a planned timeline (DIR or DIR/timeline.json) without planning")
     p.add_argument("-o", "--out", metavar="DIR", help="output folder (default: out/, or the timeline's folder with --from)")
     p.add_argument("--size", default="960x540", metavar="WxH", help="video size (default 960x540)")
     p.add_argument("--jobs", type=options.jobs, default=None, metavar="N", help="worker processes (default: fastest here)")
@@ -128,6 +128,8 @@ def run(args: argparse.Namespace) -> int:
     from .outputs import check_output_dir, locked, render_names
 
     source = Path(args.timeline)
+    if source.is_dir():  # --from DIR: the timeline a plan or render wrote there
+        source = source / "timeline.json"
     timeline = load_timeline(source)
     story = load_story_beside(source, timeline)
     takes = load_takes_beside(source, timeline)
