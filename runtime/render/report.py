@@ -5,16 +5,18 @@ text of a story (titles, names, headings) ever becomes markup.  It links
 only files beside it (the video, PNGs, exports) and loads nothing from the
 network.  It reads the timeline's typed records (``runtime.timeline``) by
 attribute; a timeline made by hand may have no metrics or check points, and
-the page says so ("—", "not recorded").  Timings come beside the timeline
-(``Timings``), never in it.  The cast comes from the ``CompiledStory`` when
+the page says so ("—", "not recorded").  Timings are never on the page (nor
+in the timeline): they live in ``timings.json``, which the page links, so the same story and seed
+give the same page, byte for byte.  The cast comes from the ``CompiledStory`` when
 there is one (styles and intelligence per phase); otherwise from the timeline.
 """
 
 from __future__ import annotations
 
+import json
 import os
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, astuple, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -39,17 +41,50 @@ class ReportFiles:
     story: str | None = None
     glb: str | None = None
     bvh: dict[str, str] = field(default_factory=dict)
+    timings: str | None = None
+    """``timings.json``: how long planning and rendering took (kept off the page, which must not depend on the clock)."""
 
 
 @dataclass(frozen=True)
-class Timings:
-    """How long making the scene took (as in ``timings.json``); None: not measured.  Never part of the
-    timeline, whose bytes must not depend on the clock."""
+class TakeRow:
+    """One take of ``--takes N`` (``runtime.planner.takes.TakeScore``'s fields), for the page's Takes panel
+    and ``takes.json``."""
 
-    planning_seconds: float | None = None
-    rendering_seconds: float | None = None
-    real_time_factor: float | None = None
-    """Planning seconds per second of the scene."""
+    take: int
+    seed: int
+    directions_kept: int
+    directions: int
+    blows_landed: int
+    kept: bool = False
+
+
+TAKES_FORMAT = "stagefight.takes"
+TAKES_VERSION = 1
+
+
+def takes_json(rows: Sequence[TakeRow]) -> str:
+    """``takes.json``: every take's seed and score, and which was kept (no timing: the same takes, the same bytes)."""
+    payload = {"format": TAKES_FORMAT, "version": TAKES_VERSION, "takes": [asdict(r) for r in rows]}
+    return json.dumps(payload, sort_keys=True, indent=1) + "\n"
+
+
+def read_takes(path: str | os.PathLike[str]) -> list[TakeRow]:
+    """The takes of a ``takes.json``; raises ValueError when it is not one."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        if data.get("format") != TAKES_FORMAT or data.get("version") != TAKES_VERSION:
+            raise ValueError("not a stagefight takes file of this version")
+        rows = [TakeRow(**r) for r in data["takes"]]
+    except (OSError, TypeError, KeyError, AttributeError) as e:
+        raise ValueError(f"not a takes file ({e})") from e
+    if not all(isinstance(v, int) for r in rows for v in astuple(r)):
+        raise ValueError("a take's numbers are not whole numbers")
+    return rows
+
+
+def take_rows(rows: Sequence[TakeRow]) -> list[dict[str, Any]]:
+    return [{"take": r.take, "seed": r.seed, "directions": f"{r.directions_kept} of {r.directions}",
+             "blows": r.blows_landed, "kept": r.kept} for r in rows]
 
 
 LATE_AFTER = 0.5
@@ -230,7 +265,7 @@ def event_rows(timeline: Timeline) -> list[dict[str, Any]]:
 
 def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStory | None = None,
                   size: tuple[int, int] | None = None, video_fps: float | None = None, live: bool = False,
-                  timings: Timings | None = None) -> str:
+                  takes: Sequence[TakeRow] = ()) -> str:
     """The report's HTML text."""
     import jinja2
 
@@ -238,12 +273,6 @@ def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStor
         loader=jinja2.FileSystemLoader(str(Path(__file__).parent / "templates")),
         autoescape=True, undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
     )
-    spent = timings or Timings()
-    timing_rows = [
-        ("planning", _number(spent.planning_seconds) + (" s" if spent.planning_seconds is not None else "")),
-        ("rendering", _number(spent.rendering_seconds) + (" s" if spent.rendering_seconds is not None else "")),
-        ("real-time factor", _number(spent.real_time_factor)),
-    ]
     return env.get_template("report.html.j2").render(
         title=timeline.title,
         author=story.author if story is not None else None,
@@ -254,8 +283,8 @@ def render_report(timeline: Timeline, files: ReportFiles, *, story: CompiledStor
         cast=cast_rows(timeline, story), has_story=story is not None,
         checkpoints=checkpoint_rows(timeline), requirements=requirement_rows(timeline.metrics),
         stat_columns=[label for label, _ in STAT_COLUMNS], stats=stat_rows(timeline),
-        events=event_rows(timeline), timings=timing_rows, files=files, live=live,
-        solidity=solidity_view(timeline),
+        events=event_rows(timeline), files=files, live=live,
+        solidity=solidity_view(timeline), takes=take_rows(takes),
     )
 
 
