@@ -8,6 +8,7 @@ block).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable, Sequence
 
@@ -32,10 +33,48 @@ class Window:
     at: tuple[float, float] | None
     checkpoint: ast.CheckPointRef | None
     after: CheckPointIndex | None
+    prop: ast.Name | None = None
+    """``at the FOUNTAIN``: beside this prop, on the side nearest each character (``beside``)."""
 
 
-def path_point(p: ast.PathPoint, origin: tuple[float, float]) -> PathPoint:
-    x, y = (origin[0] + p.point.x, origin[1] + p.point.y) if p.relative else (p.point.x, p.point.y)
+def beside(r: "_Resolver", name: ast.Name, character: str,
+           ref: tuple[float, float] | None = None) -> tuple[float, float]:
+    """A point at the edge of the standing prop ``name``, on the side nearest ``ref`` (by default where
+    ``character`` is last sent: its last check point so far, else its start), ``BODY_RADIUS`` outside
+    the box."""
+    prop = r.prop_named(name)
+    if prop.end is not None:
+        fail(f"{prop.name} moves, so it is not a place to go to", name,
+             hint="name a standing prop, or a point: (x, y)")
+    if ref is None:
+        ref = r.last_place(character)
+    h = math.radians(prop.heading)
+    c, s_ = math.cos(h), math.sin(h)
+    dx, dy = ref[0] - prop.start[0], ref[1] - prop.start[1]
+    u, v = c * dx + s_ * dy, -s_ * dx + c * dy
+    hl, hw = prop.size[0] / 2, prop.size[1] / 2
+    cu, cv = min(max(u, -hl), hl), min(max(v, -hw), hw)
+    eu, ev = u - cu, v - cv
+    n = math.hypot(eu, ev)
+    if n > 1e-9:  # outside the box: straight out from its nearest point
+        pu, pv = cu + eu / n * C.BODY_RADIUS, cv + ev / n * C.BODY_RADIUS
+    else:  # inside or on it: out through the nearest side
+        gaps = {(1, 0): hl - u, (-1, 0): hl + u, (0, 1): hw - v, (0, -1): hw + v}
+        (nu, nv) = min(gaps, key=lambda k: (gaps[k], k))
+        pu = nu * (hl + C.BODY_RADIUS) if nu else u
+        pv = nv * (hw + C.BODY_RADIUS) if nv else v
+    return (prop.start[0] + c * pu - s_ * pv, prop.start[1] + s_ * pu + c * pv)
+
+
+def path_point(p: ast.PathPoint, origin: tuple[float, float], near: tuple[float, float] | None = None,
+               r: "_Resolver | None" = None, character: str | None = None) -> PathPoint:
+    if p.prop is not None:
+        assert r is not None and character is not None
+        x, y = beside(r, p.prop, character, near)
+    elif p.point is None:
+        raise AssertionError("a path point without a point or a prop")
+    else:
+        x, y = (origin[0] + p.point.x, origin[1] + p.point.y) if p.relative else (p.point.x, p.point.y)
     # Problems with a timed check point (too early, unreachable) are told at its time.
     return PathPoint(qp((x, y)), q(p.time.seconds) if p.time else None, p.time.span if p.time else p.span)
 
@@ -43,12 +82,19 @@ def checkpoint_index(owner: str, ref: ast.CheckPointRef, alternative: str | None
     return CheckPointIndex(owner, ref.index, ref.span, alternative)
 
 def need(character: str, kind: str, tags: Sequence[str], window: "Window", by: str | None,
-         beat: ast.Beat, appends: bool = False, checkpoint_alternative: str | None = None) -> Need:
+         beat: ast.Beat, appends: bool = False, checkpoint_alternative: str | None = None,
+         r: "_Resolver | None" = None, event: str | None = None, on: str | None = None,
+         down_until: float | None = None) -> Need:
     cp = None
     if window.checkpoint is not None:
         cp = checkpoint_index(character, window.checkpoint, checkpoint_alternative)
-    return Need(character, kind, tuple(tags), window.start, window.end, window.at, cp,  # type: ignore[arg-type]
-                window.after, by, beat.span.line, beat.span, appends)
+    at = window.at
+    if window.prop is not None:
+        assert r is not None
+        at = qp(beside(r, window.prop, character))
+    return Need(character, kind, tuple(tags), window.start, window.end, at, cp,  # type: ignore[arg-type]
+                window.after, by, beat.span.line, beat.span, appends or (window.prop is not None and by is not None),
+                event, on, down_until)  # type: ignore[arg-type]
 
 
 def lower_beat(r: "_Resolver", beat: ast.Beat, time: float, crowd: str | None) -> None:
@@ -62,8 +108,10 @@ def _at_a_time(beat: ast.Beat, what: str) -> None:
 
 
 def window(r: "_Resolver", beat: ast.Beat, qualifiers: tuple[ast.Qualifier, ...], time: float,
-           crowd: str | None) -> Window:
-    """When and where a requirement applies, from the beat's prefix and qualifiers."""
+           crowd: str | None, at_time: tuple[float, float] = (0.0, C.AT_TIME_WINDOW)) -> Window:
+    """When and where a requirement applies, from the beat's prefix and qualifiers; ``At T`` gives
+    [T + at_time[0], T + at_time[1]]."""
+    prop: ast.Name | None = None
     starts: list[float] = []
     ends: list[float] = []
     at: tuple[float, float] | None = None
@@ -72,8 +120,8 @@ def window(r: "_Resolver", beat: ast.Beat, qualifiers: tuple[ast.Qualifier, ...]
     items: list[object] = ([beat.prefix] if beat.prefix is not None else []) + list(qualifiers)
     for it in items:
         if isinstance(it, ast.AtTime):
-            starts.append(it.time.seconds)
-            ends.append(it.time.seconds + C.AT_TIME_WINDOW)
+            starts.append(max(0.0, it.time.seconds + at_time[0]))
+            ends.append(it.time.seconds + at_time[1])
         elif isinstance(it, ast.FromTime):
             starts.append(it.time.seconds)
         elif isinstance(it, ast.Before):
@@ -83,11 +131,14 @@ def window(r: "_Resolver", beat: ast.Beat, qualifiers: tuple[ast.Qualifier, ...]
         elif isinstance(it, ast.Between):
             starts.append(it.start.seconds)
             ends.append(it.end.seconds)
-        elif isinstance(it, (ast.AtPlace, ast.AtCheckPoint)):
-            if at is not None or checkpoint is not None:
+        elif isinstance(it, (ast.AtPlace, ast.AtCheckPoint, ast.AtProp)):
+            if at is not None or checkpoint is not None or prop is not None:
                 fail("this beat names two places", it)
             if isinstance(it, ast.AtPlace):
                 at = qp((it.point.x, it.point.y))
+            elif isinstance(it, ast.AtProp):
+                r.prop_named(it.prop)
+                prop = it.prop
             else:
                 checkpoint = it.checkpoint
         elif isinstance(it, ast.WhenReaches):
@@ -100,7 +151,7 @@ def window(r: "_Resolver", beat: ast.Beat, qualifiers: tuple[ast.Qualifier, ...]
     end = min(ends) if ends else None
     if start is not None and end is not None and start > end:
         fail("this beat's window is empty: it ends before it starts", qualifiers[-1] if qualifiers else beat)
-    return Window(None if start is None else q(start), None if end is None else q(end), at, checkpoint, after)
+    return Window(None if start is None else q(start), None if end is None else q(end), at, checkpoint, after, prop)
 
 
 def _limit(pairs: list[tuple[str, str]], node: object) -> list[tuple[str, str]]:
@@ -120,6 +171,13 @@ def fight(r: "_Resolver", beat: ast.Beat, c: ast.Fight, time: float, crowd: str 
             fail(f"who does {who} fight?", c, hint=f"write: {who} fights NAME.")
         pairs = [(names[i], names[j]) for i in range(len(names)) for j in range(i + 1, len(names))]
         r.mention(names, time, c.fighters.span)
+        for ref in c.fighters.refs:
+            if isinstance(ref, ast.Name) and ref.text in r.crowds and len(r.crowds[ref.text].pairs) > 1:
+                crowd_ = r.crowds[ref.text]
+                r.diag.warn(f"this makes {ref.text} one {2 * len(crowd_.pairs)}-way melee: each of its "
+                            f"{len(crowd_.pairs)} pairs already fights, and now everyone fights everyone", ref,
+                            hint=f"leave it out to keep the pairs, or write: {ref.text}'s red side fights "
+                                 f"{ref.text}'s blue side.")
     else:
         pairs = r.matched(c.fighters, c.opponents, crowd)
         r.mention([n for p in pairs for n in p], time, c.span)
@@ -159,9 +217,12 @@ def follow_path(r: "_Resolver", beat: ast.Beat, c: ast.FollowPath, time: float, 
     movers = [m for ref in c.subject.refs for m in r.movers_of(ref, crowd)]
     r.mention([n for m in movers for n in m.names], time, c.subject.span)
     for m in movers:
-        points = tuple(path_point(p, m.origin) for p in c.points)
         for n in m.names:
-            r.emit(PathStep(n, points, c.span))
+            points: list[PathPoint] = []
+            for p in c.points:
+                near = points[-1].position if points else None
+                points.append(path_point(p, m.origin, near, r, n))
+            r.emit(PathStep(n, tuple(points), c.span))
 
 
 def move_toward(r: "_Resolver", beat: ast.Beat, c: ast.MoveToward, time: float, crowd: str | None) -> None:
@@ -213,7 +274,7 @@ def knock_down(r: "_Resolver", beat: ast.Beat, c: ast.KnockDown, time: float, cr
         if "fall" not in m.info.tags:
             fail(f"{victim}'s motions ({m.library}) have no fall, so {victim} cannot be knocked down", c.victims)
         r.emit(need(victim, "must", ("fall",), w, attacker, beat, appends=w.at is not None,
-                      checkpoint_alternative=attacker))
+                      checkpoint_alternative=attacker, r=r))
 
 
 def action(r: "_Resolver", beat: ast.Beat, c: ast.Action, time: float, crowd: str | None) -> None:
@@ -225,7 +286,57 @@ def action(r: "_Resolver", beat: ast.Beat, c: ast.Action, time: float, crowd: st
         m = r.members[n]
         if m.library not in by_library:
             by_library[m.library] = r.tags(c.words, m.info, f"{n}'s motions ({m.library})")
-        r.emit(need(n, c.modality, by_library[m.library], w, None, beat))
+        r.emit(need(n, c.modality, by_library[m.library], w, None, beat, r=r))
+
+
+def blow(r: "_Resolver", beat: ast.Beat, c: ast.Blow, time: float, crowd: str | None) -> None:
+    """``X hits Y [with a right hook]``, ``X lands a right hook on Y``, ``X catches [Y]``: a requirement
+    of the striker X, kept by its ``hit`` / ``catch`` event on Y (``Requirement.event``)."""
+    if c.victims is not None:
+        pairs = _limit(r.matched(c.attackers, c.victims, crowd), c)
+    else:
+        pairs = [(a, None) for a in dict.fromkeys(r.names(c.attackers, crowd))]  # type: ignore[misc]
+    w = window(r, beat, c.qualifiers, time, crowd, at_time=(-C.BLOW_TOLERANCE, C.BLOW_TOLERANCE))
+    r.mention([n for p in pairs for n in p if n is not None], time, c.span)
+    verb = "catch" if c.event == "catch" else "hit"
+    tags_of: dict[str, tuple[str, ...]] = {}
+    for attacker, victim in pairs:
+        if attacker == victim:
+            fail(f"{attacker} cannot {verb} itself", c.victims if c.victims is not None else c)
+        m = r.members[attacker]
+        if m.library not in tags_of:
+            if c.event == "catch":
+                if "catch" not in m.info.tags:
+                    fail(f"{attacker}'s motions ({m.library}) have no catch, so {attacker} cannot catch anyone",
+                         c.attackers, hint="catches are in the running motions: make it a runner")
+                tags_of[m.library] = ("catch",)
+            elif c.words is not None:
+                tags = r.tags(c.words, m.info, f"{attacker}'s motions ({m.library})")
+                cats = m.info.categories or {}
+                if cats and tags and cats.get(tags[0]) not in (None, "attack"):
+                    fail(f'"{" ".join(c.words.words)}" is not a blow of {attacker}\'s motions ({m.library})',
+                         c.words, hint="name an attack: " + ", ".join(sorted(t for t, k in cats.items() if k == "attack")))
+                tags_of[m.library] = tags
+            else:
+                tags_of[m.library] = ()
+        r.emit(need(attacker, c.modality, tags_of[m.library], w, None, beat, r=r, event=c.event, on=victim))
+
+
+def stays_down(r: "_Resolver", beat: ast.Beat, c: ast.StaysDown, time: float, crowd: str | None) -> None:
+    """``X stays down until 0:12``: X falls in the window and has not begun to get up by its end."""
+    names = list(dict.fromkeys(r.names(c.subject, crowd)))
+    if c.modality != "must":
+        fail("a character cannot be told not to stay down", c, hint="write: X gets up by 0:12.")
+    w = window(r, beat, c.qualifiers, time, crowd)
+    if w.end is None:
+        fail("until when? a character stays down until a time", c, hint="write: X stays down until 0:12.")
+    r.mention(names, time, c.subject.span)
+    for n in names:
+        m = r.members[n]
+        if "fall" not in m.info.tags or "get_up" not in m.info.tags:
+            fail(f"{n}'s motions ({m.library}) have no fall and get-up, so {n} cannot stay down", c.subject)
+        r.emit(need(n, "must", ("fall",), Window(w.start, w.end, w.at, w.checkpoint, w.after, w.prop), None,
+                    beat, r=r, down_until=w.end))
 
 
 _COMPASS = ("north", "south", "east", "west")
@@ -297,6 +408,6 @@ HANDLERS: dict[type, Callable[..., None]] = {
     ast.Fight: fight, ast.Chase: chase, ast.FightsLike: fights_like,
     ast.IntelligenceChange: intelligence_change, ast.FollowPath: follow_path,
     ast.MoveToward: move_toward, ast.MoveAlong: move_along, ast.KnockDown: knock_down,
-    ast.Action: action, ast.CameraFollow: camera_follow, ast.CameraWhole: camera_whole,
+    ast.Action: action, ast.Blow: blow, ast.StaysDown: stays_down, ast.CameraFollow: camera_follow, ast.CameraWhole: camera_whole,
     ast.CameraOrbit: camera_orbit,
 }

@@ -127,6 +127,11 @@ class CheckPoint:
     """Required actions on arrival, each an all-of set of tags (A+ while there)."""
 
 
+_OMIT_DEFAULT = {"omit_default": True}
+"""Field metadata: ``to_data`` leaves the field out while it holds its default, so stories that do
+not use it compile to the same text as before it existed (``from_data`` fills the default back)."""
+
+
 @dataclass(frozen=True)
 class Requirement:
     """An action requirement: A+ (``must``) or A- (``must_not``) with its window."""
@@ -147,6 +152,15 @@ class Requirement:
     """Active once this character reaches this check point (0-based index)."""
     line: int = 0
     """The story line the requirement comes from, for reports."""
+    event: Literal["hit", "catch"] | None = dataclasses.field(default=None, metadata=_OMIT_DEFAULT)
+    """Kept by the timeline's ``hit`` / ``catch`` event of this character (the striker), with a blow
+    whose action has ``tags`` (none: any blow), not by an action begun (``HERO hits BRUTE``,
+    ``GUARD catches THIEF``)."""
+    on: str | None = dataclasses.field(default=None, metadata=_OMIT_DEFAULT)
+    """The character an ``event`` requirement's blow or catch must land on (None: anyone)."""
+    down_until: float | None = dataclasses.field(default=None, metadata=_OMIT_DEFAULT)
+    """``stays down until T``: a fall (``tags``) begun in the window, and no ``get_up`` begun after it
+    before this time (the character is still down at T)."""
 
 
 @dataclass(frozen=True)
@@ -226,9 +240,6 @@ class Prop:
         return (self.start[0] + s * dx, self.start[1] + s * dy)
 
 
-_OMIT_DEFAULT = {"omit_default": True}
-"""Field metadata: ``to_data`` leaves the field out while it holds its default, so stories that do
-not use it compile to the same text as before it existed (``from_data`` fills the default back)."""
 
 CameraShotSize = Literal["close-up", "medium", "wide"]
 CameraViewpoint = Literal["side", "front", "behind", "north", "south", "east", "west"]

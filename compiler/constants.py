@@ -99,6 +99,14 @@ CHECKPOINT_RADIUS = 1.0
 requirement applies, and how near counts as arriving at a check point."""
 AT_TIME_WINDOW = 3.0
 """Seconds: ``At 0:30, X falls.`` asks for the fall between 0:30 and 0:33."""
+BLOW_TOLERANCE = 0.25
+"""Seconds either side: ``HERO hits BRUTE at 0:05.`` / ``GUARD catches THIEF at 0:05.`` asks for the
+blow (the ``hit`` / ``catch`` event) between 0:04.75 and 0:05.25 (issue 11: "within 0.25 s of the
+time"; a blow is an instant, where a fall is a 1.7 s action that may start within a window)."""
+BODY_RADIUS = 0.3
+"""Metres: a prop as a place (``goes to the FOUNTAIN``) is this far outside its box, on the side
+nearest the character: about half a performer's shoulder width (0.25 m in the built-in skeletons)
+plus a margin, so the body does not touch the box when standing on the point (ours)."""
 
 MAX_OPPONENT_PAIRS = 2000
 """A beat that pairs more characters than this against each other is refused (``SPIRAL fight.``)."""

@@ -121,6 +121,11 @@ class Need:
     span: Span
     appends_checkpoint: bool = False
     """``knocks down ... at (x, y)``: the place joins the paths of ``character`` and ``by``."""
+    event: Literal["hit", "catch"] | None = None
+    """Kept by a ``hit`` / ``catch`` event of ``character`` (the striker) on ``on`` (None: anyone)."""
+    on: str | None = None
+    down_until: float | None = None
+    """``stays down until T``: the fall is begun in the window and no get_up follows before T."""
 
 
 @dataclass(frozen=True)

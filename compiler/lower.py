@@ -121,6 +121,7 @@ def _requirements(m: Member, resolved: Resolved, paths: dict[str, list[Draft]]) 
         out.append(Requirement(
             kind=d.kind, tags=d.tags, start=d.start, end=d.end, at=at,
             radius=C.CHECKPOINT_RADIUS if at is not None else None, by=d.by, after_reaching=after, line=d.line,
+            event=d.event, on=d.on, down_until=d.down_until,
         ))
     return tuple(out)
 

@@ -22,14 +22,14 @@ from . import constants as C
 from .beats import lower_beat
 from .compiled import CombinationRecord, CompetitiveTerms, CooperativeTerms, Prop, Scene, q, qp
 from .diagnostics import Diagnostics, Skip, fail, fail_unknown
-from .directions import Direction, Member, Mention, Opposition, Resolved, Style
+from .directions import Direction, Member, Mention, Opposition, PathStep, Resolved, Style
 from .expand import Crowd, expand_crowd
 from .libraries import LibraryCatalog, LibraryInfo
 from .words import UnknownWord, action_tags, spoken_forms
 
 BEAT_VERBS = (
     "fight", "fights", "chase", "chases", "follow", "follows", "flees", "knocks down", "goes to",
-    "moves toward", "moves along", "must", "must not", "never",
+    "moves toward", "moves along", "must", "must not", "never", "catches", "hits", "lands", "stays down",
 )
 """Verbs of the beats themselves, offered when an action word is misspelt (``figth``)."""
 
@@ -102,6 +102,8 @@ class _Resolver:
         for pd in self.story.props:
             with self.diag.guard():
                 props.append(self.prop(pd))
+        self.props = {p.name: p for p in props}
+        self.broken_props = {pd.name.text for pd in self.story.props} - set(self.props)
         table = self.table()
         scenes, directions, mentions = self.beats()
         return Resolved(
@@ -550,6 +552,25 @@ class _Resolver:
 
     def emit(self, direction: Direction) -> None:
         self.out.append(direction)
+
+    def prop_named(self, name: ast.Name) -> Prop:
+        """The prop a beat names as a place (``the FOUNTAIN``)."""
+        if name.text in self.props:
+            return self.props[name.text]
+        if name.text in self.broken_props:
+            raise Skip()
+        if name.text in self.defined:
+            fail(f"{name.text} is not a prop, so it is not a place", name,
+                 hint="name a PROP, or a point: (x, y)")
+        fail(f'unknown prop "{name.text}"', name,
+             hint=did_you_mean(name.text, self.props) or ("define it with PROP NAME: box ..." if not self.props else None))
+
+    def last_place(self, character: str) -> tuple[float, float]:
+        """Where ``character`` is sent last by the beats so far: its last check point, else its start."""
+        for d in reversed(self.out):
+            if isinstance(d, PathStep) and d.character == character and d.points:
+                return d.points[-1].position
+        return self.members[character].start
 
 def _explicit_time(beat: ast.Beat) -> float | None:
     if isinstance(beat.prefix, (ast.AtTime, ast.FromTime)):

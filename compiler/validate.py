@@ -17,7 +17,7 @@ from dsl import ast
 from dsl.errors import Span
 
 from .diagnostics import Diagnostics
-from .directions import Need, Opposition, Resolved
+from .directions import Member, Need, Opposition, PhaseChange, Resolved, Style
 from .paths import assemble, locate
 
 BODY_RADIUS = 0.2
@@ -50,6 +50,8 @@ def validate(story: ast.Story, resolved: Resolved, diag: Diagnostics, *, complet
     _checkpoint_refs(resolved, paths, diag)
     _past_length(story, resolved, diag)
     _reachable(resolved, paths, diag)
+    _styles_the_motions_lack(resolved, diag)
+    _blows_between_strangers(resolved, diag)
 
 
 def _themselves(resolved: Resolved, diag: Diagnostics) -> None:
@@ -201,3 +203,88 @@ def _reachable(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
         elif others:
             extra = f" (nor can {len(others)} others)"
         diag.warn(messages[span] + extra, span, hint="give it more time or a shorter path")
+
+
+def _lacks(m: Member, style: Style) -> str | None:
+    """What ``style`` asks that ``m``'s motions cannot do (None: nothing)."""
+    cats = m.info.categories
+    if not cats:
+        return None  # an imported library that does not say its categories: nothing to judge by
+    blows = sorted(t for t, k in cats.items() if k == "attack" and t != "catch")
+    comp = style.competitive
+    if (comp.w_b_short > 0 or comp.w_b_long > 0) and not blows:
+        return (f"{m.name}'s motions ({m.library}) have no blows, so fighting like {_article(style.name)} "
+                f"deals no damage")
+    if comp.w_catch > 0 and "catch" not in m.info.tags:
+        return f"{m.name}'s motions ({m.library}) have no catch, so {style.name}'s catching reward never pays"
+    return None
+
+
+def _article(word: str) -> str:
+    return ("an " if word[:1] in "aeiou" else "a ") + word
+
+
+def _styles_the_motions_lack(resolved: Resolved, diag: Diagnostics) -> None:
+    """A style (in the CAST or from a beat on) that the character's motions cannot perform: no effect."""
+    members = {m.name: m for m in resolved.members}
+    for m in resolved.members:
+        why = _lacks(m, m.style)
+        if why is not None:
+            diag.warn(why, m.span, hint=_lack_hint(m))
+    for d in resolved.directions:
+        if isinstance(d, PhaseChange) and d.style is not None and d.character in members:
+            m = members[d.character]
+            why = _lacks(m, d.style)
+            if why is not None:
+                diag.warn(f"from {clock(d.start)}, " + why, d.span, hint=_lack_hint(m))
+
+
+def _lack_hint(m: Member) -> str:
+    if "catch" in m.info.tags:
+        return f"a runner fights as a chaser or a runaway; or give {m.name} boxing or sword motions"
+    return f"give {m.name} motions that have it, or a style that does not ask for it"
+
+
+def _blows_between_strangers(resolved: Resolved, diag: Diagnostics) -> None:
+    """A knock-down, blow or catch asked of someone who never competes with its victim: no term of the
+    planner makes it try (its opponents are the only ones its search strikes at)."""
+    since: dict[tuple[str, str], tuple[float, str]] = {}
+    for d in resolved.directions:
+        if isinstance(d, Opposition):
+            back = "flees" if d.role == "chases" else d.role
+            for pair, role in (((d.first, d.second), d.role), ((d.second, d.first), back)):
+                old = since.get(pair)
+                if old is None or d.start < old[0]:
+                    since[pair] = (d.start, role)
+    seen: set[tuple[Span, str, str]] = set()
+    for d in resolved.directions:
+        if not isinstance(d, Need) or d.kind != "must":
+            continue
+        if d.by is not None:
+            attacker, victim, verb = d.by, d.character, "knock down"
+        elif d.event is not None:
+            attacker, victim, verb = d.character, d.on, ("catch" if d.event == "catch" else "hit")
+        else:
+            continue
+        if attacker == victim:
+            continue  # an error of its own (_themselves)
+        if victim is None:
+            if not any(a == attacker for a, _ in since):
+                diag.warn(f"{attacker} competes with no one, so nothing makes it {verb} anyone", d.span,
+                          hint=f"add: {attacker} {'chases' if verb == 'catch' else 'fights'} NAME.")
+            continue
+        key = (d.span, attacker, victim)
+        if key in seen:
+            continue
+        seen.add(key)
+        found = since.get((attacker, victim))
+        want = "chases" if verb == "catch" else "fights"
+        if found is None:
+            diag.warn(f"{attacker} does not {'chase' if want == 'chases' else 'fight'} {victim}, so nothing makes "
+                      f"{attacker} {verb} {victim}", d.span, hint=f"add: {attacker} {want} {victim}.")
+        elif verb == "catch" and found[1] != "chases":
+            diag.warn(f"{attacker} {found[1]} {victim} but does not chase it: only a chaser catches", d.span,
+                      hint=f"add: {attacker} chases {victim}.")
+        elif d.end is not None and found[0] >= d.end - 1e-9:
+            diag.warn(f"{attacker} and {victim} compete only from {clock(found[0])}, after this window ends "
+                      f"({clock(d.end)})", d.span, hint="start the fight earlier, or move the window later")

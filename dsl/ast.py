@@ -316,6 +316,14 @@ class AtPlace:
 
 
 @dataclass(frozen=True)
+class AtProp:
+    """``At the FOUNTAIN, ...`` / ``... at the FOUNTAIN``: beside a standing prop."""
+
+    prop: Name
+    span: Span = field(kw_only=True)
+
+
+@dataclass(frozen=True)
 class FromTime:
     """``From 0:20, ...``."""
 
@@ -361,8 +369,8 @@ class AtCheckPoint:
     span: Span = field(kw_only=True)
 
 
-Prefix = Union[AtTime, AtPlace, FromTime, WhenReaches]
-Qualifier = Union[Before, After, Between, AtTime, AtPlace, AtCheckPoint]
+Prefix = Union[AtTime, AtPlace, AtProp, FromTime, WhenReaches]
+Qualifier = Union[Before, After, Between, AtTime, AtPlace, AtProp, AtCheckPoint]
 
 
 # --------------------------------------------------------------------------
@@ -371,11 +379,13 @@ Qualifier = Union[Before, After, Between, AtTime, AtPlace, AtCheckPoint]
 
 @dataclass(frozen=True)
 class PathPoint:
-    """A check point of a path: ``(5, 3) at 0:12``; ``+(2, 0)`` is relative to the start."""
+    """A check point of a path: ``(5, 3) at 0:12``; ``+(2, 0)`` is relative to the start; ``the
+    FOUNTAIN`` is beside a prop (``point`` is then None)."""
 
-    point: Point
+    point: Point | None
     relative: bool
     time: Time | None
+    prop: Name | None = None
     span: Span = field(kw_only=True)
 
 
@@ -450,6 +460,33 @@ class KnockDown:
 
 
 @dataclass(frozen=True)
+class Blow:
+    """``GUARD catches THIEF by 0:09.`` / ``HERO hits BRUTE with a right hook at 0:05.`` / ``HERO lands a
+    right hook on BRUTE at 0:05.`` / ``HERO never hits BRUTE.``: kept by the timeline's ``hit`` or
+    ``catch`` event, not by an action begun."""
+
+    attackers: Subject
+    victims: Subject | None
+    """None: anyone (``GUARD catches between 0:09 and 0:12.``)."""
+    modality: Literal["must", "must_not"]
+    event: Literal["hit", "catch"]
+    words: ActionWords | None
+    """The blow (``right hook``); None: any blow (a catch for ``catches``)."""
+    qualifiers: tuple[Qualifier, ...]
+    span: Span = field(kw_only=True)
+
+
+@dataclass(frozen=True)
+class StaysDown:
+    """``BRUTE stays down until 0:12.``: fallen and not yet getting up at that time."""
+
+    subject: Subject
+    modality: Literal["must", "must_not"]
+    qualifiers: tuple[Qualifier, ...]
+    span: Span = field(kw_only=True)
+
+
+@dataclass(frozen=True)
 class IntelligenceChange:
     """``BRUTE's intelligence is 2.``"""
 
@@ -511,7 +548,7 @@ class Action:
 
 Clause = Union[
     Fight, FightsLike, Chase, FollowPath, MoveToward, MoveAlong, KnockDown,
-    IntelligenceChange, CameraFollow, CameraWhole, CameraOrbit, Action,
+    IntelligenceChange, CameraFollow, CameraWhole, CameraOrbit, Action, Blow, StaysDown,
 ]
 
 
@@ -562,9 +599,9 @@ Node = Union[
     Number, Time, Distance, Angle, Speed, Point, Name, Word, Text, HexColour,
     TitleEntry, StyleSetting, StyleDef, CastMember, PropRoute, PropDef, ActionWords, TableRow,
     CrowdPairs, SpiralLayout, CircleLayout, GridLayout, CrowdSide, EachPair, Subject,
-    CheckPointRef, AtTime, AtPlace, FromTime, WhenReaches, Before, After, Between, AtCheckPoint,
+    CheckPointRef, AtTime, AtPlace, AtProp, FromTime, WhenReaches, Before, After, Between, AtCheckPoint,
     PathPoint, Fight, FightsLike, Chase, FollowPath, MoveToward, MoveAlong, KnockDown,
-    IntelligenceChange, CameraOption, CameraFollow, CameraWhole, CameraOrbit, Action, Beat, CrowdDef,
+    IntelligenceChange, CameraOption, CameraFollow, CameraWhole, CameraOrbit, Action, Blow, StaysDown, Beat, CrowdDef,
     SceneBlock,
 ]
 """Every node type (the closed union)."""

@@ -61,7 +61,7 @@ _KEYWORD_SPELLING: dict[str, str] = {
     "_AVOIDS": "avoids", "_READS": "reads", "_ESCAPES": "escapes", "_OBEYS": "obeys",
     "_PATHS": "paths", "_OPPONENT": "opponent", "_DIRECTIONS": "directions",
     "_CAMERA": "CAMERA", "_CAST": "CAST", "_STYLE": "STYLE", "_PROP": "PROP", "_TABLE": "TABLE",
-    "_CROWD": "CROWD", "_CUT": "CUT",
+    "_CROWD": "CROWD", "_CUT": "CUT", "_HITS": "hits", "_LANDS": "lands", "_WITH": "with",
 }
 
 _KEYWORD_FORMS: dict[str, tuple[str, ...]] = {
@@ -73,7 +73,8 @@ _KEYWORD_FORMS: dict[str, tuple[str, ...]] = {
     "RANGE": ("short-range", "long-range"),
     "SHOT": ("close-up", "medium shot", "wide shot", "view from above", "overhead shot"),
     "VIEWPOINT": ("side", "front", "behind", "above", "below", "north", "south", "east", "west"),
-    "EYE_LEVEL": ("eye level",), "_CUT": ("cut",),
+    "EYE_LEVEL": ("eye level",), "_CUT": ("cut",), "_HITS": ("hit", "hits"), "_LANDS": ("land", "lands"),
+    "_CATCHES": ("catch", "catches"), "_KEEPS": ("keeps", "stays"),
 }
 """Spellings a misspelt word is compared with, per keyword terminal."""
 
@@ -143,7 +144,8 @@ def _suggest_keyword(found: str, expected: Iterable[str]) -> str | None:
     return spellings[best] if best else None
 
 
-_BEAT_WORDS = ("fight", "fights", "chase", "chases", "follow", "follows", "knocks", "flees", "goes", "moves")
+_BEAT_WORDS = ("fight", "fights", "chase", "chases", "follow", "follows", "knocks", "flees", "goes", "moves",
+               "catches", "hits", "lands", "stays")
 _CONTEXT_WORDS = {
     "beat": _BEAT_WORDS, "crowd_line": _BEAT_WORDS,
     "cast_line": ("intelligence", "facing", "enters", "team"),

@@ -11,7 +11,7 @@ unit, a negative distance, a field given twice) are raised here as
 from __future__ import annotations
 
 import bisect
-from typing import Any, Sequence
+from typing import Any, Literal, Sequence
 
 from lark import Token, Transformer, v_args
 
@@ -438,6 +438,9 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
     def at_place(self, meta: Any, children: Sequence[ast.Point]) -> ast.AtPlace:
         return ast.AtPlace(children[0], span=self._span(meta))
 
+    def at_prop(self, meta: Any, children: Sequence[Token]) -> ast.AtProp:
+        return ast.AtProp(self._name(children[-1]), span=self._span(meta))
+
     def from_time(self, meta: Any, children: Sequence[ast.Time]) -> ast.FromTime:
         return ast.FromTime(children[0], span=self._span(meta))
 
@@ -487,10 +490,15 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
     def relative_place(self, meta: Any, children: Sequence[ast.Point]) -> tuple[ast.Point, bool]:
         return (children[0], True)
 
+    def prop_place(self, meta: Any, children: Sequence[Token]) -> tuple[ast.Name, bool]:
+        return (self._name(children[-1]), False)
+
     def path_point(self, meta: Any, children: Sequence[Any]) -> ast.PathPoint:
-        (point, relative) = children[0]
+        (place, relative) = children[0]
         time = children[1] if len(children) > 1 else None
-        return ast.PathPoint(point, relative, time, span=self._span(meta))
+        if isinstance(place, ast.Name):
+            return ast.PathPoint(None, False, time, prop=place, span=self._span(meta))
+        return ast.PathPoint(place, relative, time, span=self._span(meta))
 
     # ---- subjects -----------------------------------------------------
 
@@ -614,6 +622,41 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
         return ast.CameraOrbit(center, distance, span=self._span(meta))
 
     _NEGATIVE = ("not", "never", "n't", "cannot")
+
+    def _modality(self, rest: list[Any]) -> Literal["must", "must_not"]:
+        """Pop a leading MODAL token off ``rest``: ``must_not`` for the negative ones."""
+        if rest and isinstance(rest[0], Token) and rest[0].type == "MODAL":
+            word = " ".join(str(rest.pop(0)).lower().replace("\u2019", "'").split())
+            if any(n in word for n in self._NEGATIVE):
+                return "must_not"
+        return "must"
+
+    def blow_words(self, meta: Any, children: Sequence[Token]) -> ast.ActionWords:
+        return self.action_words(meta, children)
+
+    def _blow(self, meta: Any, children: Sequence[Any], event: Literal["hit", "catch"]) -> ast.Blow:
+        rest = list(children[1:])
+        modality = self._modality(rest)
+        victims = rest.pop(0) if rest and isinstance(rest[0], ast.Subject) else None
+        words = rest.pop(0) if rest and isinstance(rest[0], ast.ActionWords) else None
+        return ast.Blow(children[0], victims, modality, event, words, tuple(rest), span=self._span(meta))
+
+    def catch_beat(self, meta: Any, children: Sequence[Any]) -> ast.Blow:
+        return self._blow(meta, children, "catch")
+
+    def hit_beat(self, meta: Any, children: Sequence[Any]) -> ast.Blow:
+        return self._blow(meta, children, "hit")
+
+    def lands_beat(self, meta: Any, children: Sequence[Any]) -> ast.Blow:
+        rest = list(children[1:])
+        modality = self._modality(rest)
+        words, victims = rest[0], rest[1]
+        return ast.Blow(children[0], victims, modality, "hit", words, tuple(rest[2:]), span=self._span(meta))
+
+    def stays_down(self, meta: Any, children: Sequence[Any]) -> ast.StaysDown:
+        rest = list(children[1:])
+        modality = self._modality(rest)
+        return ast.StaysDown(children[0], modality, tuple(rest), span=self._span(meta))
 
     def action(self, meta: Any, children: Sequence[Any]) -> ast.Action:
         subject = children[0]

@@ -66,7 +66,7 @@ CASES: list[tuple[str, str, str, list[Problem]]] = [
     (KNOCKOUT, 'CAMERA follows HERO and BRUTE.', 'HERO fites BRUTE.', [('23:6', 'unknown verb "fites"', 'did you mean "fights"?')]),
     (KNOCKOUT, 'HERO: boxer, outboxer,', 'HERO: boxer, outboxer, intelligence 2, intelligence 3,', [('12:57', "HERO's intelligence is given twice", None)]),
     (KNOCKOUT, 'PROP CAR', 'PROP BRUTE', [('15:6', '"BRUTE" is already the name of a character', 'defined on line 13')]),
-    (KNOCKOUT, 'CAMERA follows HERO and BRUTE.', 'CAMERA follows HERO and\nBRUTE.', [('23:24', 'the line ends too early: expected a name in capitals like HERO, "each" or "the"', None), ('24:6', 'expected a comma ",", an action like falls, "\'s", "and", "chase", ..., found "."', None)]),
+    (KNOCKOUT, 'CAMERA follows HERO and BRUTE.', 'CAMERA follows HERO and\nBRUTE.', [('23:24', 'the line ends too early: expected a name in capitals like HERO, "each" or "the"', None), ('24:6', 'expected a comma ",", an action like falls, "\'s", "and", "catches", ..., found "."', None)]),
 ]
 
 

@@ -68,7 +68,8 @@ def test_check_points_must_exist() -> None:
         (2, 19, "HERO has only one check point")]
     assert problems("BRUTE knocks down HERO at the last check point.") == [
         (1, 27, "HERO has no check points, nor has BRUTE")]
-    assert problems("BRUTE goes to (3, 0).\nBRUTE knocks down HERO at the last check point.") == []
+    assert problems("BRUTE goes to (3, 0).\nBRUTE knocks down HERO at the last check point.") == [
+        (2, 1, "warning: BRUTE does not fight HERO, so nothing makes BRUTE knock down HERO")]
 
 
 def test_nobody_acts_before_entering() -> None:

@@ -55,6 +55,7 @@ EXT. YARD - LATER
 
 From 0:30, HERO fights like a desperate.
 From 0:30, RIVAL's intelligence is 5.
+From 0:30, COACH fights RIVAL.
 COACH knocks down RIVAL at (9, 6).
 DUELIST heads toward (0, 0), 3 m by 0:45.
 At 0:50, FENCER slashes.
