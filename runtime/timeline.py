@@ -35,9 +35,10 @@ from compiler.compiled import CameraDirective, Scene, from_data, to_data
 from runtime.files import atomic_write_bytes, npz_bytes
 
 FORMAT = "stagefight.timeline"
-VERSION = 2
-"""2: typed metrics and event details; check-point results only in the tracks (1 had them in
-``metrics["path_error"]`` too)."""
+VERSION = 3
+"""3: a requirement's outcome says why it was missed and what to try (``why``, ``hint``) and carries
+the new kinds' fields (``event``, ``on``, ``down_until``); 2: typed metrics and event details;
+check-point results only in the tracks (1 had them in ``metrics["path_error"]`` too)."""
 
 
 @dataclass(frozen=True)
@@ -282,6 +283,60 @@ class RequirementOutcome:
     met: bool
     line: int
     """The story line it comes from."""
+    event: Literal["hit", "catch"] | None = None
+    """Kept by a ``hit`` / ``catch`` event of ``who`` (the striker), not by an action begun."""
+    on: str | None = None
+    """Whom the blow or catch must land on (None: anyone)."""
+    down_until: float | None = None
+    """``stays down until``: down (fallen, not getting up) at this time."""
+    why: str = ""
+    """For a requirement missed: why, in the animator's words (``never within reach: ...``)."""
+    hint: str = ""
+    """For a requirement missed: what to try."""
+
+
+def requirement_what(r: RequirementOutcome) -> str:
+    """What a requirement asks, without its modality and window: ``hit BRUTE with hook right``,
+    ``fall (from a blow of HERO)``, ``stay down until 12s``, ``catch anyone``."""
+    words = " ".join(t.replace("_", " ") for t in r.tags)
+    if r.event == "catch":
+        what = f"catch {r.on or 'anyone'}"
+    elif r.event == "hit":
+        what = f"hit {r.on or 'anyone'}" + (f" with {words}" if words else "")
+    elif r.down_until is not None:
+        what = f"stay down until {r.down_until:g}s"
+    elif r.by is not None and r.tags == ("fall",):
+        what = f"be knocked down by {r.by}"
+    else:
+        what = words + (f" (from a blow of {r.by})" if r.by is not None else "")
+    return what
+
+
+def describe_requirement(r: RequirementOutcome) -> str:
+    """A requirement as the story said it, for summaries and reports: ``must hit BRUTE with hook
+    right [2.75s..3.25s]``, ``must not fall [..30s]``, ``must stay down until 12s``."""
+    what = requirement_what(r)
+    window = ""
+    if r.down_until is not None and r.start is None:
+        pass  # "until T" says it
+    elif r.start is not None or r.end is not None:
+        lo = "" if r.start is None else f"{r.start:g}s"
+        hi = "" if r.end is None else f"{r.end:g}s"
+        window = f" [{lo}..{hi}]"
+    at = "" if r.at is None else f" at ({r.at[0]:g}, {r.at[1]:g})"
+    return ("must " if r.kind == "must" else "must not ") + what + window + at
+
+
+def verdict_text(r: RequirementOutcome) -> str:
+    """``met``, or ``MISSED: why; try: what to try`` (the why and the hint when the planner gave them)."""
+    if r.met:
+        return "met"
+    text = "MISSED"
+    if r.why:
+        text += f": {r.why}"
+    if r.hint:
+        text += f"; try: {r.hint}"
+    return text
 
 
 @dataclass(frozen=True)

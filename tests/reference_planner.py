@@ -192,6 +192,8 @@ class Reference:
                     ok = ok and (x - rule.at[0]) ** 2 + (y - rule.at[1]) ** 2 <= rule.radius ** 2
                 if rule.by != -1:
                     ok = ok and rule.by >= 0 and forced and cause == rule.by
+                if rule.cause_mask is not None and rule.by >= 0:
+                    ok = ok and bool(rule.cause_mask[n.ps[rule.by].act])
                 if rule.after is not None:
                     ok = ok and n.ps[rule.after[0]].ck > rule.after[1]
                 elif not rule.after_static:

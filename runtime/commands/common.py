@@ -11,7 +11,7 @@ from compiler.compiled import CompiledStory
 from runtime.render.export import export_bvh
 from runtime.files import atomic_write_text
 from runtime.render.report import overlap_words, part_words
-from runtime.timeline import Solidity, Timeline
+from runtime.timeline import Solidity, Timeline, describe_requirement, verdict_text
 
 
 def compile_story(path: str, *, quiet: bool = False) -> CompiledStory:
@@ -59,13 +59,7 @@ def summary(timeline: Timeline, seconds: float) -> str:
             lines.append(f"  {track.name:<10} check point {k + 1} {tuple(cp.position)}: planned {planned}, "
                          f"reached {reached}{late}, closest {cp.error:.2f} m")
     for r in m.requirements:
-        what = ("must " if r.kind == "must" else "must not ") + " ".join(r.tags)
-        window = ""
-        if r.start is not None or r.end is not None:
-            lo = "" if r.start is None else f"{r.start:g}s"
-            hi = "" if r.end is None else f"{r.end:g}s"
-            window = f" [{lo}..{hi}]"
-        lines.append(f"  {r.who:<10} {what}{window}: {'met' if r.met else 'MISSED'}")
+        lines.append(f"  {r.who:<10} {describe_requirement(r)} (line {r.line}): {verdict_text(r)}")
     props = [e for e in timeline.events if e.kind == "prop_collision"]
     for e in props:
         lines.append(f"  {e.who:<10} hit by {e.other} at {e.time:.1f}s")

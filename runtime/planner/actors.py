@@ -21,7 +21,7 @@ from compiler.compiled import Character
 from . import constants as K
 from .game import NEVER, Game, Player, PlayerState, Rule
 from .geometry import place
-from .libview import LibView
+from .libview import REACTION, LibView
 from .props import detour
 from .search import SearchStats
 
@@ -256,11 +256,22 @@ def _cause_index(a: Actor, index: dict[str, int], actors: dict[str, Actor]) -> i
 
 
 def requirement_rules(a: Actor, index: dict[str, int], actors: dict[str, Actor]) -> list[Rule]:
-    """The actor's requirements as search rules, with names resolved to players of this game."""
+    """The actor's requirements as search rules, with names resolved to players of this game.
+
+    A blow or a catch asked of someone else on this actor (``Requirement.event``, held by the
+    striker) is scored here, on the response the blow forces on this actor (``event_rules``); the
+    striker's own list gives it no rule.  ``stays down until T`` is a fall begun late enough that the
+    get-up, which follows a fall, has not begun by T."""
     rules = []
     for k, req in enumerate(a.char.requirements):
+        if req.event is not None:
+            continue
         start = ticks(req.start) if req.start is not None else -NEVER
         end = ticks(req.end) if req.end is not None else NEVER
+        if req.down_until is not None:
+            falls = a.view.mask(req.tags)
+            longest = int(a.view.dur[falls].max()) if falls.any() else 0
+            start = max(start, ticks(req.down_until) - longest)
         by = -1 if req.by is None else index.get(req.by, -2)
         after = None
         static = True
@@ -276,4 +287,32 @@ def requirement_rules(a: Actor, index: dict[str, int], actors: dict[str, Actor])
             at=req.at, radius=req.radius if req.radius is not None else K.CHECKPOINT_RADIUS,
             by=by, after=after, after_static=static, index=k,
         ))
+    return rules + event_rules(a, index, actors)
+
+
+def event_rules(a: Actor, index: dict[str, int], actors: dict[str, Actor]) -> list[Rule]:
+    """Rules on ``a`` for the blows and catches other characters must land on it: any response forced
+    on ``a`` by a blow of the striker with the required action, in the window (and place)."""
+    rules = []
+    reactions = a.view.category == REACTION
+    for name in sorted(actors):
+        striker = actors[name]
+        if striker is a:
+            continue
+        for k, req in enumerate(striker.char.requirements):
+            if req.event is None:
+                continue
+            if req.on is None:
+                if not any(o.name == a.name for o in striker.char.opponents):
+                    continue
+            elif req.on != a.name:
+                continue
+            by = index.get(name, -2)
+            rules.append(Rule(
+                sign=+1 if req.kind == "must" else -1, mask=reactions,
+                start=ticks(req.start) if req.start is not None else -NEVER,
+                end=ticks(req.end) if req.end is not None else NEVER,
+                at=req.at, radius=req.radius if req.radius is not None else K.CHECKPOINT_RADIUS,
+                by=by, index=k, cause_mask=striker.view.mask(req.tags),
+            ))
     return rules

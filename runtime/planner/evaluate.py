@@ -153,6 +153,8 @@ def start_edge(game: Game, b: Batch, rows: np.ndarray, c: int, actions: np.ndarr
                 ok &= dx * dx + dy * dy <= rule.radius * rule.radius
             if rule.by != -1:
                 ok &= forced & (causes == rule.by) if rule.by >= 0 else np.zeros_like(ok)
+            if rule.cause_mask is not None and rule.by >= 0:
+                ok &= rule.cause_mask[b.act[rows, rule.by]]
             if rule.after is not None:
                 who, idx = rule.after
                 ok &= b.ck[rows, who] > idx

@@ -43,6 +43,9 @@ class Rule:
     """For ``after`` conditions on someone outside the game: whether it already holds."""
     index: int = 0
     """Position of the requirement in the character's list (for reports)."""
+    cause_mask: np.ndarray | None = None
+    """(A of the ``by`` player's view,) only when the blow that forces the action is one of these
+    actions of ``by`` (``HERO lands a right hook on BRUTE``: BRUTE's response to a hook of HERO's)."""
 
 
 @dataclass(eq=False)

@@ -35,12 +35,15 @@ def metrics_of(story, by_name, events, outcomes, tracks, props=()) -> Metrics:  
             penetration_frames=penetration[c.name],
         )
     reqs = []
-    status = {(r["who"], r["index"]): r["v"] for o in outcomes for r in o.requirements}
+    status = {(r["who"], r["index"]): r for o in outcomes for r in o.requirements}
     for c in story.characters:
         for k, req in enumerate(c.requirements):
+            s = status.get((c.name, k), {})
+            met = s.get("v") == "met"
             reqs.append(RequirementOutcome(who=c.name, kind=req.kind, tags=req.tags, start=req.start, end=req.end,
-                                           at=req.at, by=req.by, met=status.get((c.name, k)) == "met",
-                                           line=req.line))
+                                           at=req.at, by=req.by, met=met, line=req.line, event=req.event,
+                                           on=req.on, down_until=req.down_until,
+                                           why="" if met else s.get("why", ""), hint="" if met else s.get("hint", "")))
     return Metrics(characters=chars, requirements=tuple(reqs), solidity=solid)
 
 

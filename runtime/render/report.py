@@ -20,7 +20,7 @@ from typing import Any
 
 from compiler.compiled import CompiledStory, to_data
 from runtime.files import atomic_write_text
-from runtime.timeline import CharacterMetrics, Metrics, Overlap, Solidity, Timeline
+from runtime.timeline import CharacterMetrics, Metrics, Overlap, Solidity, Timeline, requirement_what
 
 from .caption import time_code
 from .plots import display_colour
@@ -128,8 +128,9 @@ def requirement_rows(metrics: Metrics) -> list[dict[str, Any]]:
         kind = {"must": "must", "must_not": "must not"}[r.kind]
         window = f"{_seconds(r.start) if r.start is not None else 'start'} – " \
                  f"{_seconds(r.end) if r.end is not None else 'end'}"
-        rows.append({"who": r.who, "kind": kind, "tags": " ".join(r.tags),
-                     "window": window, "met": "met" if r.met else "missed", "ok": r.met, "line": r.line or "—"})
+        rows.append({"who": r.who, "kind": kind, "tags": requirement_what(r),
+                     "window": window, "met": "met" if r.met else "missed", "ok": r.met, "line": r.line or "—",
+                     "why": r.why, "hint": r.hint})
     return rows
 
 
