@@ -54,12 +54,12 @@ class Verdict:
 
 
 def clock(seconds: float) -> str:
-    """``72.5`` -> ``1:12.5`` (the story's way of writing times, to 0.1 s)."""
-    seconds = max(0.0, round(seconds, 1))
+    """``72.5`` -> ``1:12.5``, ``2.75`` -> ``0:02.75`` (the story's way of writing times, to 0.01 s)."""
+    seconds = max(0.0, round(seconds, 2))
     minutes, rest = divmod(seconds, 60)
     text = f"{int(minutes)}:{int(rest):02d}"
-    frac = round(rest - int(rest), 1)
-    return text + (f"{frac:.1f}"[1:] if frac else "")
+    frac = round(rest - int(rest), 2)
+    return text + (f"{frac:.2f}".rstrip("0")[1:] if frac else "")
 
 
 def _window(req: Requirement) -> str:

@@ -126,9 +126,14 @@ def directions(scene: Scene) -> dict[str, Any]:
             hi = np.inf if req.get("end") is None else float(req["end"])
             found = []
             why = []
-            if "catch" in tags:
+            if req.get("event") == "hit":
+                found, why = _blows_kept(scene, name, req, lo, hi)
+            elif req.get("down_until") is not None:
+                found, why = _down_at(c, req, lo)
+            elif "catch" in tags:
                 for e in scene.events:
-                    if e["kind"] == "catch" and e["who"] == name and lo - 1e-9 <= e["time"] < hi - 1e-9:
+                    if e["kind"] == "catch" and e["who"] == name and lo - 1e-9 <= e["time"] < hi - 1e-9 \
+                            and (req.get("on") is None or e.get("other") == req["on"]):
                         if _hands_touch(scene, name, e["other"], e["time"]):
                             found.append(e["time"])
                         else:
@@ -171,3 +176,42 @@ def directions(scene: Scene) -> dict[str, Any]:
     disagree = [x for x in cps if x["kept"] != x["planner_kept"]] + [x for x in reqs if x["kept"] != x["planner_met"]]
     return {"total": n, "kept": kept, "planner_claims_kept": claimed, "checkpoints": cps, "requirements": reqs,
             "disagreements": disagree}
+
+
+def _action_tags(scene: Scene, name: str, action: str) -> set[str]:
+    """The tags of ``name``'s action called ``action``, from its own action list."""
+    for a in scene.char(name).actions:
+        if a["action"] == action:
+            return set(a.get("tags", []))
+    return set()
+
+
+def _blows_kept(scene: Scene, name: str, req: dict[str, Any], lo: float, hi: float) -> tuple[list[float], list[str]]:
+    """``X hits Y [with a right hook] at T``: ``hit`` events of X on Y whose action has the tags, in the window."""
+    found, why = [], []
+    for e in scene.events:
+        if e["kind"] != "hit" or e["who"] != name or (req.get("on") is not None and e.get("other") != req["on"]):
+            continue
+        if not (lo - 1e-9 <= e["time"] < hi - 1e-9):
+            continue
+        if not set(req["tags"]) <= _action_tags(scene, name, e["detail"]["action"]):
+            why.append(f"{e['detail']['action']} at {e['time']:.2f}s is not {' '.join(req['tags'])}")
+            continue
+        found.append(e["time"])
+    return found, why
+
+
+def _down_at(c: Any, req: dict[str, Any], lo: float) -> tuple[list[float], list[str]]:
+    """``X stays down until T``: X's last fall begun in the window before T has no get_up begun after it before T."""
+    t_end = float(req["down_until"])
+    fall = None
+    for a in sorted(c.actions, key=lambda a: float(a["start"])):
+        t0 = float(a["start"])
+        if t0 >= t_end - 1e-9:
+            break
+        tags = set(a.get("tags", []))
+        if "fall" in tags and t0 >= lo - 1e-9:
+            fall = t0
+        elif "get_up" in tags:
+            fall = None
+    return ([fall], []) if fall is not None else ([], [f"not down at {t_end:g}s"])
