@@ -24,6 +24,10 @@ class LibraryInfo:
     """Metres per second the fastest locomotion of the library reaches."""
     categories: dict[str, str] | None = None
     """Base tag -> category (attack, defence, transition, reaction), when known."""
+    timings: dict[str, tuple[float, float, float | None]] | None = None
+    """Tag -> (shortest, longest) seconds of the library's actions carrying it, and for attacks the
+    earliest a blow of them can land (its first active frame); None when the library is not compiled
+    yet (then the compiler's checks that need them are skipped)."""
 
 
 class LibraryCatalog(Protocol):

@@ -52,6 +52,7 @@ def validate(story: ast.Story, resolved: Resolved, diag: Diagnostics, *, complet
     _reachable(resolved, paths, diag)
     _styles_the_motions_lack(resolved, diag)
     _blows_between_strangers(resolved, diag)
+    _windows_too_short(resolved, diag)
 
 
 def _themselves(resolved: Resolved, diag: Diagnostics) -> None:
@@ -288,3 +289,44 @@ def _blows_between_strangers(resolved: Resolved, diag: Diagnostics) -> None:
         elif d.end is not None and found[0] >= d.end - 1e-9:
             diag.warn(f"{attacker} and {victim} compete only from {clock(found[0])}, after this window ends "
                       f"({clock(d.end)})", d.span, hint="start the fight earlier, or move the window later")
+
+
+def _windows_too_short(resolved: Resolved, diag: Diagnostics) -> None:
+    """A window that closes before the quickest action that can keep it: a get-up needs a fall before
+    it (the library's shortest fall), a blow lands some time after the attack starts (its first active
+    frame).  Only for libraries whose timings the catalog knows (``LibraryInfo.timings``)."""
+    members = {m.name: m for m in resolved.members}
+    needs = [d for d in resolved.directions if isinstance(d, Need) and d.kind == "must"]
+    seen: set[tuple[Span, str]] = set()
+    for d in needs:
+        m = members.get(d.character)
+        if m is None or m.info.timings is None or d.end is None or (d.span, d.character) in seen:
+            continue
+        timings = m.info.timings
+        begin = max(0.0, m.enters)
+        if d.event is not None:
+            key = "catch" if d.event == "catch" else (d.tags[0] if d.tags else "attack")
+            delay = timings.get(key, (0.0, 0.0, None))[2]
+            if delay is not None and d.end <= begin + delay + 1e-9:
+                seen.add((d.span, d.character))
+                what = "catch" if d.event == "catch" else ("blow" if not d.tags else " ".join(d.tags[1:] + d.tags[:1]))
+                diag.warn(f"{d.character}'s quickest {what} lands {delay:.2f} s after it starts, so none can land "
+                          f"by {clock(d.end)}", d.span, hint="end the window later")
+            continue
+        if d.tags != ("get_up",) or "fall" not in timings:
+            continue
+        shortest = timings["fall"][0]
+        if d.end < begin + shortest - 1e-9:
+            seen.add((d.span, d.character))
+            diag.warn(f"{d.character} cannot get up by {clock(d.end)}: a get-up comes after a fall, and "
+                      f"{d.character}'s falls take {shortest:.1f} s at least", d.span, hint="end the window later")
+            continue
+        for f in needs:
+            if f.character == d.character and f.tags == ("fall",) and f.start is not None and f.down_until is None \
+                    and f.start < d.end and f.start + shortest > d.end + 1e-9 and (d.start is None or d.start <= f.start):
+                seen.add((d.span, d.character))
+                diag.warn(f"this window is shorter than {d.character}'s shortest fall: the fall asked from "
+                          f"{clock(f.start)} (line {f.line}) is over at {clock(round(f.start + shortest, 1))} at the "
+                          f"earliest, after {clock(d.end)}", d.span,
+                          hint=f"get up by {clock(math.ceil(f.start + shortest + 0.5))} or later")
+                break

@@ -169,6 +169,41 @@ def test_a_crowd_told_to_fight_warns_of_the_melee() -> None:
     assert compile_source(story, catalog=builtin_catalog()).warnings == []
 
 
+def _timed_catalog():  # type: ignore[no-untyped-def]
+    """The built-in catalog with the timings a compiled library reports (falls 1.7-1.8 s, a hook lands
+    0.17 s after it starts at the earliest, any attack 0.08 s, a catch 0.1 s)."""
+    from compiler.libraries import LibraryInfo
+
+    from .catalogs import FakeCatalog, builtin_info
+    from runtime.motion import vocabulary
+
+    timings = {"boxing": {"fall": (1.683, 1.833, None), "get_up": (2.083, 2.233, None), "hook": (0.533, 0.683, 0.167),
+                          "attack": (0.317, 1.233, 0.083)},
+               "running": {"fall": (2.017, 2.133, None), "catch": (0.6, 1.017, 0.1)}}
+    infos = [dataclasses.replace(builtin_info(n), timings=timings.get(n)) for n in vocabulary.BUILTIN]
+    assert all(isinstance(i, LibraryInfo) for i in infos)
+    return FakeCatalog(infos, vocabulary.ROLE_WORDS)
+
+
+def test_windows_shorter_than_the_quickest_action_that_keeps_them() -> None:
+    def warnings(beats: str) -> list[tuple[int, int, str]]:
+        result = compile_source(HEAD + beats, catalog=_timed_catalog())
+        return [(w.span.line, w.span.column, str(w.message)) for w in result.warnings]
+
+    assert warnings("BRUTE gets up by 0:01.\n") == [
+        (19, 1, "BRUTE cannot get up by 0:01: a get-up comes after a fall, and BRUTE's falls take 1.7 s at least")]
+    assert warnings("At 0:08, HERO knocks down BRUTE.\nBRUTE gets up by 0:09.\n") == [
+        (20, 1, "this window is shorter than BRUTE's shortest fall: the fall asked from 0:08 (line 19) is over "
+                "at 0:09.7 at the earliest, after 0:09")]
+    assert warnings("At 0:08, HERO knocks down BRUTE.\nBRUTE gets up by 0:11.\n") == []
+    assert warnings("HERO lands a right hook on BRUTE by 0:00.1.\n") == [
+        (19, 1, "HERO's quickest right hook lands 0.17 s after it starts, so none can land by 0:00.1")]
+    assert warnings("HOUND catches RABBIT by 0:00.05.\n") == [
+        (19, 1, "HOUND's quickest catch lands 0.10 s after it starts, so none can land by 0:00.05")]
+    assert warnings("HOUND catches RABBIT at 0:00.\n") == []  # 0:00 to 0:00.25
+    assert warnings("HERO hits BRUTE by 0:01.\n") == []
+
+
 def test_check_exits_2_on_an_impossible_beat(tmp_path: Path) -> None:
     f = tmp_path / "bad.story"
     f.write_text(HEAD + "HERO catches BRUTE.\n")

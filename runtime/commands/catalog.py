@@ -23,11 +23,13 @@ to have no locomotion (speed 0) also gets the walking default.
 
 from __future__ import annotations
 
+import json
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 from compiler.libraries import DEFAULT_RUN_SPEED, DEFAULT_WALK_SPEED, LibraryInfo
 from runtime.motion import vocabulary
+from runtime.motion.cache import library_path
 from runtime.motion.libraries import cached_summary, library_names, load_library, summary
 
 __all__ = ["Catalog", "default_catalog"]
@@ -58,17 +60,57 @@ class Catalog:
         if name not in self.names():
             return None
         summ = cached_summary(name, cache_dir=self.cache_dir)
-        if summ is None and self.build:
-            summ = summary(load_library(name, cache_dir=self.cache_dir, progress=self.progress))
+        timings = None
+        if summ is not None:
+            timings = self._stored_timings(name)
+        elif self.build:
+            lib = load_library(name, cache_dir=self.cache_dir, progress=self.progress)
+            summ = summary(lib)
+            timings = timings_of(((a.tags, a.frames, None if a.attack is None else a.attack.active[0])
+                                  for a in lib.actions), float(lib.fps))
         default = DEFAULT_RUN_SPEED if name == "running" else DEFAULT_WALK_SPEED
         speed = float(summ["top_speed"]) if summ and summ.get("top_speed") else default
         base = vocabulary.BUILTIN.get(name)
         if base is not None:
-            return LibraryInfo(name=name, tags=vocabulary.library_tags(base), top_speed=speed, categories=dict(base))
+            return LibraryInfo(name=name, tags=vocabulary.library_tags(base), top_speed=speed, categories=dict(base),
+                               timings=timings)
         if summ is None:
             return LibraryInfo(name=name, tags=frozenset(vocabulary.CATEGORIES), top_speed=speed)
         return LibraryInfo(name=name, tags=frozenset(summ["tags"]) | frozenset(vocabulary.CATEGORIES),
-                           top_speed=speed, categories=dict(summ["categories"]))
+                           top_speed=speed, categories=dict(summ["categories"]), timings=timings)
+
+    def _stored_timings(self, name: str) -> dict[str, tuple[float, float, float | None]] | None:
+        """The timings of a library cached up to date, from its json (its actions' frame counts and
+        first active frames; the arrays are not read)."""
+        try:
+            doc = json.loads(library_path(name, self.cache_dir).with_suffix(".json").read_text())
+            fps = float(doc["fps"])
+            return timings_of(((tuple(a["tags"]), int(a["frames"]),
+                                None if a.get("attack") is None else int(a["attack"]["active"][0]))
+                               for a in doc["actions"]), fps)
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+
+
+def timings_of(actions: Iterable[tuple[tuple[str, ...], int, int | None]],
+               fps: float) -> dict[str, tuple[float, float, float | None]]:
+    """Tag -> (shortest, longest, earliest landing) seconds over actions given as (tags, frames, first
+    active frame or None): what a library offers in time, for the compiler's timing warnings."""
+    out: dict[str, list[float | None]] = {}
+    for tags, frames, active in actions:
+        d = frames / fps
+        hit = None if active is None else active / fps
+        for t in tags:
+            cur = out.get(t)
+            if cur is None:
+                out[t] = [d, d, hit]
+                continue
+            cur[0] = min(cur[0], d)  # type: ignore[type-var]
+            cur[1] = max(cur[1], d)  # type: ignore[type-var]
+            if hit is not None:
+                cur[2] = hit if cur[2] is None else min(cur[2], hit)
+    return {t: (round(float(v[0]), 3), round(float(v[1]), 3), None if v[2] is None else round(float(v[2]), 3))  # type: ignore[arg-type]
+            for t, v in sorted(out.items())}
 
 
 def default_catalog() -> Catalog:
