@@ -39,6 +39,10 @@ from .actors import Actor, ticks
 from .geometry import place
 from .libview import ATTACK
 
+OUT_OF_RANGE_MOVE = 0.5
+"""Metres: an attacker that closed at least this much on its victim in the window, while the victim
+backed off at least half as much, was kept out of range (rather than never coming); ours."""
+
 SAMPLE_TICKS = 6
 """Ticks between the positions kept of every actor (0.1 s), for the reasons of a missed blow (how
 close two characters came in the window); ours."""
@@ -55,6 +59,8 @@ class Verdict:
 
 def clock(seconds: float) -> str:
     """``72.5`` -> ``1:12.5``, ``2.75`` -> ``0:02.75`` (the story's way of writing times, to 0.01 s)."""
+    if not math.isfinite(seconds):
+        return "the end"
     seconds = max(0.0, round(seconds, 2))
     minutes, rest = divmod(seconds, 60)
     text = f"{int(minutes)}:{int(rest):02d}"
@@ -337,8 +343,8 @@ class Directions:
         if req.down_until is not None:
             falls = [t / K.TICKS_PER_SECOND for t, *_ in done]
             if not falls:
-                return (f"{a.name} never fell, so it could not stay down", "ask for the fall first: At 0:08, "
-                        f"{a.name} falls. (or a knock-down)")
+                return (f"{a.name} never fell, so it could not stay down",
+                        f"ask for the fall just before: NAME knocks down {a.name} by {clock(req.down_until)}.")
             last = max(t for t in falls if t < req.down_until) if any(t < req.down_until for t in falls) else None
             if last is None:
                 return (f"{a.name} first fell at {clock(min(falls))}, after {clock(req.down_until)}",
@@ -350,7 +356,8 @@ class Directions:
                 return self.explain_reach(req.by, a.name, req, "knock down")
             if "get_up" in req.tags and not any("fall" in a.view.tags[act] for _, act, _, _ in self.log[a.name]):
                 return (f"{a.name} never fell, so it had nothing to get up from",
-                        f"ask for the fall first: {a.name} falls by ... (or a knock-down)")
+                        "ask for the fall first: NAME knocks down " + a.name
+                        + (f" by {clock(max(0.0, hi - 4))}." if hi < math.inf else "."))
             if req.tags == ("fall",):
                 return (f"{a.name} never fell", f"a fall comes from a blow: write who knocks {a.name} down "
                         f"({_window(req)}), and make them fight")
@@ -440,6 +447,11 @@ class Directions:
         if closest == math.inf:
             return (f"{attacker} and {victim} were not both on stage {span}", "move the window to when both are there")
         if closest > reach:
+            closed, backed = self.approach(attacker, victim, lo, hi)
+            if closed > OUT_OF_RANGE_MOVE and backed > closed / 2:
+                return (f"the opponent kept out of range: {attacker} closed {closed:.1f} m on {victim} {span}, "
+                        f"{victim} backed off {backed:.1f} m (closest {closest:.1f} m; {attacker}'s reach is "
+                        f"{reach:.1f} m)", f"start them closer, or give {victim} a path to where {attacker} will be")
             return (f"never within reach: {attacker} came no closer than {closest:.1f} m to {victim} {span} "
                     f"(at {clock(when / K.TICKS_PER_SECOND)}; its reach is {reach:.1f} m)",
                     f"bring them together before it: a path to the same place by {clock(max(0.0, lo / K.TICKS_PER_SECOND - 2))}, "
@@ -448,7 +460,8 @@ class Directions:
                  and e.other == victim and lo / K.TICKS_PER_SECOND <= e.time < hi / K.TICKS_PER_SECOND]
         if not thrown:
             return (f"{attacker} was within reach of {victim} {span} (closest {closest:.1f} m) but threw nothing",
-                    "raise obeys directions (or deals damage) in its style, or widen the window")
+                    ("raise catches (the catching reward) in its style" if verb == "catch"
+                     else "raise obeys directions (or deals damage) in its style") + ", or widen the window")
         blocked = sum(1 for e in blows if e.kind == "blocked")
         hits = sum(1 for e in blows if e.kind != "blocked")
         if verb == "knock down" and hits:
@@ -458,6 +471,24 @@ class Directions:
                 f"none {'made contact' if verb == 'catch' else 'landed'}"
                 + (f" ({blocked} blocked)" if blocked else "") + f", closest {closest:.1f} m",
                 "widen the window, or make the other one slower to get away (a lower intelligence then)")
+
+
+    def approach(self, attacker: str, victim: str, lo: int, hi: int) -> tuple[float, float]:
+        """Metres the attacker moved toward the victim and the victim moved away from the attacker,
+        summed over the samples in ticks [lo, hi) (each step along the line between them then)."""
+        a = {t: (x, y) for t, x, y in self.where[attacker] if lo <= t < hi}
+        v = {t: (x, y) for t, x, y in self.where[victim] if lo <= t < hi}
+        common = sorted(set(a) & set(v))
+        closed = backed = 0.0
+        for t0, t1 in zip(common, common[1:]):
+            (ax, ay), (vx, vy) = a[t0], v[t0]
+            d = math.hypot(vx - ax, vy - ay)
+            if d < 1e-9:
+                continue
+            ux, uy = (vx - ax) / d, (vy - ay) / d
+            closed += max(0.0, (a[t1][0] - ax) * ux + (a[t1][1] - ay) * uy)
+            backed += max(0.0, (v[t1][0] - vx) * ux + (v[t1][1] - vy) * uy)
+        return closed, backed
 
 
 def _landed(e: Event) -> str:
