@@ -106,9 +106,9 @@ def test_check_point_lateness() -> None:
 def test_an_unknown_version_is_refused_with_what_to_do(tmp_path: Path) -> None:
     j, _ = small_timeline().save(tmp_path)
     data = json.loads(j.read_text())
-    data["version"] = 1
+    data["version"] = 2  # the last version without the requirements' reasons
     j.write_text(json.dumps(data))
-    with pytest.raises(ValueError, match=r"format version 1; this stagefight reads version 2 only: plan the story again"):
+    with pytest.raises(ValueError, match=r"format version 2; this stagefight reads version 3 only: plan the story again"):
         Timeline.load(j)
 
 
