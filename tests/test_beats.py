@@ -217,7 +217,9 @@ def test_check_exits_2_on_an_impossible_beat(tmp_path: Path) -> None:
 # ---- end to end: kept or missed as the timeline shows, with the reason ------------
 
 
-def _plan(text: str, length: float, depth: int = 2):  # type: ignore[no-untyped-def]
+def _plan(text: str, length: float, depth: int | None = 2):  # type: ignore[no-untyped-def]
+    """The timeline of ``text`` cut to ``length`` seconds, every character at ``depth`` (None: the
+    story's own intelligences, as ``stagefight plan``)."""
     from runtime.motion.libraries import load_library
     from runtime.planner import SearchLimits, plan_story
 
@@ -354,3 +356,18 @@ def test_going_to_a_prop_reaches_its_edge() -> None:
     cp = hero.path[0]
     assert cp.position == pytest.approx((1.7, 0.0))  # the bench's west end, 0.3 m out
     assert cp.reached is not None and cp.error <= 1.0
+
+
+@pytest.mark.slow
+def test_a_grab_that_misses_keeps_no_catch() -> None:
+    """Issue 11: "GUARD_A catches between 0:09 and 0:12." was reported met by a grab without contact.
+    Here HOUND grabs at 8.2 s, 2 m short (the planner before this change said met at 8.2 s)."""
+    text = (ROOT / "stories" / "the-catch.story").read_text().replace("Length: 20s", "Length: 10s").replace(
+        "intelligence 4", "intelligence 3") + "HOUND catches between 0:02 and 0:10.\n"
+    tl = _plan(text, 10.0, depth=None)
+    r = _outcome(tl, text.count("\n"))
+    catches = [e for e in tl.events if e.kind == "catch" and 2.0 <= e.time < 10.0]
+    grabs = [a.start for c in tl.characters if c.name == "HOUND" for a in c.actions
+             if "catch" in a.tags and 2.0 <= a.start < 10.0]
+    assert grabs and not catches  # the scene of the bug: a grab in the window, no contact
+    assert not r.met and r.why == "HOUND threw 1 grab between 0:02 and 0:10; none made contact, closest 2.0 m"
