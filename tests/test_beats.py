@@ -371,3 +371,68 @@ def test_a_grab_that_misses_keeps_no_catch() -> None:
              if "catch" in a.tags and 2.0 <= a.start < 10.0]
     assert grabs and not catches  # the scene of the bug: a grab in the window, no contact
     assert not r.met and r.why == "HOUND threw 1 grab between 0:02 and 0:10; none made contact, closest 2.0 m"
+
+
+# ---- the planner scores a blow asked for on the victim's response to it --------------------
+
+
+def test_a_blow_rule_pays_w_a_only_for_the_required_blow_of_the_striker() -> None:
+    """``A lands a jab on B``: B's rule (event_rules) pays +w_a when a response is forced on B by a blow of
+    A that is a jab (``Rule.cause_mask``), not by A's other blows; the reference planner agrees."""
+    from runtime.planner.game import NEVER, Rule
+    from runtime.planner.libview import REACTION
+    from runtime.planner.search import SearchLimits, search
+
+    from .planner_scenes import action, duel, view
+    from .reference_planner import reference_search
+
+    v = view()
+    reactions = v.category == REACTION
+    jab_rule = Rule(+1, reactions, -NEVER, NEVER, by=0, cause_mask=v.mask(("jab",)))
+    any_rule = Rule(+1, reactions, -NEVER, NEVER, by=0)
+    base = {a: so for a, _, so in search(duel(0.7), SearchLimits(2)).root_children}
+    for rule in (jab_rule, any_rule):
+        game = duel(0.7, rules_b=(rule,))
+        fast = search(game, SearchLimits(2))
+        ref = reference_search(game, 2)
+        assert [a for a, _, _ in fast.root_children] == [a for a, _, _ in ref[3]]
+        for (_, fc, fo), (_, rc, ro) in zip(fast.root_children, ref[3]):
+            assert fc == pytest.approx(rc, rel=1e-9, abs=1e-9) and fo == pytest.approx(ro, rel=1e-9, abs=1e-9)
+    jab_scores = {a: so for a, _, so in search(duel(0.7, rules_b=(jab_rule,)), SearchLimits(2)).root_children}
+    any_scores = {a: so for a, _, so in search(duel(0.7, rules_b=(any_rule,)), SearchLimits(2)).root_children}
+    jab = action("jab_0")
+    assert jab_scores[jab] - base[jab] == pytest.approx(100000)  # the jab lands on B: kept
+    landed = [a for a in base if any_scores[a] - base[a] == pytest.approx(100000)]
+    assert jab in landed
+    others = [a for a in landed if a != jab]  # other blows that land score for "any blow", not for "a jab"
+    assert all(jab_scores[a] == pytest.approx(base[a]) for a in others)
+
+
+def test_requirement_rules_put_a_blow_on_the_victim_and_a_stay_down_before_its_time() -> None:
+    from compiler.compiled import Requirement
+    from runtime.planner.actors import requirement_rules
+    from runtime.planner.libview import REACTION
+
+    from .planner_scenes import view
+
+    class _Char:
+        def __init__(self, name: str, reqs: tuple[Requirement, ...], opponents: tuple[str, ...]) -> None:
+            self.name, self.requirements = name, reqs
+            self.opponents = tuple(type("O", (), {"name": o})() for o in opponents)
+
+    class _Actor:
+        def __init__(self, char: _Char) -> None:
+            self.name, self.char, self.view = char.name, char, view()
+            self.path = type("P", (), {"checkpoint": 0})()
+
+    hook = Requirement("must", ("hook",), start=2.75, end=3.25, event="hit", on="B", line=3)
+    down = Requirement("must", ("fall",), end=12.0, down_until=12.0, line=4)
+    a, b = _Actor(_Char("A", (hook,), ("B",))), _Actor(_Char("B", (down,), ("A",)))
+    actors = {"A": a, "B": b}
+    index = {"A": 0, "B": 1}
+    assert requirement_rules(a, index, actors) == []  # type: ignore[arg-type]
+    stay, blow = requirement_rules(b, index, actors)  # type: ignore[arg-type]
+    assert blow.by == 0 and (blow.start, blow.end) == (165, 195)
+    assert (blow.mask == (view().category == REACTION)).all() and (blow.cause_mask == view().mask(("hook",))).all()
+    longest = int(view().dur[view().mask(("fall",))].max())
+    assert (stay.start, stay.end, stay.sign) == (720 - longest, 720, 1)
