@@ -39,6 +39,11 @@ def write_plan(timeline: Timeline, story: CompiledStory, out: Path, *, timings: 
     return paths
 
 
+CHECKPOINT_LATE = 1.0
+"""Seconds: a timed check point reached later than this is reported MISSED (issue 11's measure: "a
+timed check point counts as kept when reached at most 1 s late")."""
+
+
 def summary(timeline: Timeline, seconds: float) -> str:
     """A short plain-text account of a planned scene, ending with its solidity and a ``warning:`` line for
     bodies through bodies and for bodies in props when there are any."""
@@ -56,8 +61,15 @@ def summary(timeline: Timeline, seconds: float) -> str:
             # to 0.1 ms before 0.1 s: reached times are whole ticks (1/60 s), so a lateness of exactly
             # n.n5 s is common, and the float a subtraction leaves could round either way
             late = "" if cp.late is None else f" ({round(cp.late, 4):+.1f}s)"
+            verdict = ""
+            if cp.reached is None:
+                verdict = (f": MISSED: never reached (closest {cp.error:.1f} m); try: more time, or a path that "
+                           "does not lead through the fight")
+            elif cp.late is not None and round(cp.late, 4) > CHECKPOINT_LATE:
+                verdict = (f": MISSED: {cp.late:.1f} s late at check point {k + 1}; try: give it more time "
+                           f"(at {cp.time + cp.late:.0f}s) or a shorter path")  # type: ignore[operator]
             lines.append(f"  {track.name:<10} check point {k + 1} {tuple(cp.position)}: planned {planned}, "
-                         f"reached {reached}{late}, closest {cp.error:.2f} m")
+                         f"reached {reached}{late}, closest {cp.error:.2f} m{verdict}")
     for r in m.requirements:
         lines.append(f"  {r.who:<10} {describe_requirement(r)} (line {r.line}): {verdict_text(r)}")
     props = [e for e in timeline.events if e.kind == "prop_collision"]
