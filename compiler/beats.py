@@ -102,7 +102,7 @@ def lower_beat(r: "_Resolver", beat: ast.Beat, time: float, crowd: str | None) -
 
 
 def _at_a_time(beat: ast.Beat, what: str) -> None:
-    if isinstance(beat.prefix, (ast.AtPlace, ast.WhenReaches)):
+    if isinstance(beat.prefix, (ast.AtPlace, ast.AtProp, ast.WhenReaches)):
         fail(f"{what} starts at a time, not at a place or a check point", beat.prefix,
              hint="write it as: From 0:20, ...")
 

@@ -137,6 +137,8 @@ def test_errors_for_the_impossible() -> None:
     assert problems("HERO goes to the BRUTE.\n") == [(19, 18, "BRUTE is not a prop, so it is not a place")]
     assert problems("BRUTE stays down.\n") == [(19, 1, "until when? a character stays down until a time")]
     assert problems("BRUTE never stays down until 0:05.\n") == [(19, 1, "a character cannot be told not to stay down")]
+    assert problems("At the FOUNTAIN, HERO and BRUTE fight.\n") == [
+        (19, 1, "a fight starts at a time, not at a place or a check point")]
 
 
 def test_a_misspelt_prop_gets_a_suggestion() -> None:
