@@ -406,13 +406,17 @@ class Directions:
                         f"at {clock(hi)}", f"give it more time: by {clock(e.time + 1)}")
             return (f"{lo - e.time:.1f} s early: {a.name}'s {what} landed at {clock(e.time)}, before {clock(lo)}",
                     "move the time earlier")
-        if inside and req.tags:
+        inside_right = [e for e in right if lo - 1e-9 <= e.time < hi - 1e-9]
+        if inside_right and req.at is not None:
+            e = inside_right[0]
+            p = self.position(e.other or "", int(round(e.time * K.TICKS_PER_SECOND)))
+            far = f", {math.dist(p, req.at):.1f} m from it" if p is not None else ""
+            return (f"{a.name}'s {verb} at {clock(e.time)} was not at ({req.at[0]:g}, {req.at[1]:g}){far}",
+                    "put the place on both paths, with a time")
+        if inside and req.tags and not inside_right:
             e = inside[0]
             return (f"{a.name} landed {e.detail.action} at {clock(e.time)}, not a {what}",  # type: ignore[union-attr]
                     "ask for any blow (X hits Y at ...), or name a blow it lands")
-        if inside and req.at is not None:
-            return (f"{a.name}'s {verb} at {clock(inside[0].time)} was not at ({req.at[0]:g}, {req.at[1]:g})",
-                    "put the place on both paths")
         victim = req.on
         if victim is None:
             foes = [o.name for o in a.char.opponents if o.name in self.actors]

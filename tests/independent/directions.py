@@ -134,6 +134,12 @@ def directions(scene: Scene) -> dict[str, Any]:
                 for e in scene.events:
                     if e["kind"] == "catch" and e["who"] == name and lo - 1e-9 <= e["time"] < hi - 1e-9 \
                             and (req.get("on") is None or e.get("other") == req["on"]):
+                        if req.get("at") is not None:  # the place is the one caught's (docs/language.md)
+                            f = min(int(round(e["time"] * scene.fps)), scene.frame_count - 1)
+                            rad = req.get("radius") or CHECKPOINT_RADIUS
+                            if np.linalg.norm(scene.char(e["other"]).floor_root()[f] - np.asarray(req["at"], float)) > rad:
+                                why.append(f"catch at {e['time']:.2f}s too far from {tuple(req['at'])}")
+                                continue
                         if _hands_touch(scene, name, e["other"], e["time"]):
                             found.append(e["time"])
                         else:
