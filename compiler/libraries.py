@@ -27,6 +27,10 @@ class LibraryInfo:
     unusable: str | None = None
     """Why no character can fight with it (nothing it may choose), when that is so; a story naming it
     is then an error at the name."""
+    timings: dict[str, tuple[float, float, float | None]] | None = None
+    """Tag -> (shortest, longest) seconds of the library's actions carrying it, and for attacks the
+    earliest a blow of them can land (its first active frame); None when the library is not compiled
+    yet (then the compiler's checks that need them are skipped)."""
 
 
 class LibraryCatalog(Protocol):

@@ -17,7 +17,7 @@ from dsl import ast
 from dsl.errors import Span
 
 from .diagnostics import Diagnostics
-from .directions import Need, Opposition, Resolved
+from .directions import Member, Need, Opposition, PhaseChange, Resolved, Style
 from .paths import assemble, locate
 
 BODY_RADIUS = 0.2
@@ -50,6 +50,9 @@ def validate(story: ast.Story, resolved: Resolved, diag: Diagnostics, *, complet
     _checkpoint_refs(resolved, paths, diag)
     _past_length(story, resolved, diag)
     _reachable(resolved, paths, diag)
+    _styles_the_motions_lack(resolved, diag)
+    _blows_between_strangers(resolved, diag)
+    _windows_too_short(resolved, diag)
 
 
 def _themselves(resolved: Resolved, diag: Diagnostics) -> None:
@@ -201,3 +204,129 @@ def _reachable(resolved: Resolved, paths: dict, diag: Diagnostics) -> None:
         elif others:
             extra = f" (nor can {len(others)} others)"
         diag.warn(messages[span] + extra, span, hint="give it more time or a shorter path")
+
+
+def _lacks(m: Member, style: Style) -> str | None:
+    """What ``style`` asks that ``m``'s motions cannot do (None: nothing)."""
+    cats = m.info.categories
+    if not cats:
+        return None  # an imported library that does not say its categories: nothing to judge by
+    blows = sorted(t for t, k in cats.items() if k == "attack" and t != "catch")
+    comp = style.competitive
+    if (comp.w_b_short > 0 or comp.w_b_long > 0) and not blows:
+        return (f"{m.name}'s motions ({m.library}) have no blows, so fighting like {_article(style.name)} "
+                f"deals no damage")
+    if comp.w_catch > 0 and "catch" not in m.info.tags:
+        return f"{m.name}'s motions ({m.library}) have no catch, so {style.name}'s catching reward never pays"
+    return None
+
+
+def _article(word: str) -> str:
+    return ("an " if word[:1] in "aeiou" else "a ") + word
+
+
+def _styles_the_motions_lack(resolved: Resolved, diag: Diagnostics) -> None:
+    """A style (in the CAST or from a beat on) that the character's motions cannot perform: no effect."""
+    members = {m.name: m for m in resolved.members}
+    for m in resolved.members:
+        why = _lacks(m, m.style)
+        if why is not None:
+            diag.warn(why, m.span, hint=_lack_hint(m))
+    for d in resolved.directions:
+        if isinstance(d, PhaseChange) and d.style is not None and d.character in members:
+            m = members[d.character]
+            why = _lacks(m, d.style)
+            if why is not None:
+                diag.warn(f"from {clock(d.start)}, " + why, d.span, hint=_lack_hint(m))
+
+
+def _lack_hint(m: Member) -> str:
+    if "catch" in m.info.tags:
+        return f"a runner fights as a chaser or a runaway; or give {m.name} boxing or sword motions"
+    return f"give {m.name} motions that have it, or a style that does not ask for it"
+
+
+def _blows_between_strangers(resolved: Resolved, diag: Diagnostics) -> None:
+    """A knock-down, blow or catch asked of someone who never competes with its victim: no term of the
+    planner makes it try (its opponents are the only ones its search strikes at)."""
+    since: dict[tuple[str, str], tuple[float, str]] = {}
+    for d in resolved.directions:
+        if isinstance(d, Opposition):
+            back = "flees" if d.role == "chases" else d.role
+            for pair, role in (((d.first, d.second), d.role), ((d.second, d.first), back)):
+                old = since.get(pair)
+                if old is None or d.start < old[0]:
+                    since[pair] = (d.start, role)
+    seen: set[tuple[Span, str, str]] = set()
+    for d in resolved.directions:
+        if not isinstance(d, Need) or d.kind != "must":
+            continue
+        if d.by is not None:
+            attacker, victim, verb = d.by, d.character, "knock down"
+        elif d.event is not None:
+            attacker, victim, verb = d.character, d.on, ("catch" if d.event == "catch" else "hit")
+        else:
+            continue
+        if attacker == victim:
+            continue  # an error of its own (_themselves)
+        if victim is None:
+            if not any(a == attacker for a, _ in since):
+                diag.warn(f"{attacker} competes with no one, so nothing makes it {verb} anyone", d.span,
+                          hint=f"add: {attacker} {'chases' if verb == 'catch' else 'fights'} NAME.")
+            continue
+        key = (d.span, attacker, victim)
+        if key in seen:
+            continue
+        seen.add(key)
+        found = since.get((attacker, victim))
+        want = "chases" if verb == "catch" else "fights"
+        if found is None:
+            diag.warn(f"{attacker} does not {'chase' if want == 'chases' else 'fight'} {victim}, so nothing makes "
+                      f"{attacker} {verb} {victim}", d.span, hint=f"add: {attacker} {want} {victim}.")
+        elif verb == "catch" and found[1] != "chases":
+            diag.warn(f"{attacker} {found[1]} {victim} but does not chase it: only a chaser catches", d.span,
+                      hint=f"add: {attacker} chases {victim}.")
+        elif d.end is not None and found[0] >= d.end - 1e-9:
+            diag.warn(f"{attacker} and {victim} compete only from {clock(found[0])}, after this window ends "
+                      f"({clock(d.end)})", d.span, hint="start the fight earlier, or move the window later")
+
+
+def _windows_too_short(resolved: Resolved, diag: Diagnostics) -> None:
+    """A window that closes before the quickest action that can keep it: a get-up needs a fall before
+    it (the library's shortest fall), a blow lands some time after the attack starts (its first active
+    frame).  Only for libraries whose timings the catalog knows (``LibraryInfo.timings``)."""
+    members = {m.name: m for m in resolved.members}
+    needs = [d for d in resolved.directions if isinstance(d, Need) and d.kind == "must"]
+    seen: set[tuple[Span, str]] = set()
+    for d in needs:
+        m = members.get(d.character)
+        if m is None or m.info.timings is None or d.end is None or (d.span, d.character) in seen:
+            continue
+        timings = m.info.timings
+        begin = max(0.0, m.enters)
+        if d.event is not None:
+            key = "catch" if d.event == "catch" else (d.tags[0] if d.tags else "attack")
+            delay = timings.get(key, (0.0, 0.0, None))[2]
+            if delay is not None and d.end <= begin + delay + 1e-9:
+                seen.add((d.span, d.character))
+                what = "catch" if d.event == "catch" else ("blow" if not d.tags else " ".join(d.tags[1:] + d.tags[:1]))
+                diag.warn(f"{d.character}'s quickest {what} lands {delay:.2f} s after it starts, so none can land "
+                          f"by {clock(d.end)}", d.span, hint="end the window later")
+            continue
+        if d.tags != ("get_up",) or "fall" not in timings:
+            continue
+        shortest = timings["fall"][0]
+        if d.end < begin + shortest - 1e-9:
+            seen.add((d.span, d.character))
+            diag.warn(f"{d.character} cannot get up by {clock(d.end)}: a get-up comes after a fall, and "
+                      f"{d.character}'s falls take {shortest:.1f} s at least", d.span, hint="end the window later")
+            continue
+        for f in needs:
+            if f.character == d.character and f.tags == ("fall",) and f.start is not None and f.down_until is None \
+                    and f.start < d.end and f.start + shortest > d.end + 1e-9 and (d.start is None or d.start <= f.start):
+                seen.add((d.span, d.character))
+                diag.warn(f"this window is shorter than {d.character}'s shortest fall: the fall asked from "
+                          f"{clock(f.start)} (line {f.line}) is over at {clock(round(f.start + shortest, 1))} at the "
+                          f"earliest, after {clock(d.end)}", d.span,
+                          hint=f"get up by {clock(math.ceil(f.start + shortest + 0.5))} or later")
+                break
