@@ -80,7 +80,6 @@ class Catalog:
                            top_speed=speed, categories=dict(summ["categories"]), unusable=unusable(summ),
                            timings=timings)
 
-
     def _stored_timings(self, name: str) -> dict[str, tuple[float, float, float | None]] | None:
         """The timings of a library cached up to date, from its json (its actions' frame counts and
         first active frames; the arrays are not read)."""
