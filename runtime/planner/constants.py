@@ -157,3 +157,48 @@ PROP_CONTACT_DEPTH = 0.01
 blocked, like penetration (1 cm: a hand may touch a wall, a body may not lean into it; ours)."""
 PROP_STILL_PENALTY = 1.0e3
 """Added to the posture distance of a response without direction (ours: any travelling one wins)."""
+
+
+# ---- contact at the surface (issue 10 item 2) -------------------------------------
+
+CONTACT_DEPTH = 0.03
+"""A landed blow's striking part (fist, foot, sword) may be at most this deep in the body it hits,
+metres: a glove compresses a body by about that much, deeper would be a limb drawn through a torso
+(issue 10: "no deeper than 3 cm")."""
+CONTACT_REST_DEPTH = 0.015
+"""The depth the drawn striking part is brought back to when the captured strike would go deeper
+(``reach.rest_on_surfaces``), metres: half of ``CONTACT_DEPTH``, so a visible touch that stays under
+the limit between ticks (a frame between two ticks is interpolated) and after the few fixed-point
+steps below (ours)."""
+CONTACT_DIRECTIONS = 4
+"""Directions a limb too deep in a body is tried out along: back towards its root (the shoulder, the hip:
+a strike stopped short), and the push-out normals of its three deepest pairs (sliding round the body, out
+of a guard it crossed); ours."""
+CONTACT_SEARCH_STEP = 0.015
+CONTACT_SEARCH_REACH = 0.3
+"""Each direction is searched on a grid of this step (m) up to this far: the deepest captured strike
+measured went 20 cm in (ours)."""
+CONTACT_BISECTIONS = 5
+"""Bisections of the last grid step: to 0.5 mm (ours)."""
+CONTACT_BACK_PREFERENCE = 0.6
+"""Going back towards the limb's root is taken unless another direction needs less than this share of
+its move: one way out kept from tick to tick instead of a limb jumping between two (ours)."""
+CONTACT_IK_ROUNDS = 4
+"""Rounds of push and IK per strike: the IK turns the forearm (or shin) that carries the striking part,
+so the re-posed limb is measured and pushed again (the last round the striking part alone, so that it
+ends at the rest depth wherever the limb can reach; ours, measured)."""
+CONTACT_FAR_SIDE = -0.5
+"""A fist (foot, blade) whose normal out of a torso or head points more than 120 degrees away from its own
+shoulder (hip) has gone past the capsule's axis: it is pushed back out of the front, not out of the back.
+No blow lands on the far side of a body from the limb that throws it; a hook round the flank stays
+within 120 degrees (ours)."""
+CONTACT_FOLLOW_TICKS = 60
+"""After contact the striking part is kept out of the victim for at most this many ticks (1 s), and
+no later than ``BLEND_TICKS`` after the strike's action ends: long enough for every captured strike
+to recoil (ours)."""
+CATCH_RELEASE_TICKS = 10
+"""A catch's hands rest on the runaway while the grab is active (its active frames), then let go over
+this many ticks (1/6 s, about a blend; ours)."""
+CATCH_MAX_PULL = 0.15
+"""While a catch holds, a hand that is off the body is drawn onto it by at most this much, metres:
+a grip closing, not an arm reaching after a runaway who has stumbled away (ours)."""

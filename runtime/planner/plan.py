@@ -34,7 +34,7 @@ from .metrics import metrics_of
 from .parallel import SearchPool
 from .scene import ComponentResult, Simulation, components
 from .search import SearchLimits
-from .tracks import build_track
+from .tracks import build_tracks
 
 
 def plan_story(story: CompiledStory, libraries: Mapping[str, MotionLibrary], *,
@@ -114,8 +114,8 @@ def assemble(story: CompiledStory, outcomes: list[ComponentResult], end_tick: in
     fps = story.frame_rate
     frame_count = int(math.floor(story.length * fps + 1e-9))
     by_name = {a.name: a for o in outcomes for a in o.actors}
-    tracks = [build_track(by_name[c.name], end_tick, fps, frame_count) for c in story.characters]
     events = story_events(story, outcomes)
+    tracks = build_tracks([by_name[c.name] for c in story.characters], events, end_tick, fps, frame_count)
     props = prop_tracks(story, frame_count)
     metrics = metrics_of(story, by_name, events, outcomes, tracks, props)
     return Timeline(

@@ -26,11 +26,12 @@ from runtime.motion import rotations as R
 from runtime.motion.bodyparts import part_capsules
 from runtime.motion.library import MotionLibrary
 from runtime.motion.skeleton import fk
-from runtime.timeline import ActionRecord, CharacterTrack, CheckPointRecord, SkeletonData
+from runtime.timeline import ActionRecord, CharacterTrack, CheckPointRecord, Event, SkeletonData
 
 from . import constants as K
 from .actors import Actor, Record
 from .geometry import place
+from .reach import rest_on_surfaces
 from .retarget import align_to_positions
 
 
@@ -139,9 +140,21 @@ def from_world(p: np.ndarray) -> np.ndarray:
 HIGHLIGHT = ("left_hand", "right_hand", "sword")
 
 
-def build_track(a: Actor, end_tick: int, fps: float, frame_count: int) -> CharacterTrack:
+def build_tracks(actors: list[Actor], events: list[Event], end_tick: int, fps: float,
+                 frame_count: int) -> list[CharacterTrack]:
+    """Every actor's track, in the given order, with each landed blow's striking limb resting on the
+    body it hits (``reach.rest_on_surfaces``: rotations re-posed before resampling, joints by FK)."""
+    poses = {a.name: tick_poses(a, end_tick) for a in actors}
+    rest_on_surfaces(actors, poses, events)
+    return [build_track(a, end_tick, fps, frame_count, poses[a.name]) for a in actors]
+
+
+def build_track(a: Actor, end_tick: int, fps: float, frame_count: int,
+                tp: dict[str, np.ndarray] | None = None) -> CharacterTrack:
+    """One actor's track from its tick poses (``tick_poses``'s, or ``tp`` when given)."""
     lib = a.view.lib
-    tp = tick_poses(a, end_tick)
+    if tp is None:
+        tp = tick_poses(a, end_tick)
     sk = lib.skeleton
     # the one source, as stored (float32); joints and capsules are its FK, so the BVH written from it agrees
     root = resample_ticks(tp["root"], fps, frame_count).astype(np.float32)

@@ -12,7 +12,8 @@ be checked against it.
 Per scene: the deepest interpenetration between any parts of any two
 characters per frame (frames over 2 cm and 5 cm, the deepest with its parts,
 characters and time), frames with a body inside a prop's box, the BVH's FK
-against the timeline's joints, blows thrown and landed per minute, falls, and
+against the timeline's joints, how deep each landed blow's striking part goes
+into the body it hits over the strike's remaining frames (``strikes.py``), blows thrown and landed per minute, falls, and
 each direction kept or not, beside what the planner says of itself.
 """
 
@@ -25,6 +26,7 @@ from .bodies import contact_depths, interpenetration, props_inside
 from .directions import blows, directions
 from .kinematics import bvh_check
 from .load import load_scene
+from .strikes import strike_depths
 
 
 def measure(directory: str | Path) -> dict[str, Any]:
@@ -39,6 +41,7 @@ def measure(directory: str | Path) -> dict[str, Any]:
         "interpenetration": pen, "planner_penetration_frames": planner_pen,
         "planner_solidity": scene.metrics.get("solidity"),
         "contacts": contact_depths(scene),
+        "strikes": strike_depths(scene),
         "props": props_inside(scene),
         "bvh": bvh_check(scene),
         "blows": blows(scene),

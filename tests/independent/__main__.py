@@ -43,6 +43,14 @@ def table(m: dict[str, Any]) -> str:
         L.append(f"contact: {cd['landed']} blows/catches landed, {cd['landed_deeper_than_3cm']} went deeper than 3 cm into the "
                  f"body (median depth at the event {100 * cd['median_depth_at_event_m']:.1f} cm, deepest within "
                  f"0.5 s after {100 * cd['max_depth_after_m']:.1f} cm)")
+    st = m["strikes"]
+    if st["landed"] or st["blocked"]:
+        dp = st["deepest"]
+        where = f" ({dp['who']}.{dp['striking_part']} in {dp['other']}.{dp['struck_part']}, {dp['deepest_time']:.2f} s)" if dp else ""
+        L.append(f"strikes: {st['landed']} landed, {st['landed_deeper_than_3cm']} with the striking part deeper than 3 cm "
+                 f"over the strike's remaining frames; deepest "
+                 f"{100 * (st['deepest_m'] or 0):.1f} cm{where}; blocked {st['blocked']}, "
+                 f"{st['blocked_deeper_than_3cm']} deeper than 3 cm (deepest {100 * (st['blocked_deepest_m'] or 0):.1f} cm)")
     pr = m["props"]
     L.append(f"props: frames with a body inside {pr['frames_inside']}, > 5 cm {pr['frames_over_5cm']}; deepest "
              + _fmt_deep(pr["deepest"], ("who", "part", "prop")))
