@@ -52,7 +52,13 @@ class Chain:
     end: int
     segment: int = -1
     """The part between ``mid`` and ``end`` (a forearm, a shin), pushed out of the body with the striking
-    part (-1: none, or a sword, whose blade is far from the arm)."""
+    part (-1: none)."""
+    hand: int = -1
+    """For a sword, the part of the hand that holds it, pushed out with the blade (-1: not a sword)."""
+
+    def carried(self, part: int) -> list[int]:
+        """The striking part and the parts that move with it (the hand holding a blade, the forearm or shin)."""
+        return [part] + [i for i in (self.hand, self.segment) if i >= 0]
 
 
 def limb_chain(lib: MotionLibrary, part: int) -> Chain | None:
@@ -78,10 +84,9 @@ def limb_chain(lib: MotionLibrary, part: int) -> Chain | None:
     root = parents[mid] if mid >= 0 else -1
     if root < 0:
         return None
-    seg = -1
-    if names[part] != "sword":
-        seg = next((i for i, p in enumerate(lib.parts) if p.joint_a == mid and p.joint_b == end), -1)
-    return Chain(root, mid, end, seg)
+    seg = next((i for i, p in enumerate(lib.parts) if p.joint_a == mid and p.joint_b == end), -1)
+    hand = next((i for i, p in enumerate(lib.parts) if p.joint_a == end), -1) if names[part] == "sword" else -1
+    return Chain(root, mid, end, seg, hand)
 
 
 # ---- geometry -------------------------------------------------------------------------------------------
@@ -325,18 +330,20 @@ def rest_on_surfaces(actors: Sequence[Actor], poses: Mapping[str, Mapping[str, n
         _, _, body = world_points(vic.view.lib, pv["root"][tt], pv["rots"][tt])
         radii = np.array([p.radius for p in vic.view.lib.parts])
         sided = np.array([n in SIDED_PARTS for n in vic.view.lib.part_names])
+        no_side = np.zeros_like(sided)  # a blade passes alongside a body: its far side is no sign of going through
         for part in parts:
             chain = limb_chain(lib, part) if part >= 0 else None
             if chain is None:
                 continue
-            carried = [part] + ([chain.segment] if chain.segment >= 0 else [])
+            carried = chain.carried(part)
             radii_a = np.array([lib.parts[i].radius for i in carried])
             for rnd in range(K.CONTACT_IK_ROUNDS):  # the IK turns the forearm or shin: push the re-posed limb again
                 rots = pa["rots"][tt]
                 pos, glob, caps = world_points(lib, pa["root"][tt], rots)
                 last = rnd == K.CONTACT_IK_ROUNDS - 1  # the last round settles the striking part itself
                 use = carried[:1] if last else carried
-                delta = surface_offset(caps[:, use], radii_a[: len(use)], body, radii, pos[:, chain.root], hold, sided)
+                delta = surface_offset(caps[:, use], radii_a[: len(use)], body, radii, pos[:, chain.root], hold,
+                                       no_side if chain.hand >= 0 else sided)
                 if not last:  # no one-tick jumps: the next round takes out what this leaves in
                     delta = _smoothed(delta)
                 moved = np.linalg.norm(delta, axis=-1) > 1e-5

@@ -3,9 +3,10 @@
 Issue 10 item 2: "a blow that lands ends at the body it hits: the striking
 hand, foot or sword goes no deeper than 3 cm".  For every ``hit`` and
 ``catch`` event (and apart, every ``blocked`` one) of timeline.json: the
-attacker's striking part is found from the drawn capsules alone, as the hand,
-foot or sword whose far end moved fastest over the frames just before the
-event (a catch: both hands); its capsule is measured against every capsule of
+attacker's striking part is found from what the timeline says of the striking
+action (its tags: a punch's hand or a kick's foot on the side named, a
+swordsman's blade) or, failing that, as the hand or foot whose far end moved
+fastest over the frames just before the event (a catch: both hands); its capsule is measured against every capsule of
 the victim, frame by frame, from the event's frame to the end of the
 attacker's action that struck (timeline.json ``actions``); the depth is
 ``r1 + r2 - distance`` of the two segments.  Nothing of the planner is used:
@@ -39,12 +40,20 @@ def _action_at(c: Character, time: float) -> dict[str, Any] | None:
     return best
 
 
-def striking_parts(scene: Scene, a: Character, f0: int, kind: str) -> list[int]:
-    """The attacker's striking part(s) at frame f0: both hands for a catch, else the fastest end part."""
+def striking_parts(scene: Scene, a: Character, f0: int, kind: str, tags: list[str]) -> list[int]:
+    """The attacker's striking part(s) at frame f0: both hands for a catch; a punch's hand and a kick's foot
+    on the side its tags name; a sword's blade for any other attack of a swordsman; else the end part whose
+    far end moved most over the ``SPEED_FRAMES`` before the event."""
     names = a.part_names
     if kind == "catch":
         return [names.index(n) for n in ("left_hand", "right_hand") if n in names]
-    cand = [i for i, n in enumerate(names) if n in END_PARTS]
+    limb = "hand" if "punch" in tags else ("foot" if "kick" in tags else None)
+    sides = [sd for sd in ("left", "right") if sd in tags]
+    if limb and len(sides) == 1 and f"{sides[0]}_{limb}" in names:
+        return [names.index(f"{sides[0]}_{limb}")]
+    if limb is None and "sword" in names:
+        return [names.index("sword")]
+    cand = [i for i, n in enumerate(names) if n in END_PARTS and (limb is None or n.endswith(limb))]
     if not cand:
         return []
     fa = max(f0 - SPEED_FRAMES, 0)
@@ -70,7 +79,7 @@ def strike_depths(scene: Scene) -> dict[str, Any]:
         f1 = min(scene.frame_count - 1, max(f0, int(np.floor(end * scene.fps + 1e-9))))
         fr = np.arange(f0, f1 + 1)
         fr = fr[a.visible[fr] & v.visible[fr]]
-        sp = striking_parts(scene, a, f0, kind)
+        sp = striking_parts(scene, a, f0, kind, list(act.get("tags", [])) if act else [])
         if fr.size == 0 or not sp:
             continue
         A = a.capsules[fr][:, sp]
