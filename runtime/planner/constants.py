@@ -199,6 +199,7 @@ to recoil (ours)."""
 CATCH_RELEASE_TICKS = 10
 """A catch's hands rest on the runaway while the grab is active (its active frames), then let go over
 this many ticks (1/6 s, about a blend; ours)."""
-CATCH_MAX_PULL = 0.15
-"""While a catch holds, a hand that is off the body is drawn onto it by at most this much, metres:
-a grip closing, not an arm reaching after a runaway who has stumbled away (ours)."""
+CATCH_MAX_PULL = 0.35
+"""While a catch holds, a hand that is off the body is drawn onto it by at most this much, metres: the
+second hand of a grab closing on the runaway (measured on chase-lanes: it starts up to 78 cm off, the
+arm reaching the rest; ours)."""

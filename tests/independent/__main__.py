@@ -50,7 +50,9 @@ def table(m: dict[str, Any]) -> str:
         L.append(f"strikes: {st['landed']} landed, {st['landed_deeper_than_3cm']} with the striking part deeper than 3 cm "
                  f"over the strike's remaining frames; deepest "
                  f"{100 * (st['deepest_m'] or 0):.1f} cm{where}; blocked {st['blocked']}, "
-                 f"{st['blocked_deeper_than_3cm']} deeper than 3 cm (deepest {100 * (st['blocked_deepest_m'] or 0):.1f} cm)")
+                 f"{st['blocked_deeper_than_3cm']} deeper than 3 cm (deepest {100 * (st['blocked_deepest_m'] or 0):.1f} cm)"
+                 + (f"; {st['catches']} catches, hands at most {100 * st['catch_hold_gap_m']:.1f} cm off the body while "
+                    "they close" if st["catches"] else ""))
     pr = m["props"]
     L.append(f"props: frames with a body inside {pr['frames_inside']}, > 5 cm {pr['frames_over_5cm']}; deepest "
              + _fmt_deep(pr["deepest"], ("who", "part", "prop")))

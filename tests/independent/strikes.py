@@ -9,7 +9,9 @@ swordsman's blade) or, failing that, as the hand or foot whose far end moved
 fastest over the frames just before the event (a catch: both hands); its capsule is measured against every capsule of
 the victim, frame by frame, from the event's frame to the end of the
 attacker's action that struck (timeline.json ``actions``); the depth is
-``r1 + r2 - distance`` of the two segments.  Nothing of the planner is used:
+``r1 + r2 - distance`` of the two segments.  For a catch, also how far the
+hands are off the body while they close on it (``HOLD_SECONDS``): the largest
+gap of either hand to the runaway's nearest capsule.  Nothing of the planner is used:
 only the output files, through ``load``, and our own segment distance.
 """
 
@@ -27,6 +29,10 @@ END_PARTS = ("left_hand", "right_hand", "left_foot", "right_foot", "sword")
 
 LIMIT = 0.03
 """Issue 10: the striking part no deeper than 3 cm in the struck body."""
+
+HOLD_SECONDS = 0.15
+"""A catch's hands are followed for this long after the event (the grip closing): each one's gap to the
+runaway's nearest capsule (negative depth) says whether it rests on the body or floats off it."""
 
 SPEED_FRAMES = 2
 """The striking part is the end part whose far end moved most over this many frames before the event."""
@@ -89,7 +95,11 @@ def strike_depths(scene: Scene) -> dict[str, Any]:
         per = dep.reshape(fr.size, -1).max(axis=1)
         k = int(np.argmax(per))
         si, pj = np.unravel_index(int(np.argmax(dep[k])), dep[k].shape)
-        rows.append({"time": round(t, 3), "kind": kind, "who": a.name, "other": v.name,
+        hold_gap = None
+        if kind == "catch":  # per frame of the hold, the worse of the two hands' gaps to the body
+            nh = max(1, min(fr.size, int(round(HOLD_SECONDS * scene.fps)) + 1))
+            hold_gap = round(float((-dep[:nh].max(axis=2)).max()), 4)
+        rows.append({"time": round(t, 3), "kind": kind, "hold_gap_m": hold_gap, "who": a.name, "other": v.name,
                      "action": act["action"] if act else None, "striking_part": a.part_names[sp[si]],
                      "struck_part": v.part_names[pj], "frames": int(fr.size),
                      "depth_at_event_m": round(float(per[0]), 4), "deepest_m": round(float(per[k]), 4),
@@ -100,5 +110,7 @@ def strike_depths(scene: Scene) -> dict[str, Any]:
     return {"events": rows, "landed": len(landed),
             "landed_deeper_than_3cm": sum(r["deepest_m"] > LIMIT for r in landed),
             "deepest_m": worst["deepest_m"] if worst else None, "deepest": worst,
+            "catches": sum(r["kind"] == "catch" for r in rows),
+            "catch_hold_gap_m": max((r["hold_gap_m"] for r in rows if r["kind"] == "catch"), default=None),
             "blocked": len(blocked), "blocked_deeper_than_3cm": sum(r["deepest_m"] > LIMIT for r in blocked),
             "blocked_deepest_m": max((r["deepest_m"] for r in blocked), default=None)}
