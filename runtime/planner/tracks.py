@@ -8,7 +8,9 @@ action's frame, placed at its action frame.  At each change the previous pose
 rotations by slerp, the root linearly.  A response forced by a blow or a
 collision starts from the posture Jakobsen's method simulated, as the
 rotations that best fit its particles (``retarget.align_to_positions``: bone
-lengths kept), blended in over ``RESPONSE_BLEND_TICKS``.  The pose is
+lengths kept), blended in over ``RESPONSE_BLEND_TICKS``.  Then each landed
+blow's striking limb is re-posed to rest on the body it hits
+(``reach.rest_on_surfaces``, a two-bone IK in rotations).  The pose is
 resampled from 60 ticks a second to the story's frame rate (slerp, linear
 root), and only then are the joints and capsules computed from it by forward
 kinematics (``runtime.motion.skeleton.fk`` and ``bodyparts.part_capsules``,

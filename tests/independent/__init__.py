@@ -13,8 +13,9 @@ Per scene: the deepest interpenetration between any parts of any two
 characters per frame (frames over 2 cm and 5 cm, the deepest with its parts,
 characters and time), frames with a body inside a prop's box, the BVH's FK
 against the timeline's joints, how deep each landed blow's striking part goes
-into the body it hits over the strike's remaining frames (``strikes.py``), blows thrown and landed per minute, falls, and
-each direction kept or not, beside what the planner says of itself.
+into the body it hits over the strike's remaining frames (``strikes.py``),
+blows thrown and landed per minute, falls, and each direction kept or not,
+beside what the planner says of itself.
 """
 
 from __future__ import annotations
