@@ -187,6 +187,11 @@ CONTACT_IK_ROUNDS = 4
 """Rounds of push and IK per strike: the IK turns the forearm (or shin) that carries the striking part,
 so the re-posed limb is measured and pushed again (the last round the striking part alone, so that it
 ends at the rest depth wherever the limb can reach; ours, measured)."""
+CONTACT_SETTLE_DEPTH = 0.025
+"""The moves of each round are averaged over neighbouring ticks so that a limb never jumps from one
+tick to the next; in the last round a tick keeps its own, unaveraged move only where the averaged one
+would leave the striking part deeper than this (m): under ``CONTACT_DEPTH`` with half a centimetre for
+the frames between ticks (ours, measured)."""
 CONTACT_FAR_SIDE = -0.5
 """A fist (foot, blade) whose normal out of a torso or head points more than 120 degrees away from its own
 shoulder (hip) has gone past the capsule's axis: it is pushed back out of the front, not out of the back.

@@ -118,12 +118,28 @@ def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return v / np.maximum(n, 1e-12)[..., None], n
 
 
+_SMOOTH = np.array([1.0, 4.0, 6.0, 4.0, 1.0]) / 16.0
+"""Weights of a tick and its neighbours two either side (binomial: a move spread over 1/15 s)."""
+
+
 def _smoothed(x: np.ndarray) -> np.ndarray:
-    """``x`` (m, 3) over consecutive ticks, averaged with its neighbours (1, 2, 1)."""
-    if x.shape[0] < 3:
+    """``x`` (m, 3) over consecutive ticks, averaged with its neighbours (``_SMOOTH``)."""
+    h = _SMOOTH.size // 2
+    if x.shape[0] <= h:
         return x
-    pad = np.concatenate([x[:1], x, x[-1:]], axis=0)
-    return 0.25 * pad[:-2] + 0.5 * pad[1:-1] + 0.25 * pad[2:]
+    pad = np.concatenate([np.repeat(x[:1], h, 0), x, np.repeat(x[-1:], h, 0)], axis=0)
+    return sum(w * pad[k: k + x.shape[0]] for k, w in enumerate(_SMOOTH))
+
+
+def deepest(caps: np.ndarray, radii_a: np.ndarray, body: np.ndarray, radii: np.ndarray, side: np.ndarray,
+            sided: np.ndarray) -> np.ndarray:
+    """Per tick (m,), the deepest of capsules ``caps`` (m, C, 2, 3) in ``body``, by ``_depths``'s rule (the
+    striking part, first, kept on the near side of the capsules marked in ``sided`` (P,))."""
+    reach = radii_a[None, :, None] + radii[None, None, :]
+    keep = np.zeros(reach.shape[1:], bool)
+    keep[0] = sided
+    d, _ = _depths(caps, reach, body, side, keep[None])
+    return d.reshape(d.shape[0], -1).max(axis=1)
 
 
 def _depths(caps: np.ndarray, reach: np.ndarray, body: np.ndarray, side: np.ndarray,
@@ -344,8 +360,14 @@ def rest_on_surfaces(actors: Sequence[Actor], poses: Mapping[str, Mapping[str, n
                 use = carried[:1] if last else carried
                 delta = surface_offset(caps[:, use], radii_a[: len(use)], body, radii, pos[:, chain.root], hold,
                                        no_side if chain.hand >= 0 else sided)
-                if not last:  # no one-tick jumps: the next round takes out what this leaves in
-                    delta = _smoothed(delta)
+                smooth = _smoothed(delta)  # no one-tick jumps: the next round takes out what this leaves in
+                if last:  # ...and the last keeps the striking part within CONTACT_SETTLE_DEPTH where smoothing would not
+                    side_rule = no_side if chain.hand >= 0 else sided
+                    deep = deepest(caps[:, use] + smooth[:, None, None], radii_a[:1], body, radii, pos[:, chain.root],
+                                   side_rule) > K.CONTACT_SETTLE_DEPTH
+                    delta = np.where(deep[:, None], delta, smooth)
+                else:
+                    delta = smooth
                 moved = np.linalg.norm(delta, axis=-1) > 1e-5
                 if not moved.any():
                     break
