@@ -287,6 +287,11 @@ def two_bone(chain: Chain, parents: tuple[int, ...] | list[int], pos: np.ndarray
 SIDED_PARTS = ("head", "upper_torso", "lower_torso")
 """Body capsules thick enough that a fist past their axis has gone through, not round (``surface_offset``)."""
 
+GUARD_PARTS = ("left_hand", "right_hand")
+"""Besides the striking part, both characters' hands are kept out of the other's body over a strike's ticks:
+a guard the blow meets, the other fist in a clinch (the feet stay where the capture puts them: moving them
+would slide them on the floor)."""
+
 CONTACT_KINDS = ("hit", "blocked", "catch")
 """Events whose striking part is stopped at the surface: a blow that lands, one stopped by a guard, a grab."""
 
@@ -343,34 +348,50 @@ def rest_on_surfaces(actors: Sequence[Actor], poses: Mapping[str, Mapping[str, n
         if catch:  # the hands close on the runaway while the grab is active, then let go
             release = rec.start + int(view.active[act, 1])
             hold = np.clip(1.0 - (tt - release) / K.CATCH_RELEASE_TICKS, 0.0, 1.0)
-        _, _, body = world_points(vic.view.lib, pv["root"][tt], pv["rots"][tt])
-        radii = np.array([p.radius for p in vic.view.lib.parts])
-        sided = np.array([n in SIDED_PARTS for n in vic.view.lib.part_names])
-        no_side = np.zeros_like(sided)  # a blade passes alongside a body: its far side is no sign of going through
+        # first the other hands, the victim's and the attacker's (a guard, a clinch), kept out of the other body
+        # over the same ticks, without a hold; then the striking part, fitted to the victim as finally drawn
+        free = np.zeros(tt.size)
+        for who, pw, other, po in ((vic, pv, att, pa), (att, pa, vic, pv)):
+            body = world_points(other.view.lib, po["root"][tt], po["rots"][tt])[2]
+            for name in GUARD_PARTS:
+                if name in who.view.lib.part_names:
+                    part = who.view.lib.part_names.index(name)
+                    if who is not att or part not in parts:
+                        _rest_limb(who.view.lib, pw, tt, part, other.view.lib, body, free)
+        body = world_points(vic.view.lib, pv["root"][tt], pv["rots"][tt])[2]
         for part in parts:
-            chain = limb_chain(lib, part) if part >= 0 else None
-            if chain is None:
-                continue
-            carried = chain.carried(part)
-            radii_a = np.array([lib.parts[i].radius for i in carried])
-            for rnd in range(K.CONTACT_IK_ROUNDS):  # the IK turns the forearm or shin: push the re-posed limb again
-                rots = pa["rots"][tt]
-                pos, glob, caps = world_points(lib, pa["root"][tt], rots)
-                last = rnd == K.CONTACT_IK_ROUNDS - 1  # the last round settles the striking part itself
-                use = carried[:1] if last else carried
-                delta = surface_offset(caps[:, use], radii_a[: len(use)], body, radii, pos[:, chain.root], hold,
-                                       no_side if chain.hand >= 0 else sided)
-                smooth = _smoothed(delta)  # no one-tick jumps: the next round takes out what this leaves in
-                if last:  # ...and the last keeps the striking part within CONTACT_SETTLE_DEPTH where smoothing would not
-                    side_rule = no_side if chain.hand >= 0 else sided
-                    deep = deepest(caps[:, use] + smooth[:, None, None], radii_a[:1], body, radii, pos[:, chain.root],
-                                   side_rule) > K.CONTACT_SETTLE_DEPTH
-                    delta = np.where(deep[:, None], delta, smooth)
-                else:
-                    delta = smooth
-                moved = np.linalg.norm(delta, axis=-1) > 1e-5
-                if not moved.any():
-                    break
-                m = np.flatnonzero(moved)
-                pa["rots"][tt[m]] = two_bone(chain, lib.skeleton.parents, pos[m], glob[m], rots[m],
-                                             pos[m, chain.end] + delta[m])
+            _rest_limb(lib, pa, tt, part, vic.view.lib, body, hold)
+
+
+def _rest_limb(lib: MotionLibrary, pose: Mapping[str, np.ndarray], tt: np.ndarray, part: int,
+               other: MotionLibrary, body: np.ndarray, hold: np.ndarray) -> None:
+    """Re-pose, in ``pose`` (``rots`` per tick), the limb that carries ``part`` over ticks ``tt`` so that it
+    rests on ``body`` (the other character's capsules at those ticks, of library ``other``) at
+    ``constants.CONTACT_REST_DEPTH``, drawn onto it by ``hold``."""
+    chain = limb_chain(lib, part) if part >= 0 else None
+    if chain is None:
+        return
+    radii = np.array([p.radius for p in other.parts])
+    sided = np.array([n in SIDED_PARTS for n in other.part_names])
+    if chain.hand >= 0:  # a blade passes alongside a body: its far side is no sign of going through
+        sided = np.zeros_like(sided)
+    carried = chain.carried(part)
+    radii_a = np.array([lib.parts[i].radius for i in carried])
+    for rnd in range(K.CONTACT_IK_ROUNDS):  # the IK turns the forearm or shin: push the re-posed limb again
+        rots = pose["rots"][tt]
+        pos, glob, caps = world_points(lib, pose["root"][tt], rots)
+        last = rnd == K.CONTACT_IK_ROUNDS - 1  # the last round settles the striking part itself
+        use = carried[:1] if last else carried
+        delta = surface_offset(caps[:, use], radii_a[: len(use)], body, radii, pos[:, chain.root], hold, sided)
+        smooth = _smoothed(delta)  # no one-tick jumps: the next round takes out what this leaves in
+        if last:  # ...and the last keeps the striking part within CONTACT_SETTLE_DEPTH where smoothing would not
+            deep = deepest(caps[:, use] + smooth[:, None, None], radii_a[:1], body, radii, pos[:, chain.root],
+                           sided) > K.CONTACT_SETTLE_DEPTH
+            delta = np.where(deep[:, None], delta, smooth)
+        else:
+            delta = smooth
+        moved = np.linalg.norm(delta, axis=-1) > 1e-5
+        if not moved.any():
+            break
+        m = np.flatnonzero(moved)
+        pose["rots"][tt[m]] = two_bone(chain, lib.skeleton.parents, pos[m], glob[m], rots[m], pos[m, chain.end] + delta[m])
