@@ -14,6 +14,7 @@ import numpy as np
 from . import constants as K
 from .game import Game, Player
 from .geometry import place, place3, wrap_angle
+from .libview import frame_part_rows, frame_rows
 
 
 @dataclass(eq=False)
@@ -46,10 +47,15 @@ class Batch:
         return self.act.shape[0]
 
     def take(self, rows: np.ndarray) -> "Batch":
-        return Batch(**{f.name: getattr(self, f.name)[rows] for f in fields(self)})
+        """The rows ``rows`` (indices) as a new batch (``np.take``: the same values as ``[rows]``,
+        measured 4x faster on (N, C) tables)."""
+        return Batch(**{name: np.take(getattr(self, name), rows, axis=0) for name in _FIELDS})
 
     def ends(self) -> np.ndarray:
         return self.t0 + self.dur
+
+
+_FIELDS = tuple(f.name for f in fields(Batch))
 
 
 def root_batch(game: Game) -> Batch:
@@ -83,13 +89,13 @@ def root_batch(game: Game) -> Batch:
 
 def frame_of(b: Batch, c: int, t: np.ndarray, rows: np.ndarray | slice = slice(None)) -> np.ndarray:
     """Frame index of player c's current action at ticks t (clamped to the action)."""
-    return np.clip(t - b.t0[rows, c], 0, b.dur[rows, c])
+    return np.minimum(np.maximum(t - b.t0[rows, c], 0), b.dur[rows, c])  # np.clip's result, without its overhead
 
 
 def pose2d(b: Batch, players: list[Player], c: int, t: np.ndarray, rows: np.ndarray | slice = slice(None)):  # type: ignore[no-untyped-def]
     """Floor x, y and heading of player c at ticks t (held at the action's end after it)."""
     f = frame_of(b, c, t, rows)
-    r = players[c].view.root[b.act[rows, c], f]
+    r = frame_rows(players[c].view.root, b.act[rows, c], f)
     th = b.th[rows, c]
     cs, sn = np.cos(th), np.sin(th)
     x, y = place(r[..., 0], r[..., 1], b.px[rows, c], b.py[rows, c], cs, sn)
@@ -101,9 +107,10 @@ def capsules_at(b: Batch, players: list[Player], c: int, t: np.ndarray, parts: n
     """Floor-space capsules (n, P, 2, 3) of player c at ticks t (one tick per row)."""
     view = players[c].view
     f = frame_of(b, c, t, rows)
-    caps = view.caps[b.act[rows, c], f]
-    if parts is not None:
-        caps = caps[:, parts]
+    if parts is None:
+        caps = frame_rows(view.caps, b.act[rows, c], f)
+    else:
+        caps = frame_part_rows(view.caps, b.act[rows, c][:, None], f[:, None], parts[None, :])
     th = b.th[rows, c]
     cs = np.cos(th)[:, None, None]
     sn = np.sin(th)[:, None, None]

@@ -23,10 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import constants as K
-from .batch import Batch, pose2d
+from .batch import Batch
 from .game import NEVER, Game
-from .geometry import place3, segment_distance
-from .libview import ATTACK, LibView
+from .geometry import place, place3, segment_distance
+from .libview import ATTACK, LibView, frame_part_rows, frame_rows
 
 
 @dataclass
@@ -54,26 +54,10 @@ def is_guard(name: str) -> bool:
     return "arm" in name or "hand" in name or name == "sword"
 
 
-def _strike_capsule(b: Batch, game: Game, i: int, rows: np.ndarray, t: np.ndarray, parts: np.ndarray,
-                    tips: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Floor-space striking capsule ends and its tip for player i at ticks t, the striking part and tip
-    taken per action from ``parts`` and ``tips`` (the view's ``strike_part``/``tip``, or a catch's other
-    hand, ``strike_other``/``tip_other``)."""
-    view = game.players[i].view
-    act = b.act[rows, i]
-    f = np.clip(t - b.t0[rows, i], 0, b.dur[rows, i])
-    sp = parts[act]
-    cap = view.caps[act, f, sp]  # (n, 2, 3)
-    th = b.th[rows, i]
-    cs, sn = np.cos(th), np.sin(th)
-    px, py = b.px[rows, i], b.py[rows, i]
-
-    def tf(p: np.ndarray) -> np.ndarray:
-        if p.ndim == 3:
-            return place3(p, px[:, None], py[:, None], cs[:, None], sn[:, None])
-        return place3(p, px, py, cs, sn)
-
-    return tf(cap), tf(tips[act, f]), f
+def _placed(p: np.ndarray, px: np.ndarray, py: np.ndarray, cs: np.ndarray, sn: np.ndarray) -> np.ndarray:
+    """Floor-space points (n, ..., 3) from action-frame points, one placement per row (``place3``)."""
+    shape = (-1,) + (1,) * (p.ndim - 2)
+    return place3(p, px.reshape(shape), py.reshape(shape), cs.reshape(shape), sn.reshape(shape))
 
 
 def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Hits:
@@ -98,9 +82,10 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
         for j, pj in enumerate(players):
             if not game.is_enemy(i, j):
                 continue
+            vj = pj.view
             for slot in (0, 1):  # the striking part, and a catch's other hand
                 parts, tips = (vi.strike_part, vi.tip) if slot == 0 else (vi.strike_other, vi.tip_other)
-                sel = np.flatnonzero(cand & ~pj.view.downed[b.act[rows, j]] & ((vi.strike_other[act] >= 0) if slot else True))
+                sel = np.flatnonzero(cand & ~vj.downed[b.act[rows, j]] & ((vi.strike_other[act] >= 0) if slot else True))
                 if sel.size == 0:
                     continue
                 r = rows[sel]
@@ -110,15 +95,32 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
                 ticks = np.minimum(a0[:, None] + ks * step, a1[:, None])
                 valid = (ks == 0) | (a0[:, None] + (ks - 1) * step < a1[:, None])
                 prev = np.maximum(ticks - step, ws[:, None])
-                rr = np.repeat(r, S)
                 tf = ticks.reshape(-1)
-                cap, tip, f = _strike_capsule(b, game, i, rr, tf, parts, tips)
-                _, tip_prev, fp = _strike_capsule(b, game, i, rr, prev.reshape(-1), parts, tips)
-                r_s = vi.radii[parts[b.act[rr, i]]]
+                # what is the same at every sample of a row is computed once per row and repeated
+                ai, ti0, tid, thi = b.act[r, i], b.t0[r, i], b.dur[r, i], b.th[r, i]
+                aj, tj0, tjd, thj = b.act[r, j], b.t0[r, j], b.dur[r, j], b.th[r, j]
+                ci, si, cj, sj = np.cos(thi), np.sin(thi), np.cos(thj), np.sin(thj)
+
+                def rep(x: np.ndarray) -> np.ndarray:
+                    return np.repeat(x, S)
+
+                ai_r, spi_r = rep(ai), rep(parts[ai])
+                f = np.minimum(np.maximum(tf - rep(ti0), 0), rep(tid))
+                fp = np.minimum(np.maximum(prev.reshape(-1) - rep(ti0), 0), rep(tid))
+                ci_r, si_r, pxi_r, pyi_r = rep(ci), rep(si), rep(b.px[r, i]), rep(b.py[r, i])
+                # the striking capsule at each sample and its tip then (the tip is the capsule's far end)
+                cap = _placed(frame_part_rows(vi.caps, ai_r, f, spi_r), pxi_r, pyi_r, ci_r, si_r)  # (m, 2, 3)
+                tip = cap[:, 1]
+                tip_prev = _placed(frame_rows(tips, ai_r, fp), pxi_r, pyi_r, ci_r, si_r)
+                r_s = np.take(vi.radii, spi_r)
                 # broad phase (exact): the striking capsule and the swept tip lie within half their
                 # horizontal length of their midpoints; the victim lies within its body extent of its root
-                vx, vy, _ = pose2d(b, players, j, tf, rr)
-                vext = pj.view.body_extent[b.act[rr, j], np.clip(tf - b.t0[rr, j], 0, b.dur[rr, j])]
+                aj_r = rep(aj)
+                fj_all = np.minimum(np.maximum(tf - rep(tj0), 0), rep(tjd))
+                cj_r, sj_r, pxj_r, pyj_r = rep(cj), rep(sj), rep(b.px[r, j]), rep(b.py[r, j])
+                root_j = frame_rows(vj.root, aj_r, fj_all)
+                vx, vy = place(root_j[:, 0], root_j[:, 1], pxj_r, pyj_r, cj_r, sj_r)
+                vext = frame_rows(vj.body_extent, aj_r, fj_all)
 
                 def gap(p: np.ndarray, q: np.ndarray) -> np.ndarray:
                     mx, my = 0.5 * (p[:, 0] + q[:, 0]), 0.5 * (p[:, 1] + q[:, 1])
@@ -132,25 +134,24 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
                     continue
                 # test in the victim's action frame: its capsules are gathered as stored, and only the
                 # striking part's few points are moved (distances do not change under a rigid motion)
-                rz = rr[nz]
-                fj = np.clip(tf[nz] - b.t0[rz, j], 0, b.dur[rz, j])
-                thj = b.th[rz, j]
-                cj, sj, pxj, pyj = np.cos(thj), np.sin(thj), b.px[rz, j], b.py[rz, j]
+                fj = fj_all[nz]
+                az = aj_r[nz]
+                cz, sz, pxz, pyz = cj_r[nz], sj_r[nz], pxj_r[nz], pyj_r[nz]
 
                 def local(p: np.ndarray) -> np.ndarray:
                     """Floor-space points (m, ..., 3) in the victim's action frame."""
                     shape = (-1,) + (1,) * (p.ndim - 2)
-                    c_, s_ = cj.reshape(shape), sj.reshape(shape)
-                    dx = p[..., 0] - pxj.reshape(shape)
-                    dy = p[..., 1] - pyj.reshape(shape)
+                    c_, s_ = cz.reshape(shape), sz.reshape(shape)
+                    dx = p[..., 0] - pxz.reshape(shape)
+                    dy = p[..., 1] - pyz.reshape(shape)
                     return np.stack([c_ * dx + s_ * dy, -s_ * dx + c_ * dy, p[..., 2]], axis=-1)
 
                 lc = local(cap[nz])          # (m, 2, 3)
                 lt, ltp = local(tip[nz]), local(tip_prev[nz])
-                reach_p = r_s[nz, None] + pj.view.radii[None, :]  # (m, P)
+                reach_p = r_s[nz, None] + vj.radii[None, :]  # (m, P)
                 # per part, a sphere around each segment bounds the exact distance from below
-                mid = pj.view.cap_mid[b.act[rz, j], fj]      # (m, P, 3)
-                half = pj.view.cap_half[b.act[rz, j], fj]    # (m, P)
+                mid = frame_rows(vj.cap_mid, az, fj)      # (m, P, 3)
+                half = frame_rows(vj.cap_half, az, fj)    # (m, P)
 
                 def close_enough(p: np.ndarray, q: np.ndarray) -> np.ndarray:
                     m = 0.5 * (p + q)
@@ -164,11 +165,11 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
                 mi, pi_ = np.nonzero(near)
                 contact_nz = np.zeros(near.shape, bool)
                 if mi.size:
-                    cap_ij = pj.view.caps[b.act[rz[mi], j], fj[mi], pi_]  # (k, 2, 3): only the parts that may touch
+                    cap_ij = frame_part_rows(vj.caps, az[mi], fj[mi], pi_)  # (k, 2, 3): only the parts that may touch
                     e0, e1 = cap_ij[:, 0], cap_ij[:, 1]
                     d = np.minimum(segment_distance(lc[mi, 0], lc[mi, 1], e0, e1), segment_distance(ltp[mi], lt[mi], e0, e1))
                     contact_nz[mi, pi_] = d < reach_p[mi, pi_]
-                contact = np.zeros((rr.size, pj.view.radii.size), bool)
+                contact = np.zeros((tf.size, vj.radii.size), bool)
                 contact[nz] = contact_nz
                 contact = contact.reshape(sel.size, S, -1) & valid[:, :, None]
                 anyk = contact.any(axis=2)
@@ -178,13 +179,11 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
                 k = np.argmax(anyk, axis=1)
                 tick = ticks[np.arange(sel.size), k]
                 first = contact[np.arange(sel.size), k]  # (n_sel, P)
-                names = pj.view.lib.part_names
-                guard = np.array([is_guard(nm) for nm in names])
-                blocked = (first & guard[None]).any(axis=1)
-                weight = np.where(first, pj.view.part_weight[None, :] + 1.0, 0.0)  # +1: any contact beats none
+                blocked = (first & _guard_parts(vj)[None]).any(axis=1)
+                weight = np.where(first, vj.part_weight[None, :] + 1.0, 0.0)  # +1: any contact beats none
                 part = np.argmax(weight, axis=1)
                 flat = np.arange(sel.size) * S + k
-                act_i = b.act[rr[flat], i]
+                act_i = ai
                 f_now = f[flat]
                 speed = np.linalg.norm(tips[act_i, f_now] - tips[act_i, np.maximum(f_now - 1, 0)], axis=1) * K.TICKS_PER_SECOND
                 catch = vi.is_catch[act_i]
@@ -198,6 +197,13 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
                 best.blocked[idx] = blocked[better] & ~catch[better]
                 best.catch[idx] = catch[better]
     return best
+
+
+def _guard_parts(view: LibView) -> np.ndarray:
+    """(P,) the parts whose touch is a block (``is_guard``), built once per view."""
+    if "_guard_parts" not in view.__dict__:
+        view.__dict__["_guard_parts"] = np.array([is_guard(nm) for nm in view.lib.part_names])
+    return view.__dict__["_guard_parts"]
 
 
 RESPONSE_CHAIN = {

@@ -36,8 +36,18 @@ def turn3(d: np.ndarray, c: float, s: float) -> np.ndarray:
 
 
 def wrap_angle(a: np.ndarray) -> np.ndarray:
-    """Angles to (-pi, pi]."""
-    return np.pi - np.mod(np.pi - a, 2.0 * np.pi)
+    """Angles to (-pi, pi]: ``pi - mod(pi - a, 2 pi)``, the modulo taken only where ``pi - a`` is
+    outside [0, 2 pi) (inside, it returns its argument: the same bits, and most headings are
+    inside, so the costly ``np.mod`` runs on few of them)."""
+    x = np.pi - a
+    if np.ndim(x) == 0:
+        return np.pi - np.mod(x, 2.0 * np.pi)
+    out = np.flatnonzero(~((x >= 0.0) & (x < 2.0 * np.pi)))
+    if out.size:
+        x = np.asarray(x).copy()
+        flat = x.reshape(-1)
+        flat[out] = np.mod(flat[out], 2.0 * np.pi)
+    return np.pi - x
 
 
 def segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray) -> np.ndarray:

@@ -282,3 +282,20 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         start_pose=start_pose, cap_mid=cap_mid, cap_half=cap_half, pen_root=pen_root, pen_extent=pen_extent,
         body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
     )
+
+
+# ---- gathers and bounds for the hot loops (issue 14) ---------------------
+
+
+def frame_rows(table: np.ndarray, act: np.ndarray, frame: np.ndarray) -> np.ndarray:
+    """``table[act, frame]`` of a per-frame table (A, F, ...), the same values by one ``np.take`` on
+    the flattened table: numpy's gather with two index arrays is several times slower (measured
+    10x on 200,000 rows of ``root``), and the planner gathers per frame in every step."""
+    a, f = table.shape[:2]
+    return np.take(table.reshape((a * f,) + table.shape[2:]), act * f + frame, axis=0)
+
+
+def frame_part_rows(table: np.ndarray, act: np.ndarray, frame: np.ndarray, part: np.ndarray) -> np.ndarray:
+    """``table[act, frame, part]`` of a per-frame, per-part table (A, F, P, ...), like ``frame_rows``."""
+    a, f, p = table.shape[:3]
+    return np.take(table.reshape((a * f * p,) + table.shape[3:]), (act * f + frame) * p + part, axis=0)
