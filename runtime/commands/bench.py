@@ -16,6 +16,19 @@ from typing import Any
 
 from . import options
 
+KNOCKOUT_SECONDS = 10.0
+"""Seconds of knockout.story planned (the table of docs/planner.md has always used its first 10 s)."""
+SCENES = {
+    "knockout": ("stories/knockout.story", KNOCKOUT_SECONDS),
+    "duel": ("tests/stories/bench/duel.story", None),
+    "crowd": ("tests/stories/bench/crowd.story", None),
+}
+"""The bench's scenes: story (from the repository's root) and seconds planned (None: all of it).
+Knockout's fighters walk apart for much of it; the duel is two boxers in reach, where the trees are
+widest (issue 14); the crowd is sixteen pairs, one component each, spread over the workers."""
+CROWD_DEPTH = 2
+"""The crowd's depth: sixteen pairs planned twice (one job, all cores) stay a matter of a minute."""
+
 BVH_FRAMES = 10_000
 """Frames of the benchmark's BVH file: 83 s at 120 fps, a long motion-capture take."""
 BVH_JOINTS = 31
@@ -39,14 +52,22 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     r.add_argument("--no-video", action="store_true", help="draw frames only, no H.264 encoding")
     r.add_argument("--json", action="store_true", help="print the results as JSON")
     r.set_defaults(run=run_render)
-    pl = stages.add_parser("plan", help="nodes per second and the real-time factor of planning at several depths",
-                           description="Plans a story (default stories/knockout.story) with every character at "
-                                       "each depth and reports nodes evaluated per second and planning seconds per "
-                                       "second of animation.")
-    pl.add_argument("--story", default=None, metavar="FILE", help="the story to plan (default: stories/knockout.story)")
+    pl = stages.add_parser("plan", help="nodes per second, the real-time factor and peak memory of planning",
+                           description="Plans the bench's scenes with every character at each depth and reports "
+                                       "nodes evaluated per second (of wall and of CPU time), planning seconds per "
+                                       "second of animation and the peak memory: knockout (stories/knockout.story, "
+                                       f"first {KNOCKOUT_SECONDS:g} s), duel (two boxers in reach, "
+                                       "tests/stories/bench/duel.story) and crowd (16 boxing pairs, "
+                                       "tests/stories/bench/crowd.story, planned with one job and with --jobs: "
+                                       "the speed-up of all cores over one).")
+    pl.add_argument("--story", default=None, metavar="FILE", help="plan this story instead of the bench's scenes")
+    pl.add_argument("--scenes", nargs="+", choices=list(SCENES), default=list(SCENES), metavar="SCENE",
+                    help=f"the bench's scenes to plan ({', '.join(SCENES)}; default: all)")
     pl.add_argument("--depths", type=options.depth, nargs="+", default=[2, 3, 4], metavar="N")
+    pl.add_argument("--crowd-depth", type=options.depth, default=CROWD_DEPTH, metavar="N",
+                    help=f"the crowd's depth (default {CROWD_DEPTH}: sixteen pairs are planned twice)")
     pl.add_argument("--seconds", type=options.seconds, default=None, metavar="S",
-                    help="plan only the first S seconds of the story (default: all of it)")
+                    help="plan only the first S seconds of each scene (default: the bench's, or all of --story)")
     pl.add_argument("--jobs", type=options.jobs, default=None, metavar="N", help="worker processes (default: all cores)")
     pl.add_argument("--exact", action="store_true", help="every variant at every ply (see stagefight plan --exact)")
     pl.add_argument("--json", action="store_true", help="print the results as JSON")
@@ -128,21 +149,33 @@ def run_render(args: argparse.Namespace) -> int:
 
 
 def run_plan(args: argparse.Namespace) -> int:
+    from runtime.motion.libraries import load_libraries
     from runtime.planner import SearchLimits
-    from runtime.planner.bench import bench_plan, format_table
+    from runtime.planner.bench import bench_plan, bench_scaling, format_table
 
     from .common import compile_story
 
-    path = args.story or str(Path(__file__).resolve().parents[2] / "stories" / "knockout.story")
-    story = compile_story(path, quiet=True)
-    from runtime.motion.libraries import load_libraries
-    libs = load_libraries(c.library for c in story.characters)
+    root = Path(__file__).resolve().parents[2]
+    limits = SearchLimits(exact=args.exact)
+    if args.story:
+        plans = [(Path(args.story).stem, args.story, args.seconds)]
+    else:
+        plans = [(name, str(root / SCENES[name][0]), args.seconds or SCENES[name][1]) for name in args.scenes]
+    stories = [(name, compile_story(path, quiet=True), seconds) for name, path, seconds in plans]  # errors before any work
     rows = []
-    for depth in args.depths:
-        if not args.json:
-            print(f"  planning {Path(path).name} at depth {depth}...", file=sys.stderr)
-        rows.extend(bench_plan(story, libs, [depth], seconds=args.seconds, jobs=args.jobs or None,
-                               limits=SearchLimits(exact=args.exact)))
+    for name, story, seconds in stories:
+        libs = load_libraries(c.library for c in story.characters)
+        if name == "crowd" and not args.story:
+            if not args.json:
+                print(f"  planning the crowd at depth {args.crowd_depth} with 1 job and with all...", file=sys.stderr)
+            rows.extend(bench_scaling(story, libs, args.crowd_depth, scene=name, seconds=seconds, jobs=args.jobs,
+                                      limits=limits))
+            continue
+        for depth in args.depths:
+            if not args.json:
+                print(f"  planning {name} at depth {depth}...", file=sys.stderr)
+            rows.extend(bench_plan(story, libs, [depth], scene=name, seconds=seconds, jobs=args.jobs or None,
+                                   limits=limits))
     if args.json:
         print(json.dumps(rows, indent=1))
         return 0

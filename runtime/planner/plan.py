@@ -6,10 +6,13 @@
    story's TABLE records;
 2. ``scene.components``: the groups of characters that can interact;
 3. ``simulate``: each component's ``scene.Simulation``, in forked worker
-   processes when there are several and ``jobs`` allows, else one after
-   another with a ``parallel.SearchPool`` sharing out each search's subtrees;
-4. ``assemble``: every character's track, the events, the props' tracks and
-   the metrics (``metrics.metrics_of``), in cast order.
+   processes when there are several and ``jobs`` allows (the costliest
+   first, ``component_cost``, and each worker builds its characters' tracks
+   too), else one after another with a ``parallel.SearchPool`` sharing out
+   each search's subtrees;
+4. ``assemble``: every character's track (unless a worker built it), the
+   events, the props' tracks and the metrics (``metrics.metrics_of``), in
+   cast order.
 
 Components never interact and the merge is in cast order, so any ``jobs``
 gives the same bytes.
@@ -19,13 +22,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
 from compiler.compiled import CompiledStory
 from runtime.motion.library import MotionLibrary
 from runtime.progress import Progress
-from runtime.timeline import Event, IntelligenceDetail, PropTrack, StyleDetail, Timeline
+from runtime.timeline import CharacterTrack, Event, IntelligenceDetail, PropTrack, StyleDetail, Timeline
 
 from . import fanout
 from .actors import ticks
@@ -49,7 +53,7 @@ def plan_story(story: CompiledStory, libraries: Mapping[str, MotionLibrary], *,
     views = library_views(story, libraries)
     groups = components(story)
     outcomes = simulate(story, groups, views, limits, jobs=jobs, progress=progress)
-    return assemble(story, outcomes, ticks(story.length))
+    return assemble(story, outcomes, ticks(story.length), built_tracks(outcomes))
 
 
 def library_views(story: CompiledStory, libraries: Mapping[str, MotionLibrary]) -> dict[str, LibView]:
@@ -61,23 +65,62 @@ def library_views(story: CompiledStory, libraries: Mapping[str, MotionLibrary]) 
     return views
 
 
+COST_BRANCHING = 30
+"""Children per decision node for ``component_cost`` (docs/planner.md: 35-40 at the decider's own
+ply, 20-25 beyond): a tree of depth d costs about this to the d; only the order of costs matters."""
+
+
+@dataclass
+class Simulated:
+    """A component simulated in a worker, with its characters' tracks (built there too: building a
+    track costs as much as a shallow search, and done in the parent after the workers it kept a
+    crowd of sixteen pairs from scaling: 42 % of one job's time at depth 2)."""
+
+    result: ComponentResult
+    tracks: dict[str, CharacterTrack]
+
+
+def component_cost(story: CompiledStory, names: list[str], limits: SearchLimits) -> float:
+    """What planning a component costs, roughly: per character, ``COST_BRANCHING`` to the depth of
+    its deepest phase (or ``limits.depth``), times the seconds it is on stage, plus one for its track."""
+    by_name = {c.name: c for c in story.characters}
+    cost = 0.0
+    for name in names:
+        c = by_name[name]
+        depth = limits.depth or max((ph.intelligence for ph in c.phases), default=1)
+        cost += (float(COST_BRANCHING) ** depth + 1.0) * max(story.length - (c.enters or 0.0), 0.0)
+    return cost
+
+
+def schedule(costs: list[float]) -> list[int]:
+    """The order components are handed to the workers: the costliest first (ties in cast order), so
+    that each worker takes the next as it finishes (a shared queue) and none is left alone with a
+    long one at the end (Graham's longest-processing-time rule)."""
+    return sorted(range(len(costs)), key=lambda k: (-costs[k], k))
+
+
 def simulate(story: CompiledStory, groups: list[list[str]], views: dict[str, LibView], limits: SearchLimits, *,
-             jobs: int | None, progress: Progress | None) -> list[ComponentResult]:
+             jobs: int | None, progress: Progress | None) -> list[ComponentResult | Simulated]:
     """Every component simulated, in the order of ``groups``."""
     workers = min(fanout.worker_count(jobs), len(groups))
     if workers > 1 and fanout.available():
         return _components_in_parallel(story, groups, views, limits, workers, progress)
-    return _components_in_turn(story, groups, views, limits, jobs, progress)
+    return list(_components_in_turn(story, groups, views, limits, jobs, progress))
 
 
 def _components_in_parallel(story: CompiledStory, groups: list[list[str]], views: dict[str, LibView],
-                            limits: SearchLimits, workers: int, progress: Progress | None) -> list[ComponentResult]:
-    """One component per worker process; ``progress`` moves as each one finishes."""
+                            limits: SearchLimits, workers: int, progress: Progress | None) -> list[ComponentResult | Simulated]:
+    """Components spread over worker processes, the costliest first, each worker taking the next as it
+    finishes; each builds its characters' tracks too.  ``progress`` moves as each one finishes."""
     end_tick = ticks(story.length)
+    fps = story.frame_rate
+    frame_count = frames_of(story)
     done = 0
 
     def run(k: int) -> bytes:  # in a worker: the result refers to the inherited views by name
-        return fanout.pack(Simulation(story, groups[k], views, limits=limits).run(), views)
+        result = Simulation(story, groups[k], views, limits=limits).run()
+        tracks = {a.name: build_track(a, end_tick, fps, frame_count) for a in result.actors}
+        return fanout.pack(Simulated(result, tracks), views)
 
     def finished(_k: int, _result: bytes) -> None:
         nonlocal done
@@ -85,8 +128,12 @@ def _components_in_parallel(story: CompiledStory, groups: list[list[str]], views
         if progress:
             progress(done * end_tick // len(groups), end_tick)
 
-    packed = fanout.fan_out(run, list(range(len(groups))), workers=workers, on_done=finished)
-    return [fanout.unpack(p, views) for p in packed]
+    order = schedule([component_cost(story, g, limits) for g in groups])
+    packed = fanout.fan_out(run, order, workers=workers, on_done=finished)
+    outcomes: list[ComponentResult | Simulated] = [None] * len(groups)  # type: ignore[list-item]
+    for k, p in zip(order, packed):
+        outcomes[k] = fanout.unpack(p, views)
+    return outcomes
 
 
 def _components_in_turn(story: CompiledStory, groups: list[list[str]], views: dict[str, LibView],
@@ -109,12 +156,27 @@ def _components_in_turn(story: CompiledStory, groups: list[list[str]], views: di
     return outcomes
 
 
-def assemble(story: CompiledStory, outcomes: list[ComponentResult], end_tick: int) -> Timeline:
-    """The ``Timeline`` of the simulated components: tracks and metrics in cast order, events in time order."""
+def frames_of(story: CompiledStory) -> int:
+    """Frames of the story's tracks at its frame rate."""
+    return int(math.floor(story.length * story.frame_rate + 1e-9))
+
+
+def built_tracks(outcomes: list[ComponentResult | Simulated]) -> dict[str, CharacterTrack]:
+    """The tracks the workers built, by character."""
+    return {name: t for o in outcomes if isinstance(o, Simulated) for name, t in o.tracks.items()}
+
+
+def assemble(story: CompiledStory, outcomes: list[ComponentResult | Simulated], end_tick: int,
+             built: Mapping[str, CharacterTrack] | None = None) -> Timeline:
+    """The ``Timeline`` of the simulated components: tracks and metrics in cast order, events in time
+    order; ``built``: tracks already built (by the workers), the rest are built here."""
+    outcomes = [o.result if isinstance(o, Simulated) else o for o in outcomes]
     fps = story.frame_rate
-    frame_count = int(math.floor(story.length * fps + 1e-9))
+    frame_count = frames_of(story)
     by_name = {a.name: a for o in outcomes for a in o.actors}
-    tracks = [build_track(by_name[c.name], end_tick, fps, frame_count) for c in story.characters]
+    built = built or {}
+    tracks = [built[c.name] if c.name in built else build_track(by_name[c.name], end_tick, fps, frame_count)
+              for c in story.characters]
     events = story_events(story, outcomes)
     props = prop_tracks(story, frame_count)
     metrics = metrics_of(story, by_name, events, outcomes, tracks, props)
