@@ -21,6 +21,11 @@ from .game import Game
 from .libview import LibView
 from .search import SearchStats, evaluate
 
+SHARES_PER_WORKER = 4
+"""The root's children are cut into this many parts per worker (ours): the pool's queue hands the
+next part to whichever worker is free, so subtrees of unequal size (an attack that lands forces a
+response and grows its subtree) even out instead of leaving one worker idle at the end."""
+
 
 def _work(views: dict[str, LibView], game: bytes, batch: Batch, remaining: int,
           fine: int) -> tuple[np.ndarray, np.ndarray, SearchStats]:
@@ -44,8 +49,9 @@ class SearchPool:
 
     def evaluate(self, game: Game, b: Batch, remaining: int, stats: SearchStats,
                  fine: int) -> tuple[np.ndarray, np.ndarray]:
-        """Like ``search.evaluate``, with the rows split between the workers."""
-        parts = np.array_split(np.arange(b.n), min(self.workers, b.n))
+        """Like ``search.evaluate``, with the rows split between the workers (a few parts each, in order:
+        every row is evaluated as alone, so the split changes no result)."""
+        parts = np.array_split(np.arange(b.n), min(self.workers * SHARES_PER_WORKER, b.n))
         packed = fanout.pack(game, self.views)  # its players' views travel as their library names
         futures = [self.pool.submit(_work, packed, b.take(rows), remaining, fine) for rows in parts if rows.size]
         results = [f.result() for f in futures]
