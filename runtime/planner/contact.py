@@ -183,10 +183,9 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
                 weight = np.where(first, vj.part_weight[None, :] + 1.0, 0.0)  # +1: any contact beats none
                 part = np.argmax(weight, axis=1)
                 flat = np.arange(sel.size) * S + k
-                act_i = ai
                 f_now = f[flat]
-                speed = np.linalg.norm(tips[act_i, f_now] - tips[act_i, np.maximum(f_now - 1, 0)], axis=1) * K.TICKS_PER_SECOND
-                catch = vi.is_catch[act_i]
+                speed = np.linalg.norm(tips[ai, f_now] - tips[ai, np.maximum(f_now - 1, 0)], axis=1) * K.TICKS_PER_SECOND
+                catch = vi.is_catch[ai]
                 better = has & (tick < best.tick[sel])
                 idx = sel[better]
                 best.tick[idx] = tick[better]
