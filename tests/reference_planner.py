@@ -378,19 +378,18 @@ class Reference:
                 out["logic"] = out["logic"] and cat != ATTACK
             else:
                 out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
-        bad = []
+        depths = []
         walled = []
         step = K.PENETRATION_STEP
         k = 1
         while True:
             t = min(T + k * step, te)
-            bad.append(self.penetrates(n, c, t))
+            depths.append(self.penetration_depth(n, c, t))
             walled.append(self.in_prop(n, c, t))
             if T + k * step >= te:
                 break
             k += 1
-        out["penetration"] = not any(bad)
-        out["penetration_last"] = not bad[-1]
+        out["penetration_depth"] = max(depths)
         out["props"] = not any(walled)
         out["props_last"] = not walled[-1]
         return out
@@ -411,24 +410,77 @@ class Reference:
                         return True
         return False
 
-    def penetrates(self, n: Node, c: int, t: int) -> bool:
+    def striking_parts(self, i: int, s: P, t: int) -> set[int]:
+        """Parts of player i exempt at tick t when facing an opponent: an attack's striking part (and a
+        grab's other hand), with the arm or leg behind a hand or a foot, once its active frames began."""
+        v = self.pl[i].view
+        if v.category[s.act] != ATTACK or t - s.t0 < int(v.active[s.act, 0]):
+            return set()
+        names = list(v.lib.part_names)
+        out: set[int] = set()
+        for k in (int(v.strike_part[s.act]), int(v.strike_other[s.act])):
+            if k < 0:
+                continue
+            out.add(k)
+            for tip, chain in (("_hand", ("_upper_arm", "_lower_arm")), ("_foot", ("_thigh", "_shin"))):
+                side = names[k][: -len(tip)]
+                if names[k].endswith(tip) and side in ("left", "right"):
+                    out.update(names.index(side + x) for x in chain if side + x in names)
+        return out
+
+    def obstacle_caps(self, ob, t: int):  # type: ignore[no-untyped-def]
+        """An obstacle's capsules at tick t: its committed action placed, held at its end, offset."""
+        f = min(max(t - ob.start, 0), ob.duration)
+        dx = dy = 0.0
+        if ob.offset is not None:
+            o = ob.offset[min(max(t - ob.start, 0), len(ob.offset) - 1)]
+            dx, dy = float(o[0]), float(o[1])
+        c, s = math.cos(ob.heading), math.sin(ob.heading)
+        out = []
+        for k in range(len(ob.view.radii)):
+            ends = []
+            for e in (0, 1):
+                u, v, z = (float(q) for q in ob.view.caps[ob.action, f, k, e])
+                ends.append([ob.x + dx + c * u - s * v, ob.y + dy + s * u + c * v, z])
+            out.append((k, ends[0], ends[1]))
+        return out
+
+    def penetration_depth(self, n: Node, c: int, t: int) -> float:
+        """The deepest overlap (metres) of any of c's capsules with any capsule of any other player or
+        obstacle at tick t, counted only deeper than TOUCH_DEPTH (else 0); between opponents the parts
+        that strike are skipped on both sides.  A root in a standing prop counts PROP_ROOT_DEPTH."""
         pv = self.pl[c].view
-        mine = self.caps(c, n.ps[c], t, [int(k) for k in pv.core])
+        mine = self.caps(c, n.ps[c], t)
+        others = []
         for o in range(len(self.pl)):
             if o == c:
                 continue
-            ov = self.pl[o].view
+            skip_mine: set[int] = set()
+            skip_theirs: set[int] = set()
+            if self.g.is_enemy(c, o):
+                skip_mine = self.striking_parts(c, n.ps[c], t)
+                skip_theirs = self.striking_parts(o, n.ps[o], t)
+            others.append((self.pl[o].view.radii, self.caps(o, n.ps[o], t), skip_mine, skip_theirs))
+        for ob in getattr(self.g, "obstacles", ()):
+            others.append((ob.view.radii, self.obstacle_caps(ob, t), set(), set()))
+        deepest = 0.0
+        for radii, theirs, skip_mine, skip_theirs in others:
             for ka, a0, a1 in mine:
-                for kb, b0, b1 in self.caps(o, n.ps[o], t, [int(k) for k in ov.core]):
-                    if float(pv.radii[ka]) + float(ov.radii[kb]) - seg_dist(a0, a1, b0, b1) > K.PENETRATION_DEPTH:
-                        return True
+                if ka in skip_mine:
+                    continue
+                for kb, b0, b1 in theirs:
+                    if kb in skip_theirs:
+                        continue
+                    d = float(pv.radii[ka]) + float(radii[kb]) - seg_dist(a0, a1, b0, b1)
+                    if d > K.TOUCH_DEPTH:
+                        deepest = max(deepest, d)
         x, y, _ = self.pose(c, n.ps[c], t)
         for cx, cy, hl, hw, hd in self.g.standing_props:
             du = (x - cx) * math.cos(hd) + (y - cy) * math.sin(hd)
             dv = -(x - cx) * math.sin(hd) + (y - cy) * math.cos(hd)
             if abs(du) < hl + 0.25 and abs(dv) < hw + 0.25:
-                return True
-        return False
+                deepest = K.PROP_ROOT_DEPTH
+        return deepest
 
     # ---- the tree --------------------------------------------------------
     def value(self, n: Node, remaining: int, fine: int = 1 << 30) -> tuple[float, float, int, list]:
@@ -466,8 +518,11 @@ class Reference:
             self.start(ch, c, a, T)
             children.append((a, ch, self.verdicts(ch, c, T)))
         keep = list(range(len(children)))
-        for rule, fb in (("penetration", "penetration_last"), ("props", "props_last"), ("facing", None), ("range", None),
-                         ("logic", None)):
+        # the solid rule: those that pass, else the least deep and those within TOUCH_SLACK of it
+        if children:
+            least = min(children[k][2]["penetration_depth"] for k in keep)
+            keep = [k for k in keep if children[k][2]["penetration_depth"] <= (least + K.TOUCH_SLACK if least > 0 else 0.0)]
+        for rule, fb in (("props", "props_last"), ("facing", None), ("range", None), ("logic", None)):
             passed = [k for k in keep if children[k][2][rule]]
             if passed:
                 keep = passed

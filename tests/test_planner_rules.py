@@ -11,6 +11,7 @@ from compiler.compiled import (CheckPoint, CompetitiveTerms, CompiledStory, Coop
                                Phase)
 from runtime.planner import SearchLimits, plan_story
 from runtime.planner.game import NEVER, Rule
+from runtime.planner.libview import limb_of
 from runtime.planner.scene import Simulation
 from runtime.planner.search import search
 
@@ -43,24 +44,35 @@ def test_face_the_opponent_at_the_last_frame() -> None:
 
 
 def test_no_stepping_into_the_opponent() -> None:
-    assert "step_forward_0" in names(search(duel(0.8), SearchLimits(1)))
+    assert "step_forward_0" in names(search(duel(0.9), SearchLimits(1)))
+    # every part counts (issue 10): at 0.8 m the step would sink the guards' hands and forearms into
+    # each other deeper than TOUCH_DEPTH, which the old head-and-torso rule let pass
+    assert "step_forward_0" not in names(search(duel(0.8), SearchLimits(1)))
     assert "step_forward_0" not in names(search(duel(0.3), SearchLimits(1)))
 
 
-def test_penetration_fallback_keeps_what_ends_free() -> None:
-    # 15 cm apart every action starts inside the opponent; only moving away ends free
-    kept = names(search(duel(0.15), SearchLimits(1)))
-    assert kept == ["step_back_0"] or set(kept) <= {"step_back_0", "jump_back_0"}
+def test_a_striking_limb_may_reach_the_opponent() -> None:
+    """The jab's hand and forearm go into the opponent at 0.8 m: exempt while the attack strikes
+    (contact resolves the blow); nothing else of the two bodies is."""
+    assert "jab_0" in names(search(duel(0.8), SearchLimits(1)))
+    assert limb_of("left_hand") == ("left_upper_arm", "left_lower_arm", "left_hand")
+    assert limb_of("right_foot") == ("right_thigh", "right_shin", "right_foot")
+    assert limb_of("sword") == ("sword",)
+
+
+def test_penetration_fallback_keeps_the_least_deep() -> None:
+    # 15 cm apart every action starts inside the opponent; moving away sinks least
+    assert names(search(duel(0.15), SearchLimits(1))) == ["step_back_0"]
 
 
 def test_counts_like_perft() -> None:
     """Exact node counts of a fixed scene: any change to expansion or pruning shows here."""
     counts = [(r.stats.nodes, r.stats.before, r.stats.after) for r in (search(duel(0.9), SearchLimits(d, exact=True)) for d in (1, 2, 3))]
-    assert counts == [(12, 14, 11), (143, 168, 142), (1377, 2002, 1376)]
+    assert counts == [(12, 14, 11), (140, 168, 139), (1325, 1960, 1324)]  # the reference agrees (the solid rule)
     # the default narrows the plies after the first: the same nodes here (the toy has one clip per kind),
     # fewer counted (only fully expanded plies count)
     narrow = search(duel(0.9), SearchLimits(3))
-    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1377, 14, 11)
+    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1325, 14, 11)
 
 
 def test_a_must_not_requirement_costs_w_a() -> None:

@@ -23,6 +23,7 @@ from .game import NEVER, Game, Player, PlayerState, Rule
 from .geometry import place
 from .libview import LibView
 from .props import detour
+from .pruning import Obstacle, SolidGame
 from .search import SearchStats
 
 MAX_PLAYERS = 4
@@ -233,7 +234,22 @@ def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, stand
         for o, _ in a.active_opponents(t, actors):
             if o.name in index:
                 enemies[i, index[o.name]] = enemies[index[o.name], i] = True
-    return Game(players, root, t, 0, tuple(standing_props), enemies, prop_heights=tuple(prop_heights))
+    return SolidGame(players, root, t, 0, tuple(standing_props), enemies, prop_heights=tuple(prop_heights),
+                     obstacles=obstacles_near(decider, t, actors, set(index)))
+
+
+def obstacles_near(decider: Actor, t: int, actors: dict[str, Actor], members: set[str]) -> tuple[Obstacle, ...]:
+    """The characters of the scene outside the game whose roots are within ``SOLID_OBSTACLE_RADIUS`` of
+    the decider's at tick t, as obstacles of its search (their committed actions), in cast order."""
+    x, y, _ = decider.pose(t)
+    out = []
+    for name, a in actors.items():
+        if name in members or not a.entered:
+            continue
+        ax, ay, _ = a.pose(t)
+        if math.hypot(ax - x, ay - y) < K.SOLID_OBSTACLE_RADIUS:
+            out.append(Obstacle(a.view, a.action, a.start, a.duration, a.x, a.y, a.heading, a.offset))
+    return tuple(out)
 
 
 def _round_props(a: Actor, t: int, standing_props) -> np.ndarray:  # type: ignore[no-untyped-def]

@@ -157,3 +157,35 @@ PROP_CONTACT_DEPTH = 0.01
 blocked, like penetration (1 cm: a hand may touch a wall, a body may not lean into it; ours)."""
 PROP_STILL_PENALTY = 1.0e3
 """Added to the posture distance of a response without direction (ours: any travelling one wins)."""
+
+
+# ---- solid bodies (issue 10 item 1) ---------------------------------------------------------------
+
+TOUCH_DEPTH = 0.02
+"""Pruning rule 1: no capsule of a character (every part: head, torsos, arms, hands, legs, a sword) may
+sink deeper than this, metres, into any capsule of any other character within reach: an opponent, an
+ally, or a character of the scene who is not in the game at all (an obstacle, ``SOLID_OBSTACLE_RADIUS``).
+Ours: the paper asks only that bodies not "brutally overlap"; issue 10 asks that no overlap exceed 5 cm,
+and the rule is sampled (``PENETRATION_STEP``), so 3 cm are left for the motion between samples: two
+bodies may graze (clothes, a guard touching a guard) but not pass into each other.  Exempt, between
+opponents only: an attack's striking part(s) and the limb behind them, from its first active frame to
+its end, against any part of the other (the blow, block or grab that ``contact.first_hits`` resolves)."""
+TOUCH_SLACK = 0.02
+"""The rule's fallback when every action of a node sinks deeper than ``TOUCH_DEPTH`` (bodies already
+tangled at the decision, or hemmed in): keep the least deep, and those within this much (metres) of it,
+rather than dropping the rule.  Ours: the paper's order keeps the rule's best; a 2 cm band keeps a
+choice between actions that separate about as well (an exact minimum would leave a single action)."""
+PROP_ROOT_DEPTH = 1.0
+"""A sample whose root stands inside a standing prop's footprint (grown by 0.25 m) counts as this deep
+(metres) for the solid rule: worse than any body overlap, so the fallback never prefers it (ours)."""
+SOLID_OBSTACLE_RADIUS = 4.0
+"""Characters outside the decider's game whose roots are within this distance (metres) of the decider's
+are obstacles of its search: their committed actions are played on (held at their last frame), and no
+player of the game may move into them.  Ours: the longest action a search expands spans about a second,
+and two walkers closing at 2-3 m/s, or a chaser at 6 m/s meeting a still body, cover under 4 m in it."""
+SOLID_MEET_DISTANCE = 8.0
+"""Groups of characters linked by fights, chases or teams are simulated together when any start or check
+point of one is within this distance (metres) of any of the other's, or when either holds a runaway with
+no check points (it may run anywhere): then they can come within reach and must see each other.  Farther
+apart they never meet and keep simulating apart (in parallel).  Ours: two fights 8 m apart drift 1-2 m
+each over a bout; the margin covers that twice."""

@@ -101,6 +101,12 @@ class LibView:
     repeat_key: np.ndarray
     """(A,) what the recent-action penalty compares: the base tag of attacks and defences (a fighter
     who ducks three times running is repetitive whichever duck it was), the clip itself otherwise."""
+    strike_limb: np.ndarray
+    """(A, P) the striking part(s) of an attack and the limb behind them (a hand's forearm and upper
+    arm, a foot's shin and thigh): what the solid rule lets into an opponent while the attack strikes
+    (issue 10 item 1, ``solid_bounds``)."""
+    solid_extent: np.ndarray
+    """(A, S) ``body_extent`` at the penetration samples (the solid rule's broad phase, every part)."""
 
     # ---- lookups -------------------------------------------------------
 
@@ -281,4 +287,32 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         defence_range=max(lib.defence_range, K.DEFENCE_RANGE),
         start_pose=start_pose, cap_mid=cap_mid, cap_half=cap_half, pen_root=pen_root, pen_extent=pen_extent,
         body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
+        **solid_bounds(names, strike, strike_other, body_extent, grid),
     )
+
+
+LIMBS = (("upper_arm", "lower_arm", "hand"), ("thigh", "shin", "foot"))
+"""The parts of an arm and of a leg, from the body to the tip (the motion vocabulary's names)."""
+
+
+def limb_of(part: str) -> tuple[str, ...]:
+    """The part and, for a hand or a foot, the rest of its limb (``left_hand``: the left forearm and
+    upper arm too); anything else (a sword, a head) is only itself."""
+    side, _, rest = part.partition("_")
+    for limb in LIMBS:
+        if side in ("left", "right") and rest == limb[-1]:
+            return tuple(f"{side}_{x}" for x in limb)
+    return (part,)
+
+
+def solid_bounds(names: tuple[str, ...] | list[str], strike: np.ndarray, strike_other: np.ndarray,
+                 body_extent: np.ndarray, grid: np.ndarray) -> dict[str, np.ndarray]:
+    """The solid rule's precomputed tables (issue 10 item 1): each attack's striking limb(s) and the
+    body's reach at the penetration samples."""
+    A = strike.shape[0]
+    names = list(names)
+    strike_limb = np.zeros((A, len(names)), bool)
+    for sp in (strike, strike_other):
+        for a in np.flatnonzero(sp >= 0):
+            strike_limb[a, [names.index(n) for n in limb_of(names[sp[a]]) if n in names]] = True
+    return {"strike_limb": strike_limb, "solid_extent": body_extent[np.arange(A)[:, None], grid]}

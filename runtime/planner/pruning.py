@@ -25,6 +25,7 @@ rules that can be satisfied.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
@@ -34,12 +35,64 @@ from .batch import Batch, capsules_at, frame_of, pose2d
 from .contact import first_hits
 from .game import NEVER, Game
 from .geometry import place, segment_distance, wrap_angle
-from .libview import ATTACK, DEFENCE
+from .libview import ATTACK, DEFENCE, LibView
 
+
+
+@dataclass(frozen=True, eq=False)
+class Obstacle:
+    """A character of the scene who is not a player of the game but within reach: its committed
+    action plays on (held at its last frame after its end), and no player may move into it."""
+
+    view: LibView
+    action: int
+    start: int
+    duration: int
+    x: float
+    y: float
+    heading: float
+    offset: np.ndarray | None = None
+    """(n, 2) its ``Record.offset`` (a body thrown by a moving prop), or None."""
+
+    def _at(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        f = np.clip(t - self.start, 0, self.duration)
+        px = np.full(t.shape, self.x)
+        py = np.full(t.shape, self.y)
+        if self.offset is not None:
+            o = self.offset[np.clip(t - self.start, 0, len(self.offset) - 1)]
+            px, py = px + o[:, 0], py + o[:, 1]
+        return f, px, py
+
+    def xy_ext(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Floor x, y and body extent at ticks t."""
+        f, px, py = self._at(t)
+        r = self.view.root[self.action, f]
+        x, y = place(r[:, 0], r[:, 1], px, py, math.cos(self.heading), math.sin(self.heading))
+        return x, y, self.view.body_extent[self.action, f]
+
+    def body(self, t: np.ndarray) -> "Body":
+        """The obstacle at ticks t (nothing exempt: it is nobody's opponent in this game)."""
+        f, px, py = self._at(t)
+        m = t.shape[0]
+        return Body(self.view, np.full(m, self.action), f, np.full(m, math.cos(self.heading)),
+                    np.full(m, math.sin(self.heading)), px, py, None)
+
+
+@dataclass(eq=False)
+class SolidGame(Game):
+    """A ``Game`` with the scene's other characters within reach as obstacles (issue 10 item 1)."""
+
+    obstacles: tuple[Obstacle, ...] = ()
+
+
+def obstacles_of(game: Game) -> tuple[Obstacle, ...]:
+    """The game's obstacles (none for a plain ``Game``)."""
+    return game.obstacles if isinstance(game, SolidGame) else ()
 
 
 def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray | None = None) -> dict[str, np.ndarray]:
-    """Each rule's verdict for the mover ``c`` starting its action at ticks ``T`` on every row of ``b``."""
+    """Each rule's verdict for the mover ``c`` starting its action at ticks ``T`` on every row of ``b``
+    (``penetration_depth``: the solid rule's measure, metres, 0 when it passes)."""
     players = game.players
     p = players[c]
     view = p.view
@@ -75,9 +128,8 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
             out["logic"] = out["logic"] & (cat != ATTACK)
         else:
             out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
-    full, last = penetration(game, b, c, T, te, parent)
-    out["penetration"] = full
-    out["penetration_last"] = last
+    deepest, _ = penetration(game, b, c, T, te, parent)
+    out["penetration_depth"] = deepest
     out["props"], out["props_last"] = prop_blocks(game, b, c, T, te)
     return out
 
@@ -86,7 +138,7 @@ def prune(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray) -> np
     """Which rows (candidate actions) survive, chosen per parent node lexicographically."""
     m = rule_masks(game, b, c, T, parent)
     keep = np.ones(b.n, bool)
-    keep = _apply(keep, m["penetration"], parent, fallback=m["penetration_last"])
+    keep = _least(keep, m["penetration_depth"], parent)
     keep = _apply(keep, m["props"], parent, fallback=m["props_last"])
     for name in ("facing", "range", "logic"):
         keep = _apply(keep, m[name], parent)
@@ -106,20 +158,37 @@ def _apply(keep: np.ndarray, rule: np.ndarray, parent: np.ndarray, fallback: np.
     return np.where(has[parent], cand, keep)
 
 
+def _least(keep: np.ndarray, depth: np.ndarray, parent: np.ndarray) -> np.ndarray:
+    """The solid rule per parent: the rows that pass (depth 0) if any do, else the least deep and those
+    within ``TOUCH_SLACK`` of it (bodies already tangled separate by the actions that untangle most)."""
+    if parent.size == 0:
+        return keep
+    size = int(parent.max()) + 1
+    least = np.full(size, np.inf)
+    np.minimum.at(least, parent[keep], depth[keep])
+    lim = np.where(least > 0, least + K.TOUCH_SLACK, 0.0)
+    return keep & (depth <= lim[parent])
+
+
 def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
                 parent: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """(free during the whole action, free at its last frame) for the mover on every row.
+    """(the deepest interpenetration during the action, the same at its last frame), metres, for the
+    mover on every row (0 where nothing goes deeper than ``TOUCH_DEPTH``; ``PROP_ROOT_DEPTH`` where its
+    root enters a standing prop's footprint).
 
-    Samples every ``PENETRATION_STEP`` ticks after the start and the last frame.  Siblings share
-    their parent's opponents, so the opponents' sample poses are computed once per parent.
+    Every part of the mover against every part of every other player of the game and of every obstacle
+    (``SolidGame.obstacles``), except, between opponents, a striking limb while its attack strikes.
+    Samples every ``PENETRATION_STEP`` ticks after the start and the last frame.  Siblings share their
+    parent's opponents, so the others' sample poses are computed once per parent.
     """
     n = b.n
-    full = np.ones(n, bool)
-    last = np.ones(n, bool)
+    deep = np.zeros(n)
+    deep_e = np.zeros(n)
     players = game.players
     others = [o for o in range(game.size) if o != c]
-    if n == 0 or (not others and not game.standing_props):
-        return full, last
+    obstacles = obstacles_of(game)
+    if n == 0 or (not others and not obstacles and not game.standing_props):
+        return deep, deep_e
     if parent is None:
         parent = np.arange(n)
     step = K.PENETRATION_STEP
@@ -139,29 +208,36 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
     mgx, mgy = place(g[:, 0], g[:, 1], px[rows_g], py[rows_g], cg, sg)
     re = pv.root[act, dur]
     mex, mey = place(re[:, 0], re[:, 1], px, py, cs, sn)
-    ext_g = pv.pen_extent[act[rows_g], k_g]
-    ext_e = pv.core_extent[act, dur]
+    ext_g = pv.solid_extent[act[rows_g], k_g]
+    ext_e = pv.body_extent[act, dur]
     tick_g = T[rows_g] + (k_g + 1) * step
-    bad_g = np.zeros(rows_g.size, bool)
-    bad_e = np.zeros(n, bool)
+    dg = np.zeros(rows_g.size)
+    de = np.zeros(n)
     S = int(counts.max()) if n else 0
     ks = (np.arange(S) + 1) * step
+    gi = group[rows_g]
     for o in others:
-        # the opponent at the grid ticks, once per parent (siblings share their opponents)
+        # the other at the grid ticks, once per parent (siblings share the others' actions)
         og = _xy_ext(b, players, o, T[starts][:, None] + ks[None, :], starts)
-        gi = group[rows_g]
         ogx, ogy, oge = og[0][gi, k_g], og[1][gi, k_g], og[2][gi, k_g]
         oex, oey, oee = _xy_ext(b, players, o, te, np.arange(n))
-        reach_g = ext_g + oge - K.PENETRATION_DEPTH
-        reach_e = ext_e + oee - K.PENETRATION_DEPTH
-        dxg, dyg = ogx - mgx, ogy - mgy
-        dxe, dye = oex - mex, oey - mey
-        near_g = np.flatnonzero((reach_g > 0) & (dxg * dxg + dyg * dyg < reach_g * reach_g))
-        near_e = np.flatnonzero((reach_e > 0) & (dxe * dxe + dye * dye < reach_e * reach_e))
+        enemy = game.is_enemy(c, o)
+        near_g = _near(mgx, mgy, ext_g, ogx, ogy, oge)
+        near_e = _near(mex, mey, ext_e, oex, oey, oee)
         if near_g.size:
-            bad_g[near_g] |= _overlap(b, players, c, o, rows_g[near_g], tick_g[near_g])
+            r, t = rows_g[near_g], tick_g[near_g]
+            dg[near_g] = np.maximum(dg[near_g], _deepest(_player(game, b, c, r, t, enemy), _player(game, b, o, r, t, enemy)))
         if near_e.size:
-            bad_e[near_e] |= _overlap(b, players, c, o, near_e, te[near_e])
+            t = te[near_e]
+            de[near_e] = np.maximum(de[near_e], _deepest(_player(game, b, c, near_e, t, enemy),
+                                                         _player(game, b, o, near_e, t, enemy)))
+    for ob in obstacles:
+        for rows, t, mx, my, ext, out in ((rows_g, tick_g, mgx, mgy, ext_g, dg), (np.arange(n), te, mex, mey, ext_e, de)):
+            ox, oy, oe = ob.xy_ext(t)
+            near = _near(mx, my, ext, ox, oy, oe)
+            if near.size:
+                out[near] = np.maximum(out[near], _deepest(_player(game, b, c, rows[near], t[near], False),
+                                                           ob.body(t[near])))
     for cx, cy, hl, hw, hd in game.standing_props:
         ca, sa = math.cos(hd), math.sin(hd)
 
@@ -170,23 +246,21 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
             dv = -(x - cx) * sa + (y - cy) * ca
             return (np.abs(du) < hl + 0.25) & (np.abs(dv) < hw + 0.25)
 
-        bad_g |= in_box(mgx, mgy)
-        bad_e |= in_box(mex, mey)
-    bad_any = np.zeros(n, bool)
-    np.logical_or.at(bad_any, rows_g, bad_g)
+        dg = np.where(in_box(mgx, mgy), K.PROP_ROOT_DEPTH, dg)
+        de = np.where(in_box(mex, mey), K.PROP_ROOT_DEPTH, de)
+    deep_any = np.zeros(n)
+    np.maximum.at(deep_any, rows_g, dg)
     # a catch that lands first: a grab ends in body contact, and after it the runaway stumbles (its
     # planned poses no longer hold), so only overlap before the hands close on it counts
-    suspect = np.flatnonzero((bad_any | bad_e) & pv.is_catch[act] & (pv.strike_part[act] >= 0))
+    suspect = np.flatnonzero((np.maximum(deep_any, de) > 0) & pv.is_catch[act] & (pv.strike_part[act] >= 0))
     if suspect.size:
         land = np.full(n, NEVER, np.int64)
         land[suspect] = _landing(game, b, c, suspect, T[suspect], te[suspect])
-        bad_g &= tick_g < land[rows_g]
-        bad_e &= te < land
-        bad_any = np.zeros(n, bool)
-        np.logical_or.at(bad_any, rows_g, bad_g)
-    full = ~(bad_any | bad_e)
-    last = ~bad_e
-    return full, last
+        dg = np.where(tick_g < land[rows_g], dg, 0.0)
+        de = np.where(te < land, de, 0.0)
+        deep_any = np.zeros(n)
+        np.maximum.at(deep_any, rows_g, dg)
+    return np.maximum(deep_any, de), de
 
 
 def prop_blocks(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -265,7 +339,7 @@ def _landing(game: Game, b: Batch, c: int, rows: np.ndarray, T: np.ndarray, te: 
 
 
 def _xy_ext(b: Batch, players: list, o: int, t: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # type: ignore[type-arg]
-    """Floor x, y and core extent of player o at ticks t (rows broadcast against t)."""
+    """Floor x, y and body extent (every part) of player o at ticks t (rows broadcast against t)."""
     ov = players[o].view
     shape = np.shape(t)
     r2 = rows.reshape(rows.shape + (1,) * (len(shape) - 1))
@@ -275,14 +349,108 @@ def _xy_ext(b: Batch, players: list, o: int, t: np.ndarray, rows: np.ndarray) ->
     th = b.th[r2, o]
     cs, sn = np.cos(th), np.sin(th)
     x, y = place(r[..., 0], r[..., 1], b.px[r2, o], b.py[r2, o], cs, sn)
-    return x, y, ov.core_extent[act, f]
+    return x, y, ov.body_extent[act, f]
 
 
-def _overlap(b: Batch, players: list, c: int, o: int, rows: np.ndarray, t: np.ndarray) -> np.ndarray:  # type: ignore[type-arg]
-    """Exact core-capsule interpenetration of players c and o at ticks t on rows."""
-    pv, ov = players[c].view, players[o].view
-    mine = capsules_at(b, players, c, t, pv.core, rows=rows)
-    theirs = capsules_at(b, players, o, t, ov.core, rows=rows)
-    d = segment_distance(mine[:, :, None, 0], mine[:, :, None, 1], theirs[:, None, :, 0], theirs[:, None, :, 1])
-    depth = pv.radii[pv.core][None, :, None] + ov.radii[ov.core][None, None, :] - d
-    return (depth > K.PENETRATION_DEPTH).any(axis=(1, 2))
+def _near(ax: np.ndarray, ay: np.ndarray, aext: np.ndarray, bx: np.ndarray, by: np.ndarray,
+          bext: np.ndarray) -> np.ndarray:
+    """Rows where two bodies' floor circles (root, reach) overlap by more than ``TOUCH_DEPTH``."""
+    reach = aext + bext - K.TOUCH_DEPTH
+    dx, dy = bx - ax, by - ay
+    return np.flatnonzero((reach > 0) & (dx * dx + dy * dy < reach * reach))
+
+
+@dataclass(frozen=True, eq=False)
+class Body:
+    """One body at one tick per row, as the solid rule sees it: its action, frame and placement, and
+    the parts exempt from the rule there (a striking limb facing an opponent)."""
+
+    view: LibView
+    act: np.ndarray
+    frame: np.ndarray
+    cs: np.ndarray
+    sn: np.ndarray
+    px: np.ndarray
+    py: np.ndarray
+    exempt: np.ndarray | None
+    """(m, P) parts not tested, or None."""
+
+    def spheres(self) -> tuple[np.ndarray, np.ndarray]:
+        """(m, P, 3) each capsule's bounding-sphere centre (its midpoint) and (m, P) radius
+        (half-length plus radius): nothing of the capsule lies outside it."""
+        v = self.view
+        mid = v.cap_mid[self.act, self.frame]
+        cs, sn = self.cs[:, None], self.sn[:, None]
+        x = self.px[:, None] + cs * mid[..., 0] - sn * mid[..., 1]
+        y = self.py[:, None] + sn * mid[..., 0] + cs * mid[..., 1]
+        return np.stack([x, y, mid[..., 2]], axis=-1), v.cap_half[self.act, self.frame] + v.radii[None, :]
+
+    def segments(self, i: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """(k, 2, 3) floor-space capsule ``p`` of rows ``i``."""
+        seg = self.view.caps[self.act[i], self.frame[i], p]
+        cs, sn = self.cs[i, None], self.sn[i, None]
+        x = self.px[i, None] + cs * seg[..., 0] - sn * seg[..., 1]
+        y = self.py[i, None] + sn * seg[..., 0] + cs * seg[..., 1]
+        return np.stack([x, y, seg[..., 2]], axis=-1)
+
+
+def _player(game: Game, b: Batch, x: int, rows: np.ndarray, t: np.ndarray, enemy: bool) -> Body:
+    """Player x of the batch at ticks t on rows; facing an opponent (``enemy``), the parts that strike
+    are exempt: the striking part (both hands of a grab) and the limb behind it, from the attack's first
+    active frame to its end (the blow's way back out of what it hit is contact's business)."""
+    v = game.players[x].view
+    act = b.act[rows, x]
+    f = np.clip(t - b.t0[rows, x], 0, b.dur[rows, x])
+    th = b.th[rows, x]
+    exempt = None
+    if enemy:
+        on = (v.category[act] == ATTACK) & (t - b.t0[rows, x] >= v.active[act, 0])
+        if on.any():
+            exempt = v.strike_limb[act] & on[:, None]
+    return Body(v, act, f, np.cos(th), np.sin(th), b.px[rows, x], b.py[rows, x], exempt)
+
+
+def _deepest(a: Body, o: Body) -> np.ndarray:
+    """(m,) the deepest interpenetration of any capsule of ``a`` with any of ``o`` per row, metres;
+    0 where none is deeper than ``TOUCH_DEPTH``.
+
+    Broad phase: each capsule's bounding sphere against the other body's floor circle (its root and
+    reach), then the surviving pairs' spheres against each other; the exact segment distance only on
+    pairs whose spheres overlap by more than ``TOUCH_DEPTH``."""
+    ma, sa = a.spheres()
+    mo, so = o.spheres()
+    m = ma.shape[0]
+    out = np.zeros(m)
+    # each part against the other body's bounding circle on the floor (the root is the circle's centre,
+    # the capsules' reach its radius): a part beyond it touches nothing of that body
+    ra = a.view.root[a.act, a.frame]
+    ro = o.view.root[o.act, o.frame]
+    ax = a.px + a.cs * ra[:, 0] - a.sn * ra[:, 1]
+    ay = a.py + a.sn * ra[:, 0] + a.cs * ra[:, 1]
+    ox = o.px + o.cs * ro[:, 0] - o.sn * ro[:, 1]
+    oy = o.py + o.sn * ro[:, 0] + o.cs * ro[:, 1]
+    ea = a.view.body_extent[a.act, a.frame]
+    eo = o.view.body_extent[o.act, o.frame]
+    lim_a = sa + (eo - K.TOUCH_DEPTH)[:, None]
+    lim_o = so + (ea - K.TOUCH_DEPTH)[:, None]
+    ua = (ma[..., 0] - ox[:, None]) ** 2 + (ma[..., 1] - oy[:, None]) ** 2 < lim_a * lim_a
+    uo = (mo[..., 0] - ax[:, None]) ** 2 + (mo[..., 1] - ay[:, None]) ** 2 < lim_o * lim_o
+    if a.exempt is not None:
+        ua &= ~a.exempt
+    if o.exempt is not None:
+        uo &= ~o.exempt
+    i, p, q = np.nonzero(ua[:, :, None] & uo[:, None, :])
+    if i.size == 0:
+        return out
+    e = ma[i, p] - mo[i, q]
+    lim = sa[i, p] + so[i, q] - K.TOUCH_DEPTH
+    keep = np.flatnonzero((lim > 0) & (np.einsum("ij,ij->i", e, e) < lim * lim))
+    if keep.size == 0:
+        return out
+    i, p, q = i[keep], p[keep], q[keep]
+    sa_, so_ = a.segments(i, p), o.segments(i, q)
+    d = segment_distance(sa_[:, 0], sa_[:, 1], so_[:, 0], so_[:, 1])
+    depth = a.view.radii[p] + o.view.radii[q] - d
+    hit = depth > K.TOUCH_DEPTH
+    np.maximum.at(out, i[hit], depth[hit])
+    return out

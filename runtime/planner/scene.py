@@ -54,6 +54,54 @@ class ComponentResult:
 
 
 def components(story: CompiledStory) -> list[list[str]]:
+    """Groups of characters who can interact, each in cast order: those linked by opponents or allies
+    (``linked_groups``), merged when they can come within reach of each other (``can_meet``), so that
+    crowd neighbours, bystanders and a second chaser are obstacles of each other's searches."""
+    groups = linked_groups(story)
+    parent = list(range(len(groups)))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i in range(len(groups)):
+        for j in range(i + 1, len(groups)):
+            if find(i) != find(j) and can_meet(story, groups[i], groups[j]):
+                parent[find(j)] = find(i)
+    order = {c.name: k for k, c in enumerate(story.characters)}
+    merged: dict[int, list[str]] = {}
+    for i, g in enumerate(groups):
+        merged.setdefault(find(i), []).extend(g)
+    return [sorted(g, key=order.__getitem__) for g in merged.values()]
+
+
+def can_meet(story: CompiledStory, a: list[str], b: list[str]) -> bool:
+    """Whether two groups may come within reach during the story: either holds a runaway without check
+    points (it may run anywhere), or some start or check point of one lies within
+    ``SOLID_MEET_DISTANCE`` of one of the other's."""
+    def roams(group: list[str]) -> bool:
+        return any(not c.path and any(o.role == "flees" for o in c.opponents)
+                   for c in (story.character(n) for n in group))
+
+    if roams(a) or roams(b):
+        return True
+
+    def points(group: list[str]) -> np.ndarray:
+        pts = []
+        for n in group:
+            c = story.character(n)
+            pts.append(c.start[:2])
+            pts.extend(cp.position[:2] for cp in c.path)
+        return np.asarray(pts, float).reshape(-1, 2)
+
+    pa, pb = points(a), points(b)
+    d = np.sqrt(((pa[:, None, :] - pb[None, :, :]) ** 2).sum(axis=-1))
+    return bool(d.min() < K.SOLID_MEET_DISTANCE)
+
+
+def linked_groups(story: CompiledStory) -> list[list[str]]:
     """Groups of characters linked by opponents or allies, each in cast order."""
     parent = {c.name: c.name for c in story.characters}
 
