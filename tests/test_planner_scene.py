@@ -11,7 +11,7 @@ from compiler.compiled import (CheckPoint, CompetitiveTerms, CompiledStory, Coop
                                Phase, Prop, Requirement)
 from runtime.motion import bvh
 from runtime.planner import plan_story
-from runtime.planner.scene import components
+from runtime.planner.scene import components, linked_groups
 from runtime.commands.common import write_plan
 
 from .toylib import build_toy_library
@@ -37,7 +37,9 @@ def crowd(pairs: int = 3, length: float = 4.0) -> CompiledStory:
 
 
 def test_components_are_the_pairs() -> None:
-    assert components(crowd(3)) == [["P0R", "P0B"], ["P1R", "P1B"], ["P2R", "P2B"]]
+    assert linked_groups(crowd(3)) == [["P0R", "P0B"], ["P1R", "P1B"], ["P2R", "P2B"]]
+    # 3 m apart the pairs can come within reach: simulated together, solid to each other (issue 10)
+    assert components(crowd(3)) == [["P0R", "P0B", "P1R", "P1B", "P2R", "P2B"]]
 
 
 @pytest.mark.slow

@@ -16,12 +16,19 @@ import pytest
 
 from runtime.commands.common import solidity_lines, summary
 from runtime.planner import constants as K
+from runtime.planner.game import Game
+from runtime.planner.pruning import Obstacle, SolidGame
+from runtime.planner.scene import components, linked_groups
+from runtime.planner.search import SearchLimits, search
 from runtime.planner.solidity import segment_box_depth, solidity
 from runtime.render.report import ReportFiles, render_report
 from runtime.render.sample import sample_timeline
 from runtime.timeline import Metrics, PropTrack, Timeline
 from tests.independent.bodies import interpenetration, props_inside
 from tests.independent.load import load_scene
+from tests.planner_scenes import action, chase, duel, view
+from tests.reference_planner import reference_search
+from tests.test_planner_scene import crowd
 
 FPS = 10.0
 
@@ -224,3 +231,64 @@ def test_per_character_counts_agree(tmp_path: Path) -> None:
     s, per = solidity(tl.characters, tl.props, FPS, tl.frame_count)
     tl.save(tmp_path)
     assert interpenetration(load_scene(tmp_path))["character_frames_over_5cm"] == per
+
+
+# ---- the solid rule (issue 10 item 1): what the planner prunes ------------------------------------------
+
+
+def _names(result) -> list[str]:  # type: ignore[no-untyped-def]
+    return [view().lib.actions[a].name for a, _, _ in result.root_children]
+
+
+def _with_bystander(game: Game, x: float, y: float) -> SolidGame:
+    """The game with a character of the scene who is in nobody's game standing on guard at (x, y)."""
+    v = view()
+    guard = action("guard_0")
+    by = Obstacle(v, guard, 0, int(v.dur[guard]), x, y, 0.0)
+    return SolidGame(game.players, game.root, game.time, game.mover, game.standing_props, game.enemies, obstacles=(by,))
+
+
+def test_a_bystander_is_solid() -> None:
+    """A bystander 0.7 m to A's left: A may not step left into him, everything else stays open."""
+    free = _names(search(duel(0.9), SearchLimits(1)))
+    hemmed = _names(search(_with_bystander(duel(0.9), 0.0, 0.7), SearchLimits(1)))
+    assert "step_left_0" in free and "step_left_0" not in hemmed
+    assert set(free) - set(hemmed) == {"step_left_0"}
+
+
+@pytest.mark.parametrize("depth", [1, 2])
+def test_obstacles_match_the_reference(depth: int) -> None:
+    """The reference planner implements the rule with obstacles on its own and chooses the same."""
+    game = _with_bystander(duel(0.9), 0.0, 0.7)
+    fast = search(game, SearchLimits(depth, exact=True))
+    a, sc, so, scored, _ = reference_search(game, depth, exact=True)
+    assert fast.action == a and fast.s_comp == pytest.approx(sc) and fast.s_coop == pytest.approx(so)
+    assert [x for x, _, _ in fast.root_children] == [x for x, _, _ in scored]
+
+
+def test_allies_are_solid_to_each_other() -> None:
+    """Two chasers of one runaway side by side: with B 0.7 m to A's left, A may not step into B (the
+    old rule tested opponents only); 3 m away, it may."""
+    game = chase()
+
+    def kept(y: float) -> list[str]:
+        beside = dataclasses.replace(game.root[1], x=0.0, y=y, heading=0.0)
+        return _names(search(Game(game.players, [game.root[0], beside, game.root[2]], 0), SearchLimits(1)))
+
+    assert "step_left_0" in kept(3.0) and "step_left_0" not in kept(0.7)
+
+
+def test_groups_that_can_meet_are_simulated_together() -> None:
+    """Three boxing pairs 3 m apart can drift into each other: one component.  Spread 20 m apart
+    they never meet and stay apart (each its own component, simulated in parallel)."""
+    story = crowd(3)
+    assert linked_groups(story) == [["P0R", "P0B"], ["P1R", "P1B"], ["P2R", "P2B"]]
+    assert components(story) == [["P0R", "P0B", "P1R", "P1B", "P2R", "P2B"]]
+    far = []
+    for c in story.characters:
+        k = int(c.name[1])
+        shift = (0.0, 20.0 * k - 3.0 * k)
+        far.append(dataclasses.replace(
+            c, start=(c.start[0] + shift[0], c.start[1] + shift[1]),
+            path=tuple(dataclasses.replace(cp, position=(cp.position[0], cp.position[1] + shift[1])) for cp in c.path)))
+    assert components(dataclasses.replace(story, characters=tuple(far))) == linked_groups(story)

@@ -2,8 +2,8 @@
 keep their pairs apart as the figures show (Fig. 10 right: chasing pairs that never collide; Fig. 11 b:
 sword pairs whose trajectories cross apart in time).
 
-Pairs of a crowd are planned independently (the planner's components never see one another), so it is the
-story's layout and timing that must keep them apart; these tests plan the two scenes whole, at their own
+Pairs of a crowd that can meet are simulated together and are solid to one another (issue 10), but it is
+still the story's layout and timing that must keep them apart; these tests plan the two scenes whole, at their own
 depths (about 10 s of planning on 2 cores), and measure the closest two characters of different pairs come.
 """
 
@@ -19,7 +19,7 @@ from runtime.motion.libraries import load_libraries
 from runtime.commands.experiment import project_story
 from runtime.experiments.common import closest_between_groups
 from runtime.planner import plan_story
-from runtime.planner.scene import components
+from runtime.planner.scene import linked_groups
 
 ROOT = Path(__file__).resolve().parent.parent
 STORIES = sorted((ROOT / "stories").glob("*.story"))
@@ -42,7 +42,7 @@ def test_each_story_names_its_figure_and_checks_clean(story: Path) -> None:
 @pytest.mark.parametrize("stem", ["chase-lanes", "crossing-swords"])
 def test_crowd_pairs_never_meet(stem: str) -> None:
     story = project_story(stem)
-    groups = components(story)
+    groups = linked_groups(story)
     assert len(groups) >= 4 and all(len(g) == 2 for g in groups)
     timeline = plan_story(story, load_libraries(c.library for c in story.characters), jobs=2)
     distance, a, b, when = closest_between_groups(timeline, groups)
