@@ -27,8 +27,9 @@ FACING_LIMIT_DEG = 60.0
 the character's heading (reconstructed: the paper says only "face their opponents")."""
 
 PENETRATION_DEPTH = 0.06
-"""Pruning rule 1: two bodies "brutally overlap" when core capsules (head, torso) interpenetrate
-deeper than this, metres (reconstructed)."""
+"""The old rule 1 (before issue 10): two bodies "brutally overlap" when core capsules (head, torso) of
+opponents interpenetrate deeper than this, metres (reconstructed).  Pruning now uses ``TOUCH_DEPTH`` on
+every part of every pair; kept for the record (``tests.independent`` reproduces the old criterion)."""
 PENETRATION_STEP = 10
 """Penetration is tested every this many ticks (6 Hz) and at the last frame: bodies move slowly,
 and a brutal overlap lasts longer than a sixth of a second."""

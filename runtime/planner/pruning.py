@@ -1,13 +1,17 @@
 """The paper's pruning rules, in order of importance, with their fallback (NOTES.md, Pruning).
 
-1. Body penetration: no core capsule (head, torso) of the mover may sink deeper
-   than ``PENETRATION_DEPTH`` into another player's during the action (nor may
-   its root enter a standing prop); if every action does, keep those that are
-   penetration-free at their last frame.  A catch is judged only until it
+1. Solid bodies (issue 10 item 1): no capsule of the mover, any part, may sink
+   deeper than ``TOUCH_DEPTH`` into any capsule of another player of the game
+   (opponent or ally) or of an obstacle (``SolidGame.obstacles``: characters of
+   the scene outside the game, within reach) during the action, nor may its root
+   enter a standing prop; between opponents only, an attack's striking limb is
+   exempt from its first active frame on (a blow, block or grab, which contact
+   resolves).  If every action goes deeper, keep the least deep (within
+   ``TOUCH_SLACK``).  A catch is judged only until it
    lands (ours: a grab ends in contact, and the runaway then stumbles).
    Props (``prop_blocks``): no capsule of the mover, any part, may be deeper
    than ``PROP_CONTACT_DEPTH`` inside a standing prop's box during the action;
-   the same fallback (free at the last frame, then dropped).
+   fallback: free at the last frame, then dropped.
 2. Facing: at the action's last frame the nearest opponent must be within
    ``FACING_LIMIT_DEG`` of the heading (not asked of a runaway).
 3. Out of range: no attack when the nearest opponent is farther than the

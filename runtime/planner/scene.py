@@ -11,8 +11,10 @@ points reached, requirements met or missed) is kept apart, in
 ``directions.Directions``, which the loop feeds every action begun and every
 span of ticks played out.
 
-Characters linked by fights, chases or teams form a *component*; components
-never interact, so each is simulated on its own (in parallel processes when
+Characters linked by fights, chases or teams form a group, and groups that
+can come within reach of each other form one *component* (``components``):
+inside it, everyone outside a decider's game is an obstacle of its search.
+Components never interact, so each is simulated on its own (in parallel processes when
 asked) and the results are merged in cast order: any ``jobs`` gives the
 same bytes.
 """
