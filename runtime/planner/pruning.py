@@ -42,7 +42,6 @@ from .geometry import place, segment_distance, wrap_angle
 from .libview import ATTACK, DEFENCE, LibView
 
 
-
 @dataclass(frozen=True, eq=False)
 class Obstacle:
     """A character of the scene who is not a player of the game but within reach: its committed
@@ -59,6 +58,7 @@ class Obstacle:
     """(n, 2) its ``Record.offset`` (a body thrown by a moving prop), or None."""
 
     def _at(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Frame of its action and the action frame's floor position (a throw's offset added) at ticks t."""
         f = np.clip(t - self.start, 0, self.duration)
         px = np.full(t.shape, self.x)
         py = np.full(t.shape, self.y)
@@ -74,7 +74,7 @@ class Obstacle:
         x, y = place(r[:, 0], r[:, 1], px, py, math.cos(self.heading), math.sin(self.heading))
         return x, y, self.view.body_extent[self.action, f]
 
-    def body(self, t: np.ndarray) -> "Body":
+    def body(self, t: np.ndarray) -> Body:
         """The obstacle at ticks t (nothing exempt: it is nobody's opponent in this game)."""
         f, px, py = self._at(t)
         m = t.shape[0]
