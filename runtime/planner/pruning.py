@@ -414,6 +414,12 @@ def _player(game: Game, b: Batch, x: int, rows: np.ndarray, t: np.ndarray, enemy
     return Body(v, act, f, np.cos(th), np.sin(th), b.px[rows, x], b.py[rows, x], exempt)
 
 
+def solid_depth(a: Body, o: Body) -> np.ndarray:
+    """(m,) how deep two bodies pass into each other per row beyond ``TOUCH_DEPTH`` (0: they do not):
+    the solid rule's exact measure, for the scene (``Simulation.collide``)."""
+    return _deepest(a, o)
+
+
 def _deepest(a: Body, o: Body) -> np.ndarray:
     """(m,) the deepest interpenetration of any capsule of ``a`` with any of ``o`` per row, metres;
     0 where none is deeper than ``TOUCH_DEPTH``.

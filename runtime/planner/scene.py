@@ -41,6 +41,7 @@ from .geometry import place3, segment_distance, turn3
 from .libview import LibView
 from .physics import heading_frame, match_response, response_costs, simulate
 from .props import Box, capsule_points, slide, throw, throw_side
+from .pruning import Obstacle, solid_depth
 from .search import SearchLimits, SubtreePool, search
 
 
@@ -193,6 +194,7 @@ class Simulation:
             # seeing what the others have just chosen (each tree lets them answer its choice)
             due = [a for a in self.order if a.entered and a.end <= t]
             chosen = [(a, self.choose(a, t)) for a in due]
+            chosen = self.settle_together(chosen, t)
             for a, act in chosen:
                 self.begin(a, self.pick_variant(a, act), t)
             if self.progress:
@@ -236,6 +238,46 @@ class Simulation:
         result = search(game, limits, self.pool)
         a.stats.decided(result.stats)
         return result.action
+
+    def settle_together(self, chosen: list[tuple[Actor, int]], t: int) -> list[tuple[Actor, int]]:
+        """Characters who are not opponents and chose at the same tick without seeing each other's
+        choice, and whose chosen actions would pass into each other (``collide``): the later of the
+        cast chooses again, seeing the earlier ones' choices as begun (issue 10 item 1; opponents keep
+        choosing together, so that neither answers a move it knows)."""
+        out = list(chosen)
+        for j in range(1, len(out)):
+            b, act_b = out[j]
+            foes = {o.name for o in b.char.opponents}
+            earlier = [(a, act) for a, act in out[:j] if a.name not in foes and b.name not in {o.name for o in a.char.opponents}]
+            if not any(self.collide(a, act, b, act_b, t) for a, act in earlier):
+                continue
+            saved = {a.name: self.actors[a.name] for a, _ in earlier}
+            try:
+                for a, act in earlier:
+                    self.actors[a.name] = self.as_begun(a, self.pick_variant(a, act), t)
+                out[j] = (b, self.choose(b, t))
+            finally:
+                self.actors.update(saved)
+        return out
+
+    def as_begun(self, a: Actor, act: int, t: int) -> Actor:
+        """A copy of ``a`` that has begun ``act`` at tick t where it stands (``a`` itself is untouched)."""
+        x, y, h = a.pose(t) if a.records or a.duration else (a.x, a.y, a.heading)
+        return dataclasses.replace(a, action=act, start=t, duration=int(a.view.dur[act]), x=x, y=y, heading=h,
+                                   forced=False, cause=-1, landed=False, offset=None, history=a.history + [act],
+                                   records=list(a.records))
+
+    def collide(self, a: Actor, act_a: int, b: Actor, act_b: int, t: int) -> bool:
+        """Whether the two actions, begun at tick t where each stands, would pass into each other deeper
+        than ``TOUCH_DEPTH`` at any ``PENETRATION_STEP`` sample (and the last frame of the shorter)."""
+        va, vb = self.pick_variant(a, act_a), self.pick_variant(b, act_b)
+        end = t + min(int(a.view.dur[va]), int(b.view.dur[vb]))
+        tk = np.unique(np.append(np.arange(t + K.PENETRATION_STEP, end, K.PENETRATION_STEP), end))
+        bodies = []
+        for x, act in ((a, va), (b, vb)):
+            px, py, h = x.pose(t) if x.records or x.duration else (x.x, x.y, x.heading)
+            bodies.append(Obstacle(x.view, act, t, int(x.view.dur[act]), px, py, h).body(tk))
+        return bool((solid_depth(bodies[0], bodies[1]) > 0).any())
 
     @staticmethod
     def pick_variant(a: Actor, action: int) -> int:
