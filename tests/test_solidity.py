@@ -18,7 +18,7 @@ from runtime.commands.common import solidity_lines, summary
 from runtime.planner import constants as K
 from runtime.planner.game import Game
 from runtime.planner.pruning import Obstacle, SolidGame
-from runtime.planner.scene import components, linked_groups
+from runtime.planner.scene import Simulation, components, linked_groups
 from runtime.planner.search import SearchLimits, search
 from runtime.planner.solidity import segment_box_depth, solidity
 from runtime.render.report import ReportFiles, render_report
@@ -292,3 +292,26 @@ def test_groups_that_can_meet_are_simulated_together() -> None:
             c, start=(c.start[0] + shift[0], c.start[1] + shift[1]),
             path=tuple(dataclasses.replace(cp, position=(cp.position[0], cp.position[1] + shift[1])) for cp in c.path)))
     assert components(dataclasses.replace(story, characters=tuple(far))) == linked_groups(story)
+
+
+def test_non_opponents_who_choose_together_settle() -> None:
+    """Two boxers of neighbouring pairs side by side, 0.6 m apart: stepping toward each other at the same
+    tick collides (``collide``), and the later of the cast chooses again seeing the other's choice as
+    begun; opponents are left to choose together."""
+    story = crowd(2)
+    names = [c.name for c in story.characters]
+    sim = Simulation(story, names, {"toy": view()})
+    a, b = sim.actors["P0R"], sim.actors["P1R"]
+    a.x, a.y, a.heading = 0.0, 0.0, 0.0
+    b.x, b.y, b.heading = 0.0, 0.6, 0.0
+    for actor in sim.order:
+        sim.enter(actor, 0)
+    left, right = action("step_left_0"), action("step_right_0")
+    assert sim.collide(a, left, b, right, 0) and not sim.collide(a, right, b, left, 0)
+    settled = sim.settle_together([(a, left), (b, right)], 0)
+    assert settled[0] == (a, left) and settled[1][1] != right
+    assert sim.actors["P0R"] is a  # the copy seen while choosing is gone
+    foe = sim.actors["P0B"]
+    foe.x, foe.y, foe.heading = 0.0, 0.6, 0.0
+    assert sim.collide(a, left, foe, right, 0)
+    assert sim.settle_together([(a, left), (foe, right)], 0) == [(a, left), (foe, right)]
