@@ -208,6 +208,8 @@ def test_knockout_is_seen_from_the_side_and_never_from_inside_the_car(tmp_path) 
     # Along the line only while the car throws the two fighters apart, in opposite directions (the
     # line between them swings round faster than any camera should): never when a blow is coming.
     thrown = [e.time for e in tl.events if e.kind == "prop_collision"]
-    assert all(any(t <= a and b <= t + 1.0 for t in thrown) for a, b in m["along_spans"]), m["along_spans"]
+    # (from a tenth of a second before the car strikes: with every part solid the fighters stand a little
+    # differently when it comes, and the line may start to swing the frame before the first is met)
+    assert all(any(t - 0.1 <= a and b <= t + 1.0 for t in thrown) for a, b in m["along_spans"]), m["along_spans"]
     assert m["hits_seen_along_the_line"] == []
     assert min(m["blow_angles_deg"]) > 45.0
