@@ -26,7 +26,7 @@ def test_schedule_hands_out_the_costliest_first_ties_in_cast_order() -> None:
 
 
 def test_component_cost_grows_with_depth_and_cast() -> None:
-    story = crowd(2)
+    story = crowd(2, spacing=12.0)
     deep = dataclasses.replace(story, characters=tuple(
         dataclasses.replace(c, phases=tuple(dataclasses.replace(p, intelligence=4) for p in c.phases))
         if c.name.startswith("P1") else c for c in story.characters))
@@ -44,7 +44,7 @@ def test_component_cost_grows_with_depth_and_cast() -> None:
 def test_longest_first_keeps_the_bytes() -> None:
     """Components handed out in another order merge in cast order: the timeline is the one of one job."""
     lib = {"toy": build_toy_library()}
-    story = crowd(3, length=2.0)
+    story = crowd(3, length=2.0, spacing=12.0)
     story = dataclasses.replace(story, characters=tuple(
         dataclasses.replace(c, phases=tuple(dataclasses.replace(p, intelligence=3 if c.name.startswith("P2") else 1)
                                             for p in c.phases)) for c in story.characters))
@@ -68,7 +68,7 @@ def test_bench_rows_name_their_scene_and_report_the_costs() -> None:
 
 def test_bench_scaling_compares_one_job_with_more() -> None:
     lib = {"toy": build_toy_library()}
-    one, many = bench_scaling(crowd(2, length=1.0), lib, 1, scene="crowd", jobs=2)
+    one, many = bench_scaling(crowd(2, length=1.0, spacing=12.0), lib, 1, scene="crowd", jobs=2)
     assert (one["jobs"], many["jobs"]) == (1, 2)
     assert one["nodes"] == many["nodes"]
     assert "speedup_over_one_job" in many and "speedup_over_one_job" not in one

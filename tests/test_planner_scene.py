@@ -20,10 +20,12 @@ COMP = CompetitiveTerms(10, 0, 10, 0.8, 1000, 1000, 1000, 10, 0, 0, 5)
 COOP = CooperativeTerms(0, 10, 100000)
 
 
-def crowd(pairs: int = 3, length: float = 4.0) -> CompiledStory:
+def crowd(pairs: int = 3, length: float = 4.0, spacing: float = 3.0) -> CompiledStory:
+    """``pairs`` boxing pairs ``spacing`` metres apart (3 m: close enough to be one component, solid to
+    each other; 12 m: a component each)."""
     chars = []
     for k in range(pairs):
-        y = 3.0 * k
+        y = spacing * k
         path = (CheckPoint((1.0, y + 1.0), None), CheckPoint((2.0, y + 2.0), 3.0))
         for side, x, opp in (("R", 0.0, "B"), ("B", 0.9, "R")):
             chars.append(Character(
