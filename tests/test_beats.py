@@ -289,8 +289,9 @@ def test_blows_kept_as_the_hit_events_show_and_a_fall_got_up_from() -> None:
     ups = [a.start for a in brute.actions if "get_up" in a.tags]
     assert _outcome(tl, 16).met == any(u < 6.0 for u in ups)
     assert _outcome(tl, 17).met == any(f < 4.0 and not any(f < u < 4.0 for u in ups) for f in falls)
-    # this seed keeps them all (the hook lands at 2.95 s, BRUTE falls then and gets up at 4.6 s)
-    assert all(r.met for r in tl.metrics.requirements)
+    # what is kept depends on the planner (before the solid rule this seed kept all five; with it
+    # HERO knocks BRUTE down at 2.5 s, so the hook due at 0:03 cannot land): every miss says why
+    assert all(r.why and r.hint for r in tl.metrics.requirements if not r.met)
 
 
 @pytest.mark.slow
