@@ -743,3 +743,30 @@ def test_a_folder_where_the_lock_goes_is_refused_before_any_work(tmp_path: Path,
     code, _, err = cli(capsys, "plan", str(s), "-o", str(tmp_path / "out"))
     assert code == 2
     assert f"{tmp_path / 'out' / LOCK_NAME}: is a folder; the run writes a file of that name" in err
+
+
+# ---- 10. motion files and motion commands: located errors before any work -------------------------
+
+
+@pytest.mark.parametrize("words, tag, suggestion", [
+    ("jabb attack", "unknown action 'jabb' (known in the built-in vocabularies:", 'did you mean "jab"?'),
+    ("jab attack lefft", "unknown tag 'lefft' (modifiers: left, right", 'did you mean "left"?'),
+])
+def test_an_unknown_annotation_tag_is_a_located_error(words: str, tag: str, suggestion: str, tmp_path: Path,
+                                                      cache: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Without --vocabulary an import's annotation tags are checked against every built-in vocabulary:
+    a misspelt tag used to become an action of its own, and then a suggestion in unrelated stories."""
+    from tests.motionkit import write_session
+
+    src, ann = write_session(tmp_path / "src", "boxing", name="b")
+    lines = ann.read_text(encoding="utf-8").splitlines()
+    number = next(k for k, s in enumerate(lines, start=1) if " jab " in f" {s} " and not s.startswith("#"))
+    fields = lines[number - 1].split()
+    lines[number - 1] = " ".join(fields[:2] + words.split() + fields[4:])
+    ann.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    code, out, err = cli(capsys, "motions", "import", str(src), "--as", "mybox", "--annotations", str(ann))
+    assert code == 2, err
+    assert f"{ann}:{number}: {tag}" in err
+    assert suggestion in err
+    assert "internal error" not in err
+    assert not (cache / "imports").exists()

@@ -33,9 +33,12 @@ Fields (lists are comma-separated, no spaces):
     impact=6.81               speed of the striking part at its fastest in the active
                               frames, m/s
 
-Base tags and modifiers are free words here (lowercase letters, digits and
-``_``); ``read(..., vocabulary=...)`` checks them against a library's
-vocabulary.  Errors name the file and line (``runtime.errors.MotionFileError``).
+Base tags and modifiers are words (lowercase letters, digits and ``_``) of
+the vocabularies: ``read(..., vocabulary=...)`` checks them against a
+library's vocabulary, and without one against every built-in vocabulary (an
+import whose vocabulary is guessed later: a misspelt tag would otherwise
+become an action of its own).  Errors name the file and line
+(``runtime.errors.MotionFileError``), with a did-you-mean for a tag.
 """
 
 from __future__ import annotations
@@ -45,6 +48,7 @@ import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from dsl.errors import did_you_mean
 from runtime.errors import MotionFileError
 from runtime.files import atomic_write_text
 
@@ -55,6 +59,11 @@ FORMAT_VERSION = 1
 STRIKING_PARTS = PART_NAMES + ("sword",)
 FIELDS = ("part", "targets", "covers", "directions", "active", "speed", "impact")
 """The key=value fields, in the order they are written."""
+
+ANY_VOCABULARY: dict[str, frozenset[str]] = {
+    base: frozenset(v[base] for v in BUILTIN.values() if base in v) for voc in BUILTIN.values() for base in voc}
+"""Base tag -> its categories in any built-in vocabulary: what an annotation file read without a
+vocabulary may name."""
 
 _WORD = re.compile(r"^[a-z][a-z0-9_]*$")
 _HEADER = re.compile(r"^#\s*stagefight annotations v(\S+)\s*$")
@@ -249,8 +258,8 @@ def parse(text: str, *, path: str = "<string>", vocabulary: dict[str, str] | Non
 
 
 def _parse_action(body: str, path: str, line: int, vocabulary: dict[str, str] | None) -> ActionAnnotation:
-    def fail(message: str) -> MotionFileError:
-        return MotionFileError(message, path=path, line=line)
+    def fail(message: str, hint: str | None = None) -> MotionFileError:
+        return MotionFileError(message, path=path, line=line, hint=hint)
 
     words = body.split()
     if len(words) < 4:
@@ -266,9 +275,16 @@ def _parse_action(body: str, path: str, line: int, vocabulary: dict[str, str] | 
         raise fail(f"unknown category '{category}' (expected one of {', '.join(CATEGORIES)})")
     if vocabulary is not None:
         if base not in vocabulary:
-            raise fail(f"unknown action '{base}' for this library (known: {', '.join(sorted(vocabulary))})")
+            raise fail(f"unknown action '{base}' for this library (known: {', '.join(sorted(vocabulary))})",
+                       did_you_mean(base, vocabulary))
         if vocabulary[base] != category:
             raise fail(f"'{base}' is a {vocabulary[base]}, not a {category}")
+    else:
+        if base not in ANY_VOCABULARY:
+            raise fail(f"unknown action '{base}' (known in the built-in vocabularies: "
+                       f"{', '.join(sorted(ANY_VOCABULARY))})", did_you_mean(base, ANY_VOCABULARY))
+        if category not in ANY_VOCABULARY[base]:
+            raise fail(f"'{base}' is a {' or '.join(sorted(ANY_VOCABULARY[base]))}, not a {category}")
     modifiers: list[str] = []
     values: dict[str, str] = {}
     for w in words[4:]:
@@ -286,8 +302,10 @@ def _parse_action(body: str, path: str, line: int, vocabulary: dict[str, str] | 
                 raise fail(f"tag '{w}' after key=value fields (tags come first)")
             if not _WORD.match(w):
                 raise fail(f"'{w}' is not a tag (lowercase letters, digits and _)")
-            if vocabulary is not None and w not in MODIFIERS and w not in vocabulary:
-                raise fail(f"unknown tag '{w}' (modifiers: {', '.join(MODIFIERS)})")
+            known = vocabulary if vocabulary is not None else ANY_VOCABULARY
+            if w not in MODIFIERS and w not in known:
+                raise fail(f"unknown tag '{w}' (modifiers: {', '.join(MODIFIERS)})",
+                           did_you_mean(w, (*MODIFIERS, *known)))
             if w in modifiers:
                 raise fail(f"tag '{w}' given twice")
             modifiers.append(w)
