@@ -770,3 +770,54 @@ def test_an_unknown_annotation_tag_is_a_located_error(words: str, tag: str, sugg
     assert suggestion in err
     assert "internal error" not in err
     assert not (cache / "imports").exists()
+
+
+@pytest.mark.parametrize("command", ["annotate", "export"])
+def test_motion_outputs_below_a_file_are_refused_before_any_work(command: str, tmp_path: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    blocker = tmp_path / "f"
+    blocker.write_text("x", encoding="utf-8")
+    target = blocker / "sub" / "draft.txt"
+    argv = ["-o", str(target)] if command == "annotate" else ["--bvh", str(blocker / "clips"), "--tag", "jab"]
+    code, out, err = cli(capsys, "motions", command, "boxing", *argv)
+    assert code == 2, err
+    assert f"{blocker} is a file, so no folder can be made below it" in err
+    assert "internal error" not in err and out == ""
+    assert blocker.read_text(encoding="utf-8") == "x"
+
+
+def test_annotate_onto_a_folder_or_an_existing_file(tmp_path: Path, cache: Path,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """`motions annotate -o` onto an existing folder writes its file in the folder (it failed before);
+    onto an existing file it rewrites it."""
+    from tests.motionkit import write_session
+
+    src, _ = write_session(tmp_path / "src", "boxing", name="spar")
+    assert cli(capsys, "motions", "import", str(src), "--as", "spar")[0] == 0
+    folder = tmp_path / "drafts"
+    folder.mkdir()
+    code, out, err = cli(capsys, "motions", "annotate", "spar", "-o", str(folder))
+    assert code == 0, err
+    assert (folder / "spar.annotations.txt").read_text(encoding="utf-8").startswith("# stagefight annotations v1")
+    draft = tmp_path / "draft.txt"
+    draft.write_text("mine", encoding="utf-8")
+    code, out, err = cli(capsys, "motions", "annotate", "spar", "-o", str(draft))
+    assert code == 0, err  # an existing file is rewritten, as compile -o does
+    assert draft.read_text(encoding="utf-8").startswith("# stagefight annotations v1")
+
+
+@pytest.mark.skipif(hasattr(os, "geteuid") and os.geteuid() == 0, reason="root writes into read-only folders")
+@pytest.mark.parametrize("command", ["annotate", "export"])
+def test_motion_outputs_into_a_read_only_folder_are_refused(command: str, tmp_path: Path,
+                                                            capsys: pytest.CaptureFixture[str]) -> None:
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        argv = ["-o", str(ro / "draft.txt")] if command == "annotate" else ["--bvh", str(ro), "--tag", "jab"]
+        code, out, err = cli(capsys, "motions", command, "boxing", *argv)
+    finally:
+        ro.chmod(0o755)
+    assert code == 2, err
+    assert "is not writable" in err and "internal error" not in err
+    assert list(ro.iterdir()) == []

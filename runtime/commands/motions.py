@@ -211,6 +211,14 @@ def _annotate(args: argparse.Namespace) -> int:
     from runtime.files import atomic_write_text
     from runtime.motion.annotations import ActionAnnotation, HEADER, format_line
 
+    from .outputs import check_output_dir, check_output_file
+
+    out = Path(args.output)
+    # Before the library is loaded (or built): the folder the output goes in can be written.
+    if out.is_dir():
+        check_output_dir(out, [], what="annotation files")
+    else:
+        check_output_dir(out.parent, [out.name], what="annotation file")
     lib = _load(args)
     sessions: dict[str, list[tuple[int, int, object]]] = {s: [] for s in lib.meta.get("sessions", [])}
     for a in lib.actions:
@@ -221,12 +229,17 @@ def _annotate(args: argparse.Namespace) -> int:
     sessions = {k: sorted(v, key=lambda t: t[0]) for k, v in sessions.items() if v}
     if not sessions:
         raise LibraryError(f"library {lib.name!r} records no session frames for its actions")
-    out = Path(args.output)
     if len(sessions) > 1 and out.suffix:
         raise LibraryError(f"library {lib.name!r} has {len(sessions)} sessions: give a folder for their "
                            f"annotation files, not {out.name}")
-    if len(sessions) > 1:
+    # One session: the file named (or one file in a folder that exists); several: one file each in a folder.
+    into_folder = len(sessions) > 1 or out.is_dir()
+    names = [Path(name).stem + ".annotations.txt" for name in sessions]
+    if into_folder:
+        check_output_dir(out, names, what="annotation files")
         out.mkdir(parents=True, exist_ok=True)
+    else:
+        check_output_file(out, what="annotation file")
     for name, acts in sessions.items():
         lines = [HEADER, f"# session {name}, {lib.fps:g} fps; frames are 0-based, end exclusive",
                  f"# draft of library {lib.name!r}: correct what is wrong, then "
@@ -250,7 +263,7 @@ def _annotate(args: argparse.Namespace) -> int:
                 impact=att.impact_speed if att else None)
             lines.append(format_line(ann))
             at = max(at, hi)
-        path = out / (Path(name).stem + ".annotations.txt") if len(sessions) > 1 else out
+        path = out / (Path(name).stem + ".annotations.txt") if into_folder else out
         atomic_write_text(path, "\n".join(lines) + "\n")
     print(f"wrote {len(sessions)} annotation file(s) of {lib.name} to {out}")
     return 0
