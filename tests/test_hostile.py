@@ -821,3 +821,22 @@ def test_motion_outputs_into_a_read_only_folder_are_refused(command: str, tmp_pa
     assert code == 2, err
     assert "is not writable" in err and "internal error" not in err
     assert list(ro.iterdir()) == []
+
+
+def test_a_frame_count_of_hundreds_of_digits_is_a_located_error(tmp_path: Path, cache: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    """Found by the BVH mutation test: ``Frames: 999...`` (400 digits) was an OverflowError (exit 3)."""
+    import re
+
+    from tests.motionkit import write_session
+
+    src, _ = write_session(tmp_path / "src", "boxing", name="b")
+    text = src.read_text(encoding="utf-8")
+    src.write_text(re.sub(r"Frames: \d+", "Frames: " + "9" * 400, text, count=1), encoding="utf-8")
+    line = next(k for k, s in enumerate(text.splitlines(), start=1) if s.startswith("Frame Time:"))
+    code, out, err = cli(capsys, "motions", "import", str(src), "--as", "mybox")
+    assert code == 2, err
+    assert f"{src}:{line}: '999999999999999999999999999...' frames of" in err
+    assert "far longer than an hour; a take may last at most 1 hour(s)" in err
+    assert "internal error" not in err
+    assert not (cache / "imports").exists()

@@ -6,7 +6,9 @@ or cut, words swapped for other words of the story) and runs ``stagefight check`
 process: the exit status is 0 or 2, and on 2 every error is located (``file:line:col: error:``
 or ``file: error:`` for a library problem), never exit 3 nor a traceback.  The option values of
 plan, render, watch and bench go through the parser the same way: accepted, or refused with exit 2
-naming the option.
+naming the option.  A short BVH take, its numbers swapped for hostile ones (offsets, positions,
+angles, the frame count and time out of range) and then mutated as the stories are, goes through
+``motions import X.bvh --as NAME`` into a cache of its own: exit 0, or exit 2 naming the file.
 
 Deterministic (``derandomize``: the same examples every run) and bounded to well under a minute.
 """
@@ -138,3 +140,48 @@ def test_a_size_is_accepted_or_a_runtime_failure(value: str) -> None:
     except RuntimeFailure:
         return
     assert 16 <= w <= 7680 and 16 <= h <= 4320 and w % 2 == 0 and h % 2 == 0
+
+
+BVH_NUMBERS = ["1e298", "-1e300", "1e7", "10000001", "1e5", "100001", "100000", "0", "-0.0", "1e-300", "nan", "inf",
+               "2", "0.0000001", "-5", "9" * 400]
+"""What a number of a BVH file becomes: offsets, positions, angles, the frame count and time out of range."""
+
+
+@pytest.fixture(scope="module")
+def small_bvh(tmp_path_factory: pytest.TempPathFactory) -> str:
+    from tests.motionkit import write_session
+
+    src, _ = write_session(tmp_path_factory.mktemp("bvh"), "boxing", name="b")
+    return src.read_text(encoding="utf-8")
+
+
+@settings(max_examples=120, derandomize=True, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(data=st.data())
+def test_a_mutated_bvh_imports_or_is_a_located_error(small_bvh: str, data: st.DataObject, tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """``motions import X.bvh --as NAME`` on a mutated BVH (into a cache of its own): exit 0 or a located
+    exit 2 (``X.bvh:LINE: ...`` or ``X.bvh: ...``), never exit 3 nor a traceback."""
+    import tempfile
+
+    text = small_bvh
+    head = text.split("MOTION", 1)[0] + "MOTION\nFrames:"
+    spots = [m.span() for m in re.finditer(r"-?\d+(\.\d+)?(e-?\d+)?", text[:len(head) + 200])]
+    for _ in range(data.draw(st.integers(0, 2), label="hostile numbers")):
+        a, b = data.draw(st.sampled_from(spots))
+        text = text[:a] + data.draw(st.sampled_from(BVH_NUMBERS)) + text[b:]
+    if data.draw(st.booleans(), label="more"):
+        text = _mutate(text, data)
+    work = Path(tempfile.mkdtemp(dir=tmp_path))
+    path = work / "b.bvh"
+    path.write_text(text, encoding="utf-8", errors="surrogatepass")
+    try:
+        code = main(["motions", "import", str(path), "--as", "mine", "--cache", str(work / "cache")])
+    except SystemExit as e:  # pragma: no cover - main returns argparse's codes
+        code = int(e.code or 0)
+    out, err = capsys.readouterr()
+    said = out + err
+    assert "internal error" not in said and "Traceback" not in said, said
+    assert code in (0, 2), said
+    if code == 2:
+        assert re.search(rf"^(error: )?{re.escape(str(path))}(:\d+)?: ", err, re.M), said

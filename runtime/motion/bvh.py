@@ -358,9 +358,12 @@ def loads(text: str, *, name: str, scale: float | None = None, fps: float | None
     if frame_time > MAX_FRAME_TIME:
         raise MotionFileError(f"a frame time of {_show(time_text)} seconds is too long for motion capture "
                               f"(at most {MAX_FRAME_TIME:g} s a frame)", path=path, line=time_line)
-    if frame_time * frame_count > MAX_DURATION:
-        raise MotionFileError(f"{_count(frame_count, 'frame')} of {_show(time_text)} seconds last "
-                              f"{frame_time * frame_count / 3600:.1f} hours; a take may last at most "
+    # Compared as count > limit / time: a count of hundreds of digits is an int too large for a float.
+    if frame_count > MAX_DURATION / frame_time:
+        hours = (f"{frame_time * frame_count / 3600:.1f} hours" if frame_count < 1e300
+                 else "far longer than an hour")
+        raise MotionFileError(f"{_count(frame_count, 'frame') if len(count_text) <= 30 else _show(count_text) + ' frames'} "
+                              f"of {_show(time_text)} seconds last {hours}; a take may last at most "
                               f"{MAX_DURATION / 3600:g} hour(s)", path=path, line=time_line)
     if frame_time < 1e-5:
         raise MotionFileError(f"a frame time of {_show(time_text)} seconds is too short for motion capture "
