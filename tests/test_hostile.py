@@ -743,3 +743,100 @@ def test_a_folder_where_the_lock_goes_is_refused_before_any_work(tmp_path: Path,
     code, _, err = cli(capsys, "plan", str(s), "-o", str(tmp_path / "out"))
     assert code == 2
     assert f"{tmp_path / 'out' / LOCK_NAME}: is a folder; the run writes a file of that name" in err
+
+
+# ---- 10. motion files and motion commands: located errors before any work -------------------------
+
+
+@pytest.mark.parametrize("words, tag, suggestion", [
+    ("jabb attack", "unknown action 'jabb' (known in the built-in vocabularies:", 'did you mean "jab"?'),
+    ("jab attack lefft", "unknown tag 'lefft' (modifiers: left, right", 'did you mean "left"?'),
+])
+def test_an_unknown_annotation_tag_is_a_located_error(words: str, tag: str, suggestion: str, tmp_path: Path,
+                                                      cache: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Without --vocabulary an import's annotation tags are checked against every built-in vocabulary:
+    a misspelt tag used to become an action of its own, and then a suggestion in unrelated stories."""
+    from tests.motionkit import write_session
+
+    src, ann = write_session(tmp_path / "src", "boxing", name="b")
+    lines = ann.read_text(encoding="utf-8").splitlines()
+    number = next(k for k, s in enumerate(lines, start=1) if " jab " in f" {s} " and not s.startswith("#"))
+    fields = lines[number - 1].split()
+    lines[number - 1] = " ".join(fields[:2] + words.split() + fields[4:])
+    ann.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    code, out, err = cli(capsys, "motions", "import", str(src), "--as", "mybox", "--annotations", str(ann))
+    assert code == 2, err
+    assert f"{ann}:{number}: {tag}" in err
+    assert suggestion in err
+    assert "internal error" not in err
+    assert not (cache / "imports").exists()
+
+
+@pytest.mark.parametrize("command", ["annotate", "export"])
+def test_motion_outputs_below_a_file_are_refused_before_any_work(command: str, tmp_path: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    blocker = tmp_path / "f"
+    blocker.write_text("x", encoding="utf-8")
+    target = blocker / "sub" / "draft.txt"
+    argv = ["-o", str(target)] if command == "annotate" else ["--bvh", str(blocker / "clips"), "--tag", "jab"]
+    code, out, err = cli(capsys, "motions", command, "boxing", *argv)
+    assert code == 2, err
+    assert f"{blocker} is a file, so no folder can be made below it" in err
+    assert "internal error" not in err and out == ""
+    assert blocker.read_text(encoding="utf-8") == "x"
+
+
+def test_annotate_onto_a_folder_or_an_existing_file(tmp_path: Path, cache: Path,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """`motions annotate -o` onto an existing folder writes its file in the folder (it failed before);
+    onto an existing file it rewrites it."""
+    from tests.motionkit import write_session
+
+    src, _ = write_session(tmp_path / "src", "boxing", name="spar")
+    assert cli(capsys, "motions", "import", str(src), "--as", "spar")[0] == 0
+    folder = tmp_path / "drafts"
+    folder.mkdir()
+    code, out, err = cli(capsys, "motions", "annotate", "spar", "-o", str(folder))
+    assert code == 0, err
+    assert (folder / "spar.annotations.txt").read_text(encoding="utf-8").startswith("# stagefight annotations v1")
+    draft = tmp_path / "draft.txt"
+    draft.write_text("mine", encoding="utf-8")
+    code, out, err = cli(capsys, "motions", "annotate", "spar", "-o", str(draft))
+    assert code == 0, err  # an existing file is rewritten, as compile -o does
+    assert draft.read_text(encoding="utf-8").startswith("# stagefight annotations v1")
+
+
+@pytest.mark.skipif(hasattr(os, "geteuid") and os.geteuid() == 0, reason="root writes into read-only folders")
+@pytest.mark.parametrize("command", ["annotate", "export"])
+def test_motion_outputs_into_a_read_only_folder_are_refused(command: str, tmp_path: Path,
+                                                            capsys: pytest.CaptureFixture[str]) -> None:
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        argv = ["-o", str(ro / "draft.txt")] if command == "annotate" else ["--bvh", str(ro), "--tag", "jab"]
+        code, out, err = cli(capsys, "motions", command, "boxing", *argv)
+    finally:
+        ro.chmod(0o755)
+    assert code == 2, err
+    assert "is not writable" in err and "internal error" not in err
+    assert list(ro.iterdir()) == []
+
+
+def test_a_frame_count_of_hundreds_of_digits_is_a_located_error(tmp_path: Path, cache: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    """Found by the BVH mutation test: ``Frames: 999...`` (400 digits) was an OverflowError (exit 3)."""
+    import re
+
+    from tests.motionkit import write_session
+
+    src, _ = write_session(tmp_path / "src", "boxing", name="b")
+    text = src.read_text(encoding="utf-8")
+    src.write_text(re.sub(r"Frames: \d+", "Frames: " + "9" * 400, text, count=1), encoding="utf-8")
+    line = next(k for k, s in enumerate(text.splitlines(), start=1) if s.startswith("Frame Time:"))
+    code, out, err = cli(capsys, "motions", "import", str(src), "--as", "mybox")
+    assert code == 2, err
+    assert f"{src}:{line}: '999999999999999999999999999...' frames of" in err
+    assert "far longer than an hour; a take may last at most 1 hour(s)" in err
+    assert "internal error" not in err
+    assert not (cache / "imports").exists()
