@@ -74,10 +74,13 @@ def _raise(errors: list[StoryError], warnings: list[StoryWarning], filename: str
     for e in [*errors, *warnings]:
         e.located(filename=filename, source=source)
     errors = sorted(errors, key=lambda e: e.sort_key())
-    if len(errors) > MAX_ERRORS + 1:
-        rest = errors[MAX_ERRORS]
-        errors = errors[:MAX_ERRORS] + [StoryError(
-            f"too many errors ({MAX_ERRORS}); stopping here", span=rest.span, filename=filename, source=source)]
+    if len(errors) > MAX_ERRORS:
+        # the count said truthfully, as the parser's own cap says it (issue 16): how many more, and where
+        shown, rest = errors[:MAX_ERRORS - 1], errors[MAX_ERRORS - 1:]
+        lines = [e.span.line for e in rest if e.span is not None]
+        where = f", lines {min(lines)} to {max(lines)}" if lines else ""
+        errors = shown + [StoryError(f"... and {len(rest)} more errors{where} (not shown)", span=rest[0].span,
+                                     filename=filename, source=source)]
     raise StoryErrors(errors, warnings)
 
 

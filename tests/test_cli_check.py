@@ -140,7 +140,10 @@ def test_too_many_compile_errors_stop(capsys: pytest.CaptureFixture[str]) -> Non
     text = KNOCKOUT.read_text() + "".join("HERO fights HERO.\n" for i in range(80))
     with pytest.raises(StoryErrors) as e:
         compile_source(text, "many.story", catalog=builtin_catalog())
-    assert len(e.value.errors) == 51 and e.value.errors[-1].message == "too many errors (50); stopping here"
+    # 80 errors: 49 shown and a last one that counts the other 31 and says where they are
+    errs = e.value.errors
+    last = errs[-1].message
+    assert len(errs) == 50 and last.startswith("... and 31 more errors, lines ") and last.endswith("(not shown)")
 
 
 def test_the_compiler_tests_catalog_answers_as_the_command_lines(tmp_path: Path) -> None:
