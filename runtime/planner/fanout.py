@@ -34,14 +34,13 @@ import itertools
 import multiprocessing as mp
 import os
 import pickle
-import signal
 import sys
-import threading
-import time
 import weakref
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from typing import Any, TypeVar
+
+from runtime.workers import die_with_parent
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -51,10 +50,6 @@ _INHERITED: dict[int, Any] = {}
 _TOKENS = itertools.count()
 _LIVE: weakref.WeakSet[Workers] = weakref.WeakSet()
 """Every pool not yet closed, for ``terminate_all``."""
-PARENT_POLL_SECONDS = 0.5
-"""How often a worker checks that its parent is alive (ours: a dead parent's workers stop within a second)."""
-PR_SET_PDEATHSIG = 1
-"""Linux prctl(2) option: the signal a process gets when its parent dies."""
 
 
 def available() -> bool:
@@ -74,7 +69,7 @@ class Workers:
         self._token = next(_TOKENS)
         _INHERITED[self._token] = inherited  # before the first submit: the workers fork then
         self._pool = ProcessPoolExecutor(max_workers=count, mp_context=mp.get_context("fork"),
-                                         initializer=_worker_start, initargs=(os.getpid(),))
+                                         initializer=die_with_parent, initargs=(os.getpid(),))
         self._terminated = False
         _LIVE.add(self)
 
@@ -121,30 +116,6 @@ def terminate_all() -> None:
     """End the workers of every live pool (the command line calls this on SIGTERM, before it exits)."""
     for pool in list(_LIVE):
         pool.terminate()
-
-
-def _worker_start(parent: int) -> None:
-    """In a new worker: leave SIGINT to the parent, die on SIGTERM, and die with the parent."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler, inherited by fork
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
-        except (OSError, AttributeError):
-            pass
-    if os.getppid() != parent:  # the parent died before the prctl: nobody will collect our work
-        os._exit(1)
-    threading.Thread(target=_watch_parent, args=(parent,), daemon=True, name="stagefight-parent-watch").start()
-
-
-def _watch_parent(parent: int) -> None:
-    while True:
-        time.sleep(PARENT_POLL_SECONDS)
-        if os.getppid() != parent:
-            os._exit(1)
 
 
 def _call(token: int, task: Callable[..., R], *args: Any) -> R:

@@ -18,16 +18,13 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-import signal
-import sys
-import threading
-import time
 from dataclasses import dataclass
 from typing import Any, Iterator
 
 import numpy as np
 
 from runtime.timeline import Timeline
+from runtime.workers import die_with_parent
 
 from .camera import YFOV
 from .caption import Caption
@@ -70,37 +67,8 @@ class FrameRenderer:
 # ---- workers ----------------------------------------------------------------
 
 _WORKER: dict[str, Any] = {}
-PARENT_POLL_SECONDS = 0.5
-"""How often a worker checks that its parent is alive (ours, as the planner's: gone within a second)."""
-PR_SET_PDEATHSIG = 1
-"""Linux prctl(2) option: the signal a process gets when its parent dies."""
-
-
-def _die_with(parent: int) -> None:
-    """In a new worker: leave SIGINT to the parent, die on SIGTERM, and die with the parent."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
-        except (OSError, AttributeError):
-            pass
-    if os.getppid() != parent:  # the parent died before the prctl
-        os._exit(1)
-    threading.Thread(target=_watch_parent, args=(parent,), daemon=True, name="stagefight-parent-watch").start()
-
-
-def _watch_parent(parent: int) -> None:
-    while True:
-        time.sleep(PARENT_POLL_SECONDS)
-        if os.getppid() != parent:
-            os._exit(1)
-
-
 def _init_worker(job: FrameJob, threads: int | None, parent: int) -> None:
-    _die_with(parent)
+    die_with_parent(parent)
     if threads:
         os.environ["LP_NUM_THREADS"] = str(threads)  # llvmpipe's rasteriser threads, read at context creation
     _WORKER["job"] = job
