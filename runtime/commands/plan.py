@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from . import options
 
@@ -20,7 +21,25 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "most directions, then lands the most blows (1 to 64)")
     p.add_argument("--exact", action="store_true",
                    help="search every variant at every ply (slower; by default far plies take one clip per kind)")
+    add_usd_options(p)
     p.set_defaults(run=run)
+
+
+def add_usd_options(p: argparse.ArgumentParser) -> None:
+    """``--usd FORMAT`` and ``--no-usd`` (``plan`` and ``render``; docs/rendering.md, "OpenUSD")."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--usd", choices=("usdc", "usda"), default=None, metavar="FORMAT",
+                   help="write scene.usdc (binary, the default when the usd extra is installed) or scene.usda "
+                        "(text); asking for it without the extra is an error")
+    g.add_argument("--no-usd", action="store_true", help="skip the OpenUSD export")
+
+
+def usd_choice(args: argparse.Namespace) -> tuple[str | None, str | None]:
+    """The USD format to write (None: none) and the note to print once when it is skipped for want of the extra;
+    ``--usd`` without the extra is refused here, before any work (exit 2)."""
+    from runtime.render.usd import choose_format
+
+    return choose_format(args.usd, args.no_usd)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -31,9 +50,10 @@ def run(args: argparse.Namespace) -> int:
 
     from .outputs import check_output_dir, locked, plan_names
 
+    usd, usd_note = usd_choice(args)
     story = compile_story(args.file)
-    out = check_output_dir(args.out, plan_names((c.name for c in story.characters), takes=bool(args.takes)),
-                           [args.file])
+    out = check_output_dir(args.out, [*plan_names((c.name for c in story.characters), takes=bool(args.takes)),
+                                      *usd_names(usd)], [args.file])
     with locked(out):
         from runtime.motion.libraries import load_libraries
         libs = load_libraries(c.library for c in story.characters)
@@ -56,11 +76,27 @@ def run(args: argparse.Namespace) -> int:
             atomic_write_text(out / "takes.json", takes_json(rows))
         else:
             (out / "takes.json").unlink(missing_ok=True)  # an earlier --takes run's: not this plan's
+        from runtime.render.pipeline import DEFAULT_SIZE
+        from runtime.render.usd import write_usd
+        from runtime.timeline import Timeline
+
+        # from the files just written (float32 arrays), as render draws and exports them: the same scene.usdc
+        usd_path = write_usd(Timeline.load(out / "timeline.json"), out, usd, aspect=DEFAULT_SIZE[0] / DEFAULT_SIZE[1])
     print(summary(timeline, seconds))
     if rows:
         print("\n".join(takes_lines(rows)))
-    print(f"wrote {out / 'timeline.json'}, {out / 'story.json'} and {len(timeline.characters)} BVH files in {out}/")
+    print(f"wrote {out / 'timeline.json'}, {out / 'story.json'}, {len(timeline.characters)} BVH files"
+          f"{f' and {usd_path.name}' if usd_path else ''} in {out}/")
+    if usd_note:
+        print(usd_note, file=sys.stderr)
     return 0
+
+
+def usd_names(fmt: str | None) -> list[str]:
+    """The USD file a run writes (none, or ``scene.usdc`` / ``scene.usda``), for ``check_output_dir``."""
+    from runtime.render.usd import file_name
+
+    return [file_name(fmt)] if fmt else []
 
 
 def plan_takes(story, libs, takes: int, *, limits, jobs: int | None, progress: bool = True):  # type: ignore[no-untyped-def]

@@ -10,6 +10,7 @@ from pathlib import Path
 from runtime.errors import RuntimeFailure
 
 from . import options
+from .plan import add_usd_options, usd_choice, usd_names
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -29,6 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="plan N takes (seeds derived from the story's) in parallel and render the one that keeps the "
                         "most directions, then lands the most blows (1 to 64)")
     p.add_argument("--no-glb", action="store_true", help="skip the glTF export")
+    add_usd_options(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -115,12 +117,15 @@ def run(args: argparse.Namespace) -> int:
     from runtime.render import parse_size, render_timeline
 
     size = parse_size(args.size)
+    usd, usd_note = usd_choice(args)
     if args.timeline is None:
         if not args.story:
             raise RuntimeFailure("nothing to render", hint="usage: stagefight render FILE.story -o DIR, "
                                                            "or stagefight render --from DIR/timeline.json")
         render_story(args.story, Path(args.out or "out"), size=size, jobs=args.jobs, preview=args.preview,
-                     depth=args.depth, progress=not args.quiet, glb=not args.no_glb, takes=args.takes)
+                     depth=args.depth, progress=not args.quiet, glb=not args.no_glb, takes=args.takes, usd=usd)
+        if usd_note:
+            print(usd_note, file=sys.stderr)
         return 0
     if args.takes:
         raise RuntimeFailure("--takes plans a story; --from renders a timeline already planned",
@@ -135,23 +140,25 @@ def run(args: argparse.Namespace) -> int:
     takes = load_takes_beside(source, timeline)
     out = Path(args.out) if args.out else source.parent
     names = render_names((c.name for c in timeline.characters), timeline.source, glb=not args.no_glb,
-                         takes=bool(takes))
+                         takes=bool(takes)) + usd_names(usd)
     if out.resolve() == source.parent.resolve():  # re-rendering in place rewrites its own timeline and story
         names = [n for n in names if n not in ("timeline.json", "timeline.npz", "story.json", "takes.json")]
     check_output_dir(out, names, [source, source.with_suffix(".npz"), source.parent / "story.json",
                                   source.parent / "takes.json"])
     with locked(out):
         result = render_timeline(timeline, out, size=size, jobs=args.jobs, progress=not args.quiet, story=story,
-                                 preview=args.preview, glb=not args.no_glb, takes=takes)
+                                 preview=args.preview, glb=not args.no_glb, takes=takes, usd=usd)
     print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
           f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")
     print(f"report: {result.report}")
+    if usd_note:
+        print(usd_note, file=sys.stderr)
     return 0
 
 
 def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | None, preview: bool,
                  depth: int | None, progress: bool, glb: bool = True, live_report: bool = False,
-                 takes: int | None = None):  # type: ignore[no-untyped-def]
+                 takes: int | None = None, usd: str | None = None):  # type: ignore[no-untyped-def]
     """Compile, plan (``takes`` takes, or once) and render one story into ``out``; returns the render result."""
     from runtime.planner import TICKS_PER_SECOND, SearchLimits, plan_story
     from runtime.progress import ProgressBar
@@ -163,7 +170,7 @@ def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | Non
 
     story = compile_story(path)
     check_output_dir(out, render_names((c.name for c in story.characters), story.source, glb=glb,
-                                       takes=bool(takes)), [path])
+                                       takes=bool(takes)) + usd_names(usd), [path])
     with locked(out):
         from runtime.motion.libraries import load_libraries
         libs = load_libraries(c.library for c in story.characters)
@@ -180,7 +187,7 @@ def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | Non
         timings = {"planning_seconds": round(planning, 3),
                    "real_time_factor": round(planning / max(story.length, 1e-9), 4)}
         result = render_timeline(timeline, out, size=size, jobs=jobs, progress=progress, story=story, preview=preview,
-                                 glb=glb, live_report=live_report, timings=timings, takes=rows)
+                                 glb=glb, live_report=live_report, timings=timings, takes=rows, usd=usd)
     print(summary(timeline, planning))
     if rows:
         print("\n".join(takes_lines(rows)))

@@ -4,7 +4,7 @@
 ``contact-sheet.png``, ``paths.png``, ``actions.png``, ``report.html``,
 ``timeline.json`` + ``timeline.npz`` (re-render with ``stagefight render
 --from``), ``story.json`` when the compiled story is given, ``CHARACTER.bvh``
-per character and ``scene.glb``.
+per character, ``scene.glb`` and ``scene.usdc`` (or ``.usda``; with the usd extra).
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ from runtime.timeline import Timeline
 
 from .camera import CameraPlanner
 from .export import export_bvh, export_glb, safe_name
+from .usd import write_usd
 from .frames import FrameJob, iter_frames
 from .plots import action_plot, path_plot
 from .report import ReportFiles, TakeRow, takes_json, write_report
@@ -60,6 +61,8 @@ class RenderResult:
     """Wall time of drawing and encoding the video."""
     timings: dict[str, float] = field(default_factory=dict)
     """Seconds per stage: ``video``, ``exports``, ``report``, ``total``."""
+    usd: Path | None = None
+    """``scene.usdc`` or ``scene.usda`` when written."""
 
     @property
     def frames_per_second(self) -> float:
@@ -126,6 +129,7 @@ def render_timeline(
     live_report: bool = False,
     timings: dict | None = None,
     takes: Sequence[TakeRow] = (),
+    usd: str | None = None,
 ) -> RenderResult:
     """Render ``timeline`` into ``out_dir``: video, poster, contact sheet, report and exports.
 
@@ -135,7 +139,8 @@ def render_timeline(
     guard (the ``stagefight`` command has it).  ``timings`` (e.g. ``planning_seconds``) go to
     ``timings.json`` only: neither the saved timeline nor the report holds a timing, so their bytes
     depend on the story and seed alone.  ``takes`` (``--takes N``) go to ``takes.json`` and the
-    report's Takes panel.
+    report's Takes panel.  ``usd`` (``"usdc"`` or ``"usda"``) writes ``scene.usdc`` or ``scene.usda``
+    (``runtime.render.usd``; the caller checked that the usd extra is there).
     """
     t_start = time.perf_counter()
     out = Path(out_dir)
@@ -182,6 +187,8 @@ def render_timeline(
         atomic_write_text(story_path, story.to_json())
     bvh_paths = export_bvh(timeline, out)
     glb_path = export_glb(timeline, out / "scene.glb") if glb else None
+    usd_path = write_usd(timeline, out, usd, aspect=size[0] / size[1],
+                         camera_poses=poses if len(frames) == timeline.frame_count else None)
     exports = time.perf_counter() - t_exports
 
     t_report = time.perf_counter()
@@ -205,7 +212,7 @@ def render_timeline(
     return RenderResult(
         out_dir=out, video=video_path, poster=poster, contact_sheet=sheet, report=report, timeline=timeline_json,
         bvh=tuple(bvh_paths), glb=glb_path, story=story_path, frames=len(frames), fps=fps, size=size, jobs=jobs,
-        rendering_seconds=rendering,
+        rendering_seconds=rendering, usd=usd_path,
         timings={"video": rendering, "exports": exports, "report": report_seconds,
                  "total": time.perf_counter() - t_start},
     )
