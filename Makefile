@@ -15,7 +15,7 @@ $(VENV)/.installed: $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install -q -e .
 	touch $@
 
-# The test extra pulls in every optional extra (lsp: pygls).  With npm, VS Code's TextMate engine
+# The test extra pulls in every optional extra (lsp: pygls; usd: usd-core).  With npm, VS Code's TextMate engine
 # too (editors/vscode), so that tests/test_grammar.py also paints the stories as VS Code does; without
 # npm that one test skips and says so.
 $(VENV)/.test-installed: $(VENV)/.installed

@@ -220,16 +220,18 @@ def _character(stage, where: str, c: CharacterTrack, frames: int, times: list, G
     UsdSkel.BindingAPI.Apply(skel_root.GetPrim()).CreateSkeletonRel().SetTargets([skeleton.GetPath()])
 
     anim.CreateJointsAttr(joints)
-    anim.CreateScalesAttr(Vt.Vec3hArray.FromNumpy(np.ones((n, 3), np.float16)))
     roots = np.asarray(c.root_positions, np.float32)
     rotations = np.asarray(c.rotations, np.float32)
     trans = np.broadcast_to(offsets.astype(np.float32), (frames, n, 3)).copy()
     trans[:, 0] = roots[np.minimum(np.arange(frames), len(roots) - 1)]
     quats = rotations[np.minimum(np.arange(frames), len(rotations) - 1)][:, :, [1, 2, 3, 0]]  # Gf.Quatf: x, y, z, w
-    t_attr, r_attr = anim.CreateTranslationsAttr(), anim.CreateRotationsAttr()
+    t_attr, r_attr, s_attr = anim.CreateTranslationsAttr(), anim.CreateRotationsAttr(), anim.CreateScalesAttr()
+    ones = Vt.Vec3hArray.FromNumpy(np.ones((n, 3), np.float16))
     for f, t in enumerate(times):
         t_attr.Set(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(trans[f])), t)
         r_attr.Set(Vt.QuatfArray.FromNumpy(np.ascontiguousarray(quats[f])), t)
+        # scales too, at every frame: Blender's UsdSkel reader takes the three with the same samples
+        s_attr.Set(ones, t)
 
     visible = np.asarray(c.visible, bool) if len(c.visible) else np.ones(frames, bool)
     if not visible[:frames].all():
