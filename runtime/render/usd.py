@@ -159,7 +159,7 @@ def export_usd(timeline: Timeline, path: str | os.PathLike[str], *, aspect: floa
     prop_names = _unique([identifier(p.name) for p in timeline.props])
     for p, name in zip(timeline.props, prop_names):
         if len(p.centres):
-            _prop(stage, f"/Scene/Props/{name}", p, frames, times, box, Gf, UsdGeom, Vt)
+            _prop(stage, f"/Scene/Props/{name}", p, frames, times, box, Gf, Sdf, UsdGeom, Vt)
 
     if camera_poses is None:
         camera_poses = CameraPlanner(timeline, aspect).poses(np.arange(frames))
@@ -172,10 +172,11 @@ def export_usd(timeline: Timeline, path: str | os.PathLike[str], *, aspect: floa
     cam.CreateClippingRangeAttr(Gf.Vec2f(*CAMERA_CLIPPING))
     op = cam.AddTransformOp()
     poses = np.asarray(camera_poses, float)
-    for f, t in enumerate(times):
-        # pyrender's pose is camera to world, looking down -Z with +Y up: USD's camera convention;
-        # USD's matrices act on row vectors, so the pose goes in transposed
-        op.Set(Gf.Matrix4d(poses[min(f, len(poses) - 1)].T.tolist()), t)
+    with Sdf.ChangeBlock():
+        for f, t in enumerate(times):
+            # pyrender's pose is camera to world, looking down -Z with +Y up: USD's camera convention;
+            # USD's matrices act on row vectors, so the pose goes in transposed
+            op.Set(Gf.Matrix4d(poses[min(f, len(poses) - 1)].T.tolist()), t)
 
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".tmp.{fmt}", dir=path.parent)
     os.close(fd)
@@ -227,11 +228,12 @@ def _character(stage, where: str, c: CharacterTrack, frames: int, times: list, G
     quats = rotations[np.minimum(np.arange(frames), len(rotations) - 1)][:, :, [1, 2, 3, 0]]  # Gf.Quatf: x, y, z, w
     t_attr, r_attr, s_attr = anim.CreateTranslationsAttr(), anim.CreateRotationsAttr(), anim.CreateScalesAttr()
     ones = Vt.Vec3hArray.FromNumpy(np.ones((n, 3), np.float16))
-    for f, t in enumerate(times):
-        t_attr.Set(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(trans[f])), t)
-        r_attr.Set(Vt.QuatfArray.FromNumpy(np.ascontiguousarray(quats[f])), t)
-        # scales too, at every frame: Blender's UsdSkel reader takes the three with the same samples
-        s_attr.Set(ones, t)
+    with Sdf.ChangeBlock():  # values only (no prims made): one change notice instead of one per sample
+        for f, t in enumerate(times):
+            t_attr.Set(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(trans[f])), t)
+            r_attr.Set(Vt.QuatfArray.FromNumpy(np.ascontiguousarray(quats[f])), t)
+            # scales too, at every frame: Blender's UsdSkel reader takes the three with the same samples
+            s_attr.Set(ones, t)
 
     visible = np.asarray(c.visible, bool) if len(c.visible) else np.ones(frames, bool)
     if not visible[:frames].all():
@@ -247,16 +249,17 @@ def _character(stage, where: str, c: CharacterTrack, frames: int, times: list, G
         Vt.Vec3fArray([Gf.Vec3f(*map(float, c.colour))]))
 
 
-def _prop(stage, where: str, p: PropTrack, frames: int, times: list, box, Gf, UsdGeom, Vt) -> None:  # type: ignore[no-untyped-def]
+def _prop(stage, where: str, p: PropTrack, frames: int, times: list, box, Gf, Sdf, UsdGeom, Vt) -> None:  # type: ignore[no-untyped-def]
     """An Xform moving as the prop, with its box as a mesh below it."""
     xf = UsdGeom.Xform.Define(stage, where)
     move, turn = xf.AddTranslateOp(), xf.AddRotateYOp()
     cen = np.asarray(p.centres, float)
     head = np.asarray(p.headings, float)
-    for f, t in enumerate(times):
-        k = min(f, len(cen) - 1)
-        move.Set(Gf.Vec3d(float(cen[k, 0]), float(p.size[2]) / 2, float(-cen[k, 1])), t)
-        turn.Set(float(head[min(f, len(head) - 1)]) if len(head) else 0.0, t)
+    with Sdf.ChangeBlock():
+        for f, t in enumerate(times):
+            k = min(f, len(cen) - 1)
+            move.Set(Gf.Vec3d(float(cen[k, 0]), float(p.size[2]) / 2, float(-cen[k, 1])), t)
+            turn.Set(float(head[min(f, len(head) - 1)]) if len(head) else 0.0, t)
     mesh = UsdGeom.Mesh.Define(stage, f"{where}/Box")
     mesh.AddScaleOp().Set(Gf.Vec3f(float(p.size[0]), float(p.size[2]), float(p.size[1])))
     mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(box.positions, np.float32)))
