@@ -4,12 +4,14 @@ The joints are checked as a USD reader computes them (``UsdSkel.Cache`` and ``Sk
 transforms through ``UsdGeom.XformCache``) against the timeline's ``joints`` at every frame: on the
 sample timeline here (fast), and on a planned story through the ``plan`` and ``render`` commands
 against ``timeline.npz`` as the command wrote it (slow).  Blender's import is tested when a Blender
-built with USD is installed (Debian's 3.4 is built without it: that test then skips and says so).
+built with USD is installed (Debian's 3.4 is built without it: that test then skips and says so), or
+with ``STAGEFIGHT_BPY_PYTHON`` naming a Python that has ``bpy`` (``pip install bpy``: 4.2 has USD).
 """
 
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -218,38 +220,57 @@ def test_without_the_extra_plan_still_works_and_says_so_once(tmp_path: Path) -> 
 # ---- Blender ----------------------------------------------------------------------------------------
 
 BLENDER = shutil.which("blender")
+BPY_PYTHON = os.environ.get("STAGEFIGHT_BPY_PYTHON")
+"""A Python with Blender's ``bpy`` module (``pip install bpy``, Blender as a module: built with USD) to import
+with instead of the ``blender`` command, whose Debian build has no USD."""
 BLENDER_SCRIPT = """
 import bpy, json, sys
-path, out = sys.argv[sys.argv.index("--") + 1:]
-usd = bool(getattr(bpy.app.build_options, "usd", False))
-report = {"usd": usd}
-if usd:
-    for o in list(bpy.data.objects):
-        bpy.data.objects.remove(o)
+args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
+path, out, frames = args[0], args[1], [int(f) for f in args[2:]]
+report = {"usd": bool(getattr(bpy.app.build_options, "usd", False)), "version": bpy.app.version_string}
+if report["usd"]:
+    bpy.ops.wm.read_factory_settings(use_empty=True)
     report["result"] = sorted(bpy.ops.wm.usd_import(filepath=path))
     s = bpy.context.scene
     report["frames"] = [s.frame_start, s.frame_end]
     report["fps"] = s.render.fps / s.render.fps_base
     report["objects"] = sorted([o.name, o.type] for o in bpy.data.objects)
-    report["bones"] = {o.name: len(o.data.bones) for o in bpy.data.objects if o.type == "ARMATURE"}
+    arm = {o.parent.name if o.parent else o.name: o for o in bpy.data.objects if o.type == "ARMATURE"}
+    report["bones"] = {k: [b.name for b in o.data.bones] for k, o in arm.items()}
+    report["heads"] = {}
+    for f in frames:
+        s.frame_set(f)
+        report["heads"][str(f)] = {k: {b.name: list(o.matrix_world @ b.head) for b in o.pose.bones} for k, o in arm.items()}
 json.dump(report, open(out, "w"))
 """
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(BLENDER is None, reason="Blender is not installed (apt-get install blender)")
+@pytest.mark.skipif(BLENDER is None and BPY_PYTHON is None,
+                    reason="Blender is not installed (apt-get install blender; or STAGEFIGHT_BPY_PYTHON=a Python with bpy)")
 def test_blender_imports_the_scene(tmp_path: Path) -> None:
     tl = saved(sample_timeline(seconds=2.0), tmp_path)
     path = usd.export_usd(tl, tmp_path / "scene.usdc")
     script, report = tmp_path / "import_usd.py", tmp_path / "report.json"
     script.write_text(BLENDER_SCRIPT)
-    proc = subprocess.run([str(BLENDER), "-b", "--factory-startup", "--python-exit-code", "1", "--python", str(script),
-                           "--", str(path), str(report)], capture_output=True, text=True, timeout=300)
+    frames = [0, tl.frame_count // 2, tl.frame_count - 1]
+    args = [str(path), str(report), *map(str, frames)]
+    command = ([BPY_PYTHON, str(script), *args] if BPY_PYTHON else
+               [str(BLENDER), "-b", "--factory-startup", "--python-exit-code", "1", "--python", str(script), "--", *args])
+    proc = subprocess.run(command, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert proc.returncode == 0 and report.exists(), proc.stdout[-2000:] + proc.stderr[-2000:]
     got = json.loads(report.read_text())
     if not got["usd"]:
-        pytest.skip("this Blender is built without USD (Debian's 3.4 is): bpy.ops.wm.usd_import cannot run")
+        pytest.skip(f"this Blender ({got['version']}) is built without USD (Debian's 3.4 is): "
+                    "bpy.ops.wm.usd_import cannot run")
     assert got["result"] == ["FINISHED"]
-    assert got["frames"] == [0, tl.frame_count - 1] and got["fps"] == pytest.approx(tl.fps)
-    assert ["Camera", "CAMERA"] in got["objects"]
-    assert sorted(got["bones"].values()) == sorted(len(c.skeleton.names) for c in tl.characters)
+    assert got["frames"] == [0, tl.frame_count - 1]  # (Blender keeps its own frame rate: not asserted)
+    assert ["Camera", "CAMERA"] in got["objects"] and ["Box", "MESH"] in got["objects"]
+    assert sorted(got["bones"]) == sorted(c.name for c in tl.characters)  # one armature under each character
+    for c in tl.characters:
+        assert got["bones"][c.name] == list(c.skeleton.names)
+        for f in frames:
+            theirs = np.array([got["heads"][str(f)][c.name][n] for n in c.skeleton.names])
+            ours = np.asarray(c.joints[f], float)
+            ours = np.stack([ours[:, 0], -ours[:, 2], ours[:, 1]], axis=-1)  # Y-up -> Blender's Z-up
+            assert np.abs(theirs - ours).max() < TOLERANCE, f"{c.name} frame {f}: Blender puts a joint elsewhere"
