@@ -274,3 +274,15 @@ def test_blender_imports_the_scene(tmp_path: Path) -> None:
             ours = np.asarray(c.joints[f], float)
             ours = np.stack([ours[:, 0], -ours[:, 2], ours[:, 1]], axis=-1)  # Y-up -> Blender's Z-up
             assert np.abs(theirs - ours).max() < TOLERANCE, f"{c.name} frame {f}: Blender puts a joint elsewhere"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["knockout", "screenplay"])  # the stories with props
+def test_planned_stories_with_props_read_back(tmp_path: Path, name: str) -> None:
+    from tests.test_bvh_matches_timeline import _plan
+
+    tl, _ = _plan(ROOT / "stories" / f"{name}.story", 3.0)
+    tl = saved(tl, tmp_path)
+    assert tl.props, f"{name} has no props"
+    path = usd.export_usd(tl, tmp_path / "scene.usdc")
+    assert check_stage(path, tl, {c.name: np.asarray(c.joints, float) for c in tl.characters}) < TOLERANCE
