@@ -237,10 +237,14 @@ if report["usd"]:
     report["objects"] = sorted([o.name, o.type] for o in bpy.data.objects)
     arm = {o.parent.name if o.parent else o.name: o for o in bpy.data.objects if o.type == "ARMATURE"}
     report["bones"] = {k: [b.name for b in o.data.bones] for k, o in arm.items()}
-    report["heads"] = {}
+    cam = bpy.data.objects.get("Camera")
+    report["camera_angle_y"] = cam.data.angle_y if cam else None
+    report["heads"], report["camera"] = {}, {}
     for f in frames:
         s.frame_set(f)
         report["heads"][str(f)] = {k: {b.name: list(o.matrix_world @ b.head) for b in o.pose.bones} for k, o in arm.items()}
+        if cam:
+            report["camera"][str(f)] = list(cam.evaluated_get(bpy.context.evaluated_depsgraph_get()).matrix_world.translation)
 json.dump(report, open(out, "w"))
 """
 
@@ -267,6 +271,8 @@ def test_blender_imports_the_scene(tmp_path: Path) -> None:
     assert got["frames"] == [0, tl.frame_count - 1]  # (Blender keeps its own frame rate: not asserted)
     assert ["Camera", "CAMERA"] in got["objects"] and ["Box", "MESH"] in got["objects"]
     assert sorted(got["bones"]) == sorted(c.name for c in tl.characters)  # one armature under each character
+    assert got["camera_angle_y"] == pytest.approx(YFOV, abs=1e-5)
+    camera = CameraPlanner(tl, 16 / 9).poses(np.arange(tl.frame_count))[:, :3, 3]
     for c in tl.characters:
         assert got["bones"][c.name] == list(c.skeleton.names)
         for f in frames:
@@ -274,6 +280,9 @@ def test_blender_imports_the_scene(tmp_path: Path) -> None:
             ours = np.asarray(c.joints[f], float)
             ours = np.stack([ours[:, 0], -ours[:, 2], ours[:, 1]], axis=-1)  # Y-up -> Blender's Z-up
             assert np.abs(theirs - ours).max() < TOLERANCE, f"{c.name} frame {f}: Blender puts a joint elsewhere"
+    for f in frames:
+        eye = camera[f]
+        assert np.abs(np.array(got["camera"][str(f)]) - [eye[0], -eye[2], eye[1]]).max() < TOLERANCE, f"camera, frame {f}"
 
 
 @pytest.mark.slow

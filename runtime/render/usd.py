@@ -45,9 +45,9 @@ FORMATS = ("usdc", "usda")
 EXTRA_MISSING = "USD export needs usd-core, which comes with the usd extra: pip install 'stagefight[usd]'"
 SKIPPED = "note: scene.usdc not written: " + EXTRA_MISSING
 CAMERA_VERTICAL_APERTURE = 24.0
-"""Millimetres (USD's aperture unit: tenths of a scene unit, so a 24 mm film back reads as 35 mm
-film's): any value gives the same view; the focal length follows from it and the renderer's
-``YFOV``.  Ours."""
+"""The film back's height, in USD's lens unit (a tenth of a scene unit, so Blender reads 2400 mm in
+a metre stage): only its ratio to the focal length matters, which follows from it and the
+renderer's ``YFOV``, so any value gives the same view.  24, 35 mm film's, ours."""
 CAMERA_CLIPPING = (0.25, 400.0)
 """Metres, the renderer's near and far planes (runtime/render/gl.py)."""
 
