@@ -163,6 +163,14 @@ def test_a_usd_file_where_a_folder_is_refused(tmp_path: Path, capsys: pytest.Cap
     assert "scene.usdc: is a folder" in capsys.readouterr().err
 
 
+def test_only_writing_usd_imports_pxr() -> None:
+    code = ("import sys; from runtime.cli import build_parser, main; build_parser(); "
+            "main(['check', '-q', 'stories/knockout.story']); import runtime.render.pipeline; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'pxr'))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert out.stdout.strip().splitlines()[-1] == "[]", out.stderr
+
+
 # ---- through the commands, on a planned story ----------------------------------------------------
 
 def _npz_joints(out: Path, timeline: Timeline) -> dict[str, np.ndarray]:
