@@ -125,6 +125,16 @@ def test_same_timeline_same_bytes_wherever_and_whenever_written(tmp_path: Path) 
         assert b"somewhere" not in b and str(tmp_path).encode() not in b
 
 
+def test_a_run_leaves_only_its_own_usd_file(tmp_path: Path) -> None:
+    tl = saved(sample_timeline(seconds=0.5), tmp_path)
+    assert usd.write_usd(tl, tmp_path, "usdc") == tmp_path / "scene.usdc"
+    assert usd.write_usd(tl, tmp_path, "usda") == tmp_path / "scene.usda"
+    assert not (tmp_path / "scene.usdc").exists()  # another run's, perhaps another plan's
+    assert usd.write_usd(tl, tmp_path, None) is None
+    assert not (tmp_path / "scene.usda").exists() and not (tmp_path / "scene.usdc").exists()
+    assert not list(tmp_path.glob(".scene.*"))  # no temporary file left
+
+
 def test_names_become_usd_identifiers() -> None:
     assert usd.identifier("crate 1") == "crate_1"
     assert usd.identifier("9LIVES") == "_9LIVES"
