@@ -170,6 +170,10 @@ def _info(args: argparse.Namespace) -> int:
     cats = Counter(a.category for a in lib.actions)
     out.write("  categories: " + ", ".join(f"{c} {cats[c]}" for c in ("attack", "defence", "transition", "reaction")
                                            if cats[c]) + "\n")
+    borrowed = lib.meta.get("borrowed")
+    if borrowed:  # issue 12 item 6 (runtime.motion.borrow)
+        out.write(f"  reactions: {borrowed['actions']} borrowed from {borrowed['from']} "
+                  f"({', '.join(borrowed['kinds'])}), retargeted to this skeleton\n")
     by_tag: dict[str, list[float]] = defaultdict(list)
     cat_of = {}
     for a, d in zip(lib.actions, dur):

@@ -127,12 +127,18 @@ def _actions_of(sig: Signals, manual: Sequence[ActionAnnotation] | None, vocabul
 
 def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Sequence[ActionAnnotation] | None],
                   *, parts: Sequence[BodyPart] | None = None, progress: Progress | None = None,
-                  vocabulary: str | None = None, sources: Sequence[str] | None = None) -> MotionLibrary:
+                  vocabulary: str | None = None, sources: Sequence[str] | None = None,
+                  borrowed: Sequence[tuple[Motion, Sequence[ActionAnnotation]]] = (),
+                  borrowed_from: str = "") -> MotionLibrary:
     """Compile sessions (``motions``, each with its annotations or ``None``) into a library (module docstring).
 
     ``parts`` default to ``bodyparts.map_body_parts`` of the sessions' shared
     skeleton; ``vocabulary`` (boxing, sword, running) to the library's name or
     ``guess_vocabulary``; ``sources`` name the sessions in ``ActionInfo.source``.
+    ``borrowed``: stretches of another library's sessions already retargeted to this skeleton
+    (``runtime.motion.borrow``), each with annotations covering all of it; their actions join the
+    motion graph at the nearest pose of the library's own (``graph.plan_graph``'s ``foreign``), and
+    ``meta["borrowed"]`` counts them, naming ``borrowed_from``.
     """
     say = progress or (lambda _m: None)
     started = time.perf_counter()
@@ -142,6 +148,13 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
         raise ValueError("one annotation list (or None) per motion")
     motions = merge_takes(name, motions, sources)
     sk = motions[0].skeleton
+    native = len(motions)
+    if borrowed:
+        sources = (list(sources) if sources is not None else [m.name or f"session{k + 1}" for k, m in enumerate(motions)]) \
+            + [f"{borrowed_from}:{m.name}" for m, _ in borrowed]
+        motions = list(motions) + [Motion(sk, m.fps, m.root_positions, m.rotations, m.name, dict(m.meta))
+                                   for m, _ in borrowed]
+        annotations = list(annotations) + [list(a) for _, a in borrowed]
     parts = tuple(parts) if parts is not None else map_body_parts(sk)
     names = tuple(p.name for p in parts)
     sources = list(sources) if sources is not None else [m.name or f"session{k + 1}" for k, m in enumerate(motions)]
@@ -151,10 +164,10 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
 
     infos: list[dict] = []
     rows: dict[str, list[np.ndarray]] = {k: [] for k in ("root", "capsules", "joints", "rotations", "root_height")}
-    starts, ends, keys = [], [], []
+    starts, ends, keys, foreign = [], [], [], []
     anchor_of = _anchors(sk, parts)
     motions = [m if abs(m.fps - FPS) <= 1e-9 else resample(m, FPS) for m in motions]
-    head_forward = facing_calibration(motions, parts)
+    head_forward = facing_calibration(motions[:native], parts)  # the performer's own takes only
     for k, m in enumerate(motions):
         say(f"building {name}: analysing session {k + 1}/{len(motions)} ({m.frame_count} frames)")
         sig = signals(m, parts, head_forward=head_forward)
@@ -169,13 +182,15 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
             starts.append(pose_features(arrays["joints"], arrays["root"], 0, FPS))
             ends.append(pose_features(arrays["joints"], arrays["root"], -1, FPS))
             keys.append(((k, ann.start), (k, min(ann.end, sig.frames - 1))))
+            foreign.append(k >= native)
     if not infos:
         raise LibraryError(f"library {name!r}: the sessions hold no action of 2 frames or more")
 
     say(f"building {name}: linking {len(infos)} actions into the motion graph")
     choosable = [i["tags"][0] not in FORCED_ONLY for i in infos]
     size = float(np.median([i["size"] for i in infos]))
-    plan = plan_graph(np.stack(starts), np.stack(ends), choosable, pose_keys=keys, size=size)
+    plan = plan_graph(np.stack(starts), np.stack(ends), choosable, pose_keys=keys, size=size,
+                      foreign=foreign if borrowed else None)
     kept = np.flatnonzero(plan.keep)
     actions: list[ActionInfo] = []
     counters: dict[str, int] = {}
@@ -212,6 +227,9 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
         dropped={infos[a]["source"]: why for a, why in plan.dropped.items()}, warnings=list(plan.warnings),
         build_seconds=round(time.perf_counter() - started, 3),
     )
+    if borrowed:
+        lib.meta["borrowed"] = {"from": borrowed_from, "actions": int(sum(foreign[o] for o in kept)),
+                                "kinds": sorted({infos[o]["tags"][0] for o in kept if foreign[o]})}
     for w in plan.warnings:
         say(f"building {name}: warning: {w}")
     return lib

@@ -32,14 +32,15 @@ ends join their nearest node whatever the distance, with a warning; when
 that still keeps less than half (takes of one performer recorded apart,
 whose poses never meet: a walk cycle, a guard), every node outside the main
 component joins its nearest node inside it, with a warning (the planner's
-cross-fade blends the two poses).  Nodes
+cross-fade blends the two poses).  Actions borrowed from another library (``foreign``) are linked
+first: their outer poses join the nearest pose group of the library's own (``join_foreign``).  Nodes
 are numbered by the number of choosable actions leaving them, most first
 (node 0 is the guard).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import networkx as nx
@@ -48,7 +49,7 @@ import numpy as np
 from .library import MotionLibrary
 from .vocabulary import FORCED_ONLY
 
-__all__ = ["GraphPlan", "JOIN_FACTOR", "POSE_THRESHOLD", "VELOCITY_WEIGHT", "group_poses",
+__all__ = ["GraphPlan", "JOIN_FACTOR", "join_foreign", "POSE_THRESHOLD", "VELOCITY_WEIGHT", "group_poses",
            "plan_graph", "pose_distances", "pose_features", "to_networkx"]
 
 POSE_THRESHOLD = 0.15
@@ -152,12 +153,14 @@ class GraphPlan:
 
 def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: Sequence[bool],
                *, pose_keys: Sequence[tuple[object, object]] | None = None, size: float = 1.0,
-               threshold: float = POSE_THRESHOLD) -> GraphPlan:
+               threshold: float = POSE_THRESHOLD, foreign: Sequence[bool] | None = None) -> GraphPlan:
     """Group the start and end poses of A actions into nodes and prune dead ends (module docstring).
 
     ``start_features``/``end_features``: (A, 2, J, 3) from ``pose_features``.
     ``pose_keys`` (optional): per action, hashable names of its start and end
     frames (session, frame); poses with the same name are the same pose.
+    ``foreign`` (optional): per action, whether it was borrowed from another library
+    (``join_foreign``: its outer poses join the nearest of the library's own).
     """
     A = len(start_features)
     choosable = np.asarray(choosable, bool)
@@ -185,6 +188,10 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
 
     def group_distance(g: int, h: int) -> float:
         return float(dist[np.ix_(members[g], members[h])].mean())
+
+    apart: set[int] = set()
+    if foreign is not None and any(foreign) and not all(foreign):
+        node, apart = join_foreign(node, ref, np.asarray(foreign, bool), group, group_distance, plan, threshold)
 
     graph0 = _multigraph(node, np.ones(A, bool))
     plan.components = sorted(((len(c), sum(1 for a in range(A) if node[a, 0] in c and node[a, 1] in c))
@@ -225,10 +232,12 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
             main = comps[min(range(len(comps)), key=lambda k: (-inside[k], -len(comps[k]), min(comps[k])))] \
                 if comps else set()
             outside = sorted(set(int(x) for x in nd[keep].ravel()) - set(main))
-            if bridge and outside and main:
+            bridged = [g for g in outside if g not in apart]
+            if bridge and bridged and main:
                 # takes that never meet the main component's poses (a walk cycle, a guard): each of their
-                # poses joins the nearest pose of the main component
-                for g in outside:
+                # poses joins the nearest pose of the main component (a borrowed chain's inner pose, the
+                # floor between a fall and its get-up, stays apart: its ends join)
+                for g in bridged:
                     best = min(main, key=lambda h: (group_distance(g, h), h))
                     nd[nd == g] = best
                     alias[alias == g] = best
@@ -270,12 +279,42 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
     plan.end = np.array([new[int(nd[a, 1])] if keep[a] else -1 for a in range(A)], np.int64)
     plan.keep = keep
     plan.nodes = len(order)
-    plan.joined = joined
+    plan.joined = plan.joined + joined
     plan.dropped = dropped
     if dropped:
         plan.warnings.append(f"{len(dropped)} of {A} actions dropped from the motion graph "
                              f"({', '.join(sorted(set(dropped.values())))})")
     return plan
+
+
+def join_foreign(node: np.ndarray, ref: np.ndarray, foreign: np.ndarray, group: np.ndarray,
+                 group_distance: Callable[[int, int], float], plan: GraphPlan,
+                 threshold: float) -> tuple[np.ndarray, set[int]]:
+    """Link borrowed actions into the graph where their poses meet the library's own.
+
+    A pose group made only of borrowed poses joins the nearest group holding a pose of the library's
+    own (mean pose distance), however far: a borrowed reaction starts from (and returns to) the
+    performer's nearest guard, and the planner's cross-fade blends the two.  A borrowed pose that is
+    both the end of one borrowed action and the start of another (the floor between a fall and its
+    get-up) stays a node of its own, so the chain is played through; the groups of such poses are
+    returned with the new nodes, for the pruning to keep apart.
+    """
+    native_poses = set(ref[~foreign].ravel().tolist())
+    inner = set(ref[foreign, 0].tolist()) & set(ref[foreign, 1].tolist())
+    native_groups = sorted({int(group[p]) for p in native_poses})
+    out = node.copy()
+    apart: set[int] = set()
+    for g in sorted({int(group[p]) for p in ref[foreign].ravel().tolist()}):
+        poses = set(np.flatnonzero(group == g).tolist())
+        if g in native_groups:
+            continue
+        if poses & inner:
+            apart.add(g)
+            continue
+        best = min(native_groups, key=lambda h: (group_distance(g, h), h))
+        out[node == g] = best
+        plan.joined.append((g, best, group_distance(g, best) / threshold))
+    return out, apart
 
 
 def _multigraph(node: np.ndarray, keep: np.ndarray) -> nx.MultiDiGraph:

@@ -31,14 +31,16 @@ from runtime.progress import LineProgress, status_line
 from . import annotations as ann_io
 from . import bvh, cache, generate
 from .bodyparts import map_body_parts
-from .build import FPS, build_library
+from .borrow import BORROW_FROM, borrowed_sessions
+from .build import FPS, build_library, merge_takes, missing_kinds
 from .cache import Inputs, imported_names, library_names
 from .cachedir import cache_root
-from .library import MotionLibrary
+from .library import BodyPart, MotionLibrary
+from .skeleton import Motion
 from .store import read_library, save_library, summary
 from .vocabulary import BUILTIN, ROLE_WORDS
 
-__all__ = ["Inputs", "Progress", "build_from", "build_library", "cached_summary", "check_import_name", "import_library", "imported_names",
+__all__ = ["Inputs", "Progress", "borrow_reactions", "build_from", "build_library", "cached_summary", "check_import_name", "import_library", "imported_names",
            "load_libraries",
            "inputs_for", "library_names", "load_library", "read_library", "save_library",
            "summary"]
@@ -73,7 +75,7 @@ def load_library(name: str, *, cache_dir: str | os.PathLike[str] | None = None,
     lib = cache.cached_library(name, key, cache_dir)
     if lib is not None:
         return lib
-    lib = build_from(spec, progress=say)
+    lib = build_from(spec, progress=say, cache_dir=cache_dir)
     cache.store_library(lib, key, cache_dir)
     return lib
 
@@ -89,8 +91,10 @@ def cached_summary(name: str, *, cache_dir: str | os.PathLike[str] | None = None
         return None
 
 
-def build_from(spec: Inputs, *, progress: Progress | None = None) -> MotionLibrary:
-    """Read an ``Inputs``' files and compile them (no cache)."""
+def build_from(spec: Inputs, *, progress: Progress | None = None,
+               cache_dir: str | os.PathLike[str] | None = None) -> MotionLibrary:
+    """Read an ``Inputs``' files and compile them (no cache; ``cache_dir`` is where the built-in
+    session to borrow reactions from lives, ``borrow_reactions``)."""
     say = progress or (lambda _m: None)
     started = time.perf_counter()
     motions = []
@@ -104,10 +108,33 @@ def build_from(spec: Inputs, *, progress: Progress | None = None) -> MotionLibra
     parts = map_body_parts(motions[0].skeleton, spec.overrides) if spec.overrides else None
     lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=spec.vocabulary,
                         sources=[b.name for b in spec.bvh])
+    if spec.name not in BUILTIN and "no reaction" in missing_kinds(lib):
+        borrowed = borrow_reactions(spec.name, motions, parts or lib.parts, cache_dir=cache_dir, progress=say)
+        if borrowed:
+            say(f"building {spec.name}: no reaction of its own: borrowing {len(borrowed)} stretch(es) of "
+                f"{BORROW_FROM}'s reactions, retargeted to its skeleton")
+            lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=spec.vocabulary,
+                                sources=[b.name for b in spec.bvh], borrowed=borrowed, borrowed_from=BORROW_FROM)
     lib.meta["build_seconds"] = round(time.perf_counter() - started, 3)
     say(f"built {spec.name}: {len(lib.actions)} actions, {lib.graph.number_of_nodes()} graph nodes "
         f"in {lib.meta['build_seconds']:.1f} s\n")
     return lib
+
+
+def borrow_reactions(name: str, motions: Sequence[Motion], parts: Sequence[BodyPart], *,
+                     cache_dir: str | os.PathLike[str] | None = None,
+                     progress: Progress | None = None) -> list[tuple[Motion, list[ann_io.ActionAnnotation]]]:
+    """``BORROW_FROM``'s reactions retargeted to the skeleton of ``motions`` (``runtime.motion.borrow``),
+    read from the built-in library's generated session (made if missing)."""
+    files = generate.session_files(BORROW_FROM, cache_dir=cache_root(cache_dir), progress=progress)
+    sources = []
+    for b, a in files:
+        m = bvh.load(b, fps=FPS)
+        sources.append((m, list(ann_io.read_resampled(a, FPS, float(m.meta.get("file_fps", FPS)), m.frame_count,
+                                                      BORROW_FROM))))
+    source_parts = map_body_parts(sources[0][0].skeleton)
+    target = merge_takes(name, motions)[0]
+    return borrowed_sessions(sources, source_parts, target, parts)
 
 
 def check_import_name(name: str, reserved: Iterable[str] = ()) -> None:
@@ -163,7 +190,7 @@ def import_library(name: str, files: Sequence[str | os.PathLike[str]], *,
     spec = cache.stage_import(name, paths, pairs, vocabulary=vocabulary, scale=scale, overrides=overrides,
                               cache_dir=cache_dir)
     try:
-        lib = build_from(spec, progress=progress or status_line)
+        lib = build_from(spec, progress=progress or status_line, cache_dir=cache_dir)
         key = spec.key()
     except BaseException:
         cache.discard_import(name, cache_dir)
