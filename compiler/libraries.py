@@ -33,6 +33,40 @@ class LibraryInfo:
     yet (then the compiler's checks that need them are skipped)."""
 
 
+MIXED = "+"
+"""Joins the names of a mixed library (``running+boxing``), as the motion layer names it
+(``runtime.motion.libraries.COMBINED``; a test checks they agree)."""
+
+
+def mixed_name(names: tuple[str, ...]) -> str:
+    """The library a CAST line's ``running and boxing`` names."""
+    return MIXED.join(names)
+
+
+def mixed_info(infos: tuple[LibraryInfo, ...]) -> LibraryInfo:
+    """What the compiler knows of a mixed library: every tag and category of each, the fastest top speed,
+    per tag the shortest and longest action of any and the earliest landing of any (issue 12, item 7)."""
+    categories: dict[str, str] | None = {}
+    timings: dict[str, tuple[float, float, float | None]] | None = {}
+    for info in infos:
+        if categories is not None:
+            categories = None if info.categories is None else {**info.categories, **categories}
+        if timings is not None and info.timings is not None:
+            for tag, (lo, hi, land) in info.timings.items():
+                if tag in timings:
+                    lo0, hi0, land0 = timings[tag]
+                    lands = [x for x in (land0, land) if x is not None]
+                    timings[tag] = (min(lo0, lo), max(hi0, hi), min(lands) if lands else None)
+                else:
+                    timings[tag] = (lo, hi, land)
+        else:
+            timings = None
+    return LibraryInfo(name=mixed_name(tuple(i.name for i in infos)), tags=frozenset().union(*(i.tags for i in infos)),
+                       top_speed=max(i.top_speed for i in infos), categories=categories,
+                       unusable=None if any(i.unusable is None for i in infos) else infos[0].unusable,
+                       timings=timings)
+
+
 class LibraryCatalog(Protocol):
     def names(self) -> list[str]:
         """Names of every library a story may use."""
@@ -45,3 +79,7 @@ class LibraryCatalog(Protocol):
     def info(self, name: str) -> LibraryInfo | None:
         """The library of that name, or None when there is none."""
         ...
+
+    # optional: ``mix_problem(names) -> str | None``, why the libraries cannot be mixed in one character's
+    # motions (different skeletons), or None; a catalog without it lets every mix pass the compiler
+

@@ -24,7 +24,7 @@ from .compiled import CombinationRecord, CompetitiveTerms, CooperativeTerms, Pro
 from .diagnostics import Diagnostics, Skip, fail, fail_unknown
 from .directions import Direction, Member, Mention, Opposition, PathStep, Resolved, Style
 from .expand import Crowd, expand_crowd
-from .libraries import LibraryCatalog, LibraryInfo
+from .libraries import MIXED, LibraryCatalog, LibraryInfo, mixed_info, mixed_name
 from .words import UnknownWord, action_tags, spoken_forms
 
 BEAT_VERBS = (
@@ -166,6 +166,23 @@ class _Resolver:
                 return self.roles[form]
         return None
 
+    def mixed_library(self, cm: ast.CastMember) -> tuple[str, LibraryInfo]:
+        """``running and boxing``: the mixed library's name and what is known of it; every name a library,
+        none twice, and (when the catalog can tell) all of one skeleton."""
+        names: list[str] = []
+        for w in cm.libraries:
+            lib = self.library(w)
+            if lib in names:
+                fail(f'{cm.name.text} names the motion library "{lib}" twice', w)
+            names.append(lib)
+        infos = tuple(self.info(n, w) for n, w in zip(names, cm.libraries))
+        problem = getattr(self.catalog, "mix_problem", None)
+        why = problem(tuple(names)) if problem is not None else None
+        if why:
+            fail(f"{cm.name.text}'s motions cannot mix {' and '.join(names)}: {why}", cm.libraries[-1],
+                 hint="mix libraries of one skeleton (the built-in running and boxing are)")
+        return mixed_name(tuple(names)), mixed_info(infos)
+
     def info(self, library: str, node: object) -> LibraryInfo:
         info = self.catalog.info(library)
         if info is None:
@@ -295,6 +312,22 @@ class _Resolver:
             colour = c
         library, style = self.default_library, None
         is_style = lambda w: w.text in self.styles or w.text in self.style_defs  # noqa: E731
+        mixed: LibraryInfo | None = None
+        if cm.libraries:
+            library, mixed = self.mixed_library(cm)
+            for w in rest:
+                if not is_style(w):
+                    pool = self.style_names() + list(C.PALETTE)
+                    if self.library_or_none(w.text):
+                        fail(f'{name} already has its motion libraries ("{" and ".join(x.text for x in cm.libraries)}")',
+                             w, hint="name every library in the one list: running and boxing")
+                    fail_unknown(None, f'"{w.text}" is not a style or a colour', w, hint=did_you_mean(w.text, pool))
+            if len(rest) > 1:
+                fail_unknown(None, f'{name} already has a style ("{rest[0].text}")', rest[1],
+                             hint="give one list of libraries, one style and one colour")
+            if rest:
+                style = self.style_of(rest[0])
+            rest = []
         if len(rest) == 1:
             (w,) = rest
             if is_style(w) and w.text in self.roles:  # "boxer", "swordsman": the performer and the style
@@ -322,9 +355,10 @@ class _Resolver:
                 fail_unknown("colour", f'unknown colour "{extra.text}"', extra, hint=colour_hint)
             fail_unknown(None, f'{name} already has a motion library ("{rest[0].text}") and a style '
                          f'("{rest[1].text}")', extra, hint="give one library, one style and one colour")
-        info = self.info(library, cm.name)
+        info = mixed if mixed is not None else self.info(library, cm.name)
         if style is None:
-            default = C.LIBRARY_DEFAULT_STYLES.get(library)
+            # a mixed library's usual style is its last library's: running and boxing fight as a boxer
+            default = C.LIBRARY_DEFAULT_STYLES.get(library.split(MIXED)[-1])
             if default is None:
                 fail(f"{name} needs a style", cm.name,
                      hint="for example: " + ", ".join(sorted(C.BUILTIN_STYLES)))

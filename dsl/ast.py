@@ -153,6 +153,8 @@ class CastMember:
     enters: Time | None
     team: Union[Name, Word, None]
     span: Span = field(kw_only=True)
+    libraries: tuple[Word, ...] = field(default=(), kw_only=True)
+    """``running and boxing``: the motion libraries of a mixed library, in order (empty: none given so)."""
 
 
 @dataclass(frozen=True)

@@ -261,6 +261,9 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
     def cast_word(self, meta: Any, children: Sequence[Token]) -> tuple[str, Any]:
         return ("word", self._word(children[0]))
 
+    def cast_libraries(self, meta: Any, children: Sequence[Token]) -> tuple[str, Any]:
+        return ("libraries", tuple(self._word(t) for t in children))
+
     def cast_hex(self, meta: Any, children: Sequence[Token]) -> tuple[str, Any]:
         return ("colour", ast.HexColour(str(children[0]).lower(), span=self._tspan(children[0])))
 
@@ -287,6 +290,7 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
     _CAST_FIELD_WORDS = {
         "colour": "colour", "intelligence": "intelligence", "at": "start (at ...)",
         "facing": "facing", "enters": "entrance (enters at ...)", "team": "team",
+        "libraries": "motion libraries (... and ...)",
     }
 
     def cast_line(self, meta: Any, children: Sequence[Any]) -> ast.CastMember:
@@ -303,6 +307,7 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
         return ast.CastMember(
             name, tuple(words), fields.get("colour"), fields.get("intelligence"), fields.get("at"),
             fields.get("facing"), fields.get("enters"), fields.get("team"), span=self._span(meta),
+            libraries=fields.get("libraries", ()),
         )
 
     def cast_header(self, meta: Any, children: Sequence[Any]) -> Span:

@@ -29,8 +29,9 @@ from collections.abc import Callable, Iterable
 
 from compiler.libraries import DEFAULT_RUN_SPEED, DEFAULT_WALK_SPEED, LibraryInfo
 from runtime.motion import vocabulary
+from runtime.errors import LibraryError
 from runtime.motion.cache import library_path
-from runtime.motion.libraries import cached_summary, library_names, load_library, summary
+from runtime.motion.libraries import cached_summary, check_combination, library_names, load_library, summary
 
 __all__ = ["Catalog", "default_catalog"]
 
@@ -79,6 +80,15 @@ class Catalog:
         return LibraryInfo(name=name, tags=frozenset(summ["tags"]) | frozenset(vocabulary.CATEGORIES),
                            top_speed=speed, categories=dict(summ["categories"]), unusable=unusable(summ),
                            timings=timings)
+
+    def mix_problem(self, names: tuple[str, ...]) -> str | None:
+        """Why ``names`` cannot be mixed in one character's motions (a CAST line's ``running and boxing``),
+        or None (issue 12 item 7; ``runtime.motion.libraries.check_combination``)."""
+        try:
+            check_combination(names, cache_dir=self.cache_dir, progress=self.progress)
+        except LibraryError as exc:
+            return exc.message
+        return None
 
     def _stored_timings(self, name: str) -> dict[str, tuple[float, float, float | None]] | None:
         """The timings of a library cached up to date, from its json (its actions' frame counts and

@@ -129,7 +129,7 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
                   *, parts: Sequence[BodyPart] | None = None, progress: Progress | None = None,
                   vocabulary: str | None = None, sources: Sequence[str] | None = None,
                   borrowed: Sequence[tuple[Motion, Sequence[ActionAnnotation]]] = (),
-                  borrowed_from: str = "") -> MotionLibrary:
+                  borrowed_from: str = "", session_library: Sequence[int] | None = None) -> MotionLibrary:
     """Compile sessions (``motions``, each with its annotations or ``None``) into a library (module docstring).
 
     ``parts`` default to ``bodyparts.map_body_parts`` of the sessions' shared
@@ -138,7 +138,9 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
     ``borrowed``: stretches of another library's sessions already retargeted to this skeleton
     (``runtime.motion.borrow``), each with annotations covering all of it; their actions join the
     motion graph at the nearest pose of the library's own (``graph.plan_graph``'s ``foreign``), and
-    ``meta["borrowed"]`` counts them, naming ``borrowed_from``.
+    ``meta["borrowed"]`` counts them, naming ``borrowed_from``.  ``session_library``: per session, which
+    library of a mixed one (``running+boxing``) it belongs to; the graph links them where their poses meet
+    (``graph.plan_graph``'s ``library``).
     """
     say = progress or (lambda _m: None)
     started = time.perf_counter()
@@ -164,7 +166,7 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
 
     infos: list[dict] = []
     rows: dict[str, list[np.ndarray]] = {k: [] for k in ("root", "capsules", "joints", "rotations", "root_height")}
-    starts, ends, keys, foreign = [], [], [], []
+    starts, ends, keys, foreign, owner = [], [], [], [], []
     anchor_of = _anchors(sk, parts)
     motions = [m if abs(m.fps - FPS) <= 1e-9 else resample(m, FPS) for m in motions]
     head_forward = facing_calibration(motions[:native], parts)  # the performer's own takes only
@@ -183,6 +185,7 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
             ends.append(pose_features(arrays["joints"], arrays["root"], -1, FPS))
             keys.append(((k, ann.start), (k, min(ann.end, sig.frames - 1))))
             foreign.append(k >= native)
+            owner.append(int(session_library[k]) if session_library is not None and k < native else -1)
     if not infos:
         raise LibraryError(f"library {name!r}: the sessions hold no action of 2 frames or more")
 
@@ -190,7 +193,8 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
     choosable = [i["tags"][0] not in FORCED_ONLY for i in infos]
     size = float(np.median([i["size"] for i in infos]))
     plan = plan_graph(np.stack(starts), np.stack(ends), choosable, pose_keys=keys, size=size,
-                      foreign=foreign if borrowed else None)
+                      foreign=foreign if borrowed else None,
+                      library=owner if session_library is not None else None)
     kept = np.flatnonzero(plan.keep)
     actions: list[ActionInfo] = []
     counters: dict[str, int] = {}

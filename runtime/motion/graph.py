@@ -33,7 +33,8 @@ that still keeps less than half (takes of one performer recorded apart,
 whose poses never meet: a walk cycle, a guard), every node outside the main
 component joins its nearest node inside it, with a warning (the planner's
 cross-fade blends the two poses).  Actions borrowed from another library (``foreign``) are linked
-first: their outer poses join the nearest pose group of the library's own (``join_foreign``).  Nodes
+first: their outer poses join the nearest pose group of the library's own (``join_foreign``); so are the
+libraries of a mixed library, at their nearest poses when none are shared (``join_libraries``).  Nodes
 are numbered by the number of choosable actions leaving them, most first
 (node 0 is the guard).
 """
@@ -49,7 +50,7 @@ import numpy as np
 from .library import MotionLibrary
 from .vocabulary import FORCED_ONLY
 
-__all__ = ["GraphPlan", "JOIN_FACTOR", "join_foreign", "POSE_THRESHOLD", "VELOCITY_WEIGHT", "group_poses",
+__all__ = ["GraphPlan", "JOIN_FACTOR", "join_foreign", "join_libraries", "POSE_THRESHOLD", "VELOCITY_WEIGHT", "group_poses",
            "plan_graph", "pose_distances", "pose_features", "to_networkx"]
 
 POSE_THRESHOLD = 0.15
@@ -153,7 +154,8 @@ class GraphPlan:
 
 def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: Sequence[bool],
                *, pose_keys: Sequence[tuple[object, object]] | None = None, size: float = 1.0,
-               threshold: float = POSE_THRESHOLD, foreign: Sequence[bool] | None = None) -> GraphPlan:
+               threshold: float = POSE_THRESHOLD, foreign: Sequence[bool] | None = None,
+               library: Sequence[int] | None = None) -> GraphPlan:
     """Group the start and end poses of A actions into nodes and prune dead ends (module docstring).
 
     ``start_features``/``end_features``: (A, 2, J, 3) from ``pose_features``.
@@ -161,6 +163,7 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
     frames (session, frame); poses with the same name are the same pose.
     ``foreign`` (optional): per action, whether it was borrowed from another library
     (``join_foreign``: its outer poses join the nearest of the library's own).
+    ``library`` (optional): per action, which library of a mixed one it comes from (``join_libraries``).
     """
     A = len(start_features)
     choosable = np.asarray(choosable, bool)
@@ -189,6 +192,9 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
     def group_distance(g: int, h: int) -> float:
         return float(dist[np.ix_(members[g], members[h])].mean())
 
+    if library is not None and len(set(library)) > 1:
+        node = join_libraries(node, ref, np.asarray(library), np.asarray(choosable, bool), group, group_distance,
+                              plan, threshold)
     apart: set[int] = set()
     if foreign is not None and any(foreign) and not all(foreign):
         node, apart = join_foreign(node, ref, np.asarray(foreign, bool), group, group_distance, plan, threshold)
@@ -285,6 +291,43 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
         plan.warnings.append(f"{len(dropped)} of {A} actions dropped from the motion graph "
                              f"({', '.join(sorted(set(dropped.values())))})")
     return plan
+
+
+def join_libraries(node: np.ndarray, ref: np.ndarray, library: np.ndarray, choosable: np.ndarray,
+                   group: np.ndarray, group_distance: Callable[[int, int], float], plan: GraphPlan,
+                   threshold: float) -> np.ndarray:
+    """Link the libraries of a mixed one (``running+boxing``) where their poses meet.
+
+    When no pose group holds poses of both a library and the ones before it, the nearest pair of groups
+    (mean pose distance), one of each, becomes one node; only groups that are *hubs* of their library
+    are paired (a choosable action of it starts there and an action of it ends there), so that the link
+    lies inside each library's own graph.  Groups the clustering already shares link the libraries
+    where they meet at any pose.  The planner's cross-fade blends the two poses of a joined node.
+    """
+    out = node.copy()
+    libs = sorted(set(int(x) for x in library))
+
+    def groups_of(sel: np.ndarray, hubs: bool) -> set[int]:
+        if not hubs:
+            return {int(g) for g in out[sel].ravel()}
+        starts = {int(g) for g in out[sel & choosable, 0]}
+        ends = {int(g) for g in out[sel, 1]}
+        return starts & ends
+
+    for k, lib in enumerate(libs[1:], start=1):
+        before = np.isin(library, libs[:k])
+        mine = library == lib
+        if groups_of(before, False) & groups_of(mine, False):
+            continue
+        a, b = sorted(groups_of(before, True)), sorted(groups_of(mine, True))
+        if not a or not b:
+            continue
+        d, ga, gb = min((group_distance(g, h), g, h) for g in a for h in b)
+        out[out == gb] = ga
+        plan.joined.append((gb, ga, d / threshold))
+        plan.warnings.append(f"the mixed libraries' poses meet nowhere within the pose threshold: linked at their "
+                             f"nearest poses ({d / threshold:.1f} x the threshold apart)")
+    return out
 
 
 def join_foreign(node: np.ndarray, ref: np.ndarray, foreign: np.ndarray, group: np.ndarray,

@@ -24,6 +24,8 @@ import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
+import numpy as np
+
 from dsl.errors import did_you_mean
 from runtime.errors import LibraryError
 from runtime.progress import LineProgress, status_line
@@ -32,7 +34,7 @@ from . import annotations as ann_io
 from . import bvh, cache, generate
 from .bodyparts import map_body_parts
 from .borrow import BORROW_FROM, borrowed_sessions
-from .build import FPS, build_library, merge_takes, missing_kinds
+from .build import BONE_SLACK, BONE_TOLERANCE, FPS, build_library, merge_takes, missing_kinds
 from .cache import Inputs, imported_names, library_names
 from .cachedir import cache_root
 from .library import BodyPart, MotionLibrary
@@ -40,7 +42,8 @@ from .skeleton import Motion
 from .store import read_library, save_library, summary
 from .vocabulary import BUILTIN, ROLE_WORDS
 
-__all__ = ["Inputs", "Progress", "borrow_reactions", "build_from", "build_library", "cached_summary", "check_import_name", "import_library", "imported_names",
+__all__ = ["COMBINED", "Inputs", "Progress", "borrow_reactions", "build_from", "check_combination", "combined_name",
+           "combined_names", "build_library", "cached_summary", "check_import_name", "import_library", "imported_names",
            "load_libraries",
            "inputs_for", "library_names", "load_library", "read_library", "save_library",
            "summary"]
@@ -48,8 +51,64 @@ __all__ = ["Inputs", "Progress", "borrow_reactions", "build_from", "build_librar
 Progress = LineProgress
 
 
+COMBINED = "+"
+"""Joins the names of a mixed library: ``running+boxing`` is the running and the boxing motions in one
+library (a story's ``CAST`` line ``RUNNER: running and boxing, ...``)."""
+
+
+def combined_names(name: str) -> list[str] | None:
+    """The libraries a mixed library's name joins (``running+boxing`` -> running, boxing), else None."""
+    return name.split(COMBINED) if COMBINED in name else None
+
+
+def combined_name(names: Sequence[str]) -> str:
+    """The name of the mixed library of ``names``, in their order."""
+    return COMBINED.join(names)
+
+
+def check_combination(names: Sequence[str], *, cache_dir: str | os.PathLike[str] | None = None,
+                      progress: Progress | None = None) -> None:
+    """Refuse a mixed library of ``names`` (each built-in or imported) unless they are distinct and their
+    motions are of one skeleton (same joints, bones within ``build.BONE_TOLERANCE``: the takes merge).
+
+    Loads (or builds) each library; raises ``LibraryError`` saying which two differ and how."""
+    if len(names) < 2 or len(set(names)) != len(names):
+        raise LibraryError(f"a mixed library names two or more different libraries, not {' and '.join(names)}")
+    libs = [load_library(n, cache_dir=cache_dir, progress=progress) for n in names]
+    first = libs[0]
+    for lib in libs[1:]:
+        sk, ok = lib.skeleton, first.skeleton
+        if sk.names != ok.names or sk.parents != ok.parents:
+            raise LibraryError(f"the {first.name} and {lib.name} motions are of different skeletons "
+                               f"({ok.joint_count} and {sk.joint_count} joints): a character's motions play on one body",
+                               hint="mix libraries of one performer's skeleton (the built-in boxing and running are)")
+        a, b = np.asarray(ok.offsets)[1:], np.asarray(sk.offsets)[1:]
+        la = np.linalg.norm(a, axis=1)
+        if np.any(np.linalg.norm(a - b, axis=1) > BONE_TOLERANCE * la + BONE_SLACK):
+            raise LibraryError(f"the {first.name} and {lib.name} motions are of different skeletons (their bones "
+                               f"differ by more than {BONE_TOLERANCE:.0%}): a character's motions play on one body",
+                               hint="mix libraries of one performer's skeleton (the built-in boxing and running are)")
+
+
+def _combined_inputs(name: str, names: Sequence[str], cache_dir: str | os.PathLike[str] | None,
+                     progress: Progress | None) -> Inputs:
+    specs = [inputs_for(n, cache_dir=cache_dir, progress=progress) for n in names]
+    if any(combined_names(n) for n in names):
+        raise LibraryError(f"library {name!r}: a mixed library mixes libraries, not mixed ones")
+    if len({(sp.scale, sp.overrides) for sp in specs}) > 1:
+        raise LibraryError(f"library {name!r}: {' and '.join(names)} were imported with different --scale or "
+                           "body-part overrides; import them alike to mix them")
+    # the annotations' tags are each library's own: not checked against one vocabulary
+    return Inputs(name, tuple(b for sp in specs for b in sp.bvh), tuple(a for sp in specs for a in sp.annotations),
+                  None, specs[0].scale, specs[0].overrides)
+
+
 def inputs_for(name: str, *, cache_dir: str | os.PathLike[str] | None = None, progress: Progress | None = None) -> Inputs:
-    """What library ``name`` is built from (for a built-in one, its generated session, made if missing)."""
+    """What library ``name`` is built from (for a built-in one, its generated session, made if missing; for a
+    mixed one, ``running+boxing``, the sessions of each library it names, in order)."""
+    parts = combined_names(name)
+    if parts is not None:
+        return _combined_inputs(name, parts, cache_dir, progress)
     if name in BUILTIN:
         # looked up on the module at call time, so tests can swap in short sessions
         files = generate.session_files(name, cache_dir=cache_root(cache_dir), progress=progress)
@@ -106,15 +165,22 @@ def build_from(spec: Inputs, *, progress: Progress | None = None,
         anns.append(None if a is None else ann_io.read_resampled(a, FPS, float(m.meta.get("file_fps", FPS)),
                                                                 m.frame_count, spec.vocabulary))
     parts = map_body_parts(motions[0].skeleton, spec.overrides) if spec.overrides else None
+    owner = None
+    mixed = combined_names(spec.name)
+    if mixed is not None:  # which library each session comes from, for the graph to link them
+        owner = [k for k, n in enumerate(mixed) for _ in inputs_for(n, cache_dir=cache_dir).bvh]
     lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=spec.vocabulary,
-                        sources=[b.name for b in spec.bvh])
+                        sources=[b.name for b in spec.bvh], session_library=owner)
     if spec.name not in BUILTIN and "no reaction" in missing_kinds(lib):
         borrowed = borrow_reactions(spec.name, motions, parts or lib.parts, cache_dir=cache_dir, progress=say)
         if borrowed:
             say(f"building {spec.name}: no reaction of its own: borrowing {len(borrowed)} stretch(es) of "
                 f"{BORROW_FROM}'s reactions, retargeted to its skeleton")
             lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=spec.vocabulary,
-                                sources=[b.name for b in spec.bvh], borrowed=borrowed, borrowed_from=BORROW_FROM)
+                                sources=[b.name for b in spec.bvh], borrowed=borrowed, borrowed_from=BORROW_FROM,
+                                session_library=owner)
+    if combined_names(spec.name) is not None:
+        lib.meta["combined"] = combined_names(spec.name)
     lib.meta["build_seconds"] = round(time.perf_counter() - started, 3)
     say(f"built {spec.name}: {len(lib.actions)} actions, {lib.graph.number_of_nodes()} graph nodes "
         f"in {lib.meta['build_seconds']:.1f} s\n")

@@ -1,0 +1,134 @@
+"""Mixed libraries (issue 12, item 7): a CAST line naming two libraries of one skeleton
+(``RUNNER: running and boxing, chaser, ...``) gives the character one library holding both, its motion
+graph linked where their poses meet (``graph.join_libraries``), and the planner moves between them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from compiler.driver import compile_file, compile_source
+from compiler.libraries import MIXED, LibraryInfo, mixed_info
+from dsl.errors import StoryErrors
+from dsl.parser import parse
+from runtime.commands.catalog import default_catalog
+from runtime.errors import LibraryError
+from runtime.motion.graph import plan_graph
+from runtime.motion.libraries import COMBINED, check_combination, combined_names, load_library
+
+from .catalogs import FakeCatalog, builtin_catalog
+
+ROOT = Path(__file__).resolve().parent.parent
+STORY = ROOT / "stories" / "run-in-and-fight.story"
+
+TEXT = """Title: t
+Length: 10s
+CAST:
+    RUNNER: running and boxing, chaser, at (0, 0), blue.
+    BRUTE: boxer, at (3, 0), red.
+EXT. STREET - NIGHT
+RUNNER and BRUTE fight.
+"""
+
+
+class MixCatalog(FakeCatalog):
+    """The built-in libraries, where sword's skeleton is another (as the real ones are)."""
+
+    def mix_problem(self, names: tuple[str, ...]) -> str | None:
+        return "they are of different skeletons (21 and 22 joints)" if "sword" in names else None
+
+
+def mix_catalog() -> MixCatalog:
+    b = builtin_catalog()
+    return MixCatalog([b.info(n) for n in b.names()], b.role_words())
+
+
+def errors(text: str) -> list[tuple[str, str]]:
+    with pytest.raises(StoryErrors) as e:
+        compile_source(text, "s.story", catalog=mix_catalog())
+    return [(f"{x.span.line}:{x.span.column}", x.message) for x in e.value.errors]
+
+
+def test_the_names_agree_between_the_layers() -> None:
+    assert MIXED == COMBINED
+    assert combined_names("running+boxing") == ["running", "boxing"] and combined_names("boxing") is None
+
+
+def test_a_cast_line_names_two_libraries() -> None:
+    story = parse(TEXT, "s.story")
+    assert [w.text for w in story.cast[0].libraries] == ["running", "boxing"]
+    assert [w.text for w in story.cast[0].words] == ["chaser", "blue"]
+    compiled = compile_source(TEXT, "s.story", catalog=mix_catalog()).story
+    runner = next(c for c in compiled.characters if c.name == "RUNNER")
+    assert runner.library == "running+boxing"
+
+
+def test_without_a_style_a_mixed_library_fights_as_its_last_library() -> None:
+    text = TEXT.replace("running and boxing, chaser,", "running and boxing,")
+    compile_source(text, "s.story", catalog=mix_catalog())  # boxing's usual style: boxer
+
+
+def test_mixed_library_errors_are_located() -> None:
+    assert errors(TEXT.replace("running and boxing", "running and boxin")) == [
+        ("4:25", 'unknown motion library "boxin"')]
+    assert errors(TEXT.replace("running and boxing", "running and sword")) == [
+        ("4:25", "RUNNER's motions cannot mix running and sword: they are of different skeletons (21 and 22 joints)")]
+    assert errors(TEXT.replace("running and boxing", "boxing and boxers")) == [
+        ("4:24", 'RUNNER names the motion library "boxing" twice')]
+    assert errors(TEXT.replace("running and boxing, chaser", "running and boxing, sword")) == [
+        ("4:33", 'RUNNER already has its motion libraries ("running and boxing")')]
+
+
+def test_mixed_info_is_the_union() -> None:
+    a = LibraryInfo("running", frozenset({"run", "catch"}), 6.0, {"run": "transition"}, timings={"run": (0.5, 1.0, None)})
+    b = LibraryInfo("boxing", frozenset({"jab"}), 1.5, {"jab": "attack"},
+                    timings={"jab": (0.4, 0.9, 0.2), "run": (0.3, 2.0, None)})
+    m = mixed_info((a, b))
+    assert m.name == "running+boxing" and m.tags == {"run", "catch", "jab"} and m.top_speed == 6.0
+    assert m.categories == {"run": "transition", "jab": "attack"}
+    assert m.timings == {"run": (0.3, 2.0, None), "jab": (0.4, 0.9, 0.2)}
+
+
+def test_libraries_whose_poses_never_meet_are_linked_at_their_nearest_hubs() -> None:
+    rng = np.random.default_rng(1)
+    poses = rng.normal(size=(4, 2, 5, 3))
+    poses[:, 1] = 0.0
+    poses[2:] += 10.0  # library 1 far from library 0
+    A, B, C, D = poses
+    starts, ends = np.stack([A, B, C, D]), np.stack([B, A, D, C])
+    plan = plan_graph(starts, ends, [True] * 4, threshold=0.01, library=[0, 0, 1, 1])
+    assert plan.keep.all() and plan.nodes == 3
+    alone = plan_graph(starts, ends, [True] * 4, threshold=0.01)
+    assert alone.keep.sum() == 2  # without the link, one library is outside the main component
+
+
+def test_the_motion_layer_refuses_mixes_of_other_skeletons() -> None:
+    with pytest.raises(LibraryError, match="different skeletons"):
+        check_combination(["running", "sword"])
+    with pytest.raises(LibraryError, match="two or more different libraries"):
+        check_combination(["boxing", "boxing"])
+    with pytest.raises(LibraryError, match="no motion library named 'boxin'"):
+        load_library("running+boxin")
+
+
+def test_the_running_and_boxing_library_holds_both_in_one_graph() -> None:
+    lib = load_library("running+boxing")
+    run, box = load_library("running"), load_library("boxing")
+    assert len(lib.actions) == len(run.actions) + len(box.actions)
+    assert lib.meta["combined"] == ["running", "boxing"]
+    from_running = {a.start_node for a in lib.actions if a.source.startswith("running")}
+    from_boxing = {a.start_node for a in lib.actions if a.source.startswith("boxing")}
+    assert from_running & from_boxing  # a node where the two meet
+
+
+def test_the_story_checks_clean_and_names_the_mixed_library() -> None:
+    result = compile_file(STORY, catalog=default_catalog())
+    assert result.warnings == []
+    assert {c.name: c.library for c in result.story.characters} == {"RUNNER": "running+boxing", "BRUTE": "boxing"}
+    text = STORY.read_text(encoding="utf-8").replace("running and boxing", "running and sword")
+    with pytest.raises(StoryErrors) as e:
+        compile_source(text, "run.story", catalog=default_catalog())
+    (err,) = e.value.errors
+    assert (err.span.line, err.span.column) == (13, 25) and "different skeletons" in err.message
