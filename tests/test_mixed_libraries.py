@@ -15,6 +15,8 @@ from dsl.errors import StoryErrors
 from dsl.parser import parse
 from runtime.commands.catalog import default_catalog
 from runtime.errors import LibraryError
+from runtime.lsp.document import Position, analyse
+from runtime.lsp.features import complete
 from runtime.motion.graph import plan_graph
 from runtime.motion.libraries import COMBINED, check_combination, combined_names, load_library
 
@@ -132,3 +134,13 @@ def test_the_story_checks_clean_and_names_the_mixed_library() -> None:
         compile_source(text, "run.story", catalog=default_catalog())
     (err,) = e.value.errors
     assert (err.span.line, err.span.column) == (13, 25) and "different skeletons" in err.message
+
+
+def test_the_catalog_and_the_language_server_know_the_mixed_library() -> None:
+    catalog = default_catalog()
+    info = catalog.info("running+boxing")
+    assert info is not None and {"jab", "sprint", "catch"} <= info.tags
+    text = STORY.read_text(encoding="utf-8").rstrip("\n") + "\nRUNNER "
+    doc = analyse(text, "run.story", catalog)
+    labels = {i.label for i in complete(doc, Position(text.count("\n"), len("RUNNER ")))}
+    assert {"jabs", "sprints"} <= labels, sorted(labels)[:40]

@@ -27,7 +27,7 @@ import json
 import os
 from collections.abc import Callable, Iterable
 
-from compiler.libraries import DEFAULT_RUN_SPEED, DEFAULT_WALK_SPEED, LibraryInfo
+from compiler.libraries import DEFAULT_RUN_SPEED, DEFAULT_WALK_SPEED, MIXED, LibraryInfo, mixed_info
 from runtime.motion import vocabulary
 from runtime.errors import LibraryError
 from runtime.motion.cache import library_path
@@ -58,6 +58,9 @@ class Catalog:
         return self._infos[name]
 
     def _info(self, name: str) -> LibraryInfo | None:
+        if MIXED in name:  # a mixed library (a CAST line's "running and boxing"): what its libraries know
+            infos = tuple(self.info(n) for n in name.split(MIXED))
+            return None if any(i is None for i in infos) else mixed_info(infos)  # type: ignore[arg-type]
         if name not in self.names():
             return None
         summ = cached_summary(name, cache_dir=self.cache_dir)
