@@ -17,6 +17,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
 from .annotations import ActionAnnotation
 from .library import BodyPart
 from .retarget import retarget
@@ -50,19 +52,22 @@ def pick_stretches(annotations: Sequence[ActionAnnotation]) -> list[tuple[int, i
 
 
 def borrowed_sessions(sources: Sequence[tuple[Motion, Sequence[ActionAnnotation]]], source_parts: Sequence[BodyPart],
-                      target_ref: Motion, target_parts: Sequence[BodyPart]) -> list[tuple[Motion, list[ActionAnnotation]]]:
+                      target_ref: Motion, target_parts: Sequence[BodyPart], *, source_face: np.ndarray | None = None,
+                      target_face: np.ndarray | None = None) -> list[tuple[Motion, list[ActionAnnotation]]]:
     """The stretches to borrow from ``sources`` (the built-in library's takes with their annotations),
     each retargeted to ``target_ref``'s skeleton, as (motion, annotations covering all of it).
 
     Each kind comes from the first take that holds it; the take's first frame (a guard) is the source's
-    reference pose, ``target_ref``'s first frame the target's (``retarget``)."""
+    reference pose, ``target_ref``'s first frame the target's; the faces are each head joint's forward
+    (``retarget``)."""
     out: list[tuple[Motion, list[ActionAnnotation]]] = []
     wanted = set(BORROW_KINDS)
     for motion, anns in sources:
         stretches = [s for s in pick_stretches(anns) if s[2][0].base in wanted]
         if not stretches:
             continue
-        whole = retarget(motion, source_parts, 0, target_ref.skeleton, target_parts, target_ref)
+        whole = retarget(motion, source_parts, 0, target_ref.skeleton, target_parts, target_ref,
+                         source_face=source_face, target_face=target_face)
         for start, end, shifted in stretches:
             piece = whole.slice(start, min(end + 1, whole.frame_count))
             name = f"{motion.name}_{shifted[0].base}_{start}"

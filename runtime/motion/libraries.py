@@ -38,6 +38,7 @@ from .build import BONE_SLACK, BONE_TOLERANCE, FPS, build_library, merge_takes, 
 from .cache import Inputs, imported_names, library_names
 from .cachedir import cache_root
 from .library import BodyPart, MotionLibrary
+from .signals import facing_calibration
 from .skeleton import Motion
 from .store import read_library, save_library, summary
 from .vocabulary import BUILTIN, ROLE_WORDS
@@ -199,8 +200,10 @@ def borrow_reactions(name: str, motions: Sequence[Motion], parts: Sequence[BodyP
         sources.append((m, list(ann_io.read_resampled(a, FPS, float(m.meta.get("file_fps", FPS)), m.frame_count,
                                                       BORROW_FROM))))
     source_parts = map_body_parts(sources[0][0].skeleton)
-    target = merge_takes(name, motions)[0]
-    return borrowed_sessions(sources, source_parts, target, parts)
+    takes = merge_takes(name, motions)
+    return borrowed_sessions(sources, source_parts, takes[0], parts,
+                             source_face=facing_calibration([m for m, _ in sources], source_parts),
+                             target_face=facing_calibration(takes, tuple(parts)))
 
 
 def check_import_name(name: str, reserved: Iterable[str] = ()) -> None:

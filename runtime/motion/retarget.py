@@ -20,7 +20,10 @@ frame of its first take), turned to face the same way.  For a driven joint with 
 where ``d_t`` and ``d_s`` are the part's direction (near end to far end, or the tip) in the two
 reference poses and ``swing`` the shortest rotation between them: at ``t = ref`` each part of the
 target points where the source's does, and ever after it turns as the source's turns, so every part
-points as in the source while its twist is the target's own.
+points as in the source while its twist is the target's own.  The trunk and the head are twisted
+besides (``twist_to``, about the part's direction) so that, in the reference poses, the hips' and the
+shoulders' left-right axes and the face point as the source's do: a boxer's guard is bladed, the head
+turned from the hips toward the opponent, while a performer's first frame may stand square.
 
 The root travels as the source's, scaled by the ratio of leg lengths (a longer body steps farther),
 and each frame is lifted so that the target's lowest point (a foot, or a shoulder when lying) is as
@@ -82,6 +85,33 @@ def _direction(part: BodyPart, pos: np.ndarray, rot: np.ndarray) -> np.ndarray:
     return _unit(d) if np.linalg.norm(d) > 1e-9 else np.array([0.0, 1.0, 0.0])
 
 
+def twist_to(axis: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The rotation about unit ``axis`` taking ``a``'s component across the axis to ``b``'s (identity when
+    either lies along it)."""
+    axis = _unit(np.asarray(axis, float))
+    pa = a - np.dot(a, axis) * axis
+    pb = b - np.dot(b, axis) * axis
+    if np.linalg.norm(pa) < 1e-6 or np.linalg.norm(pb) < 1e-6:
+        return np.array([1.0, 0.0, 0.0, 0.0])
+    pa, pb = _unit(pa), _unit(pb)
+    angle = np.arctan2(np.dot(np.cross(pa, pb), axis), np.dot(pa, pb))
+    return R.from_axis_angle(axis, np.array(angle))
+
+
+def _secondary(parts: Sequence[BodyPart], pos: np.ndarray, rot: np.ndarray,
+               face: np.ndarray | None) -> dict[str, np.ndarray]:
+    """World vectors (reference pose) fixing the twist of the trunk and the head about their own axes:
+    the hips' and the shoulders' left-right axes, and where the face points."""
+    out = {}
+    left, right = _part(parts, "left_thigh").joint_a, _part(parts, "right_thigh").joint_a
+    out["lower_torso"] = pos[left] - pos[right]
+    left, right = _part(parts, "left_upper_arm").joint_a, _part(parts, "right_upper_arm").joint_a
+    out["upper_torso"] = pos[left] - pos[right]
+    head = _part(parts, "head").joint_a
+    out["head"] = R.rotate(rot[head], np.asarray(face if face is not None else (0.0, 0.0, 1.0), float))
+    return out
+
+
 def leg_length(skeleton: Skeleton, parts: Sequence[BodyPart]) -> float:
     """Thigh plus shin at rest (mean of both sides), metres."""
     off = np.linalg.norm(np.asarray(skeleton.offsets, float), axis=1)
@@ -108,12 +138,13 @@ def _lowest(skeleton: Skeleton, pos: np.ndarray, rot: np.ndarray) -> np.ndarray:
 
 def retarget(source: Motion, source_parts: Sequence[BodyPart], source_ref: int,
              target: Skeleton, target_parts: Sequence[BodyPart], target_ref: Motion, *,
-             name: str = "") -> Motion:
+             name: str = "", source_face: np.ndarray | None = None, target_face: np.ndarray | None = None) -> Motion:
     """``source`` (all its frames) played by ``target``'s skeleton (module docstring).
 
     ``source_ref`` is the frame of ``source`` taken as its reference pose (it may lie outside the frames
     retargeted: pass the whole session and slice afterwards, or a session whose frame 0 is a guard);
-    ``target_ref``'s first frame is the target's reference pose.
+    ``target_ref``'s first frame is the target's reference pose.  ``source_face``/``target_face``: where
+    the face points in each head joint's frame (``signals.facing_calibration``; None: the rest pose's +Z).
     """
     s_sk = source.skeleton
     s_pos, s_rot = fk(s_sk, source.root_positions, source.rotations)
@@ -126,14 +157,18 @@ def retarget(source: Motion, source_parts: Sequence[BodyPart], source_ref: int,
     r_pos = R.rotate(np.broadcast_to(turn, r_pos.shape[:-1] + (4,)), r_pos)
 
     F, J = source.frame_count, target.joint_count
+    s_sec = _secondary(source_parts, s_ref_pos, s_ref_rot, source_face)
+    t_sec = _secondary(target_parts, r_pos, r_rot, target_face)
     driven: dict[int, np.ndarray] = {}  # target joint -> (F, 4) world rotation
     for tp in target_parts:
         if tp.joint_a in driven or tp.name not in {p.name for p in source_parts}:
             continue
         sp = _part(source_parts, tp.name)
-        fix = R.qmul(R.qmul(R.conjugate(s_ref_rot[sp.joint_a]),
-                            swing(_direction(tp, r_pos, r_rot), _direction(sp, s_ref_pos, s_ref_rot))),
-                     r_rot[tp.joint_a])
+        d_s = _direction(sp, s_ref_pos, s_ref_rot)
+        turn_to = swing(_direction(tp, r_pos, r_rot), d_s)
+        if tp.name in s_sec and tp.name in t_sec:
+            turn_to = R.qmul(twist_to(d_s, R.rotate(turn_to, t_sec[tp.name]), s_sec[tp.name]), turn_to)
+        fix = R.qmul(R.qmul(R.conjugate(s_ref_rot[sp.joint_a]), turn_to), r_rot[tp.joint_a])
         driven[tp.joint_a] = R.normalize(R.qmul(s_rot[:, sp.joint_a], np.broadcast_to(fix, (F, 4))))
     local_ref = np.asarray(target_ref.rotations[0], float)
     world = np.empty((F, J, 4))
