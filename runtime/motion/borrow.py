@@ -24,11 +24,15 @@ from .library import BodyPart
 from .retarget import retarget
 from .skeleton import Motion
 
-__all__ = ["BORROW_FROM", "BORROW_KINDS", "borrowed_sessions"]
+__all__ = ["BORROW_FOR", "BORROW_FROM", "BORROW_KINDS", "borrowed_sessions"]
 
 BORROW_FROM = "boxing"
 """The built-in library whose reactions are borrowed: its generated boxers are knocked about most
 (ours; the sword library's reactions are the same kinds, fewer of them)."""
+BORROW_FOR = ("boxing",)
+"""Only libraries labelled with boxing's vocabulary borrow, from boxing: reactions of the same kind.  A
+running library's reactions are its own kind (``stumble``), and a sword library would borrow the sword
+library's, whose skeleton holds a sword joint (not done yet; ours)."""
 BORROW_KINDS = ("hit_head", "hit_body", "stagger", "lose_balance", "fall")
 """One of each reaction the planner's response chains ask for (``fall`` brings its ``get_up``): six
 actions in all."""

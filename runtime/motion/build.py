@@ -151,16 +151,18 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
     motions = merge_takes(name, motions, sources)
     sk = motions[0].skeleton
     native = len(motions)
+    parts = tuple(parts) if parts is not None else map_body_parts(sk)
+    # the vocabulary is guessed from the performer's own takes (a borrowed session's name says "boxing")
+    voc = vocabulary or guess_vocabulary(name, motions, parts, list(sources) if sources is not None else
+                                         [m.name or f"session{k + 1}" for k, m in enumerate(motions)])
     if borrowed:
         sources = (list(sources) if sources is not None else [m.name or f"session{k + 1}" for k, m in enumerate(motions)]) \
             + [f"{borrowed_from}:{m.name}" for m, _ in borrowed]
         motions = list(motions) + [Motion(sk, m.fps, m.root_positions, m.rotations, m.name, dict(m.meta))
                                    for m, _ in borrowed]
         annotations = list(annotations) + [list(a) for _, a in borrowed]
-    parts = tuple(parts) if parts is not None else map_body_parts(sk)
     names = tuple(p.name for p in parts)
     sources = list(sources) if sources is not None else [m.name or f"session{k + 1}" for k, m in enumerate(motions)]
-    voc = vocabulary or guess_vocabulary(name, motions, parts, sources)
     if voc not in BUILTIN:
         raise LibraryError(f"unknown vocabulary {voc!r} (known: {', '.join(BUILTIN)})")
 

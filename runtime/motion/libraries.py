@@ -33,7 +33,7 @@ from runtime.progress import LineProgress, status_line
 from . import annotations as ann_io
 from . import bvh, cache, generate
 from .bodyparts import map_body_parts
-from .borrow import BORROW_FROM, borrowed_sessions
+from .borrow import BORROW_FOR, BORROW_FROM, borrowed_sessions
 from .build import BONE_SLACK, BONE_TOLERANCE, FPS, build_library, merge_takes, missing_kinds
 from .cache import Inputs, imported_names, library_names
 from .cachedir import cache_root
@@ -172,7 +172,7 @@ def build_from(spec: Inputs, *, progress: Progress | None = None,
         owner = [k for k, n in enumerate(mixed) for _ in inputs_for(n, cache_dir=cache_dir).bvh]
     lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=spec.vocabulary,
                         sources=[b.name for b in spec.bvh], session_library=owner)
-    if spec.name not in BUILTIN and "no reaction" in missing_kinds(lib):
+    if spec.name not in BUILTIN and lib.meta.get("vocabulary") in BORROW_FOR and "no reaction" in missing_kinds(lib):
         borrowed = borrow_reactions(spec.name, motions, parts or lib.parts, cache_dir=cache_dir, progress=say)
         if borrowed:
             say(f"building {spec.name}: no reaction of its own: borrowing {len(borrowed)} stretch(es) of "
