@@ -43,7 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="where the plots and tables go (default: out/experiments)")
     p.add_argument("--jobs", type=options.jobs, default=None, metavar="N", help="worker processes (default: all cores)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
-    p.set_defaults(run=run)
+    options.add_scheduler(p)
+    p.set_defaults(run=options.on_scheduler(run))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -86,3 +86,54 @@ count = int_range(1, MAX_COUNT)
 seconds = real_range(0.0, MAX_SECONDS, open_low=True, what=" seconds")
 takes = int_range(1, MAX_TAKES)
 """``--takes``: variants of the story planned, each with its own seed (runtime/planner/takes.py)."""
+
+
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+"""The address schemes a ``dask.distributed`` scheduler listens on (``dask scheduler`` prints tcp://)."""
+
+
+def scheduler(text: str) -> str:
+    """``--scheduler``: a Dask scheduler's address, ``[SCHEME://]HOST:PORT`` (tcp:// when no scheme)."""
+    address = text.strip()
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    host, colon, port = rest.rpartition(":")
+    if scheme not in SCHEDULER_SCHEMES or not colon or not host or not (port.isascii() and port.isdigit()) or not 0 < int(port) < 65536:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a scheduler address (SCHEME://HOST:PORT, e.g. "
+                                         "tcp://10.0.0.5:8786, the address `dask scheduler` prints)")
+    return f"{scheme}://{host}:{port}"
+
+
+scheduler.__name__ = "address"
+
+
+def add_scheduler(parser: argparse.ArgumentParser) -> None:
+    """The ``--scheduler ADDRESS`` option of plan, render and experiment (docs/scale.md)."""
+    parser.add_argument("--scheduler", type=scheduler, default=None, metavar="ADDRESS",
+                        help="send the independent work (a crowd's groups, takes, experiment runs) to the Dask "
+                             "scheduler at ADDRESS (docs/scale.md; needs the dask extra)")
+
+
+def on_scheduler(run: Callable[[argparse.Namespace], int], *,
+                 refused: dict[str, str] | None = None) -> Callable[[argparse.Namespace], int]:
+    """``run`` inside ``runtime.distributed.connected(args.scheduler)`` when ``--scheduler`` is given, else
+    ``run`` itself (and no Dask import); ``refused`` maps options that plan nothing (their dest) to their
+    flag, refused beside ``--scheduler``."""
+
+    def run_there(args: argparse.Namespace) -> int:
+        address = getattr(args, "scheduler", None)
+        if address is None:
+            return run(args)
+        for dest, flag in (refused or {}).items():
+            if getattr(args, dest, None):
+                from runtime.errors import RuntimeFailure
+
+                raise RuntimeFailure(f"--scheduler plans on a cluster; {flag} plans nothing",
+                                     hint=f"leave out --scheduler, or {flag}")
+        from runtime.distributed import connected  # only here: the dask extra is optional
+
+        with connected(address):
+            return run(args)
+
+    return run_there

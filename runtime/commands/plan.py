@@ -20,7 +20,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "most directions, then lands the most blows (1 to 64)")
     p.add_argument("--exact", action="store_true",
                    help="search every variant at every ply (slower; by default far plies take one clip per kind)")
-    p.set_defaults(run=run)
+    options.add_scheduler(p)
+    p.set_defaults(run=options.on_scheduler(run))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -30,7 +30,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                         "most directions, then lands the most blows (1 to 64)")
     p.add_argument("--no-glb", action="store_true", help="skip the glTF export")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(run=run)
+    options.add_scheduler(p)
+    p.set_defaults(run=options.on_scheduler(run, refused={"timeline": "--from"}))
 
 
 TIMELINE_PROBLEMS = (ValueError, KeyError, TypeError, IndexError, AttributeError, OSError, EOFError,

@@ -19,6 +19,13 @@ nothing large travels and nothing is edited to make it picklable.
 Where fork is missing (``available()`` is False) callers do the work in this
 process; every use gives the same results either way.
 
+The one seam for other executors: inside ``with remote(executor):`` (``runtime.distributed``'s Dask
+cluster, for ``--scheduler``), ``fan_out`` hands its items to ``executor.map`` instead of forking,
+``worker_count`` reports the executor's threads and ``available`` is True, so the callers (the
+planner's components, takes, the experiments' runs) decide and merge exactly as they do with local
+workers; ``Workers`` pools (one search's subtrees, always local) stay within this machine's cores.
+The executor is held in a context variable: a thread the executor runs work in sees none.
+
 No worker outlives its run.  A worker ignores SIGINT (the parent, which gets it too, ends it),
 takes SIGTERM's default (it dies), and dies with its parent: on Linux by ``PR_SET_PDEATHSIG``,
 elsewhere (and as a second guard) a thread polls ``os.getppid()``.  In the parent,
@@ -36,9 +43,11 @@ import os
 import pickle
 import sys
 import weakref
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from typing import Any, TypeVar
+from contextlib import contextmanager
+from contextvars import ContextVar
+from typing import Any, Protocol, TypeVar
 
 from runtime.workers import die_with_parent
 
@@ -52,13 +61,53 @@ _LIVE: weakref.WeakSet[Workers] = weakref.WeakSet()
 """Every pool not yet closed, for ``terminate_all``."""
 
 
+class Executor(Protocol):
+    """Where ``fan_out`` sends its items inside ``remote`` (``runtime.distributed.Cluster``)."""
+
+    threads: int
+    """How many items it works on at once."""
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
+            on_done: Callable[[int, Any], None] | None) -> list[Any]:
+        """``[fn(x) for x in items]``, results in order, ``on_done(k, result)`` as each finishes."""
+        ...
+
+
+_REMOTE: ContextVar[Executor | None] = ContextVar("stagefight_fanout_remote", default=None)
+
+
+@contextmanager
+def remote(executor: Executor) -> Iterator[Executor]:
+    """``fan_out`` sends its items to ``executor`` until the block ends (module docstring)."""
+    token = _REMOTE.set(executor)
+    try:
+        yield executor
+    finally:
+        _REMOTE.reset(token)
+
+
+@contextmanager
+def local() -> Iterator[None]:
+    """Local workers again inside the block (a remote executor's own work fans out where it runs)."""
+    token = _REMOTE.set(None)
+    try:
+        yield
+    finally:
+        _REMOTE.reset(token)
+
+
 def available() -> bool:
-    """Whether worker processes can inherit this one's memory (the fork start method exists here)."""
-    return "fork" in mp.get_all_start_methods()
+    """Whether worker processes can inherit this one's memory (the fork start method exists here), or
+    an executor is installed by ``remote``."""
+    return _REMOTE.get() is not None or "fork" in mp.get_all_start_methods()
 
 
 def worker_count(jobs: int | None) -> int:
-    """``jobs`` processes, or one per core when ``jobs`` is None or not positive."""
+    """``jobs`` processes, or one per core when ``jobs`` is None or not positive; inside ``remote``, the
+    executor's threads (at least two, so that independent work goes there however small it is)."""
+    executor = _REMOTE.get()
+    if executor is not None:
+        return max(executor.threads, 2)
     return jobs if jobs and jobs > 0 else (os.cpu_count() or 1)
 
 
@@ -66,6 +115,8 @@ class Workers:
     """``count`` forked worker processes that inherit ``inherited``; use as a context manager or ``close()``."""
 
     def __init__(self, count: int, inherited: Any) -> None:
+        if _REMOTE.get() is not None:  # worker_count is the cluster's: forks here are bounded by our cores
+            count = max(1, min(count, os.cpu_count() or 1))
         self._token = next(_TOKENS)
         _INHERITED[self._token] = inherited  # before the first submit: the workers fork then
         self._pool = ProcessPoolExecutor(max_workers=count, mp_context=mp.get_context("fork"),
@@ -129,7 +180,10 @@ def fan_out(fn: Callable[[T], R], items: Sequence[T], *, workers: int,
     ``fn`` and ``items`` reach the workers by fork, so ``fn`` may be a closure and either may hold
     motion libraries; only results are pickled.  ``on_done(k, result)`` is called in this process as
     each item finishes (in order of completion).  With one worker, one item or no fork, the items are
-    done here, in order."""
+    done here, in order.  Inside ``remote``, the executor does them (``workers`` is its business)."""
+    executor = _REMOTE.get()
+    if executor is not None and items:
+        return executor.map(fn, items, on_done)
     count = min(workers, len(items))
     results: list[Any] = [None] * len(items)
     if count <= 1 or not available():
