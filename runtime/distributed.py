@@ -149,7 +149,7 @@ class Cluster:
         code = fingerprint()
         futures: dict[Any, int] = {}
         try:
-            shipped = self.client.scatter(blob, hash=False)
+            shipped = self.client.scatter(blob, broadcast=True, hash=False)  # on every worker: tasks go where their data is
             for k in range(len(items)):
                 futures[self.client.submit(run_item, shipped, k, code, pure=False)] = k
             results: list[Any] = [None] * len(items)

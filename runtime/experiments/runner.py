@@ -7,6 +7,10 @@ compiled stories ``stories`` gives (the command compiles them).
 ``NAME.json`` and ``NAME.png``; ``write_index(results, out_dir)`` writes
 ``index.html`` linking and showing all of them (jinja2, autoescaped: no
 text becomes markup).  Plots use matplotlib's Agg canvas, never pyplot.
+
+An experiment's runs go through ``common.parallel_map`` and so ``planner.fanout.fan_out``: under
+``stagefight experiment --scheduler ADDRESS`` (``fanout.remote``) they run on a Dask cluster,
+with the same numbers (docs/scale.md); nothing here changes.
 """
 
 from __future__ import annotations

@@ -7,7 +7,8 @@ directions it keeps (requirements met, and check points reached, a timed one at 
 best by that order, the earliest on a tie.  The takes are planned in parallel with
 ``fanout.fan_out``, one take per worker (each take's own components then in turn in that worker);
 every take plans as it would alone, so the same story and the same number of takes give the same
-kept take and the same scores whatever ``jobs`` is.
+kept take and the same scores whatever ``jobs`` is.  With ``--scheduler`` (``fanout.remote``), the same
+``fan_out`` sends the takes to a Dask cluster instead (docs/scale.md), with the same results.
 """
 
 from __future__ import annotations
