@@ -162,6 +162,7 @@ def test_a_dead_worker_is_a_clear_error():
             fanout.fan_out(lambda _x: os._exit(1), [1, 2], workers=2)
 
 
+@pytest.mark.slow
 def test_a_plain_plan_imports_no_dask(tmp_path):
     code = ("import sys; from runtime.cli import main; "
             f"assert main(['plan', {str(SHORT)!r}, '-o', {str(tmp_path / 'out')!r}, '--jobs', '1']) == 0; "
