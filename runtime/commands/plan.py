@@ -22,7 +22,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--exact", action="store_true",
                    help="search every variant at every ply (slower; by default far plies take one clip per kind)")
     add_usd_options(p)
-    p.set_defaults(run=run)
+    options.add_scheduler(p)
+    p.set_defaults(run=options.on_scheduler(run))
 
 
 def add_usd_options(p: argparse.ArgumentParser) -> None:
