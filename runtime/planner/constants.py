@@ -241,3 +241,25 @@ point of one is within this distance (metres) of any of the other's, or when eit
 no check points (it may run anywhere): then they can come within reach and must see each other.  Farther
 apart they never meet and keep simulating apart (in parallel).  Ours: two fights 8 m apart drift 1-2 m
 each over a bout; the margin covers that twice."""
+RESPONSE_PUSH_DEPTH = 0.01
+"""A response forced by a blow or a catch is carried clear of the other bodies (``physics.push_clear``):
+at every tick of the response no capsule of the victim may be deeper than this, metres, in any capsule
+of another character, or the whole body is pushed away from the one who struck it until it is not.
+Ours: the victim's response clip was captured alone and begins where the body stands, so a fall or a
+stumble plays on into the fist, the arm or the runaway's catcher that is still moving on (issue 10,
+measured: 4-22 cm on bystander and pincer-close); 1 cm leaves the drawn blend, which starts from the
+simulated particles, room inside the 5 cm target.  The paper's Jakobsen particles take the blow's
+impulse; this is the same push carried over the rest of the response."""
+RESPONSE_PUSH_SPEED = 3.0
+"""The push of ``RESPONSE_PUSH_DEPTH`` starts early enough that the body never moves faster than this
+(m/s) on account of it: about the speed a blow gives a body (``IMPULSE_TRANSFER`` of an 8-12 m/s fist,
+doubled), so the push reads as the blow's, not as a jump (ours)."""
+RESPONSE_PUSH_MAX = 0.6
+"""The most a response is pushed, metres: past that the overlap is not the victim's to leave (two
+bodies thrown together), and the push stops growing (ours)."""
+RESPONSE_PUSH_STEPS = 6
+"""Fixed-point steps of ``physics.push_clear`` per tick (each adds the depth left; a push straight out
+of one capsule needs one, a limb at a slant a few more; ours)."""
+RESPONSE_PUSH_EPS = 0.002
+"""What each step of ``physics.push_clear`` adds beyond the depth left, metres, so that it ends clear
+rather than on the limit (ours)."""

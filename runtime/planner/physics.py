@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import constants as K
+from .geometry import segment_distance
 from .props import Box
 
 DT = 1.0 / K.TICKS_PER_SECOND
@@ -139,3 +140,50 @@ def match_response(sim_rel: np.ndarray, sim_vel: np.ndarray, starts: np.ndarray,
     """
     d = ((starts - sim_rel[None]) ** 2).sum(axis=(1, 2)) + 0.01 * ((start_vel - sim_vel[None]) ** 2).sum(axis=(1, 2))
     return int(np.argmin(d))
+
+
+def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarray, np.ndarray]],
+               direction: np.ndarray, limit: float = K.RESPONSE_PUSH_DEPTH) -> np.ndarray | None:
+    """The floor offset (n, 2) that carries a forced response clear of the other bodies, or None when it
+    never goes deeper than ``limit`` into them.
+
+    ``mine`` (n, P, 2, 3): the response's floor capsules, one row per tick from the response's start;
+    ``theirs``: each other body's capsules over the same ticks (n, Q, 2, 3) and radii (Q,);
+    ``direction`` (2,): the floor direction of the push (from the one who struck toward the victim).
+    Per tick the push s along ``direction`` is found by fixed-point steps (each adds the remaining
+    depth); a body once pushed stays pushed (s never decreases), and the push starts early enough
+    that it never moves faster than ``RESPONSE_PUSH_SPEED``; at most ``RESPONSE_PUSH_MAX``.
+    """
+    n = mine.shape[0]
+    if n == 0 or not theirs:
+        return None
+    d = np.array([float(direction[0]), float(direction[1]), 0.0])
+
+    def deepest(s: np.ndarray) -> np.ndarray:
+        deep = np.full(n, -np.inf)
+        moved = mine + (s[:, None, None, None] * d)
+        for caps, r in theirs:
+            dist = segment_distance(moved[:, :, None, 0], moved[:, :, None, 1], caps[:, None, :, 0], caps[:, None, :, 1])
+            deep = np.maximum(deep, (radii[None, :, None] + r[None, None, :] - dist).max(axis=(1, 2)))
+        return deep
+
+    s = np.zeros(n)
+    before = deepest(s)
+    deep = before
+    for _ in range(K.RESPONSE_PUSH_STEPS):
+        over = deep > limit
+        if not over.any():
+            break
+        s = np.where(over, np.minimum(s + (deep - limit) + K.RESPONSE_PUSH_EPS, K.RESPONSE_PUSH_MAX), s)
+        deep = deepest(s)
+    if not (s > 0).any():
+        return None
+    s = np.maximum.accumulate(s)
+    ramp = K.RESPONSE_PUSH_SPEED * DT
+    for k in range(n - 2, -1, -1):  # start early enough not to jump
+        s[k] = max(s[k], s[k + 1] - ramp)
+    # a push that leaves as many ticks deep as it found (pushed into a third body, or held on by a grab
+    # moving along) is no push
+    if (deepest(s) > K.SOLID_DEEP_DEPTH).sum() >= (before > K.SOLID_DEEP_DEPTH).sum():
+        return None
+    return s[:, None] * d[None, :2]

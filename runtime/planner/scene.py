@@ -39,7 +39,7 @@ from .directions import Directions
 from .game import Game, Player, PlayerState
 from .geometry import place3, segment_distance, turn3
 from .libview import LibView
-from .physics import heading_frame, match_response, response_costs, simulate
+from .physics import heading_frame, match_response, push_clear, response_costs, simulate
 from .props import Box, capsule_points, slide, throw, throw_side
 from .pruning import Obstacle, solid_depth
 from .search import SearchLimits, SubtreePool, search
@@ -308,6 +308,31 @@ class Simulation:
         pts, r = capsule_points(caps, a.view.radii)
         return slide(pts, r, self.standing_boxes)
 
+    def clear_of_bodies(self, vic: Actor, clip: int, t: int, att: Actor) -> np.ndarray | None:
+        """The offset that carries the response ``clip`` forced on ``vic`` at tick t clear of every other
+        body, pushed away from ``att`` (``physics.push_clear``; issue 10: the response was captured alone),
+        then slid clear of the standing props (``clear_of_standing``); None when it needs neither."""
+        x, y, h = vic.pose(t)
+        frames = np.arange(int(vic.view.dur[clip]) + 1)
+        mine = place3(vic.view.caps[clip, frames], x, y, math.cos(h), math.sin(h))
+        theirs = []
+        for o in self.order:
+            if o is vic or not o.entered or math.dist(o.pose(t)[:2], (x, y)) >= K.SOLID_OBSTACLE_RADIUS:
+                continue
+            theirs.append((self.caps_at(o, t + frames), o.view.radii))
+        ax, ay, _ = att.pose(t)
+        d = np.array([x - ax, y - ay])
+        n = float(np.linalg.norm(d))
+        d = d / n if n > 1e-9 else np.array([-math.cos(h), -math.sin(h)])
+        offset = push_clear(mine, vic.view.radii, theirs, d)
+        if self.standing_boxes:
+            pts, r = capsule_points(mine if offset is None else mine + np.concatenate(
+                [offset, np.zeros((len(offset), 1))], axis=1)[:, None, None], vic.view.radii)
+            slid = slide(pts, r, self.standing_boxes)
+            if slid is not None:
+                offset = slid if offset is None else offset + slid
+        return offset
+
     # ---- blows and props ---------------------------------------------------
     def exec_game(self) -> tuple[Game, list[Actor]]:
         present = [a for a in self.order if a.entered]
@@ -371,7 +396,7 @@ class Simulation:
         tip_dir = self.tip_direction(att, t)
         struck = view.lib.parts[int(h.part[0])].joint_a
         clip, sim = self.physical_response(vic, tag, t, struck, tip_dir * speed * K.IMPULSE_TRANSFER)
-        self.begin(vic, clip, t, forced=True, cause=att, sim=sim)
+        self.begin(vic, clip, t, forced=True, cause=att, sim=sim, offset=self.clear_of_bodies(vic, clip, t, att))
 
     def tip_direction(self, a: Actor, t: int) -> np.ndarray:
         """The floor-space direction the striking tip of ``a`` moves in at tick t (its heading if it is still)."""

@@ -1,0 +1,58 @@
+"""runtime.planner.physics.push_clear: a forced response carried clear of the other bodies (issue 10).
+
+Hand-made capsules: a victim's response that would pass into the striker is pushed away from it,
+never faster than ``RESPONSE_PUSH_SPEED`` and never back; a response that stays clear is not pushed;
+a push that cannot clear (the body held between two others) is refused.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from runtime.planner import constants as K
+from runtime.planner.geometry import segment_distance
+from runtime.planner.physics import DT, push_clear
+
+
+def _pole(x: np.ndarray, y: float = 0.0) -> np.ndarray:
+    """(n, 1, 2, 3) one upright capsule per tick at floor (x[k], y), 0.2 to 1.6 m high."""
+    n = len(x)
+    caps = np.zeros((n, 1, 2, 3))
+    caps[:, 0, 0] = np.stack([x, np.full(n, y), np.full(n, 0.2)], -1)
+    caps[:, 0, 1] = np.stack([x, np.full(n, y), np.full(n, 1.6)], -1)
+    return caps
+
+
+def _depth(a: np.ndarray, b: np.ndarray, r: float) -> np.ndarray:
+    return 2 * r - segment_distance(a[:, 0, 0], a[:, 0, 1], b[:, 0, 0], b[:, 0, 1])
+
+
+R = np.array([0.15])
+
+
+def test_a_response_into_the_striker_is_pushed_away_from_it() -> None:
+    n = 30
+    victim = _pole(np.linspace(0.35, 0.10, n))      # the response steps back into the striker at x = 0
+    striker = _pole(np.zeros(n))
+    off = push_clear(victim, R, [(striker, R)], np.array([1.0, 0.0]))
+    assert off is not None
+    assert np.allclose(off[:, 1], 0.0) and (off[:, 0] >= 0).all()
+    assert (np.diff(off[:, 0]) >= -1e-12).all()                         # pushed, it stays pushed
+    assert np.abs(np.diff(off[:, 0])).max() <= K.RESPONSE_PUSH_SPEED * DT + 1e-12
+    moved = victim.copy()
+    moved[..., 0] += off[:, 0, None, None]
+    assert _depth(moved, striker, 0.15).max() <= K.RESPONSE_PUSH_DEPTH + 1e-9
+
+
+def test_a_response_that_stays_clear_is_not_pushed() -> None:
+    n = 20
+    assert push_clear(_pole(np.full(n, 0.5)), R, [(_pole(np.zeros(n)), R)], np.array([1.0, 0.0])) is None
+    assert push_clear(_pole(np.full(n, 0.5)), R, [], np.array([1.0, 0.0])) is None
+
+
+def test_a_push_that_cannot_clear_is_refused() -> None:
+    n = 20
+    victim = _pole(np.full(n, 0.2))
+    behind = _pole(np.zeros(n))
+    wall = [(_pole(np.full(n, 0.4 + 0.25 * k)), R) for k in range(4)]  # a row of bodies ahead, farther than a push
+    assert push_clear(victim, R, [(behind, R), *wall], np.array([1.0, 0.0])) is None
