@@ -11,7 +11,8 @@ import numpy as np
 
 from runtime.planner import constants as K
 from runtime.planner.geometry import segment_distance
-from runtime.planner.physics import DT, push_clear
+from runtime.planner.physics import DT, push_clear, simulate
+from runtime.planner.props import Box
 
 
 def _pole(x: np.ndarray, y: float = 0.0) -> np.ndarray:
@@ -56,3 +57,16 @@ def test_a_push_that_cannot_clear_is_refused() -> None:
     behind = _pole(np.zeros(n))
     wall = [(_pole(np.full(n, 0.4 + 0.25 * k)), R) for k in range(4)]  # a row of bodies ahead, farther than a push
     assert push_clear(victim, R, [(behind, R), *wall], np.array([1.0, 0.0])) is None
+
+
+def test_particles_struck_by_a_prop_keep_their_clearance() -> None:
+    """A two-particle limb in front of a box moving into it: every tick, each particle stays its margin
+    plus ``PROP_PARTICLE_CLEARANCE`` ahead of the front face (the drawn refit has that room)."""
+    n = 6
+    centres = np.stack([np.arange(n + 1) * 0.13 - 1.0, np.zeros(n + 1)], -1)   # 8 m/s along +x
+    box = Box(centres, 1.0, 0.0, 1.0, 0.5, 1.5, 7.8)
+    x = np.array([[0.05, 0.0, 1.0], [0.05, 0.0, 0.7]])                          # just ahead of its front face
+    targets = np.repeat(x[None], n + 1, axis=0)
+    sim = simulate(x, x, targets, (-1, 0), 0, np.zeros(3), None, n, box=box, margin=np.full(2, 0.05))
+    front = centres[:, 0] + 1.0
+    assert (sim[:, :, 0] >= front[:, None] + 0.05 + K.PROP_PARTICLE_CLEARANCE - 1e-9).all()

@@ -137,6 +137,13 @@ PROP_FRICTION = 7.0
 of ~0.7, a body on asphalt; reconstructed)."""
 PROP_CLEARANCE = 0.01
 """A thrown body is kept this far outside a prop's box, metres (1 cm: clear, not glued; ours)."""
+PROP_PARTICLE_CLEARANCE = 0.08
+"""Jakobsen's particles of a body struck by a moving prop are held this far (metres) beyond their parts'
+radii outside its box (``physics.simulate``).  Ours, measured on knockout: the first ticks of the
+response are drawn from the rotations that best fit the particles with the bones' own lengths
+(``retarget.align_to_positions``), so a body pressed against the car's front and shortened by the
+constraints is redrawn longer, and HERO's upper arm was 7.4 cm inside the car 3 ticks after the
+collision; 8 cm is that measured depth."""
 PROP_FALL_SPEED = 3.0
 """A moving prop faster than this (m/s) knocks a body down (fall, else lose_balance, else stagger);
 slower, it staggers it (stagger, lose_balance, fall): a walking pace pushes, a car at speed fells (ours)."""

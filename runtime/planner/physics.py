@@ -63,8 +63,11 @@ def simulate(positions: np.ndarray, previous: np.ndarray, targets: np.ndarray, p
     # and diverge: each joint takes the mean of its bones' corrections instead (Jacobi averaging)
     degree = np.bincount(np.concatenate([bi, bp]), minlength=J).astype(np.float64) if pin is None else None
     scale = (1.0 / np.maximum(degree, 1.0))[:, None] if degree is not None else None
+    # the particles keep PROP_PARTICLE_CLEARANCE beyond their parts' radii: the drawn pose refits them with
+    # the bones' own lengths, which lands a limb pressed against the box back inside it
+    held = (np.zeros(J) if margin is None else margin) + K.PROP_PARTICLE_CLEARANCE
     if box is not None:  # contact: the particles start outside the box they met
-        x = box_constraint(x, box, 0, np.zeros(J) if margin is None else margin)
+        x = box_constraint(x, box, 0, held)
     out = [x.copy()]
     for k in range(1, ticks + 1):
         vel = (x - x_prev) / DT
@@ -90,7 +93,7 @@ def simulate(positions: np.ndarray, previous: np.ndarray, targets: np.ndarray, p
                 x[support] = pin
             x[:, 2] = np.maximum(x[:, 2], 0.0)
             if box is not None:
-                x = box_constraint(x, box, k, np.zeros(J) if margin is None else margin)
+                x = box_constraint(x, box, k, held)
         out.append(x.copy())
     return np.stack(out)
 
