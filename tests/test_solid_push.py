@@ -1,0 +1,72 @@
+"""runtime.planner.physics.push_clear: a forced response carried clear of the other bodies (issue 10).
+
+Hand-made capsules: a victim's response that would pass into the striker is pushed away from it,
+never faster than ``RESPONSE_PUSH_SPEED`` and never back; a response that stays clear is not pushed;
+a push that cannot clear (the body held between two others) is refused.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from runtime.planner import constants as K
+from runtime.planner.geometry import segment_distance
+from runtime.planner.physics import DT, push_clear, simulate
+from runtime.planner.props import Box
+
+
+def _pole(x: np.ndarray, y: float = 0.0) -> np.ndarray:
+    """(n, 1, 2, 3) one upright capsule per tick at floor (x[k], y), 0.2 to 1.6 m high."""
+    n = len(x)
+    caps = np.zeros((n, 1, 2, 3))
+    caps[:, 0, 0] = np.stack([x, np.full(n, y), np.full(n, 0.2)], -1)
+    caps[:, 0, 1] = np.stack([x, np.full(n, y), np.full(n, 1.6)], -1)
+    return caps
+
+
+def _depth(a: np.ndarray, b: np.ndarray, r: float) -> np.ndarray:
+    return 2 * r - segment_distance(a[:, 0, 0], a[:, 0, 1], b[:, 0, 0], b[:, 0, 1])
+
+
+R = np.array([0.15])
+
+
+def test_a_response_into_the_striker_is_pushed_away_from_it() -> None:
+    n = 30
+    victim = _pole(np.linspace(0.35, 0.10, n))      # the response steps back into the striker at x = 0
+    striker = _pole(np.zeros(n))
+    off = push_clear(victim, R, [(striker, R)], np.array([1.0, 0.0]))
+    assert off is not None
+    assert np.allclose(off[:, 1], 0.0) and (off[:, 0] >= 0).all()
+    assert (np.diff(off[:, 0]) >= -1e-12).all()                         # pushed, it stays pushed
+    assert np.abs(np.diff(off[:, 0])).max() <= K.RESPONSE_PUSH_SPEED * DT + 1e-12
+    moved = victim.copy()
+    moved[..., 0] += off[:, 0, None, None]
+    assert _depth(moved, striker, 0.15).max() <= K.RESPONSE_PUSH_DEPTH + 1e-9
+
+
+def test_a_response_that_stays_clear_is_not_pushed() -> None:
+    n = 20
+    assert push_clear(_pole(np.full(n, 0.5)), R, [(_pole(np.zeros(n)), R)], np.array([1.0, 0.0])) is None
+    assert push_clear(_pole(np.full(n, 0.5)), R, [], np.array([1.0, 0.0])) is None
+
+
+def test_a_push_that_cannot_clear_is_refused() -> None:
+    n = 20
+    victim = _pole(np.full(n, 0.2))
+    behind = _pole(np.zeros(n))
+    wall = [(_pole(np.full(n, 0.4 + 0.25 * k)), R) for k in range(4)]  # a row of bodies ahead, farther than a push
+    assert push_clear(victim, R, [(behind, R), *wall], np.array([1.0, 0.0])) is None
+
+
+def test_particles_struck_by_a_prop_keep_their_clearance() -> None:
+    """A two-particle limb in front of a box moving into it: every tick, each particle stays its margin
+    plus ``PROP_PARTICLE_CLEARANCE`` ahead of the front face (the drawn refit has that room)."""
+    n = 6
+    centres = np.stack([np.arange(n + 1) * 0.13 - 1.0, np.zeros(n + 1)], -1)   # 8 m/s along +x
+    box = Box(centres, 1.0, 0.0, 1.0, 0.5, 1.5, 7.8)
+    x = np.array([[0.05, 0.0, 1.0], [0.05, 0.0, 0.7]])                          # just ahead of its front face
+    targets = np.repeat(x[None], n + 1, axis=0)
+    sim = simulate(x, x, targets, (-1, 0), 0, np.zeros(3), None, n, box=box, margin=np.full(2, 0.05))
+    front = centres[:, 0] + 1.0
+    assert (sim[:, :, 0] >= front[:, None] + 0.05 + K.PROP_PARTICLE_CLEARANCE - 1e-9).all()
