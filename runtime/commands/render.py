@@ -1,4 +1,5 @@
-"""`stagefight render FILE -o DIR`: compile, plan and render a story; `--from` re-renders a planned timeline."""
+"""`stagefight render FILE -o DIR`: compile, plan and render a story; `--from` re-renders a planned timeline,
+`--from DIR --frames A-B` renders a chunk of it and `--join FOLDER...` joins chunks into one video."""
 
 from __future__ import annotations
 
@@ -29,6 +30,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="plan N takes (seeds derived from the story's) in parallel and render the one that keeps the "
                         "most directions, then lands the most blows (1 to 64)")
     p.add_argument("--no-glb", action="store_true", help="skip the glTF export")
+    p.add_argument("--frames", metavar="A-B", default=None,
+                   help="with --from: render only video frames A to B (both included, from 0) as a chunk "
+                        "NAME.A-B.mp4 with its manifest, for --join")
+    p.add_argument("--join", nargs="+", metavar="FOLDER", default=None,
+                   help="join the chunks in these folders (or chunk manifests) into one NAME.mp4 in -o, "
+                        "without encoding again")
+    p.add_argument("--lossless", action="store_true",
+                   help="encode the video losslessly (H.264 CRF 0): larger, and joined chunks equal a whole render")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -115,12 +124,17 @@ def run(args: argparse.Namespace) -> int:
     from runtime.render import parse_size, render_timeline
 
     size = parse_size(args.size)
+    if args.join is not None:
+        return run_join(args)
+    if args.frames is not None:
+        return run_chunk(args, size)
     if args.timeline is None:
         if not args.story:
             raise RuntimeFailure("nothing to render", hint="usage: stagefight render FILE.story -o DIR, "
                                                            "or stagefight render --from DIR/timeline.json")
         render_story(args.story, Path(args.out or "out"), size=size, jobs=args.jobs, preview=args.preview,
-                     depth=args.depth, progress=not args.quiet, glb=not args.no_glb, takes=args.takes)
+                     depth=args.depth, progress=not args.quiet, glb=not args.no_glb, takes=args.takes,
+                     crf=0 if args.lossless else 20)
         return 0
     if args.takes:
         raise RuntimeFailure("--takes plans a story; --from renders a timeline already planned",
@@ -142,16 +156,79 @@ def run(args: argparse.Namespace) -> int:
                                   source.parent / "takes.json"])
     with locked(out):
         result = render_timeline(timeline, out, size=size, jobs=args.jobs, progress=not args.quiet, story=story,
-                                 preview=args.preview, glb=not args.no_glb, takes=takes)
+                                 preview=args.preview, glb=not args.no_glb, takes=takes,
+                                 crf=0 if args.lossless else 20)
     print(f"video:  {result.video}  ({result.frames} frames, {result.size[0]}x{result.size[1]}, "
           f"{result.fps:g} fps; {result.frames_per_second:.1f} frames rendered per second)")
     print(f"report: {result.report}")
     return 0
 
 
+def _only(args: argparse.Namespace, what: str, allowed: tuple[str, ...]) -> None:
+    """Refuse options that mean nothing with ``what`` (a chunk or a join), before any work."""
+    given = {"story": args.story, "--from": args.timeline, "--frames": args.frames, "--takes": args.takes,
+             "--depth": args.depth, "--no-glb": args.no_glb or None, "--preview": args.preview or None,
+             "--lossless": args.lossless or None, "--size": None if args.size == "960x540" else args.size,
+             "--jobs": args.jobs}
+    extra = [k for k, v in given.items() if v is not None and k not in allowed]
+    if extra:
+        raise RuntimeFailure(f"{what} does not take {', '.join(extra)}",
+                             hint="stagefight render --from DIR --frames A-B -o FOLDER; "
+                                  "stagefight render --join FOLDER... -o DIR")
+
+
+def run_chunk(args: argparse.Namespace, size: tuple[int, int]) -> int:
+    """``render --from DIR --frames A-B``: one chunk of a planned timeline, every check before drawing."""
+    from runtime.render.chunks import check_range, chunk_names, file_sha256, parse_range, render_chunk
+    from runtime.render.export import safe_name
+    from runtime.render.pipeline import video_frames
+
+    from .outputs import check_output_dir, locked
+
+    if args.timeline is None:
+        raise RuntimeFailure("--frames renders a chunk of a planned timeline",
+                             hint="stagefight plan STORY -o DIR, then stagefight render --from DIR --frames A-B")
+    _only(args, "--frames", ("--from", "--frames", "--size", "--jobs", "--preview", "--lossless"))
+    frames = parse_range(args.frames)
+    source = Path(args.timeline)
+    if source.is_dir():
+        source = source / "timeline.json"
+    timeline = load_timeline(source)
+    check_range(frames, len(video_frames(timeline, args.preview)[0]), str(source))
+    out = Path(args.out) if args.out else source.parent
+    stem = safe_name(Path(timeline.source).stem) if timeline.source else "scene"
+    video, manifest = chunk_names(stem, frames)
+    check_output_dir(out, [video, manifest, f".{Path(video).stem}.XXXXXXXX.partial.mp4"],
+                     [source, source.with_suffix(".npz")])
+    with locked(out):
+        result = render_chunk(timeline, out, frames, timeline_sha256=file_sha256(source), size=size,
+                              jobs=args.jobs or 1, progress=not args.quiet, preview=args.preview,
+                              crf=0 if args.lossless else 20)
+    print(f"chunk:  {result.video}  (frames {frames} of {source}, {result.size[0]}x{result.size[1]}, {result.fps:g} fps)")
+    return 0
+
+
+def run_join(args: argparse.Namespace) -> int:
+    """``render --join FOLDER... -o DIR``: the chunks checked (one timeline, no overlap, no gap), then joined."""
+    from runtime.render.chunks import check_chunks, find_chunks, join_chunks, joined_name
+
+    from .outputs import check_output_dir, locked
+
+    _only(args, "--join", ())
+    chunks = check_chunks(find_chunks(args.join))
+    out = Path(args.out or "out")
+    name = joined_name(chunks)
+    check_output_dir(out, [name, f".{Path(name).stem}.XXXXXXXX.partial.mp4"],
+                     [p for c in chunks for p in (c.video, c.manifest)])
+    with locked(out):
+        video = join_chunks(chunks, out / name)
+    print(f"video:  {video}  ({chunks[0].info['video_frames']} frames from {len(chunks)} chunks, not encoded again)")
+    return 0
+
+
 def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | None, preview: bool,
                  depth: int | None, progress: bool, glb: bool = True, live_report: bool = False,
-                 takes: int | None = None):  # type: ignore[no-untyped-def]
+                 takes: int | None = None, crf: int = 20):  # type: ignore[no-untyped-def]
     """Compile, plan (``takes`` takes, or once) and render one story into ``out``; returns the render result."""
     from runtime.planner import TICKS_PER_SECOND, SearchLimits, plan_story
     from runtime.progress import ProgressBar
@@ -180,7 +257,7 @@ def render_story(path: str, out: Path, *, size: tuple[int, int], jobs: int | Non
         timings = {"planning_seconds": round(planning, 3),
                    "real_time_factor": round(planning / max(story.length, 1e-9), 4)}
         result = render_timeline(timeline, out, size=size, jobs=jobs, progress=progress, story=story, preview=preview,
-                                 glb=glb, live_report=live_report, timings=timings, takes=rows)
+                                 glb=glb, live_report=live_report, timings=timings, takes=rows, crf=crf)
     print(summary(timeline, planning))
     if rows:
         print("\n".join(takes_lines(rows)))

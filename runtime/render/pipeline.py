@@ -126,6 +126,7 @@ def render_timeline(
     live_report: bool = False,
     timings: dict | None = None,
     takes: Sequence[TakeRow] = (),
+    crf: int = 20,
 ) -> RenderResult:
     """Render ``timeline`` into ``out_dir``: video, poster, contact sheet, report and exports.
 
@@ -135,7 +136,7 @@ def render_timeline(
     guard (the ``stagefight`` command has it).  ``timings`` (e.g. ``planning_seconds``) go to
     ``timings.json`` only: neither the saved timeline nor the report holds a timing, so their bytes
     depend on the story and seed alone.  ``takes`` (``--takes N``) go to ``takes.json`` and the
-    report's Takes panel.
+    report's Takes panel.  ``crf`` is the video's H.264 constant rate factor (0: lossless, ``--lossless``).
     """
     t_start = time.perf_counter()
     out = Path(out_dir)
@@ -160,7 +161,7 @@ def render_timeline(
     kept: dict[int, np.ndarray] = {}
     bar = ProgressBar(len(frames), f"rendering {video_path.name}", unit="frames", enabled=progress)
     t_video = time.perf_counter()
-    with VideoWriter(video_path, size, fps) as writer, closing(iter_frames(job, jobs)) as drawn:
+    with VideoWriter(video_path, size, fps, crf=crf) as writer, closing(iter_frames(job, jobs)) as drawn:
         for k, image in enumerate(drawn):  # closing: an exception here ends the workers at once
             writer.write(image)
             if k in keep or k == poster_k:
