@@ -14,6 +14,7 @@ from compiler.compiled import CameraDirective
 from runtime.render.camera import WHOLE_MAX_DISTANCE, YFOV, CameraPlanner
 from runtime.render.sample import BLUE, RED, crowd_timeline, make_track, sample_timeline
 from runtime.timeline import ActionRecord, BlowDetail, Event, PropTrack, Timeline
+from tests.diagnostics.camera_framing import measure as framing
 from tests.diagnostics.issue10_camera import measure
 
 ASPECT = 16 / 9
@@ -213,3 +214,9 @@ def test_knockout_is_seen_from_the_side_and_never_from_inside_the_car(tmp_path) 
     assert all(any(t - 0.1 <= a and b <= t + 1.0 for t in thrown) for a, b in m["along_spans"]), m["along_spans"]
     assert m["hits_seen_along_the_line"] == []
     assert min(m["blow_angles_deg"]) > 45.0
+    # measured from outside (tests/diagnostics/camera_framing.py): the car never hides both fighters (it did
+    # at 32.77-32.87 s), both always in the picture, and once the car has thrown them 7 m apart the nearer is
+    # framed closer: the taller of the two at least 33 % of the frame in 90 % of frames (it was 32 %)
+    f = framing(tl, ASPECT)
+    assert f["all_hidden_frames"] == 0 and f["out_of_frame_frames"] == 0, f
+    assert f["tallest_p10"] >= 0.33, f

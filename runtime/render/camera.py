@@ -79,6 +79,41 @@ SIGHT_MARGIN = 0.1
 CLOSER_COST = 2.0
 """Coming a step closer (to 75 %, 55 %, 40 % of the distance) costs as much as turning 30 degrees round the
 orbit: a side-on shot blocked by a wall comes in before it turns far from the side (ours)."""
+RAISE_STEP = np.radians(12.0)
+"""When no place round the orbit, nor closer, sees past a prop (a car crossing between the camera and the
+fighters, its path on both sides of them), the camera rises in steps of 12 degrees, up to ``ABOVE_ELEVATION``,
+to look over it (ours)."""
+RAISE_COST = 1.5
+"""Rising a step costs one and a half 15-degree turns: a wall is walked round, a car is looked over (ours)."""
+SIGHT_TIMES = (0.0, 0.5, 1.0, 1.5)
+"""Seconds ahead at which the goal must see its targets past moving props (each at its own time): the springs
+take about that long to get there (ours)."""
+SPREAD_DISTANCE = 6.5
+"""A follow shot of two or more whose side-on view needs to be farther than this (a fighter under ~40 % of the
+frame's height) turns towards the line between them, up to ``SPREAD_TURN``, when that frames them closer: the
+nearer fills more of the frame, the farther stays in it (ours: the fighters of the demo, thrown 7 m apart by
+the car, were 28 % of the frame tall side on)."""
+SPREAD_TURN = np.radians(40.0)
+"""At most this far from side on (50 degrees from the line: both still read apart), and never while a blow is
+coming (ours)."""
+SPREAD_TURN_COST = 0.01
+"""Metres of distance one degree of turn from side on must save to be taken (ours: 40 degrees for 0.4 m; at
+0.02 the demo's thrown fighters were never framed closer)."""
+SPREAD_AHEAD = 1.5
+"""A turned shot frames the targets where they are and where they are this many seconds later: the springs'
+lag (the azimuth settles in ~2.5 s) would otherwise cut the farther one as it walks away (ours: measured on
+the demo, BRUTE out of frame 38.6-40 s without it)."""
+SPREAD_STAY_COST = 1.0
+"""Metres of distance turning to favour the other fighter (the other side of side on from where the camera is
+turned now) must save (ours: without it the demo's camera swung 60-80 degrees from one to the other and back)."""
+AZIMUTH_ACCEL = 2.5
+"""Radians per second squared the camera's azimuth may gain or lose speed at (ours: at 5.5 m, 14 m/s2; before
+the props' lookahead the largest in the demo was 12 m/s2, and a goal that jumped to the other side of the pair
+kicked the spring at 38 m/s2)."""
+KEEP_SECONDS = 1.0
+"""A place taken to keep clear of a prop is kept until the place asked for has been clear this long (ours:
+at 31.7-32.4 s of the demo the car's path hid the side-on place every other frame, and the goal flipped
+from side to side, a jolt of 30-38 m/s2)."""
 LINE_WINDOW = 0.4
 """Half-width, seconds, of the centred window smoothing the line between the fighters (ours: a body's sway)."""
 
@@ -117,6 +152,8 @@ AZIMUTH_SPRING = Spring(1.5)
 BLOW_AZIMUTH_SPRING = Spring(3.0)
 """Stiffer while a blow is coming, so the side-on view is reached before it lands."""
 ELEVATION_SPRING = Spring(3.0)
+SPREAD_SPRING = Spring(1.5)
+"""How a turned shot's slide and turn glide in and out (ours: as slow as the azimuth's own spring)."""
 
 
 def look_at(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -192,6 +229,16 @@ class Boxes:
         v = self.v.reshape(u.shape)
         return np.stack([(rel * u).sum(-1), rel[..., 1], (rel * v).sum(-1)], -1)
 
+    def inside(self, p: np.ndarray, margin: float = 0.0) -> np.ndarray:
+        """(n,) whether point ``p`` (3,) is inside each box."""
+        if not len(self.centres):
+            return np.zeros(0, bool)
+        return np.all(np.abs(self.local(p)) <= self.half + margin, axis=-1)
+
+    def without(self, mask: np.ndarray) -> "Boxes":
+        keep = ~np.asarray(mask, bool)
+        return Boxes(self.centres[keep], self.u[keep], self.v[keep], self.half[keep])
+
     def contains(self, p: np.ndarray, margin: float = 0.0) -> bool:
         if not len(self.centres):
             return False
@@ -244,18 +291,60 @@ def sight_clear(eye: np.ndarray, boxes: Boxes, targets: np.ndarray) -> bool:
     return bool(not len(targets) or any(boxes.entry(eye, q, SIGHT_MARGIN) > 1.0 for q in targets))
 
 
-def clear_pose(point: np.ndarray, dist: float, az: float, elev: float, boxes: Boxes, targets: np.ndarray,
-               opposite_first: bool = False, keep: tuple[float, float] | None = None) -> tuple[float, float, tuple[float, float]]:
-    """The nearest (distance, azimuth) to the one asked for whose eye is clear of the props: the same
-    distance at azimuth offsets of 15 degrees (nearest first; the opposite side first when both sides
-    of a line are as good), then closer; ``keep`` (the last frame's choice: distance scale, azimuth offset)
-    while it stays clear, so the goal does not hop between equally good places.  Returns the distance,
-    the azimuth and the choice."""
-    if not len(boxes.centres) or sight_clear(point + dist * orbit_offset(az, elev), boxes, targets):
-        return dist, az, (1.0, 0.0)
-    if keep is not None and sight_clear(point + max(0.8, dist * keep[0]) * orbit_offset(az + keep[1], elev),
-                                        boxes, targets):
-        return max(0.8, dist * keep[0]), float(az + keep[1]), keep
+@dataclass(frozen=True)
+class Obstacles:
+    """What a goal pose must keep clear of: ``path``, the boxes the eye must stay out of (a moving prop's
+    whole path ahead), and ``views``, the props' boxes at a few times ahead with the target points then:
+    at each, some target point must be seen past every box that does not hold it (a target inside a prop,
+    struck by a car, cannot be seen better from anywhere)."""
+
+    path: Boxes
+    views: tuple[tuple[Boxes, np.ndarray], ...]
+
+    @staticmethod
+    def still(boxes: Boxes, targets: np.ndarray) -> "Obstacles":
+        return Obstacles(boxes, ((boxes, targets),))
+
+    def clear(self, eye: np.ndarray) -> bool:
+        if self.path.contains(eye, PROP_MARGIN):
+            return False
+        for boxes, targets in self.views:
+            if not len(boxes.centres) or not len(targets):
+                continue
+            if not any(boxes.without(boxes.inside(q)).entry(eye, q, SIGHT_MARGIN) > 1.0 for q in targets):
+                return False
+        return True
+
+
+def clear_pose(point: np.ndarray, dist: float, az: float, elev: float, obstacles: Obstacles,
+               opposite_first: bool = False, keep: tuple[float, float, int] | None = None, stay: bool = False
+               ) -> tuple[float, float, float, tuple[float, float, int]]:
+    """The nearest (distance, azimuth, elevation) to the one asked for whose eye is clear of the props:
+    azimuth offsets of 15 degrees (nearest first; the opposite side first when both sides of a line are as
+    good), closer, and higher in steps of ``RAISE_STEP``, ranked by ``CLOSER_COST`` and ``RAISE_COST``;
+    ``keep`` (the last frame's choice: distance scale, azimuth offset, steps up) while it stays clear, so the
+    goal does not hop between equally good places; with ``stay``, ``keep`` even when the pose asked for is
+    clear again (the asked-for pose has not been clear for ``KEEP_SECONDS`` yet: a prop that hides the
+    targets every other frame must not flip the goal).  Returns the distance, azimuth, elevation and the choice."""
+    none = (1.0, 0.0, 0)
+    if not len(obstacles.path.centres):
+        return dist, az, elev, none
+    raises = [elev + k * RAISE_STEP for k in range(1, 8) if elev + k * RAISE_STEP < ABOVE_ELEVATION]
+    levels = [elev, *raises, max(elev, ABOVE_ELEVATION)]
+
+    def pose(scale: float, o: float, k: int) -> tuple[float, float, float]:
+        return max(0.8, dist * scale), float(az + o), float(levels[min(k, len(levels) - 1)])
+
+    if stay and keep is not None:
+        d, a, e = pose(*keep)
+        if obstacles.clear(point + d * orbit_offset(a, e)):
+            return d, a, e, keep
+    if obstacles.clear(point + dist * orbit_offset(az, elev)):
+        return dist, az, elev, none
+    if keep is not None:
+        d, a, e = pose(*keep)
+        if obstacles.clear(point + d * orbit_offset(a, e)):
+            return d, a, e, keep
     steps = [k * np.radians(15.0) for k in range(1, 13)]
     offsets = [o for k in steps for o in (k, -k)]
 
@@ -263,14 +352,22 @@ def clear_pose(point: np.ndarray, dist: float, az: float, elev: float, boxes: Bo
         a = abs(float(_wrap(o)))
         return min(a, abs(np.pi - a) + 1e-3) / np.radians(15.0) if opposite_first else a / np.radians(15.0)
 
-    candidates = [(turn(o) + CLOSER_COST * i, n, scale, o)
+    candidates = [(turn(o) + CLOSER_COST * i + RAISE_COST * k, n, scale, o, k)
+                  for k in range(len(levels))
                   for i, scale in enumerate((1.0, 0.75, 0.55, 0.4))
-                  for n, o in enumerate(([0.0] if i else []) + offsets)]
-    for _, _, scale, o in sorted(candidates):
-        d = max(0.8, dist * scale)
-        if sight_clear(point + d * orbit_offset(az + o, elev), boxes, targets):
-            return d, float(az + o), (scale, o)
-    return dist, az, (1.0, 0.0)
+                  for n, o in enumerate(([0.0] if i or k else []) + offsets)]
+    for _, _, scale, o, k in sorted(candidates):
+        d, a, e = pose(scale, o, k)
+        if obstacles.clear(point + d * orbit_offset(a, e)):
+            return d, a, e, (scale, o, k)
+    return dist, az, elev, none
+
+
+def sight_points(roots: np.ndarray, heads: np.ndarray) -> np.ndarray:
+    """The points a camera must see of bodies: hips and shoulders (three quarters of the way to the head); a
+    head alone over a car's roof is not a shot of the fighter, and the shoulders over it are (the chest, half
+    way, made the camera swing round a car that hid only the legs)."""
+    return np.concatenate([roots, roots + 0.75 * (heads - roots)])
 
 
 def rise_over(point: np.ndarray, dist: float, az: float, elev: float, boxes: Boxes) -> float:
@@ -333,6 +430,9 @@ class CameraPlanner:
         self.visible = np.stack(vis, 0) if vis else np.zeros((0, frames), bool)
         self.attacks = self._attack_windows()
         self._lines: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
+        self._spread_state: tuple[np.ndarray, np.ndarray] = (np.zeros(2), np.zeros(2))  # (slide, turn), velocity
+        self._spread_frame: int | None = None
+        self._spread_span = np.zeros(3)
 
     def directive_at(self, t: float) -> tuple[int, CameraDirective]:
         k = 0
@@ -350,7 +450,8 @@ class CameraPlanner:
         state: dict[str, np.ndarray] = {}
         whole: tuple[np.ndarray, float, float, float] = (np.zeros(3), 1.0, 0.0, 0.0)
         orbit_centre: tuple[float, float] = (0.0, 0.0)
-        keep: tuple[float, float] | None = None
+        keep: tuple[float, float, int] | None = None
+        free = 0  # frames the follow goal asked for has been clear of the props in a row
         prev_t = 0.0
         for n, f in enumerate(frames):
             t = f / fps
@@ -375,10 +476,12 @@ class CameraPlanner:
                 out[n] = orbit_pose(point, dist, az, rise_over(point, dist, az, elev, boxes))
             else:
                 point, dist, az, elev, omega, targets = self._follow_target(d, ff, state.get("az"))
-                dist, az, choice = clear_pose(point, dist, az, elev, self._ahead_boxes(ff), targets,
-                                              opposite_first=d.viewpoint in (None, "side"),
-                                              keep=None if cut else keep)
-                keep = choice if choice != (1.0, 0.0) else None
+                obstacles = self._obstacles(d, ff)
+                free = 0 if cut or not obstacles.clear(point + dist * orbit_offset(az, elev)) else free + 1
+                dist, az, elev, choice = clear_pose(point, dist, az, elev, obstacles,
+                                                    opposite_first=d.viewpoint in (None, "side"),
+                                                    keep=None if cut else keep, stay=free < KEEP_SECONDS * fps)
+                keep = choice if choice != (1.0, 0.0, 0) else None
                 if cut:
                     state = {"p": point, "vp": np.zeros(3), "d": np.array(dist), "vd": np.zeros(()),
                              "az": np.array(az), "vaz": np.zeros(()), "e": np.array(elev), "ve": np.zeros(())}
@@ -387,7 +490,13 @@ class CameraPlanner:
                     state["p"], state["vp"] = POINT_SPRING.step(state["p"], state["vp"], point, dt)
                     state["d"], state["vd"] = DISTANCE_SPRING.step(state["d"], state["vd"], np.array(dist), dt)
                     goal = state["az"] + _wrap(az - state["az"])
-                    state["az"], state["vaz"] = Spring(omega).step(state["az"], state["vaz"], goal, dt)
+                    az1, vaz1 = Spring(omega).step(state["az"], state["vaz"], goal, dt)
+                    limit = AZIMUTH_ACCEL * dt
+                    if abs(float(vaz1 - state["vaz"])) <= limit:
+                        state["az"], state["vaz"] = az1, vaz1
+                    else:  # a goal gone round to the pair's other side (a prop coming): the swing starts gently
+                        v = state["vaz"] + np.sign(vaz1 - state["vaz"]) * limit
+                        state["az"], state["vaz"] = state["az"] + 0.5 * (state["vaz"] + v) * dt, v
                     state["e"], state["ve"] = ELEVATION_SPRING.step(state["e"], state["ve"], np.array(elev), dt)
                 p, dd, a, e = state["p"], float(state["d"]), float(state["az"]), float(state["e"])
                 eye = p + dd * orbit_offset(a, e)
@@ -429,6 +538,19 @@ class CameraPlanner:
             return prop_boxes(self.tl, f)
         frames = range(f, min(self.frames, f + int(PROP_LOOKAHEAD * self.tl.fps) + 1), step)
         return _union([prop_boxes(self.tl, k) for k in frames])
+
+    def _obstacles(self, d: CameraDirective, f: int) -> Obstacles:
+        """What the follow goal at frame ``f`` keeps clear of: the props' path over ``PROP_LOOKAHEAD`` s, and
+        the targets' sight points past the props at ``SIGHT_TIMES`` ahead (now only, when no prop moves)."""
+        path = self._ahead_boxes(f)
+        idx = self._indices(d.targets)
+        moving = any(len(p.centres) and np.any(np.abs(p.centres - p.centres[0]) > 1e-6) for p in self.tl.props)
+        views = []
+        for dt in SIGHT_TIMES if moving else (0.0,):
+            k = min(self.frames - 1, f + int(round(dt * self.tl.fps)))
+            on = [i for i in idx if self.visible[i, k]] or idx
+            views.append((prop_boxes(self.tl, k), sight_points(self.roots[on, k], self.heads[on, k])))
+        return Obstacles(path, tuple(views))
 
     def _attack_windows(self) -> np.ndarray:
         """(characters, frames) bool: an attack of the character starts within ``BLOW_LEAD`` s or is under way."""
@@ -510,10 +632,11 @@ class CameraPlanner:
         ahead = min(self.frames - 1, f + int(round(2.0 / POINT_SPRING.omega * self.tl.fps)))
         centre = self.roots[on, ahead].mean(0)
         centre[1] = look
-        targets = np.concatenate([self.roots[on, f], self.heads[on, f]])
+        targets = sight_points(self.roots[on, f], self.heads[on, f])
         az = float(current_az) if current_az is not None else 0.0
         omega = AZIMUTH_SPRING.omega
         vp = d.viewpoint
+        spread = False  # may turn from side on towards the line, to frame a pair far apart closer
         if vp in COMPASS:
             az = COMPASS[vp]
         elif vp in ("front", "behind"):
@@ -533,17 +656,66 @@ class CameraPlanner:
             options = np.array([cand, cand + np.pi])
             ref = az if current_az is not None else 0.0
             az = float(options[np.argmin(np.abs(_wrap(options - ref)))])
+            spread = vp is None and len(on) >= 2 and not blow[f]
         elev = SHOT_ELEVATION[shot]
         if d.elevation == "above":
             elev = ABOVE_ELEVATION
         if d.distance:
             dist = float(d.distance)
         else:
-            dist = fit_distance(body_points(pts, low, high), centre, az, elev, self.aspect, pad=pad, nearest=nearest)
+            body = body_points(pts, low, high)
+            dist = fit_distance(body, centre, az, elev, self.aspect, pad=pad, nearest=nearest)
+            goal, span = (0.0, 0.0), np.zeros(3)
+            if spread and dist > SPREAD_DISTANCE:
+                later = self.roots[on, min(self.frames - 1, f + int(round(SPREAD_AHEAD * self.tl.fps)))].copy()
+                later[:, 1] = look
+                body = np.concatenate([body, body_points(later, low, high)])  # where they walk to, too
+                slide, turn, span = self._spread(body, pts, centre, dist, az, elev, pad, nearest)
+                goal = (slide, turn)
+            # the slide and turn glide (a spring of their own, restarted at a cut), so taking or leaving
+            # a turned shot, or its 10-degree steps, never kicks the camera's springs
+            (sx, sv), last = self._spread_state, self._spread_frame
+            if current_az is None or last is None or f <= last:
+                sx, sv = np.array(goal), np.zeros(2)
+            else:
+                sx, sv = SPREAD_SPRING.step(sx, sv, np.array(goal), (f - last) / self.tl.fps)
+            self._spread_state, self._spread_frame = (sx, sv), f
+            if abs(sx[0]) > 1e-4 or abs(sx[1]) > 1e-4:
+                if not span.any():
+                    span = self._spread_span
+                centre, az = centre + float(sx[0]) * span, az + float(sx[1])
+                dist = fit_distance(body, centre, az, elev, self.aspect, pad=pad, nearest=nearest)
+            self._spread_span = span if span.any() else self._spread_span
         height = {"below": BELOW_HEIGHT, "eye level": EYE_LEVEL_HEIGHT}.get(d.elevation or "", d.height)
         if height is not None:
             elev = float(np.arcsin(np.clip((height - look) / max(dist, 1e-6), -0.95, 0.95)))
         return centre, dist, az, elev, omega, targets
+
+    def _spread(self, body: np.ndarray, pts: np.ndarray, centre: np.ndarray, dist: float, az: float, elev: float,
+                pad: float, nearest: float) -> tuple[float, float, np.ndarray]:
+        """Targets far apart: the side-on goal turned towards their line by up to ``SPREAD_TURN`` (10-degree
+        steps, either way) with the look point slid along the line, whichever frames them from nearest (a turn
+        costs ``SPREAD_TURN_COST`` m a degree, and favouring the other fighter than now ``SPREAD_STAY_COST``, so
+        it does not swing from one to the other on a small gain).  Returns the slide (a share of the span),
+        the turn (radians) and the span (first to last target along the line)."""
+        side = orbit_offset(az, 0.0)[[0, 2]]
+        axis = np.array([side[1], -side[0]])  # floor (x, z) along the targets' line
+        along = pts[:, [0, 2]] @ axis
+        first, last = pts[int(np.argmin(along))], pts[int(np.argmax(along))]
+        span = (last - first) * np.array([1.0, 0.0, 1.0])
+        now = float(self._spread_state[1][0])  # the turn the camera has now: the fighter it favours
+        best, cost = (0.0, 0.0), dist
+        for deg in range(10, int(round(np.degrees(SPREAD_TURN))) + 1, 10):
+            for sign in (1.0, -1.0):
+                turn = sign * np.radians(deg)
+                for slide in (-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3):
+                    fd = fit_distance(body, centre + slide * span, az + turn, elev, self.aspect, pad=pad,
+                                      nearest=nearest)
+                    total = fd + SPREAD_TURN_COST * deg + (SPREAD_STAY_COST if abs(now) > np.radians(5.0)
+                                                            and sign * now < 0 else 0.0)
+                    if total < cost:
+                        cost, best = total, (slide, turn)
+        return best[0], best[1], span
 
     def _whole(self, d: CameraDirective, k: int) -> tuple[np.ndarray, float, float, float]:
         fps = self.tl.fps
@@ -578,8 +750,9 @@ class CameraPlanner:
             busy = self._busiest(sl)
             centre, dist = self._fit_box(busy, az, elev)
             dist = min(dist, WHOLE_MAX_DISTANCE)
-        targets = np.concatenate([self.roots[:, sl.start], self.heads[:, sl.start]]) if len(self.roots) else np.zeros((0, 3))
-        dist, az, _ = clear_pose(centre, dist, az, elev, prop_boxes(self.tl, sl.start, moving=False), targets)
+        targets = sight_points(self.roots[:, sl.start], self.heads[:, sl.start]) if len(self.roots) else np.zeros((0, 3))
+        dist, az, elev, _ = clear_pose(centre, dist, az, elev,
+                                       Obstacles.still(prop_boxes(self.tl, sl.start, moving=False), targets))
         return centre, dist, az, elev
 
     def _fit_box(self, allp: np.ndarray, az: float, elev: float) -> tuple[np.ndarray, float]:
