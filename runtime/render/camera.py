@@ -14,7 +14,9 @@ looking north) and an elevation.
   lag, with no dead zone at close range; while a blow is coming (an attack of
   a target starts within ``BLOW_LEAD`` s, or is under way) the line is the
   attacker's to its nearest target and the azimuth spring is stiffer, so the
-  blow is seen across, never along the line.  ``from the front``/``behind``
+  blow is seen across, never along the line.  Two or more far apart (side on they would need more
+  than ``SPREAD_DISTANCE``) and no blow coming: the goal turns towards their line, up to
+  ``SPREAD_TURN``, with the look point slid along it, favouring the nearer.  ``from the front``/``behind``
   the first target, or from a compass side, when the story says so.  Point,
   distance and azimuth are each smoothed by a critically damped spring, so the
   camera glides and never overshoots.
@@ -30,9 +32,11 @@ looking north) and an elevation.
   ``at a height of 3 m`` from there.
 
 Props: the camera never stands inside a prop's box (grown by ``PROP_MARGIN``)
-nor where a prop hides every target (eye to hips and to head).  The goal pose
-is tested first, and when blocked the camera slides along its orbit (azimuth
-offsets of 15 degrees, nearest first) and then comes closer; what the springs
+nor where a prop hides every target (eye to hips and to shoulders).  The goal
+pose is tested first (for moving props, against their path ahead and against
+the props and targets at ``SIGHT_TIMES`` ahead), and when blocked the camera
+slides along its orbit (azimuth offsets of 15 degrees, nearest first), comes
+closer or rises by ``RAISE_STEP``, keeping that place ``KEEP_SECONDS``; what the springs
 then make of it is tested again, and an eye still inside a box, or with every
 target hidden, is pulled in along its line of sight to the near side of the
 prop (the distance spring then glides back out).  All of it is deterministic.
