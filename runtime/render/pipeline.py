@@ -130,6 +130,7 @@ def render_timeline(
     timings: dict | None = None,
     takes: Sequence[TakeRow] = (),
     usd: str | None = None,
+    crf: int = 20,
 ) -> RenderResult:
     """Render ``timeline`` into ``out_dir``: video, poster, contact sheet, report and exports.
 
@@ -141,6 +142,7 @@ def render_timeline(
     depend on the story and seed alone.  ``takes`` (``--takes N``) go to ``takes.json`` and the
     report's Takes panel.  ``usd`` (``"usdc"`` or ``"usda"``) writes ``scene.usdc`` or ``scene.usda``
     (``runtime.render.usd``; the caller checked that the usd extra is there).
+    ``crf`` is the video's H.264 constant rate factor (0: lossless, ``--lossless``).
     """
     t_start = time.perf_counter()
     out = Path(out_dir)
@@ -165,7 +167,7 @@ def render_timeline(
     kept: dict[int, np.ndarray] = {}
     bar = ProgressBar(len(frames), f"rendering {video_path.name}", unit="frames", enabled=progress)
     t_video = time.perf_counter()
-    with VideoWriter(video_path, size, fps) as writer, closing(iter_frames(job, jobs)) as drawn:
+    with VideoWriter(video_path, size, fps, crf=crf) as writer, closing(iter_frames(job, jobs)) as drawn:
         for k, image in enumerate(drawn):  # closing: an exception here ends the workers at once
             writer.write(image)
             if k in keep or k == poster_k:
