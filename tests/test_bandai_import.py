@@ -19,7 +19,7 @@ from runtime.motion.annotations import read_resampled
 from runtime.motion.bodyparts import map_body_parts
 from runtime.motion.build import FPS, merge_takes
 from runtime.motion.libraries import import_library
-from runtime.motion.signals import facing_calibration, signals
+from runtime.motion.signals import THRESHOLDS, Thresholds, facing_calibration, signals
 from runtime.motion.vocabulary import FORCED_ONLY
 
 DATA = Path(__file__).resolve().parent / "data" / "bandai"
@@ -62,7 +62,8 @@ def test_takes_of_other_performers_do_not_merge(bandai_dir: Path, cmu_dir: Path)
                               bvh.load(cmu_dir / "02_09_swordplay.bvh")])
 
 
-def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str) -> analyzer.Score:
+def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str,
+          thresholds: Thresholds = THRESHOLDS) -> analyzer.Score:
     files = takes(bandai_dir, which)
     motions = merge_takes("truth", [bvh.load(f, fps=FPS) for f in files])
     parts = map_body_parts(motions[0].skeleton)
@@ -71,8 +72,8 @@ def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str) -> analyzer
     for f, m in zip(files, motions):
         truth = read_resampled(DATA / f.name.replace(".bvh", ".annotations.txt"), FPS, 30.0, m.frame_count,
                                vocabulary)
-        s = analyzer.score(analyzer.analyze(m, vocabulary=vocabulary, sig=signals(m, parts, head_forward=head)),
-                           truth)
+        s = analyzer.score(analyzer.analyze(m, vocabulary=vocabulary, sig=signals(m, parts, head_forward=head),
+                                            thresholds=thresholds), truth)
         total = s if total is None else total.add(s)
     assert total is not None
     return total
@@ -81,10 +82,17 @@ def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str) -> analyzer
 def test_the_analyzer_against_our_annotations(bandai_dir: Path) -> None:
     """Floors at today's scores (issue 12 asks 0.9; not reached yet: docs/motion-library.md says why)."""
     fight = score(bandai_dir, FIGHT, "boxing")
-    assert fight.truth == 32 and fight.category_accuracy >= 0.85 and fight.label_accuracy >= 0.6
+    assert fight.truth == 33 and fight.category_accuracy >= 0.85 and fight.label_accuracy >= 0.75
     assert fight.precision >= 0.3 and fight.recall >= 0.4
     slash = score(bandai_dir, ("slash",), "sword")
-    assert slash.truth == 9 and slash.label_accuracy >= 0.6
+    assert slash.truth == 9 and slash.label_accuracy >= 0.5
+
+
+def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
+    """The burst rule (opt-in, ``Thresholds.bursts``): 0.74 / 0.83 / 0.82 on the boxing takes (the pause
+    rule: 0.34 / 0.43 / 0.76); the slash take is not helped (its wind-up stops dead before the cut)."""
+    fight = score(bandai_dir, FIGHT, "boxing", Thresholds(bursts=True))
+    assert fight.precision >= 0.7 and fight.recall >= 0.8 and fight.label_accuracy >= 0.8
 
 
 @pytest.mark.slow

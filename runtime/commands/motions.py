@@ -4,6 +4,7 @@
     stagefight motions import FILES... --as NAME [--annotations FILE]... [--scale F] [--vocabulary V] [--parts FILE]
     stagefight motions info NAME
     stagefight motions annotate NAME -o FILE|DIR
+    stagefight motions preview NAME -o DIR [--tag TAG]...
     stagefight motions export NAME --bvh DIR [--tag TAG]...
 
 Libraries live in the cache and come through the motion package's front door
@@ -65,6 +66,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="the file (a library of one session) or a folder (one file per session)")
     a.add_argument("--cache", metavar="DIR")
     a.set_defaults(run=_annotate)
+
+    v = msub.add_parser("preview", help="draw a contact sheet per action (PNG) to check the cut by eye",
+                        description="Draw every action (or those with all the given tags) as a contact sheet: a "
+                                    "row of stick figures over the action's time, its path on the floor, its kind, "
+                                    "tags and times; correct what is wrong with motions annotate.")
+    v.add_argument("name", metavar="NAME")
+    v.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the sheets (NAME_OF_ACTION.png)")
+    v.add_argument("--tag", action="append", default=[], metavar="TAG", help="only actions with this tag (repeatable)")
+    v.add_argument("--cache", metavar="DIR")
+    v.set_defaults(run=_preview)
 
     e = msub.add_parser("export", help="write a library's actions as BVH clips",
                         description="Write every action (or those with all the given tags) as a BVH file.")
@@ -266,6 +277,26 @@ def _annotate(args: argparse.Namespace) -> int:
         path = out / (Path(name).stem + ".annotations.txt") if into_folder else out
         atomic_write_text(path, "\n".join(lines) + "\n")
     print(f"wrote {len(sessions)} annotation file(s) of {lib.name} to {out}")
+    return 0
+
+
+def _preview(args: argparse.Namespace) -> int:
+    from runtime.errors import LibraryError
+    from runtime.render.preview import contact_sheets, sheet_name
+
+    from .outputs import check_output_dir
+
+    folder = Path(args.output)
+    check_output_dir(folder, [], what="contact sheets")  # before the library is loaded (or built)
+    lib = _load(args)
+    want = set(args.tag)
+    chosen = [a for a in lib.actions if want <= set(a.tags)]
+    if not chosen:
+        raise LibraryError(f"no action of {lib.name!r} carries all of the tags {', '.join(sorted(want))}")
+    check_output_dir(folder, [sheet_name(a) for a in chosen], what="contact sheets")
+    folder.mkdir(parents=True, exist_ok=True)
+    contact_sheets(lib, chosen, folder)
+    print(f"wrote {len(chosen)} contact sheet(s) of {lib.name} to {folder}")
     return 0
 
 

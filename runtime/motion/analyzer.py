@@ -57,7 +57,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .annotations import ActionAnnotation
-from .classify import classify
+from .classify import capture_rate, classify
 from .library import BodyPart
 from .signals import THRESHOLDS, Signals, Thresholds, signals
 from .skeleton import Motion
@@ -80,10 +80,12 @@ def segment(sig: Signals, *, cycles: bool = False, thresholds: Thresholds = THRE
     if F - first < 2:
         return [(first, F)] if F - first >= 1 else []
     v, a = sig.speed, sig.accel
-    w = max(1, int(round(th.window * fps)))
-    pw = max(1, int(round(th.peak_window * fps)))
     min_len = max(2, int(round(th.min_length * fps)))
     max_len = max(min_len * 2, int(round(th.max_length * fps)))
+    if th.bursts and capture_rate(sig) is not None and not cycles:
+        return _captured_segment(sig, th, min_len, max_len)
+    w = max(1, int(round(th.window * fps)))
+    pw = max(1, int(round(th.peak_window * fps)))
     body = slice(first, F)
     v_floor = float(np.percentile(v[body], th.floor_percentile))
     still = max(th.rest_factor * v_floor, th.rest_min)
@@ -146,6 +148,83 @@ def segment(sig: Signals, *, cycles: bool = False, thresholds: Thresholds = THRE
             stack.append((k, e))
             stack.append((s, k))
             continue
+        out.append(e)
+    return list(zip(out[:-1], out[1:]))
+
+
+def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) -> list[tuple[int, int]]:
+    """``segment`` for a captured take (its file's frame rate is known).
+
+    A performer never rests exactly: the guard bounces, a walk take never pauses, and a blow starts at
+    the bottom of the last bounce rather than at the stillest frame of the pause.  So: *bursts* are the
+    stretches where the mean joint speed ``v`` is above ``burst_speed`` (body size 1); a burst runs back
+    from its first frame down the rising speed to the last local minimum before it (the onset) and on
+    from its last frame down the falling speed to the first local minimum after it (the body settled).
+    A cut is at every onset and every settling, so a pause between two bursts is an action of its own
+    (a guard) when it lasts ``min_length``, and one cut (at the onset) when shorter.  Inside a burst an
+    action also ends at a local minimum of ``v`` in double support at most ``dip`` times the lower of
+    the peaks within ``peak_window`` either side (a jab's fist back before the step back).  A piece
+    longer than ``max_length`` is cut into the fewest pieces at the left foot's touchdowns nearest
+    equal shares (a walk split where a stride begins), at the stillest frame when the foot never
+    touches down there.
+    """
+    fps = sig.fps
+    F = sig.frames
+    first = sig.start
+    v = sig.speed
+    pw = max(1, int(round(th.peak_window * fps)))
+    burst = np.r_[False, v[first:] > th.burst_speed, False]
+    rises = np.flatnonzero(burst[1:] & ~burst[:-1]) + first
+    falls = np.flatnonzero(burst[:-1] & ~burst[1:]) + first - 1
+    onsets, settles = [], []
+    for r in rises:  # down the rising speed to the last local minimum before it
+        t = int(r)
+        while t > first and v[t - 1] <= v[t]:
+            t -= 1
+        onsets.append(t)
+    for f in falls:  # down the falling speed to the first local minimum after it
+        t = int(f)
+        while t < F - 1 and v[t + 1] <= v[t]:
+            t += 1
+        settles.append(t)
+    cuts: list[int] = []
+    for i, (on, off) in enumerate(zip(onsets, settles)):
+        if i == 0 or on - settles[i - 1] >= min_len:
+            cuts.append(on)
+        elif on > cuts[-1]:
+            cuts[-1] = on  # a short pause: one cut, where the next action starts
+        cuts.append(off)
+        # dips inside the burst
+        inner = np.arange(on + min_len, off - min_len + 1)
+        if len(inner):
+            lm = (v[inner] <= v[inner - 1]) & (v[inner] <= v[inner + 1]) & sig.double_support[inner]
+            for m in inner[lm]:
+                m = int(m)
+                left = float(v[max(on, m - pw):m + 1].max())
+                right = float(v[m:min(off, m + pw) + 1].max())
+                if v[m] <= th.dip * min(left, right):
+                    cuts.append(m)
+    bounds = [first]
+    for c in sorted(set(cuts)):
+        if c - bounds[-1] >= min_len and F - c >= min_len:
+            bounds.append(c)
+    bounds.append(F)
+    left_down = np.flatnonzero(sig.planted[1:, 0] & ~sig.planted[:-1, 0]) + 1
+    out = [bounds[0]]
+    for s, e in zip(bounds[:-1], bounds[1:]):
+        n = -(-(e - s) // max_len)
+        for k in range(1, n):
+            aim = s + (e - s) * k / n
+            lo, hi = max(out[-1] + min_len, s + min_len), e - min_len
+            ok = left_down[(left_down >= lo) & (left_down <= hi)]
+            if len(ok):
+                c = int(ok[np.argmin(np.abs(ok - aim))])
+            else:
+                inner = np.arange(lo, hi + 1)
+                if not len(inner):
+                    continue
+                c = int(inner[np.argmin(v[inner] + 1e-6 * np.abs(inner - aim))])
+            out.append(c)
         out.append(e)
     return list(zip(out[:-1], out[1:]))
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .signals import LYING_FRACTION, Signals
+from .signals import LYING_FRACTION, THRESHOLDS, Signals
 
 __all__ = ["Hand", "SegmentFeatures", "measure", "to_action_frame"]
 
@@ -253,7 +253,13 @@ def measure(sig: Signals, start: int, end: int) -> SegmentFeatures:
         lifts += int(np.sum((stops - starts + 1) >= 3))
     rh = sig.root_height[sl]
     up = rh > LYING_FRACTION * stand
-    flight = int(np.sum(lifted[:, 0] & lifted[:, 1] & up))
+    airborne = lifted[:, 0] & lifted[:, 1] & up
+    if "file_fps" in sig.motion.meta:
+        # a captured take: a foot rolling from heel to toe has neither end still for a frame or two of
+        # every stride, though it is on the floor; flight is both feet off it (generated feet plant
+        # exactly, and keep the rule as it was)
+        airborne &= fh.min(axis=1) > THRESHOLDS.contact_height * sig.size
+    flight = int(np.sum(airborne))
     feet0 = [cap(f"{s}_foot", 0)[0, 0] for s in ("left", "right")]
     trunk = neck - pelvis
     horiz = np.linalg.norm(trunk[:, :2], axis=-1)

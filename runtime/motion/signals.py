@@ -65,6 +65,19 @@ class Thresholds:
     fast (m/s) ..."""
     cycle_window: float = 0.35
     """... all through this many seconds either side of it (locomotion, not a single step)."""
+    # --- captured takes only (a file's frame rate is known: ``analyzer.segment``); the generated
+    # sessions rest exactly between actions and keep the rules above, byte for byte
+    bursts: bool = False
+    """Cut captured takes by bursts of motion (``analyzer._captured_segment``) rather than at pauses.  Off
+    by default: on the Bandai Namco takes it scores 0.74 / 0.83 where the pause rule scores 0.34 / 0.45,
+    but its walk cuts fall mid-stride, where no other action's pose meets them, and the motion graph
+    then drops the walks (docs/motion-library.md)."""
+    burst_speed: float = 0.55
+    """m/s (body size 1): a captured performer is acting while the mean joint speed is above this
+    (ours: the Bandai Namco guard bounces stay under 0.5 m/s, its steps, blows and walks go over 0.6)."""
+    dip: float = 0.55
+    """... and an action ends inside a burst at a double-support speed dip at most this fraction of the
+    lower of the peaks beside it (ours: a jab's fist coming back before the step back, 0.4 of 0.8 m/s)."""
 
 
 THRESHOLDS = Thresholds()
