@@ -64,12 +64,17 @@ def test_takes_of_other_performers_do_not_merge(bandai_dir: Path, cmu_dir: Path)
 
 def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str,
           thresholds: Thresholds = THRESHOLDS) -> analyzer.Score:
-    files = takes(bandai_dir, which)
-    motions = merge_takes("truth", [bvh.load(f, fps=FPS) for f in files])
+    """The analyzer on the takes ``which``; the face's forward is measured on all eight, as an import of
+    them all does (the punch take alone has no walk to learn it from)."""
+    every = takes(bandai_dir)
+    motions = merge_takes("truth", [bvh.load(f, fps=FPS) for f in every])
     parts = map_body_parts(motions[0].skeleton)
     head = facing_calibration(motions, parts)
+    files = takes(bandai_dir, which)
     total = None
-    for f, m in zip(files, motions):
+    for f, m in zip(every, motions):
+        if f not in files:
+            continue
         truth = read_resampled(DATA / f.name.replace(".bvh", ".annotations.txt"), FPS, 30.0, m.frame_count,
                                vocabulary)
         s = analyzer.score(analyzer.analyze(m, vocabulary=vocabulary, sig=signals(m, parts, head_forward=head),
@@ -82,17 +87,22 @@ def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str,
 def test_the_analyzer_against_our_annotations(bandai_dir: Path) -> None:
     """Floors at today's scores (issue 12 asks 0.9; not reached yet: docs/motion-library.md says why)."""
     fight = score(bandai_dir, FIGHT, "boxing")
-    assert fight.truth == 33 and fight.category_accuracy >= 0.85 and fight.label_accuracy >= 0.75
+    assert fight.truth == 33 and fight.category_accuracy >= 0.9 and fight.label_accuracy >= 0.8
     assert fight.precision >= 0.3 and fight.recall >= 0.4
     slash = score(bandai_dir, ("slash",), "sword")
     assert slash.truth == 9 and slash.label_accuracy >= 0.5
 
 
 def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
-    """The burst rule (opt-in, ``Thresholds.bursts``): 0.74 / 0.83 / 0.82 on the boxing takes (the pause
-    rule: 0.34 / 0.43 / 0.76); the slash take is not helped (its wind-up stops dead before the cut)."""
+    """The burst rule (opt-in, ``Thresholds.bursts``): 0.79 / 0.85 / 0.91 on the boxing takes (the pause
+    rule: 0.32 / 0.42 / 0.82); the slash take is not helped (its wind-up stops dead before the cut)."""
     fight = score(bandai_dir, FIGHT, "boxing", Thresholds(bursts=True))
-    assert fight.precision >= 0.7 and fight.recall >= 0.8 and fight.label_accuracy >= 0.8
+    assert fight.precision >= 0.78 and fight.recall >= 0.84 and fight.label_accuracy >= 0.9
+    punch = score(bandai_dir, ("punch",), "boxing", Thresholds(bursts=True))
+    assert punch.precision >= 0.9 and punch.recall >= 0.9 and punch.label_accuracy >= 0.9
+    walks = score(bandai_dir, ("walk", "walk-back", "walk-left", "walk-right", "dash"), "boxing",
+                  Thresholds(bursts=True))
+    assert min(walks.precision, walks.recall, walks.label_accuracy) >= 0.999, walks
 
 
 @pytest.mark.slow

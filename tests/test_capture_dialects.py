@@ -12,7 +12,7 @@ from runtime.motion import bvh
 from runtime.motion import rotations as R
 from runtime.motion.bodyparts import map_body_parts
 from runtime.motion.build import merge_takes
-from runtime.motion.classify import RULES, capture_factor, rules_for
+from runtime.motion.classify import CAPTURED_TURN, LIMB_SPEEDS, RULES, capture_factor, rules_for
 from runtime.motion.signals import facing_calibration, signals
 from runtime.motion.skeleton import Motion, forward_kinematics
 
@@ -192,7 +192,11 @@ def test_huge_frame_values_are_located_errors() -> None:
 
 
 def test_limb_speed_rules_scale_with_the_capture_rate() -> None:
-    assert rules_for(60.0) is RULES and rules_for(120.0) is RULES and rules_for(None) is RULES
+    assert rules_for(None) is RULES  # the generated sessions: no file, no rate, the rules as tuned
+    for fps in (60.0, 120.0):  # a captured take at the rules' rate or above: speeds as tuned, captured limits on
+        r = rules_for(fps)
+        assert all(getattr(r, f) == getattr(RULES, f) for f in LIMB_SPEEDS)
+        assert r.kick_flight == RULES.flight and r.run_is_walk and r.turn == CAPTURED_TURN
     assert capture_factor(30.0) == pytest.approx(0.87, abs=0.005)
     r30 = rules_for(30.0)
     assert r30.punch_speed == pytest.approx(RULES.punch_speed * capture_factor(30.0))

@@ -182,9 +182,10 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
         while t > first and v[t - 1] <= v[t]:
             t -= 1
         onsets.append(t)
-    for f in falls:  # down the falling speed to the first local minimum after it
+    quiet = th.settle * th.burst_speed
+    for f in falls:  # down the falling speed to the first local minimum after it that is quiet
         t = int(f)
-        while t < F - 1 and v[t + 1] <= v[t]:
+        while t < F - 1 and (v[t + 1] <= v[t] or v[t] > quiet):
             t += 1
         settles.append(t)
     cuts: list[int] = []
@@ -286,23 +287,23 @@ class Score:
     """Number of true actions."""
     confusion: dict[tuple[str, str], int] = field(default_factory=dict, compare=False)
     """(true base tag, predicted base tag) -> count, mistakes only."""
+    boundaries: tuple[int, int, int] = (0, 0, 0)
+    """(matched, predicted, true) boundary counts, which pooled scores add up."""
 
     def add(self, other: "Score") -> "Score":
-        """Pooled scores of two sessions (weighted by their counts)."""
+        """Pooled scores of two sessions: boundaries counted over both (a session of one action has none,
+        and weighs nothing in precision and recall), labels weighted by the true actions."""
         def mix(a: float, wa: float, b: float, wb: float) -> float:
             return (a * wa + b * wb) / (wa + wb) if wa + wb else 0.0
 
-        pb = max(self.predicted - 1, 0)
-        ob = max(other.predicted - 1, 0)
-        tb = max(self.truth - 1, 0)
-        otb = max(other.truth - 1, 0)
+        m, p, t = (x + y for x, y in zip(self.boundaries, other.boundaries))
         conf = dict(self.confusion)
         for k, n in other.confusion.items():
             conf[k] = conf.get(k, 0) + n
-        return Score(mix(self.precision, pb, other.precision, ob), mix(self.recall, tb, other.recall, otb),
+        return Score(m / p if p else (1.0 if not t else 0.0), m / t if t else 1.0,
                      mix(self.label_accuracy, self.truth, other.label_accuracy, other.truth),
                      mix(self.category_accuracy, self.truth, other.category_accuracy, other.truth),
-                     self.predicted + other.predicted, self.truth + other.truth, conf)
+                     self.predicted + other.predicted, self.truth + other.truth, conf, (m, p, t))
 
 
 def _boundaries(actions: Sequence[ActionAnnotation]) -> list[int]:
@@ -344,4 +345,5 @@ def score(predicted: Sequence[ActionAnnotation], truth: Sequence[ActionAnnotatio
         if overlap.max() > 0 and best.category == t.category:
             good_cat += 1
     n = len(truth)
-    return Score(precision, recall, good / n if n else 1.0, good_cat / n if n else 1.0, len(predicted), n, conf)
+    return Score(precision, recall, good / n if n else 1.0, good_cat / n if n else 1.0, len(predicted), n, conf,
+                 (matched, len(pb), len(tb)))

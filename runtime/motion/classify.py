@@ -60,6 +60,13 @@ class Rules:
     """Standing again: root height above this fraction."""
     kick_lift: float = 0.25
     """A kick lifts a foot this high, metres."""
+    kick_flight: int | None = None
+    """Captured takes only (``rules_for``): a kick keeps a foot on the floor, fewer frames of flight than
+    this (a dash's running strides lift a heel as high as a kick; the generated performers never run in
+    a fighting library, and keep the rule as it was: None, no limit)."""
+    run_is_walk: bool = False
+    """Captured takes only (``rules_for``): running strides (with flight) are a walk in the fighting
+    vocabularies, which have no run (a performer's dash; the generated fighters never run)."""
     kick_speed: float = 4.0
     """... with the foot's tip this fast, m/s."""
     flight: int = 4
@@ -197,6 +204,11 @@ class Rules:
 
 RULES = Rules()
 
+CAPTURED_TURN = 0.5
+"""Radians: a captured take's least turn (``rules_for``; the generated fighters' is ``Rules.turn``).  Ours,
+measured on the Bandai Namco jabs: a real boxer's stance pivots 0.31-0.37 rad into a stepping jab and back
+out of it with the step back, and that is a jab and a step, not a turn."""
+
 LIMB_SPEEDS = ("kick_speed", "punch_speed", "hook_speed", "uppercut_up_speed", "parry_speed", "slash_speed")
 """The rules' least peak speeds of a fist, a foot or the blade: measured on a capture's frames, a peak
 reads lower at a lower frame rate (``capture_factor``).  Upper bounds (``parry_other``) stay: a blurred
@@ -232,12 +244,16 @@ def capture_factor(fps: float) -> float:
 
 def rules_for(capture_fps: float | None, rules: Rules = RULES) -> Rules:
     """``rules`` with the limb speeds (and head accelerations) scaled for a capture made at
-    ``capture_fps`` (``capture_factor``); ``rules`` itself at 60 fps and above or when unknown."""
-    k = capture_factor(capture_fps) if capture_fps else 1.0
-    if k == 1.0:
+    ``capture_fps`` (``capture_factor``: 1 at 60 fps and above) and the captured takes' own limits
+    (``kick_flight``); ``rules`` itself when the rate is unknown (the generated sessions)."""
+    if not capture_fps:
         return rules
-    scaled = {f: getattr(rules, f) * k for f in LIMB_SPEEDS}
+    k = capture_factor(capture_fps)
+    scaled: dict[str, float | int | bool | None] = {f: getattr(rules, f) * k for f in LIMB_SPEEDS}
     scaled.update({f: getattr(rules, f) * k * k for f in LIMB_ACCELERATIONS})
+    scaled["kick_flight"] = rules.flight
+    scaled["run_is_walk"] = True
+    scaled["turn"] = max(rules.turn, CAPTURED_TURN)
     return replace(rules, **scaled)
 
 
@@ -307,7 +323,8 @@ def _walk(f: SegmentFeatures, r: Rules, *, circling: bool) -> tuple[str, list[st
     dist = math.hypot(du, dv)
     if (dist < r.walk or f.lifts < r.walk_lifts or abs(f.turn) >= r.walk_turn
             or (circling and abs(f.turn) >= r.walk_curve * dist)
-            or f.head_snap >= r.walk_snap or f.trunk_roll >= r.walk_roll or f.flight >= r.flight):
+            or f.head_snap >= r.walk_snap or f.trunk_roll >= r.walk_roll
+            or (f.flight >= r.flight and not r.run_is_walk)):
         return None
     sector = round(math.atan2(dv, du) / (math.pi / 4)) % 8
     return "walk", _WAYS[sector].split("_")
@@ -328,7 +345,8 @@ def _boxing(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
         return got
     du, dv = f.displacement
     lifted = max(range(2), key=lambda k: f.foot_lift[k])
-    if f.foot_lift[lifted] >= r.kick_lift and f.feet[lifted].speed >= r.kick_speed:
+    if (f.foot_lift[lifted] >= r.kick_lift and f.feet[lifted].speed >= r.kick_speed
+            and (r.kick_flight is None or f.flight < r.kick_flight)):
         side = ("left", "right")[lifted]
         low = f.feet[lifted].height < 0.5
         return "kick", [side] + (["low"] if low else [])

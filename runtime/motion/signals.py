@@ -75,6 +75,10 @@ class Thresholds:
     burst_speed: float = 0.55
     """m/s (body size 1): a captured performer is acting while the mean joint speed is above this
     (ours: the Bandai Namco guard bounces stay under 0.5 m/s, its steps, blows and walks go over 0.6)."""
+    settle: float = 0.5
+    """... and settles at the first local minimum of the speed after it below this fraction of
+    ``burst_speed`` (ours: a kick's leg comes down in two stages, and its first minimum is not the end;
+    the onset needs no such level: a jab starts at the bottom of the guard's last bounce, at any height)."""
     dip: float = 0.55
     """... and an action ends inside a burst at a double-support speed dip at most this fraction of the
     lower of the peaks beside it (ours: a jab's fist coming back before the step back, 0.4 of 0.8 m/s)."""
