@@ -20,7 +20,9 @@ from runtime.motion.bodyparts import map_body_parts
 from runtime.motion.build import FPS, merge_takes
 from runtime.motion.libraries import import_library
 from runtime.motion.signals import THRESHOLDS, Thresholds, facing_calibration, signals
+from runtime.motion.skeleton import forward_kinematics
 from runtime.motion.vocabulary import FORCED_ONLY
+from tests.test_bvh_blender import BLENDER, blender_import
 
 DATA = Path(__file__).resolve().parent / "data" / "bandai"
 QUIET = lambda _m: None  # noqa: E731
@@ -128,6 +130,8 @@ def test_a_duel_with_the_imported_library(bandai_dir: Path, tmp_path: Path, monk
             part = ("left" if "left" in a["tags"] else "right") + "_hand"
             k = c.part_names.index(part)
             f0, f1 = int(round(a["start"] * scene.fps)), min(int(round(a["end"] * scene.fps)), len(c.capsules) - 1)
+            if f1 - f0 < 2:  # cut by the end of the story
+                continue
             tip = c.capsules[f0:f1 + 1, k, 1]
             v = np.gradient(tip, axis=0)
             i = int(np.argmax(np.linalg.norm(v[:, [0, 2]], axis=1)))
@@ -135,5 +139,55 @@ def test_a_duel_with_the_imported_library(bandai_dir: Path, tmp_path: Path, monk
             ang = math.degrees(math.atan2(d[2], d[0]) - math.atan2(v[i, 2], v[i, 0]))
             angles.append(abs((ang + 180) % 360 - 180))
     assert angles and float(np.median(angles)) < 30.0  # punches go at the opponent (were 80-120 degrees off)
-    for f in out.glob("*.bvh"):
-        assert bvh.load(f).frame_count > 0
+    facing = attack_facing(scene)
+    # measured: median 19 degrees over 7 attacks, 5 within 30; a spinning kick started 81 degrees off
+    assert len(facing) >= 3 and float(np.median(facing)) < 30.0
+    for f in sorted(out.glob("*.bvh")):
+        motion = bvh.load(f)
+        assert motion.frame_count == scene.frame_count
+        if BLENDER is not None:  # and Blender takes it: its joints where ours are
+            frames = [0, motion.frame_count // 2, motion.frame_count - 1]
+            got = blender_import(f, frames)
+            assert got["result"] == ["FINISHED"] and got["frames"] == motion.frame_count
+            pos, _ = forward_kinematics(motion)
+            for k in frames:
+                theirs = np.array([got["heads"][str(k)][n] for n in motion.skeleton.names])
+                ours = np.stack([pos[k, :, 0], -pos[k, :, 2], pos[k, :, 1]], axis=-1)  # Y-up -> Blender's Z-up
+                assert np.abs(theirs - ours).max() < 1e-3, f.name
+
+
+def attack_facing(scene) -> list[float]:  # type: ignore[no-untyped-def]
+    """Degrees between where each attacker's trunk faces (hips' and shoulders' left-right axes crossed
+    with up) and the opponent's chest, at each attack's first frame, from the timeline's capsules."""
+    out = []
+    for c in scene.characters:
+        other = next(o for o in scene.characters if o is not c)
+        P = c.part_names.index
+        for a in c.actions:
+            if a["category"] != "attack":
+                continue
+            f0 = min(int(round(a["start"] * scene.fps)), len(c.capsules) - 1)
+            cap = c.capsules[f0]
+            lr = (cap[P("left_upper_arm"), 0] - cap[P("right_upper_arm"), 0]
+                  + cap[P("left_thigh"), 0] - cap[P("right_thigh"), 0])
+            fwd = np.cross(lr, [0.0, 1.0, 0.0])
+            d = other.capsules[f0, other.part_names.index("upper_torso")].mean(0) - cap[P("upper_torso")].mean(0)
+            ang = math.degrees(math.atan2(d[2], d[0]) - math.atan2(fwd[2], fwd[0]))
+            out.append(abs((ang + 180) % 360 - 180))
+    return out
+
+
+@pytest.mark.slow
+def test_a_fighter_of_the_library_walks_where_the_story_sends_it(bandai_dir: Path, tmp_path: Path,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    """tests/data/bandai/walk.story: the path (2, 0), (2, 2), measured on the root in the timeline."""
+    from tests.independent.load import load_scene
+
+    monkeypatch.setenv("STAGEFIGHT_CACHE", str(tmp_path / "cache"))
+    assert cli.main(["motions", "import", *map(str, takes(bandai_dir)), "--as", "bandai"]) == 0
+    out = tmp_path / "walk"
+    assert cli.main(["plan", str(DATA / "walk.story"), "-o", str(out), "--jobs", "1"]) == 0
+    root = load_scene(out).characters[0].root_positions
+    x, y = root[:, 0], -root[:, 2]  # story axes: y is the world's -z
+    near = [float(np.hypot(x - px, y - py).min()) for px, py in ((2.0, 0.0), (2.0, 2.0))]
+    assert near[0] < 0.8 and near[1] < 0.2, near  # measured 0.67 (the corner cut) and 0.04 m

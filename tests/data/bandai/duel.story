@@ -1,5 +1,6 @@
 # Two fighters built from the Bandai Namco takes of one performer (issue 12, item 8): imported as "bandai"
-# by tests/test_bandai_import.py (motions import ../shared/data/bandai/*.bvh --as bandai).
+# by tests/test_bandai_import.py (motions import ../shared/data/bandai/*.bvh --as bandai), which also measures
+# the blows landed, the facing at each attack, and the BVH in Blender (docs/motion-library.md, "Your own takes").
 Title: Bandai Duel
 Seed: 3
 Length: 20s
