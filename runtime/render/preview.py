@@ -86,7 +86,7 @@ def contact_sheet(lib: MotionLibrary, action: ActionInfo, path: str | os.PathLik
     floor.plot(root[picks, 0], root[picks, 1], "o", color=colour, ms=4)
     for f in picks:
         floor.arrow(root[f, 0], root[f, 1], 0.15 * np.cos(root[f, 2]), 0.15 * np.sin(root[f, 2]),
-                    width=0.004, color=BODY_COLOUR, length_includes_head=True)
+                    width=0.002, head_width=0.03, head_length=0.04, color=BODY_COLOUR, length_includes_head=True)
     floor.set_aspect("equal", adjustable="datalim")
     floor.set_xlabel("forward u, m (the action frame; arrows: facing)", fontsize=8)
     floor.set_ylabel("left v, m", fontsize=8)
