@@ -695,6 +695,14 @@ def _descendants(pid: int) -> list[int]:
     return found
 
 
+def _cmdline(pid: int) -> str:
+    """A process's command line, or "" when it has ended since it was listed (a race, not a failure)."""
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
+    except OSError:
+        return ""
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL])
@@ -710,8 +718,7 @@ def test_a_killed_render_leaves_no_worker_running(sig: signal.Signals, tmp_path:
         while time.monotonic() < deadline and proc.poll() is None:
             time.sleep(0.2)
             workers = [k for k in _children(proc.pid)
-                       if "multiprocessing" in Path(f"/proc/{k}/cmdline").read_bytes().decode(errors="replace")
-                       and "resource_tracker" not in Path(f"/proc/{k}/cmdline").read_bytes().decode(errors="replace")]
+                       if "multiprocessing" in _cmdline(k) and "resource_tracker" not in _cmdline(k)]
             if len(workers) >= 2:
                 break
         assert len(workers) >= 2, "the render never started its workers"
