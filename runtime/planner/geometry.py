@@ -86,3 +86,27 @@ def segment_distance(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndar
     wy = ry + d1y * s - d2y * t
     wz = rz + d1z * s - d2z * t
     return np.sqrt(wx * wx + wy * wy + wz * wz)
+
+
+
+def candidate_pairs(ua: np.ndarray, uo: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pairs of ``np.nonzero(ua[:, :, None] & uo[:, None, :])`` for masks (m, P) and (m, Q), as flat
+    indices into ``ua`` (row * P + p) and ``uo`` (row * Q + q), in the same (row, p, q) order: each
+    row's true parts of ``ua`` against its true parts of ``uo``, without the (m, P, Q) table.
+
+    For the solid rule's broad phase (``pruning._deepest``): the table and its three-axis ``nonzero``
+    were a quarter of a duel's planning time, and the flat indices gather by one ``np.take``."""
+    fa = np.flatnonzero(ua)
+    fo = np.flatnonzero(uo)
+    ca = fa // max(ua.shape[1], 1)
+    co = np.bincount(fo // max(uo.shape[1], 1), minlength=ua.shape[0])
+    rep = co[ca]
+    n = int(rep.sum())
+    if n == 0:
+        empty = np.zeros(0, np.intp)
+        return empty, empty
+    # pair k of a-part j takes o-candidate (the row's first) + k: the row's run of fo, per a-part
+    first_o = np.cumsum(co) - co
+    start = np.cumsum(rep) - rep
+    j = np.arange(n) + np.repeat(first_o[ca] - start, rep)
+    return np.repeat(fa, rep), fo[j]
