@@ -38,8 +38,8 @@ from . import constants as K
 from .batch import Batch, capsules_at, frame_of, pose2d
 from .contact import first_hits
 from .game import NEVER, Game
-from .geometry import place, segment_distance, wrap_angle
-from .libview import ATTACK, DEFENCE, LibView
+from .geometry import candidate_pairs, place, segment_distance, wrap_angle
+from .libview import ATTACK, DEFENCE, LibView, frame_part_rows, frame_rows
 
 
 @dataclass(frozen=True, eq=False)
@@ -383,15 +383,15 @@ class Body:
         """(m, P, 3) each capsule's bounding-sphere centre (its midpoint) and (m, P) radius
         (half-length plus radius): nothing of the capsule lies outside it."""
         v = self.view
-        mid = v.cap_mid[self.act, self.frame]
+        mid = frame_rows(v.cap_mid, self.act, self.frame)
         cs, sn = self.cs[:, None], self.sn[:, None]
         x = self.px[:, None] + cs * mid[..., 0] - sn * mid[..., 1]
         y = self.py[:, None] + sn * mid[..., 0] + cs * mid[..., 1]
-        return np.stack([x, y, mid[..., 2]], axis=-1), v.cap_half[self.act, self.frame] + v.radii[None, :]
+        return np.stack([x, y, mid[..., 2]], axis=-1), frame_rows(v.cap_half, self.act, self.frame) + v.radii[None, :]
 
     def segments(self, i: np.ndarray, p: np.ndarray) -> np.ndarray:
         """(k, 2, 3) floor-space capsule ``p`` of rows ``i``."""
-        seg = self.view.caps[self.act[i], self.frame[i], p]
+        seg = frame_part_rows(self.view.caps, self.act[i], self.frame[i], p)
         cs, sn = self.cs[i, None], self.sn[i, None]
         x = self.px[i, None] + cs * seg[..., 0] - sn * seg[..., 1]
         y = self.py[i, None] + sn * seg[..., 0] + cs * seg[..., 1]
@@ -433,14 +433,14 @@ def _deepest(a: Body, o: Body) -> np.ndarray:
     out = np.zeros(m)
     # each part against the other body's bounding circle on the floor (the root is the circle's centre,
     # the capsules' reach its radius): a part beyond it touches nothing of that body
-    ra = a.view.root[a.act, a.frame]
-    ro = o.view.root[o.act, o.frame]
+    ra = frame_rows(a.view.root, a.act, a.frame)
+    ro = frame_rows(o.view.root, o.act, o.frame)
     ax = a.px + a.cs * ra[:, 0] - a.sn * ra[:, 1]
     ay = a.py + a.sn * ra[:, 0] + a.cs * ra[:, 1]
     ox = o.px + o.cs * ro[:, 0] - o.sn * ro[:, 1]
     oy = o.py + o.sn * ro[:, 0] + o.cs * ro[:, 1]
-    ea = a.view.body_extent[a.act, a.frame]
-    eo = o.view.body_extent[o.act, o.frame]
+    ea = frame_rows(a.view.body_extent, a.act, a.frame)
+    eo = frame_rows(o.view.body_extent, o.act, o.frame)
     lim_a = sa + (eo - K.TOUCH_DEPTH)[:, None]
     lim_o = so + (ea - K.TOUCH_DEPTH)[:, None]
     ua = (ma[..., 0] - ox[:, None]) ** 2 + (ma[..., 1] - oy[:, None]) ** 2 < lim_a * lim_a
@@ -449,15 +449,16 @@ def _deepest(a: Body, o: Body) -> np.ndarray:
         ua &= ~a.exempt
     if o.exempt is not None:
         uo &= ~o.exempt
-    i, p, q = np.nonzero(ua[:, :, None] & uo[:, None, :])
-    if i.size == 0:
+    ip, iq = candidate_pairs(ua, uo)  # flat indices into (m, P) and (m, Q)
+    if ip.size == 0:
         return out
-    e = ma[i, p] - mo[i, q]
-    lim = sa[i, p] + so[i, q] - K.TOUCH_DEPTH
+    e = np.take(ma.reshape(-1, 3), ip, axis=0) - np.take(mo.reshape(-1, 3), iq, axis=0)
+    lim = np.take(sa.reshape(-1), ip) + np.take(so.reshape(-1), iq) - K.TOUCH_DEPTH
     keep = np.flatnonzero((lim > 0) & (np.einsum("ij,ij->i", e, e) < lim * lim))
     if keep.size == 0:
         return out
-    i, p, q = i[keep], p[keep], q[keep]
+    i, p = np.divmod(ip[keep], sa.shape[1])
+    q = iq[keep] - i * so.shape[1]
     sa_, so_ = a.segments(i, p), o.segments(i, q)
     d = segment_distance(sa_[:, 0], sa_[:, 1], so_[:, 0], so_[:, 1])
     depth = a.view.radii[p] + o.view.radii[q] - d
