@@ -198,7 +198,11 @@ class Reference:
                     ok = ok and n.ps[rule.after[0]].ck > rule.after[1]
                 elif not rule.after_static:
                     ok = False
-                coop = coop + (rule.sign * p.coop.w_a if ok else 0.0)
+                w = p.coop.w_a
+                if rule.sign > 0:  # kept later in the tree, worth less; a broken must-not costs it all
+                    secs = (t - self.g.time) / K.TICKS_PER_SECOND
+                    w = p.coop.w_a * max(1.0 - K.REQUIREMENT_DISCOUNT * secs, K.REQUIREMENT_DISCOUNT_FLOOR)
+                coop = coop + (rule.sign * w if ok else 0.0)
         if len(p.path_needs) and s.arrived:
             k = min(s.ck, len(p.path_needs) - 1)
             if p.path_needs[k]:
@@ -337,7 +341,10 @@ class Reference:
             ends = [s.t0 + s.dur if s.open else NEVER for s in n.ps]
             hi = min(ends)
             if hi >= NEVER:
-                return n.s_comp, n.s_coop
+                g = self.guidance(n)
+                if self.g.folded:
+                    return n.s_comp + g, n.s_coop
+                return n.s_comp, n.s_coop + g
             h = self.first_hit(n, lo, hi)
             if h is not None:
                 self.hit(n, h, respond=False)
@@ -347,6 +354,127 @@ class Reference:
                 if s.open and ends[c] == hi:
                     self.close(n, c, hi)
             lo = hi + 1
+
+    # ---- the leaf estimate of requirements beyond the tree (runtime.planner.guidance) -------------
+    def root_state(self, c: int) -> P:
+        st = self.g.root[c]
+        view = self.pl[c].view
+        return P(st.action, st.start, 0 if st.zero_length else int(view.dur[st.action]), st.x, st.y, st.heading)
+
+    def behind(self, actor: int, sa: P, target: int, st: P, t: int) -> tuple[float, float]:
+        """How far the actor stands beyond its reach of the target at tick t, and its heading off it."""
+        xa, ya, ha = self.pose(actor, sa, t)
+        xv, yv, _ = self.pose(target, st, t)
+        r = math.hypot(xv - xa, yv - ya)
+        q = wrap(math.atan2(yv - ya, xv - xa) - ha)
+        return max(r - self.pl[actor].view.attack_range * K.GUIDE_REACH_SHARE, 0.0), q
+
+    def lateness(self, n: Node, t_leaf: int) -> float:
+        """Timed check points at a leaf: -w_p * GUIDE_PATH_SHARE * (GUIDE_PATH_SPEED * seconds late)^2 for each
+        player heading for one it has not reached (arriving at GUIDE_PATH_SPEED from the leaf's pose)."""
+        total = 0.0
+        for c, p in enumerate(self.pl):
+            s = n.ps[c]
+            if not len(p.path_xy) or not p.coop.w_p or s.ck >= len(p.path_xy):
+                continue
+            if s.arrived:  # waiting early: the leg to the next timed point, leaving at this one's time
+                total -= self.next_leg(n, c, t_leaf)
+                continue
+            due = int(p.path_t[s.ck])
+            if due < 0:
+                continue
+            x, y, _ = self.pose(c, s, t_leaf)
+            d = math.hypot(float(p.path_xy[s.ck, 0]) - x, float(p.path_xy[s.ck, 1]) - y) - K.CHECKPOINT_RADIUS
+            if d <= 0:
+                continue
+            lying = "fall" in p.view.tags[s.act]
+            late = max((self.g.time - due) / K.TICKS_PER_SECOND + d / K.GUIDE_PATH_SPEED
+                       + (K.GUIDE_GET_UP if lying else 0.0), 0.0)
+            pen = p.coop.w_p * K.GUIDE_PATH_SHARE * (K.GUIDE_PATH_SPEED * late) ** 2
+            total -= p.side * pen if self.g.folded else pen
+        return total
+
+    def next_leg(self, n: Node, c: int, t_leaf: int) -> float:
+        """Player c waits at its (timed, action-free) check point: what the next timed one costs if it set off
+        from the leaf's pose at the later of now and this point's time, at GUIDE_PATH_SPEED."""
+        p, s = self.pl[c], n.ps[c]
+        here, there = s.ck, s.ck + 1
+        if there >= len(p.path_xy) or p.path_needs[here] or p.path_t[here] < 0 or p.path_t[there] < 0:
+            return 0.0
+        x, y, _ = self.pose(c, s, t_leaf)
+        gap = math.hypot(float(p.path_xy[there, 0]) - x, float(p.path_xy[there, 1]) - y) - K.CHECKPOINT_RADIUS
+        if gap <= 0:
+            return 0.0
+        setoff = max(int(p.path_t[here]), self.g.time)
+        secs = (setoff - int(p.path_t[there])) / K.TICKS_PER_SECOND + gap / K.GUIDE_PATH_SPEED
+        if "fall" in p.view.tags[s.act]:
+            secs += K.GUIDE_GET_UP
+        secs = max(secs, 0.0)
+        pen = p.coop.w_p * K.GUIDE_PATH_SHARE * (K.GUIDE_PATH_SPEED * secs) ** 2
+        return p.side * pen if self.g.folded else pen
+
+    def guidance(self, n: Node) -> float:
+        """At a closed leaf: w_a * GUIDE_SHARE * urgency * readiness over the positive requirements on a
+        reaction or an attack, not kept on the line and still open (docs/planner.md)."""
+        now = self.g.time
+        t_leaf = max(s.t0 + s.dur for s in n.ps)
+        total = self.lateness(n, t_leaf)
+        for v, pv in enumerate(self.pl):
+            if not pv.coop.w_a:
+                continue
+            view = pv.view
+            for rule in pv.rules:
+                if rule.sign <= 0 or rule.end <= now:
+                    continue
+                reacts = any(rule.mask[a] and view.lib.actions[a].category == "reaction" for a in range(view.count))
+                attacks = any(rule.mask[a] and view.category[a] == ATTACK for a in range(view.count))
+                def closest(c: int) -> int:  # the opponent nearest at the root (the first on ties)
+                    x, y, _ = self.pose(c, self.root_state(c), self.g.root[c].start)
+                    best, bd = -1, math.inf
+                    for o in pv.opponents:
+                        ox, oy, _ = self.pose(o, self.root_state(o), self.g.root[o].start)
+                        if math.hypot(ox - x, oy - y) < bd:
+                            best, bd = o, math.hypot(ox - x, oy - y)
+                    return best
+                if reacts:
+                    actor = -1 if rule.by == -2 else (rule.by if rule.by >= 0 else closest(v))
+                    target = v
+                elif attacks:
+                    actor, target = v, closest(v)
+                else:
+                    continue
+                if actor < 0 or target < 0:
+                    continue
+                g0, _ = self.behind(actor, self.root_state(actor), target, self.root_state(target), now)
+                left = max(rule.start - now, 0) / K.TICKS_PER_SECOND
+                urgency = min(max(1.0 - (left - (g0 / K.GUIDE_SPEED + K.GUIDE_SETUP)) / K.GUIDE_RAMP, 0.0), 1.0)
+                if urgency <= 0.0:
+                    continue
+                so = n.ps[v]
+                kept = bool(rule.mask[so.act]) and rule.start <= so.t0 < rule.end and (rule.by < 0 or so.cause == rule.by)
+                if kept or t_leaf >= rule.end:
+                    continue
+                if rule.after is not None:
+                    if n.ps[rule.after[0]].ck <= rule.after[1]:
+                        continue
+                elif not rule.after_static:
+                    continue
+                sa, st = n.ps[actor], n.ps[target]
+                gap, q = self.behind(actor, sa, target, st, t_leaf)
+                if rule.at is not None:
+                    xv, yv, _ = self.pose(v, so, t_leaf)
+                    gap = max(gap, math.hypot(xv - rule.at[0], yv - rule.at[1]) - rule.radius)
+                if t_leaf + gap / K.GUIDE_SPEED * K.TICKS_PER_SECOND >= rule.end:
+                    continue  # cannot be reached in time
+                va = self.pl[actor].view
+                if va.base[sa.act] in K.DOWNED or va.reeling[sa.act] > 0:
+                    continue  # the one who must act is out of it
+                if reacts and self.pl[target].view.base[st.act] in K.DOWNED and st.t0 + st.dur > rule.start:
+                    continue  # down across the window's start: the knock-down came too early
+                ready = 1.0 / (1.0 + (gap / K.GUIDE_GAP_SCALE) ** 2) * math.cos(q / 2) ** 2
+                share = pv.coop.w_a * K.GUIDE_SHARE * urgency * ready
+                total += pv.side * share if self.g.folded else share
+        return total
 
     # ---- pruning ---------------------------------------------------------
     def verdicts(self, n: Node, c: int, T: int) -> dict[str, bool]:

@@ -87,7 +87,7 @@ def test_attacks_and_defences_are_annotated() -> None:
     assert duck.defence.positions == ("head", "upper_torso")
     assert lib.table and all(0 < s <= 1 for s in lib.table.values())
     assert all(lib.actions[d].defence and lib.actions[a].attack for d, a in lib.table)
-    assert lib.attack_range == 1.0 and lib.defence_range == 3.0
+    assert lib.attack_range == 1.2 and lib.defence_range == 3.0  # ATTACK_RANGE 1.2 m since issue 11 (paper: 1 m)
 
 
 def test_sword_attacks_strike_with_the_blade_and_reach_farther() -> None:

@@ -51,3 +51,42 @@ def test_narrow_far_plies_match_reference(depth: int, exact: bool) -> None:
     if not exact:
         assert fast.stats.nodes < search(game, SearchLimits(depth, exact=True)).stats.nodes
     del v
+
+
+@pytest.mark.parametrize("depth", [1, 2])
+@pytest.mark.parametrize("start_s, distance, folded", [(0.5, 0.7, False), (2.5, 2.0, False), (2.5, 2.0, True), (1.0, 1.4, False)])
+def test_requirements_and_guidance_match_reference(depth: int, start_s: float, distance: float, folded: bool) -> None:
+    """A knock-down of B by A required from ``start_s`` for 3 s: met inside the tree (discounted by its
+    lateness, ``REQUIREMENT_DISCOUNT``) or due beyond it (the leaf estimate, ``runtime.planner.guidance``),
+    with a must-not on A's fall beside it."""
+    import numpy as np
+
+    from runtime.planner.game import Rule
+
+    from .planner_scenes import duel, view
+
+    v = view()
+    fall = np.array(["fall" in t for t in v.tags], bool)
+    start = int(start_s * 60)
+    rules = (Rule(+1, fall, start, start + 180, by=0), Rule(-1, fall, 0, 600, index=1))
+    game = duel(distance, rules_b=rules, folded=folded)
+    _same(search(game, SearchLimits(depth)), reference_search(game, depth))
+
+
+@pytest.mark.parametrize("depth", [1, 2])
+@pytest.mark.parametrize("first, due, next_due", [((0.5, 0.3), 150, 400), ((0.5, 0.3), 150, 200), ((0.0, 0.0), 100, 130),
+                                                  ((4.0, 2.0), 90, 400), ((3.0, -1.0), 200, 400)])
+def test_timed_path_like_reference(depth: int, first: tuple[float, float], due: int, next_due: int) -> None:
+    """Arrived at a timed check point before its time, a character waits there, paying for the next one
+    only as it would be late leaving at this one's time; one too far to reach by its time costs the leaf
+    the metres it will be short (``guidance.path_lateness``)."""
+    import numpy as np
+
+    from .planner_scenes import duel
+
+    game = duel(0.8)
+    for p in game.players:
+        p.path_xy = np.array([first, [3.0, 2.0]])
+        p.path_t = np.array([due, next_due], np.int64)
+        p.path_needs = np.zeros(2, bool)
+    _same(search(game, SearchLimits(depth)), reference_search(game, depth))

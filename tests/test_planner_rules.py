@@ -25,7 +25,7 @@ def names(result) -> list[str]:  # type: ignore[no-untyped-def]
 
 def test_attacks_pruned_out_of_range() -> None:
     assert "jab_0" in names(search(duel(0.8), SearchLimits(1)))
-    far = names(search(duel(1.2), SearchLimits(1)))
+    far = names(search(duel(1.4), SearchLimits(1)))  # beyond ATTACK_RANGE (1.2 m since issue 11)
     assert not any(n.startswith(("jab", "straight", "hook", "body_shot")) for n in far)
     assert "step_forward_0" in far
 
@@ -68,11 +68,11 @@ def test_penetration_fallback_keeps_the_least_deep() -> None:
 def test_counts_like_perft() -> None:
     """Exact node counts of a fixed scene: any change to expansion or pruning shows here."""
     counts = [(r.stats.nodes, r.stats.before, r.stats.after) for r in (search(duel(0.9), SearchLimits(d, exact=True)) for d in (1, 2, 3))]
-    assert counts == [(12, 14, 11), (140, 168, 139), (1325, 1960, 1324)]  # the reference agrees (the solid rule)
+    assert counts == [(12, 14, 11), (140, 168, 139), (1349, 1960, 1348)]  # the reference agrees (the solid rule; ATTACK_RANGE 1.2 m, issue 11: 1325 at 1 m)
     # the default narrows the plies after the first: the same nodes here (the toy has one clip per kind),
     # fewer counted (only fully expanded plies count)
     narrow = search(duel(0.9), SearchLimits(3))
-    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1325, 14, 11)
+    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1349, 14, 11)
 
 
 def test_a_must_not_requirement_costs_w_a() -> None:

@@ -51,17 +51,27 @@ class Config:
     chaser_depths: tuple[int, ...] = (2, 3, 4, 5)
     runaway_depth: int = 2
     story: str = STORY
+    fig9: str | None = None
+    """Also plan this story (the paper's own scene, Fig. 9 left: the two start face to face,
+    ``stories/fig9-face-off.story``) for each chaser depth over the same seeds, for at most its own
+    length; its rows say ``scene`` = the stem.  The open-ground chase above cannot be won by depth
+    with equal speed and grip (docs/results.md, section 2); issue 11 asks for the paper's scene."""
 
     @classmethod
     def full(cls) -> Config:
-        return cls()
+        return cls(fig9=FIG9)
 
     @classmethod
     def quick(cls) -> Config:
-        return cls(seeds=10, length=30.0, chaser_depths=(2, 3, 4))
+        return cls(seeds=10, length=30.0, chaser_depths=(2, 3, 4), fig9=FIG9)
+
+
+FIG9 = "fig9-face-off"
+"""The stem of the paper's own chase scene (Fig. 9 left, as we read it)."""
 
 
 COLUMNS = [
+    Column("scene", "scene"),
     Column("chaser_depth", "chaser depth"),
     Column("runaway_depth", "runaway depth"),
     Column("runs", "runs"),
@@ -101,18 +111,20 @@ def _roles(story: CompiledStory) -> tuple[str, str]:
 
 def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
         progress: LineProgress | None = None) -> Result:
-    story = stories(config.story)
-    libraries = load_libraries(c.library for c in story.characters)
+    scenes = [config.story] + ([config.fig9] if config.fig9 else [])
+    story_of = {stem: stories(stem) for stem in scenes}
+    libraries = load_libraries(c.library for st in story_of.values() for c in st.characters)
     # the costliest runs first, so that the workers finish together
-    tasks = sorted(((d, s) for d in config.chaser_depths for s in range(config.seeds)), key=lambda t: (-t[0], t[1]))
-    runs = parallel_map(lambda t: chase_run(story, config, t[0], t[1], libraries), tasks, jobs=jobs,
-                        progress=progress, label=lambda t: f"chaser depth {t[0]}, seed {t[1]}")
+    tasks = sorted(((d, s, stem) for stem in scenes for d in config.chaser_depths for s in range(config.seeds)),
+                   key=lambda t: (-t[0], t[1], scenes.index(t[2])))
+    runs = parallel_map(lambda t: {**chase_run(story_of[t[2]], config, t[0], t[1], libraries), "scene": t[2]}, tasks,
+                        jobs=jobs, progress=progress, label=lambda t: f"{t[2]}, chaser depth {t[0]}, seed {t[1]}")
     rows: list[dict[str, Any]] = []
-    for depth in config.chaser_depths:
-        mine = [r for r in runs if r["depth"] == depth]
+    for stem, depth in ((stem, d) for stem in scenes for d in config.chaser_depths):
+        mine = [r for r in runs if r["depth"] == depth and r["scene"] == stem]
         caught = [r["catch_s"] for r in mine if r["catch_s"] is not None]
         rows.append({
-            "chaser_depth": depth, "runaway_depth": config.runaway_depth, "runs": len(mine), "caught": len(caught),
+            "scene": stem, "chaser_depth": depth, "runaway_depth": config.runaway_depth, "runs": len(mine), "caught": len(caught),
             "catch_rate": round(len(caught) / len(mine), 4) if mine else None,
             "mean_time_to_catch_s": rounded(mean(caught)),
             "mean_distance_m": rounded(mean(r["mean_m"] for r in mine)),
@@ -126,11 +138,11 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
         finding = (f"No chaser caught the runaway in any of the {len(runs)} runs of {config.length:g} s. "
                    "The claim does not reproduce; the distances show how near each chaser got.")
     else:
-        parts = [f"depth {r['chaser_depth']}: {r['caught']}/{r['runs']} caught" +
+        parts = [f"{r['scene']}, depth {r['chaser_depth']}: {r['caught']}/{r['runs']} caught" +
                  (f" in {r['mean_time_to_catch_s']:.1f} s on average" if r["mean_time_to_catch_s"] is not None else "")
                  for r in rows]
         finding = "; ".join(parts) + "."
-    setup = (f"stories/{config.story}.story, first {config.length:g} s, seeds 0..{config.seeds - 1}; chaser depth "
+    setup = (f"stories/{'.story and stories/'.join(scenes)}.story, first {config.length:g} s, seeds 0..{config.seeds - 1}; chaser depth "
              f"{', '.join(map(str, config.chaser_depths))} against a runaway of depth {config.runaway_depth}; styles "
              "chaser and runaway (running library).")
     return Result(

@@ -113,10 +113,14 @@ FORCED_ONLY = frozenset({"hit_head", "hit_body", "stagger", "lose_balance", "fal
 """Reactions the planner never chooses: they only follow a hit or a collision (``get_up`` is chosen).
 The motion graph keeps a choosable way out of every node for them (``runtime.motion.graph``)."""
 
-ATTACK_RANGE = 1.0
+ATTACK_RANGE = 1.2
 """Pruning rule 3 ("Out of range"): no attack when the opponent is farther than this, metres (paper:
 "farther away than 1 or 3 meters"; NOTES.md).  A library may widen it by its measured reach (a
-sword: ``WEAPON_MARGIN``)."""
+sword: ``WEAPON_MARGIN``).  1.2 m, not the paper's 1 m (ours, issue 11): the rule reads the distance
+when the attack is chosen, root to root, and our boxers' fists reach 0.7-0.9 m with a step in; at
+1.0-1.3 m every punch was pruned and nothing pulled two boxers of one style closer (the zero-sum
+distance term cancels), so a pair 1.1 m apart never fought (docs/notes/issue11-diagnosis.md, M1).
+The paper's "1 m" is a reconstruction in its own units."""
 WEAPON_MARGIN = 0.3
 """With a weapon the attack range is the 90th percentile of the attacks' reach plus this, and at least
 ``ATTACK_RANGE``, metres (ours: a blade reaches farther than fists; ``runtime.motion.build``).  The

@@ -241,3 +241,51 @@ point of one is within this distance (metres) of any of the other's, or when eit
 no check points (it may run anywhere): then they can come within reach and must see each other.  Farther
 apart they never meet and keep simulating apart (in parallel).  Ours: two fights 8 m apart drift 1-2 m
 each over a bout; the margin covers that twice."""
+
+# ---- directions and fights (issue 11) ------------------------------------------------
+
+PREDICT_SHALLOWER = 1
+"""An opponent whose action ends at the same tick as the decider's chooses at the same moment and
+cannot see the decider's choice: the decider predicts it by the opponent's own search, this many
+decisions shallower than the opponent's depth (at least 1), and searches with that action committed.
+Without it each tree lets the other answer its choice at once (full information, no reaction time),
+so two fighters choosing together only ever see their attacks countered and neither attacks
+(docs/notes/issue11-diagnosis.md, M3: swords landed 2 blows in 24 s, with it 11; ours)."""
+
+REQUIREMENT_DISCOUNT = 0.2
+"""A positive requirement (Eq. 10's +w_a) kept t seconds after the root of a tree earns
+w_a (1 - REQUIREMENT_DISCOUNT t), at least ``REQUIREMENT_DISCOUNT_FLOOR`` of it: a fall the tree
+foresees at its last ply (coarse, one clip per kind, maybe never performed) is worth less than one
+kept now, so the tree does not put it off to its horizon (diagnosis B: a fall required at 0:06 kept
+2 of 5 times without, 4 of 5 with; ours, the paper is silent).  Must-not requirements are not
+discounted: breaking one later is as bad as breaking it now."""
+REQUIREMENT_DISCOUNT_FLOOR = 0.1
+
+GUIDE_SHARE = 1.0e-3
+"""The leaf estimate of a requirement due beyond the tree (``guidance``): a leaf earns at most this
+share of w_a for standing ready to keep it (at the built-in w_a 1e5: 100, above one edge's movement
+terms, 2-10, and below a landed blow's 60-260 and far below a kept requirement; ours)."""
+GUIDE_SPEED = 1.5
+"""Metres a second the one who must act is assumed to close a gap at, when the estimate judges how
+long getting into range takes (a boxer's steps, 1.2-1.8 m/s in the built-in library; ours)."""
+GUIDE_SETUP = 1.0
+"""Seconds an attack needs once in range (an approach step and the blow's wind-up, ours)."""
+GUIDE_RAMP = 2.0
+"""Seconds over which the estimate fades in before the last moment to start getting into range: a
+pair 6 m apart for a fall at 0:06 starts closing at about 0:00, a pair in reach about 0:03 (ours)."""
+GUIDE_REACH_SHARE = 0.8
+"""In range means within this share of the attacker's attack range (its blows land inside it, ours)."""
+GUIDE_GAP_SCALE = 0.4
+"""Metres of gap beyond range at which readiness halves (1 / (1 + (gap / scale)^2), ours)."""
+GUIDE_PATH_SPEED = 1.0
+"""Metres a second a fighter is assumed to cover on its path (a boxer's steps while it fights, ours):
+the leaf estimate of a timed check point counts the metres it would still be short at its time."""
+GUIDE_PATH_SHARE = 2.0
+"""A leaf pays w_p * GUIDE_PATH_SHARE * (GUIDE_PATH_SPEED * seconds late)^2 for its current timed check point,
+arriving at that speed from where the leaf leaves it, on the root's clock (at the built-in boxing w_p 100: 200 for a second late,
+a landed blow's size; on top of the per-edge w_p |p - p_d|^2, which pulls by distance only, not by time
+left, and which a long action standing still pays only once; ours)."""
+GUIDE_GET_UP = 2.0
+"""Seconds a character lying at the end of a fall still needs to get up before it can walk on: the leaf
+estimate of a timed check point adds them to its lateness (the built-in libraries' get_up, ~2 s), so a
+knock-down that would make the victim miss its time costs the line what the delay costs (ours)."""

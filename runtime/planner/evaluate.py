@@ -10,13 +10,19 @@ forced), closing at tick t (its end, or the moment a blow cut it):
     F_coop(e) = - w_p |p - p_d|^2 (- w_q (g - g_d)^2)                      movement (Eq. 9)
                 + sum of +-w_a over the requirements it meets or breaks   requirement (Eq. 10)
 
+(a requirement met t seconds after the tree's root earns w_a (1 - REQUIREMENT_DISCOUNT t), at least
+REQUIREMENT_DISCOUNT_FLOOR w_a; one broken costs the full w_a; and every leaf adds the estimate of
+``guidance`` for requirements due beyond the tree)
+
 q and r are the relative orientation and distance to each opponent o at t (a
 runaway's distance term is one-sided, -w_r min(r - r_d, 0)^2: the paper gives
 "high scores to actions that increase the distance" for a character who
 escapes; a two-sided term would pay its chaser, in the zero-sum S_comp, for
 letting it get far away); p_d
 is the check point that was current when the edge started (so reaching it
-costs nothing), advanced on arrival once its time has passed.  The edge adds
+costs nothing), advanced on arrival once its time has passed (waiting there
+is free; ``guidance.path_lateness`` pulls on toward the next one only as much
+as its time asks).  The edge adds
 ``side_c * F_comp`` to S_comp and ``F_coop`` to S_coop (Eq. 1).
 """
 
@@ -160,7 +166,11 @@ def start_edge(game: Game, b: Batch, rows: np.ndarray, c: int, actions: np.ndarr
                 ok &= b.ck[rows, who] > idx
             elif not rule.after_static:
                 ok &= False
-            pre_coop = pre_coop + np.where(ok, rule.sign * coop.w_a, 0.0)
+            w = coop.w_a
+            if rule.sign > 0:  # kept later in the tree, worth less (REQUIREMENT_DISCOUNT: no putting it off)
+                late = (tt - game.time) / K.TICKS_PER_SECOND
+                w = coop.w_a * np.maximum(1.0 - K.REQUIREMENT_DISCOUNT * late, K.REQUIREMENT_DISCOUNT_FLOOR)
+            pre_coop = pre_coop + np.where(ok, rule.sign * w, 0.0)
     # required actions at the check point being waited at
     if len(p.path_needs):
         k = np.minimum(b.ck[rows, c], len(p.path_needs) - 1)

@@ -112,6 +112,8 @@ class Game:
     folded: bool = False
     """The baseline of [1]: cooperative terms folded into the single min-max objective
     (S_comp takes side * (F_comp + F_coop), S_coop stays 0) instead of the paper's separate sum."""
+    guide: tuple | None = None
+    """``guidance.aims(game)`` once computed: the requirements its leaves are guided toward (a cache)."""
 
     @property
     def size(self) -> int:

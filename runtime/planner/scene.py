@@ -191,9 +191,11 @@ class Simulation:
                 if not a.entered and a.enters <= t:
                     self.enter(a, t)
             # characters whose actions end together choose together: each from the same state, none
-            # seeing what the others have just chosen (each tree lets them answer its choice)
+            # seeing what the others have just chosen; each predicts its opponents' choices by their
+            # own shallower searches and commits them in its tree (``choose``, PREDICT_SHALLOWER)
             due = [a for a in self.order if a.entered and a.end <= t]
-            chosen = [(a, self.choose(a, t)) for a in due]
+            predicted: dict[tuple[str, int], int] = {}
+            chosen = [(a, self.choose(a, t, due, predicted)) for a in due]
             chosen = self.settle_together(chosen, t)
             for a, act in chosen:
                 self.begin(a, self.pick_variant(a, act), t)
@@ -228,14 +230,53 @@ class Simulation:
         if t > 0:
             self.events.append(Event(t / K.TICKS_PER_SECOND, "enter", a.name))
 
-    def choose(self, a: Actor, t: int) -> int:
-        """The action ``a`` chooses at tick ``t`` by its game tree (its variant is picked on beginning)."""
-        game = build_game(a, t, self.actors, requirement_rules, self.standing, self.standing_heights)
+    def rules_of(self, a: Actor, index: dict[str, int], actors: dict[str, Actor]) -> list:
+        """``actors.requirement_rules`` without the positive requirements the scene has already met: a fall
+        required once is not asked for again by the rest of its window (the tree would chase a second one)."""
+        return [r for r in requirement_rules(a, index, actors)
+                if not (r.sign > 0 and self.directions.req_state.get((a.name, r.index)) == "met")]
+
+    def depth_of(self, a: Actor, t: int) -> int:
+        """The depth of ``a``'s tree at tick t: the limits' depth, else its intelligence in its phase."""
+        return self.limits.depth or a.char.phase_at(t / K.TICKS_PER_SECOND).intelligence
+
+    def choose(self, a: Actor, t: int, due: list[Actor] | None = None,
+               predicted: dict[tuple[str, int], int] | None = None) -> int:
+        """The action ``a`` chooses at tick ``t`` by its game tree (its variant is picked on beginning).
+
+        Opponents in ``due`` choose at this same tick and cannot see this choice: each one's choice is
+        predicted by its own search ``PREDICT_SHALLOWER`` decisions shallower (which does not see ours
+        either) and committed in ``a``'s tree; ``predicted`` keeps those predictions for the tick."""
+        game = build_game(a, t, self.actors, self.rules_of, self.standing, self.standing_heights)
         game.folded = self.limits.folded
-        phase = a.char.phase_at(t / K.TICKS_PER_SECOND)
         # the limits' depth overrides every character's intelligence in its phase
-        limits = dataclasses.replace(self.limits, depth=self.limits.depth or phase.intelligence)
-        result = search(game, limits, self.pool)
+        depth = self.depth_of(a, t)
+        # not while anyone in the game still follows a path: the committed prediction is an edge begun before
+        # the root, which the tree does not score, so the opponent's path term for it is lost; measured on
+        # test_planner_rules' two fighters on one path, the separate score then reached no more check points
+        # than the folded baseline (0 and 0 over two seeds, 2 and 0 without the prediction)
+        on_path = any(self.actors[pl.name].path.checkpoint < len(self.actors[pl.name].char.path) for pl in game.players)
+        for j, pl in enumerate(game.players):
+            o = self.actors[pl.name]
+            if j == 0 or pl.side > 0 or due is None or o not in due or on_path:
+                continue
+            o_depth = max(1, self.depth_of(o, t) - K.PREDICT_SHALLOWER)
+            key = (o.name, o_depth)
+            if predicted is None or key not in predicted:
+                og = build_game(o, t, self.actors, self.rules_of, self.standing, self.standing_heights)
+                og.folded = self.limits.folded
+                guess = search(og, dataclasses.replace(self.limits, depth=o_depth), self.pool)
+                a.stats.add(guess.stats)  # the prediction is part of this decision's cost
+                act = self.pick_variant(o, guess.action)
+                if predicted is not None:
+                    predicted[key] = act
+            else:
+                act = predicted[key]
+            x, y, h = o.pose(t)
+            game.root[j] = dataclasses.replace(
+                game.root[j], action=act, start=t, x=x, y=y, heading=h, forced=False, cause=-1, landed=False,
+                zero_length=False, history=tuple((list(o.history) + [act])[-K.RECENT_ACTIONS:]))
+        result = search(game, dataclasses.replace(self.limits, depth=depth), self.pool)
         a.stats.decided(result.stats)
         return result.action
 
@@ -344,39 +385,64 @@ class Simulation:
         if hit_tick is None or h is None:
             return None
         att, vic = present[int(h.attacker[0])], present[int(h.victim[0])]
+        trades = [(a2, v2, h2, a2.action, a2.start) for a2, v2, h2 in self.same_tick_blows(game, present, int(h.attacker[0]), hit_tick)]
         self.blow(att, vic, h, hit_tick)
+        for a2, v2, h2, act2, start2 in trades:  # as thrown, even if the first blow has just cut it
+            self.blow(a2, v2, h2, hit_tick, striking=(act2, start2))
         self.last_contact = hit_tick
         return hit_tick
 
-    def blow(self, att: Actor, vic: Actor, h: Hits, t: int) -> None:
+    @staticmethod
+    def same_tick_blows(game: Game, present: list[Actor], first: int, tick: int) -> list[tuple[Actor, Actor, Hits]]:
+        """The other attackers' blows that land at the very tick of the first one found (``first``'s): a
+        trade lands both ways, whoever comes first in the cast (``first_hits`` alone keeps the lower index,
+        which made the first of the cast win every trade; issue 11, M4)."""
+        out = []
+        for k in range(len(present)):
+            if k == first:
+                continue
+            b = root_batch(game)
+            b.landed[0, :] = True  # only k's blow is looked for
+            b.landed[0, k] = game.root[k].landed
+            h = first_hits(game, b, np.array([0]), np.array([tick]), np.array([tick]))
+            if int(h.tick[0]) == tick:
+                out.append((present[k], present[int(h.victim[0])], h))
+        return out
+
+    def blow(self, att: Actor, vic: Actor, h: Hits, t: int, striking: tuple[int, int] | None = None) -> None:
+        """``att``'s blow ``h`` lands on ``vic`` at tick t; ``striking``: the attack (action, start tick) it
+        was thrown with, when a blow of the same tick has already cut it."""
         view = vic.view
+        act, start = striking if striking is not None else (att.action, att.start)
         part = view.lib.part_names[int(h.part[0])]
         speed = float(h.speed[0])
         blocked, catch = bool(h.blocked[0]), bool(h.catch[0])
         w = float(view.part_weight[int(h.part[0])])
         damage = 0.0 if blocked or catch else speed / K.VELOCITY_NORMALISER * w
-        att.landed = True
+        if striking is None:
+            att.landed = True
         sec = t / K.TICKS_PER_SECOND
         if blocked:
-            self.events.append(Event(sec, "blocked", att.name, vic.name, BlockDetail(part, att.view.lib.actions[att.action].name)))
+            self.events.append(Event(sec, "blocked", att.name, vic.name, BlockDetail(part, att.view.lib.actions[act].name)))
             return
         kind = "catch" if catch else "hit"
         tag = response_tag(view, part, speed, catch, int(view.reeling[vic.action]))
         self.events.append(Event(sec, kind, att.name, vic.name, BlowDetail(
             damage=round(damage, 6), part=part, speed=round(speed, 3),
-            action=att.view.lib.actions[att.action].name, response=tag or "",
+            action=att.view.lib.actions[act].name, response=tag or "",
         )))
         if tag is None:
             return
-        tip_dir = self.tip_direction(att, t)
+        tip_dir = self.tip_direction(att, t, act, start)
         struck = view.lib.parts[int(h.part[0])].joint_a
         clip, sim = self.physical_response(vic, tag, t, struck, tip_dir * speed * K.IMPULSE_TRANSFER)
         self.begin(vic, clip, t, forced=True, cause=att, sim=sim)
 
-    def tip_direction(self, a: Actor, t: int) -> np.ndarray:
-        """The floor-space direction the striking tip of ``a`` moves in at tick t (its heading if it is still)."""
-        f = a.frame(t)
-        v = a.view.tip[a.action, f] - a.view.tip[a.action, max(f - 1, 0)]
+    def tip_direction(self, a: Actor, t: int, act: int, start: int) -> np.ndarray:
+        """The floor-space direction the striking tip of ``a``'s attack ``act`` (begun at ``start``) moves in at
+        tick t (its heading if it is still)."""
+        f = int(np.clip(t - start, 0, int(a.view.dur[act])))
+        v = a.view.tip[act, f] - a.view.tip[act, max(f - 1, 0)]
         d = turn3(v, math.cos(a.heading), math.sin(a.heading))
         n = float(np.linalg.norm(d))
         return d / n if n > 1e-9 else np.array([math.cos(a.heading), math.sin(a.heading), 0.0])
