@@ -404,11 +404,16 @@ def test_a_blow_rule_pays_w_a_only_for_the_required_blow_of_the_striker() -> Non
     jab_scores = {a: so for a, _, so in search(duel(0.7, rules_b=(jab_rule,)), SearchLimits(2)).root_children}
     any_scores = {a: so for a, _, so in search(duel(0.7, rules_b=(any_rule,)), SearchLimits(2)).root_children}
     jab = action("jab_0")
-    assert jab_scores[jab] - base[jab] == pytest.approx(100000)  # the jab lands on B: kept
-    landed = [a for a in base if any_scores[a] - base[a] == pytest.approx(100000)]
+
+    def kept(gain: float) -> bool:  # w_a, discounted by how late in the tree it is kept (REQUIREMENT_DISCOUNT, issue 11)
+        return 100000 * 0.9 < gain <= 100000 + 1e-6
+
+    assert kept(jab_scores[jab] - base[jab])  # the jab lands on B: kept
+    landed = [a for a in base if kept(any_scores[a] - base[a])]
     assert jab in landed
     others = [a for a in landed if a != jab]  # other blows that land score for "any blow", not for "a jab"
-    assert all(jab_scores[a] == pytest.approx(base[a]) for a in others)
+    # (up to the leaf estimate of the rule not yet kept, w_a * GUIDE_SHARE = 100: runtime.planner.guidance)
+    assert all(abs(jab_scores[a] - base[a]) <= 100 + 1e-6 for a in others)
 
 
 def test_requirement_rules_put_a_blow_on_the_victim_and_a_stay_down_before_its_time() -> None:
