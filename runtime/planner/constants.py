@@ -309,8 +309,11 @@ GUIDE_GAP_SCALE = 0.4
 GUIDE_PATH_SPEED = 1.0
 """Metres a second a fighter is assumed to cover on its path (a boxer's steps while it fights, ours):
 the leaf estimate of a timed check point counts the metres it would still be short at its time."""
-GUIDE_PATH_SHARE = 2.0
-"""A leaf pays w_p * GUIDE_PATH_SHARE * (GUIDE_PATH_SPEED * seconds late)^2 for its current timed check point,
+GUIDE_PATH_SHARE = 0.0
+"""OFF (0) for now: with 2.0, stories/circle-chase.story (Fig. 10's lap of nine timed check points) froze
+both runners turning on the spot 1.0-1.1 m short of the second point for the rest of the 30 s, 2 of 18
+directions kept where main kept 7 (measured on the merged code, 2026-12-22; cause not found yet, the
+docs/planner.md "Known limits" entry).  With it on, a leaf pays w_p * GUIDE_PATH_SHARE * (GUIDE_PATH_SPEED * seconds late)^2 for its current timed check point,
 arriving at that speed from where the leaf leaves it, on the root's clock (at the built-in boxing w_p 100: 200 for a second late,
 a landed blow's size; on top of the per-edge w_p |p - p_d|^2, which pulls by distance only, not by time
 left, and which a long action standing still pays only once; ours)."""

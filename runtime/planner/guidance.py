@@ -144,6 +144,8 @@ def path_lateness(game: Game, b: Batch, t_leaf: np.ndarray) -> np.ndarray:
     time): the same clock for every leaf, so that a line ending sooner does
     not look less late (a potential of the leaf's position, ordered by how late the root already is)."""
     out = np.zeros(b.n)
+    if not K.GUIDE_PATH_SHARE:  # switched off (constants.GUIDE_PATH_SHARE says why)
+        return out
     for c, p in enumerate(game.players):
         K_ = len(p.path_xy)
         if not K_ or not p.coop.w_p:

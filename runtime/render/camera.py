@@ -92,6 +92,11 @@ RAISE_COST = 1.5
 SIGHT_TIMES = (0.0, 0.5, 1.0, 1.5)
 """Seconds ahead at which the goal must see its targets past moving props (each at its own time): the springs
 take about that long to get there (ours)."""
+IN_FRAME_PAD = 0.1
+"""Metres around every target's hips and shoulders that a wide follow shot of two or more keeps inside the
+picture after its springs, by backing off at once when it must (ours: beyond the fit's own 8 % edge, a
+hand's breadth, so a target at the edge is still a body in the picture; 0.3 m kept the demo's nearer
+fighter under a third of the frame's height in more than a tenth of its frames)."""
 SPREAD_DISTANCE = 6.5
 """A follow shot of two or more whose side-on view needs to be farther than this (a fighter under ~40 % of the
 frame's height) turns towards the line between them, up to ``SPREAD_TURN``, when that frames them closer: the
@@ -503,6 +508,14 @@ class CameraPlanner:
                         state["az"], state["vaz"] = state["az"] + 0.5 * (state["vaz"] + v) * dt, v
                     state["e"], state["ve"] = ELEVATION_SPRING.step(state["e"], state["ve"], np.array(elev), dt)
                 p, dd, a, e = state["p"], float(state["d"]), float(state["az"]), float(state["e"])
+                if (d.shot or "wide") == "wide" and len(self._indices(d.targets)) >= 2 and len(targets):
+                    # whatever the springs lag behind (two walking apart after a throw), every target's hips
+                    # and shoulders stay in the picture: the distance gives way first (ours: the demo had
+                    # a fighter's hips out of frame at 38.0-38.1 s)
+                    need = fit_distance(targets, p, a, e, self.aspect, pad=IN_FRAME_PAD, nearest=0.0)
+                    if need > dd:
+                        state["d"], state["vd"] = np.array(need), np.zeros(())
+                        dd = need
                 eye = p + dd * orbit_offset(a, e)
                 # (a target inside a prop, run over by a car, cannot be framed better by diving in: then the
                 # camera only keeps out of the box)
