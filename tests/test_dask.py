@@ -7,14 +7,13 @@ plans with and without it must give the same bytes.  A plain plan never imports 
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from runtime.cli import main
 from runtime.commands import options
+from tests.imports import modules_loaded
 
 distributed = pytest.importorskip("distributed")
 
@@ -164,8 +163,6 @@ def test_a_dead_worker_is_a_clear_error():
 
 @pytest.mark.slow
 def test_a_plain_plan_imports_no_dask(tmp_path):
-    code = ("import sys; from runtime.cli import main; "
-            f"assert main(['plan', {str(SHORT)!r}, '-o', {str(tmp_path / 'out')!r}, '--jobs', '1']) == 0; "
-            "loaded = [m for m in ('dask', 'distributed', 'cloudpickle', 'runtime.distributed') if m in sys.modules]; "
-            "assert not loaded, loaded")
-    subprocess.run([sys.executable, "-c", code], cwd=ROOT, check=True, capture_output=True, timeout=600)
+    assert modules_loaded("from runtime.cli import main; "
+                          f"assert main(['plan', {str(SHORT)!r}, '-o', {str(tmp_path / 'out')!r}, '--jobs', '1']) == 0",
+                          ("dask", "distributed", "cloudpickle", "runtime.distributed")) == []

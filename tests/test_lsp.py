@@ -21,6 +21,7 @@ from typing import Any, Callable
 import pytest
 
 from tests.conftest import ROOT, STORIES
+from tests.imports import modules_loaded
 
 pytest.importorskip("pygls", reason="the lsp extra is not installed: pip install -e '.[lsp]'")
 
@@ -272,11 +273,8 @@ def test_without_the_extra_the_command_says_which_in_one_line(capsys: pytest.Cap
 
 
 def test_no_other_command_imports_pygls() -> None:
-    code = ("import sys; from runtime.cli import build_parser, main; build_parser(); "
-            "main(['check', '-q', 'stories/knockout.story']); "
-            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('pygls', 'lsprotocol')))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert out.stdout.strip().splitlines()[-1] == "[]", out.stderr
+    assert modules_loaded("from runtime.cli import build_parser, main; build_parser(); "
+                          "main(['check', '-q', 'stories/knockout.story'])", ("pygls", "lsprotocol")) == []
 
 
 # --------------------------------------------------------------------------

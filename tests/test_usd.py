@@ -26,6 +26,7 @@ from runtime.render import usd
 from runtime.render.camera import YFOV, CameraPlanner
 from runtime.render.sample import sample_timeline
 from runtime.timeline import Timeline
+from tests.imports import modules_loaded
 
 pxr = pytest.importorskip("pxr", reason="the usd extra is not installed (pip install 'stagefight[usd]')")
 from pxr import Usd, UsdGeom, UsdSkel  # noqa: E402  (after the skip: the usd extra)
@@ -174,11 +175,9 @@ def test_a_usd_file_where_a_folder_is_refused(tmp_path: Path, capsys: pytest.Cap
 
 
 def test_only_writing_usd_imports_pxr() -> None:
-    code = ("import sys; from runtime.cli import build_parser, main; build_parser(); "
-            "main(['check', '-q', 'stories/knockout.story']); import runtime.render.pipeline; "
-            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'pxr'))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert out.stdout.strip().splitlines()[-1] == "[]", out.stderr
+    assert modules_loaded("from runtime.cli import build_parser, main; build_parser(); "
+                          "main(['check', '-q', 'stories/knockout.story']); import runtime.render.pipeline",
+                          ("pxr",)) == []
 
 
 # ---- through the commands, on a planned story ----------------------------------------------------
