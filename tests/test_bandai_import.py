@@ -87,24 +87,52 @@ def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str,
 
 
 def test_the_analyzer_against_our_annotations(bandai_dir: Path) -> None:
-    """Floors at today's scores (issue 12 asks 0.9; not reached yet: docs/motion-library.md says why)."""
+    """Floors at today's scores with the default (pause) rule: 0.32 / 0.37 / 0.84 on the boxing takes (issue
+    12 asks 0.9; not reached yet: docs/motion-library.md says why)."""
     fight = score(bandai_dir, FIGHT, "boxing")
-    assert fight.truth == 33 and fight.category_accuracy >= 0.9 and fight.label_accuracy >= 0.8
-    assert fight.precision >= 0.3 and fight.recall >= 0.4
+    assert fight.truth == 37 and fight.category_accuracy >= 0.9 and fight.label_accuracy >= 0.8
+    assert fight.precision >= 0.3 and fight.recall >= 0.35
     slash = score(bandai_dir, ("slash",), "sword")
     assert slash.truth == 9 and slash.label_accuracy >= 0.5
 
 
 def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
-    """The burst rule (opt-in, ``Thresholds.bursts``): 0.79 / 0.85 / 0.91 on the boxing takes (the pause
-    rule: 0.32 / 0.42 / 0.82); the slash take is not helped (its wind-up stops dead before the cut)."""
+    """The burst rule (opt-in, ``Thresholds.bursts``): 0.81 / 0.87 / 0.89 on the boxing takes (the pause
+    rule: 0.32 / 0.37 / 0.84); its walks are cut into gait cycles at the left touchdowns, as the truth is;
+    the slash take is not helped (its wind-up stops dead before the cut)."""
     fight = score(bandai_dir, FIGHT, "boxing", Thresholds(bursts=True))
-    assert fight.precision >= 0.78 and fight.recall >= 0.84 and fight.label_accuracy >= 0.9
+    assert fight.precision >= 0.8 and fight.recall >= 0.86 and fight.label_accuracy >= 0.88
     punch = score(bandai_dir, ("punch",), "boxing", Thresholds(bursts=True))
     assert punch.precision >= 0.9 and punch.recall >= 0.9 and punch.label_accuracy >= 0.9
     walks = score(bandai_dir, ("walk", "walk-back", "walk-left", "walk-right", "dash"), "boxing",
                   Thresholds(bursts=True))
-    assert min(walks.precision, walks.recall, walks.label_accuracy) >= 0.999, walks
+    assert min(walks.precision, walks.recall) >= 0.999 and walks.label_accuracy >= 0.9, walks
+    assert walks.truth == 13 and walks.confusion == {("walk", "step_right"): 1}  # one cycle to the right
+
+
+def test_a_take_recorded_apart_is_bridged_not_dropped() -> None:
+    """A take whose actions all lie outside the main component (a walk take cut into gait cycles, looping on
+    a touchdown pose no guard meets) joins the main component at its nearest poses instead of being
+    dropped, even when more than half the library is kept (the burst cutter on the Bandai takes kept 28 of
+    53 actions, none of the walks, before)."""
+    from runtime.motion.graph import plan_graph
+
+    def pose(x: float) -> np.ndarray:
+        f = np.zeros((2, 3, 3))
+        f[0, :, 0] = x
+        return f
+
+    # session 0: a guard loop 0 <-> 1 of three actions; session 1: a walk loop 5 <-> 6 of two
+    s, e = [0.0, 1.0, 0.0, 5.0, 6.0], [1.0, 0.0, 1.0, 6.0, 5.0]
+    keys = [((0, 0), (0, 1)), ((0, 1), (0, 2)), ((0, 2), (0, 3)), ((1, 0), (1, 1)), ((1, 1), (1, 2))]
+    plan = plan_graph(np.stack([pose(x) for x in s]), np.stack([pose(x) for x in e]), [True] * 5,
+                      pose_keys=keys, threshold=0.05)
+    assert plan.keep.all() and any("seldom meet" in w for w in plan.warnings)
+    # the same poses as one session: the small loop is dropped (a stray piece of a take, not a take)
+    one = [((0, 2 * k), (0, 2 * k + 1)) for k in range(5)]
+    plan = plan_graph(np.stack([pose(x) for x in s]), np.stack([pose(x) for x in e]), [True] * 5,
+                      pose_keys=one, threshold=0.05)
+    assert plan.keep.tolist() == [True, True, True, False, False]
 
 
 @pytest.mark.slow

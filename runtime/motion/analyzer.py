@@ -210,6 +210,7 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
         if c - bounds[-1] >= min_len and F - c >= min_len:
             bounds.append(c)
     bounds.append(F)
+    bounds = _gait_cycles(sig, bounds, min_len, th)
     left_down = np.flatnonzero(sig.planted[1:, 0] & ~sig.planted[:-1, 0]) + 1
     out = [bounds[0]]
     for s, e in zip(bounds[:-1], bounds[1:]):
@@ -228,6 +229,34 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
             out.append(c)
         out.append(e)
     return list(zip(out[:-1], out[1:]))
+
+
+def _gait_cycles(sig: Signals, bounds: list[int], min_len: int, th: Thresholds) -> list[int]:
+    """``bounds`` with a captured take's gaits cut into cycles: every left touchdown during sustained
+    locomotion (``_cycle_cuts``) is a cut, so the walk pieces between start and end at one pose, the
+    touchdown, and chain into a walk of any length (a 2.6 s, 3 m walk overshoots a 2 m gap; cut in
+    cycles the Bandai Namco walks loop on one node).  A piece at the edge of a gait (from the gait's
+    start to its first touchdown, from its last touchdown to its end) shorter than ``cycle_edge`` of
+    the cycle beside it is half a stride and joins that cycle."""
+    fixed = set(bounds)
+    out = sorted(set(_cycle_cuts(sig, bounds, min_len, th)))
+    keep = []
+    for i, c in enumerate(out):
+        if c in fixed:
+            keep.append(c)
+            continue
+        prev, nxt = out[i - 1], out[i + 1]  # the take's first and last frames are fixed: both exist
+        if prev in fixed and nxt in fixed:  # one touchdown in the piece: the shorter side is the edge
+            edge = min(c - prev, nxt - c) < th.cycle_edge * max(c - prev, nxt - c)
+        elif prev in fixed:  # the gait's first touchdown: the piece before it is its start
+            edge = c - prev < th.cycle_edge * (nxt - c)
+        elif nxt in fixed:  # its last: the piece after it is its end
+            edge = nxt - c < th.cycle_edge * (c - prev)
+        else:
+            edge = False
+        if not edge:
+            keep.append(c)
+    return keep
 
 
 def _cycle_cuts(sig: Signals, bounds: list[int], min_len: int, th: Thresholds) -> list[int]:

@@ -32,7 +32,10 @@ ends join their nearest node whatever the distance, with a warning; when
 that still keeps less than half (takes of one performer recorded apart,
 whose poses never meet: a walk cycle, a guard), every node outside the main
 component joins its nearest node inside it, with a warning (the planner's
-cross-fade blends the two poses).  Actions borrowed from another library (``foreign``) are linked
+cross-fade blends the two poses).  So does a library that would lose a whole take (``pose_keys``
+name each pose's session): a take none of whose actions the main component keeps was recorded apart
+(a walk take cut into gait cycles loops on its own touchdown pose, which no guard meets), not cut
+wrong; its far dead ends are still dropped.  Actions borrowed from another library (``foreign``) are linked
 first: their outer poses join the nearest pose group of the library's own (``join_foreign``); so are the
 libraries of a mixed library, at their nearest poses when none are shared (``join_libraries``).  Nodes
 are numbered by the number of choosable actions leaving them, most first
@@ -267,8 +270,8 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
                 f"the poses of this library seldom recur: {len(far)} dead end(s) joined to poses up to "
                 f"{max([j[2] for j in far] or [0]):.1f} x the pose threshold away to keep {int(keep2.sum())} of {A} actions")
             nd, keep, joined, dropped = nd2, keep2, joined2, dropped2
-    if keep.sum() < MIN_KEEP * A:
-        nd3, keep3, joined3, dropped3 = prune(True, bridge=True)
+    if keep.sum() < MIN_KEEP * A or _lost_take(pose_keys, keep, choosable):
+        nd3, keep3, joined3, dropped3 = prune(bool(keep.sum() < MIN_KEEP * A), bridge=True)
         if keep3.sum() > keep.sum():
             plan.warnings.append(
                 f"the takes of this library seldom meet: the poses of {len(set(g for g, _, _ in joined3))} "
@@ -291,6 +294,20 @@ def plan_graph(start_features: np.ndarray, end_features: np.ndarray, choosable: 
         plan.warnings.append(f"{len(dropped)} of {A} actions dropped from the motion graph "
                              f"({', '.join(sorted(set(dropped.values())))})")
     return plan
+
+
+def _lost_take(pose_keys: Sequence[tuple[object, object]] | None, keep: np.ndarray, choosable: np.ndarray) -> bool:
+    """Whether a session (the first item of a ``(session, frame)`` pose key) with a choosable action
+    keeps none of its actions."""
+    if pose_keys is None:
+        return False
+    sessions: dict[object, bool] = {}
+    for a, (start, _) in enumerate(pose_keys):
+        if not (isinstance(start, tuple) and start):
+            return False
+        if choosable[a]:
+            sessions[start[0]] = sessions.get(start[0], False) or bool(keep[a])
+    return not all(sessions.values())
 
 
 def join_libraries(node: np.ndarray, ref: np.ndarray, library: np.ndarray, choosable: np.ndarray,

@@ -65,6 +65,10 @@ class Thresholds:
     fast (m/s) ..."""
     cycle_window: float = 0.35
     """... all through this many seconds either side of it (locomotion, not a single step)."""
+    cycle_edge: float = 0.8
+    """Captured takes (``analyzer._gait_cycles``): a piece at a gait's start or end shorter than this
+    fraction of the cycle beside it is half a stride and joins that cycle (ours: the Bandai Namco walks
+    start 0.35 s before their first left touchdown and end 0.7-0.8 s after their last, of 1.1 s cycles)."""
     # --- captured takes only (a file's frame rate is known: ``analyzer.segment``); the generated
     # sessions rest exactly between actions and keep the rules above, byte for byte
     bursts: bool = False
