@@ -73,9 +73,10 @@ class Thresholds:
     # sessions rest exactly between actions and keep the rules above, byte for byte
     bursts: bool = False
     """Cut captured takes by bursts of motion (``analyzer._captured_segment``) rather than at pauses.  Off
-    by default: on the Bandai Namco takes it scores 0.74 / 0.83 where the pause rule scores 0.34 / 0.45,
-    but its walk cuts fall mid-stride, where no other action's pose meets them, and the motion graph
-    then drops the walks (docs/motion-library.md)."""
+    by default: on the Bandai Namco boxing takes it scores 0.81 / 0.87 (boundary precision / recall) where
+    the pause rule scores 0.32 / 0.37, and the motion graph now keeps its walk cycles, but two fighters of
+    the library land fewer blows with it (2 on seven seeds of the duel, the pause rule's 12: it leaves
+    them few short steps to close in with; docs/motion-library.md)."""
     burst_speed: float = 0.55
     """m/s (body size 1): a captured performer is acting while the mean joint speed is above this
     (ours: the Bandai Namco guard bounces stay under 0.5 m/s, its steps, blows and walks go over 0.6)."""
