@@ -98,8 +98,7 @@ def test_the_analyzer_against_our_annotations(bandai_dir: Path) -> None:
 
 def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
     """The burst rule (opt-in, ``Thresholds.bursts``): 0.81 / 0.87 / 0.89 on the boxing takes (the pause
-    rule: 0.32 / 0.37 / 0.84); its walks are cut into gait cycles at the left touchdowns, as the truth is;
-    the slash take is not helped (its wind-up stops dead before the cut)."""
+    rule: 0.32 / 0.37 / 0.84); its walks are cut into gait cycles at the left touchdowns, as the truth is."""
     fight = score(bandai_dir, FIGHT, "boxing", Thresholds(bursts=True))
     assert fight.precision >= 0.8 and fight.recall >= 0.86 and fight.label_accuracy >= 0.88
     punch = score(bandai_dir, ("punch",), "boxing", Thresholds(bursts=True))
@@ -108,6 +107,11 @@ def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
                   Thresholds(bursts=True))
     assert min(walks.precision, walks.recall) >= 0.999 and walks.label_accuracy >= 0.9, walks
     assert walks.truth == 13 and walks.confusion == {("walk", "step_right"): 1}  # one cycle to the right
+    # the sword's wind-up (hands raised overhead, a dead stop before the cut) starts the slash, and the
+    # breath after the cut is no guard: 0.62 / 0.62 / 0.78 (0.18 / 0.25 / 0.33 before)
+    slash = score(bandai_dir, ("slash",), "sword", Thresholds(bursts=True))
+    assert slash.precision >= 0.6 and slash.recall >= 0.6 and slash.label_accuracy >= 0.75, slash
+    assert {k for k in slash.confusion} == {("step_back", "dodge")}
 
 
 def test_a_take_recorded_apart_is_bridged_not_dropped() -> None:

@@ -161,7 +161,8 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
     from its first frame down the rising speed to the last local minimum before it (the onset) and on
     from its last frame down the falling speed to the first local minimum after it (the body settled).
     A cut is at every onset and every settling, so a pause between two bursts is an action of its own
-    (a guard) when it lasts ``min_length``, and one cut (at the onset) when shorter.  Inside a burst an
+    (a guard) when it lasts ``guard_length``, and one cut (in its stillest stretch) when shorter.  Arms
+    raised overhead (``overhead``, ``_hands_raised``) are winding up: no onset, settling or dip there.  Inside a burst an
     action also ends at a local minimum of ``v`` in double support at most ``dip`` times the lower of
     the peaks within ``peak_window`` either side (a jab's fist back before the step back).  A piece
     longer than ``max_length`` is cut into the fewest pieces at the left foot's touchdowns nearest
@@ -176,29 +177,49 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
     burst = np.r_[False, v[first:] > th.burst_speed, False]
     rises = np.flatnonzero(burst[1:] & ~burst[:-1]) + first
     falls = np.flatnonzero(burst[:-1] & ~burst[1:]) + first - 1
+    raised = _hands_raised(sig)
     onsets, settles = [], []
-    for r in rises:  # down the rising speed to the last local minimum before it
+    for i, r in enumerate(rises):  # down the rising speed to the last local minimum before it
         t = int(r)
-        while t > first and v[t - 1] <= v[t]:
+        lo = int(falls[i - 1]) + 1 if i else first
+        while t > lo and v[t - 1] <= v[t]:
             t -= 1
+        while raised[t] > th.overhead and t > lo:  # winding up (a sword raised overhead): over the hump before
+            while t > lo and v[t - 1] >= v[t]:
+                t -= 1
+            while t > lo and v[t - 1] <= v[t]:
+                t -= 1
         onsets.append(t)
     quiet = th.settle * th.burst_speed
     for f in falls:  # down the falling speed to the first local minimum after it that is quiet
         t = int(f)
         while t < F - 1 and (v[t + 1] <= v[t] or v[t] > quiet):
             t += 1
+        while raised[t] > th.overhead and t < F - 1:  # wound up, not settled: over the next hump (the cut)
+            while t < F - 1 and v[t + 1] >= v[t]:
+                t += 1
+            while t < F - 1 and (v[t + 1] <= v[t] or v[t] > quiet):
+                t += 1
         settles.append(t)
     cuts: list[int] = []
-    for i, (on, off) in enumerate(zip(onsets, settles)):
-        if i == 0 or on - settles[i - 1] >= min_len:
+    guard_len = max(min_len, int(round(th.guard_length * fps)))
+    for i, (on, off, r) in enumerate(zip(onsets, settles, rises)):
+        pause = on - settles[i - 1] if i else guard_len
+        if pause >= guard_len:
             cuts.append(on)
+        elif pause > 0:  # a breath between two moves, not a guard: one cut, at its stillest frame
+            k = settles[i - 1]
+            calm = np.flatnonzero(v[k:on + 1] <= STILLEST * float(v[k:on + 1].min()))
+            cuts = [c for c in cuts if c != k]  # (bursts that settle together share the cut)
+            cuts.append(k + int(calm[len(calm) // 2]))  # the middle of the stillest stretch
         elif on > cuts[-1]:
-            cuts[-1] = on  # a short pause: one cut, where the next action starts
+            cuts[-1] = on  # the bursts run into each other: one cut, where the next action starts
         cuts.append(off)
-        # dips inside the burst
-        inner = np.arange(on + min_len, off - min_len + 1)
+        # dips inside the burst (not in a wind-up before it: the sword stops dead overhead before the cut)
+        inner = np.arange(max(on + min_len, int(r)), off - min_len + 1)
         if len(inner):
-            lm = (v[inner] <= v[inner - 1]) & (v[inner] <= v[inner + 1]) & sig.double_support[inner]
+            lm = ((v[inner] <= v[inner - 1]) & (v[inner] <= v[inner + 1]) & sig.double_support[inner]
+                  & (raised[inner] <= th.overhead))
             for m in inner[lm]:
                 m = int(m)
                 left = float(v[max(on, m - pw):m + 1].max())
@@ -229,6 +250,22 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
             out.append(c)
         out.append(e)
     return list(zip(out[:-1], out[1:]))
+
+
+STILLEST = 1.25
+"""A pause's stillest stretch: its frames at most this many times its least speed (a pause held still
+is cut in its middle, not at the first frame the noise makes the least)."""
+
+
+def _hands_raised(sig: Signals) -> np.ndarray:
+    """(F,) how far the higher hand's tip is above the head joint, metres / body size (a boxer's gloves in
+    guard reach a few centimetres above it at most; a sword raised overhead for a cut, 30 cm and more)."""
+    names = [p.name for p in sig.parts]
+    if not {"left_hand", "right_hand", "head"} <= set(names):
+        return np.full(sig.frames, -np.inf)
+    caps = sig.capsules
+    hand = np.maximum(caps[:, names.index("left_hand"), 1, 1], caps[:, names.index("right_hand"), 1, 1])
+    return (hand - caps[:, names.index("head"), 0, 1]) / sig.size
 
 
 def _gait_cycles(sig: Signals, bounds: list[int], min_len: int, th: Thresholds) -> list[int]:

@@ -84,6 +84,15 @@ class Thresholds:
     """... and settles at the first local minimum of the speed after it below this fraction of
     ``burst_speed`` (ours: a kick's leg comes down in two stages, and its first minimum is not the end;
     the onset needs no such level: a jab starts at the bottom of the guard's last bounce, at any height)."""
+    guard_length: float = 0.5
+    """... and a pause between two bursts is a guard of its own when it lasts this many seconds, else one
+    cut at its stillest frame (ours: the Bandai Namco guards between jabs last 0.6-0.7 s; a sword
+    settling after the cut before the step back, 0.3 s, is a breath between two moves)."""
+    overhead: float = 0.2
+    """... and a burst does not start where a hand is this far (metres, body size 1) above the head joint:
+    the arms are winding up (a sword raised overhead stops dead before the cut), and the onset is before
+    the hump that raised them (ours: the Bandai Namco gloves in guard reach 5 cm above it at most, the
+    slash take's hands 32-37 cm at the stop)."""
     dip: float = 0.55
     """... and an action ends inside a burst at a double-support speed dip at most this fraction of the
     lower of the peaks beside it (ours: a jab's fist coming back before the step back, 0.4 of 0.8 m/s)."""
