@@ -87,26 +87,26 @@ def score(bandai_dir: Path, which: tuple[str, ...], vocabulary: str,
 
 
 def test_the_analyzer_against_our_annotations(bandai_dir: Path) -> None:
-    """Floors at today's scores with the default (pause) rule: 0.32 / 0.37 / 0.84 on the boxing takes (issue
+    """Floors at today's scores with the default (pause) rule: 0.32 / 0.37 / 0.89 on the boxing takes (issue
     12 asks 0.9; not reached yet: docs/motion-library.md says why)."""
     fight = score(bandai_dir, FIGHT, "boxing")
-    assert fight.truth == 37 and fight.category_accuracy >= 0.9 and fight.label_accuracy >= 0.8
+    assert fight.truth == 37 and fight.category_accuracy >= 0.9 and fight.label_accuracy >= 0.88
     assert fight.precision >= 0.3 and fight.recall >= 0.35
     slash = score(bandai_dir, ("slash",), "sword")
     assert slash.truth == 9 and slash.label_accuracy >= 0.5
 
 
 def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
-    """The burst rule (opt-in, ``Thresholds.bursts``): 0.81 / 0.87 / 0.89 on the boxing takes (the pause
-    rule: 0.32 / 0.37 / 0.84); its walks are cut into gait cycles at the left touchdowns, as the truth is."""
+    """The burst rule (opt-in, ``Thresholds.bursts``): 0.81 / 0.87 / 0.92 on the boxing takes (the pause
+    rule: 0.32 / 0.37 / 0.89); its walks are cut into gait cycles at the left touchdowns, as the truth is,
+    and a cycle on the move at both ends is a walk with two foot lifts (``Rules.cycle_lifts``)."""
     fight = score(bandai_dir, FIGHT, "boxing", Thresholds(bursts=True))
-    assert fight.precision >= 0.8 and fight.recall >= 0.86 and fight.label_accuracy >= 0.88
+    assert fight.precision >= 0.8 and fight.recall >= 0.86 and fight.label_accuracy >= 0.91
     punch = score(bandai_dir, ("punch",), "boxing", Thresholds(bursts=True))
     assert punch.precision >= 0.9 and punch.recall >= 0.9 and punch.label_accuracy >= 0.9
     walks = score(bandai_dir, ("walk", "walk-back", "walk-left", "walk-right", "dash"), "boxing",
                   Thresholds(bursts=True))
-    assert min(walks.precision, walks.recall) >= 0.999 and walks.label_accuracy >= 0.9, walks
-    assert walks.truth == 13 and walks.confusion == {("walk", "step_right"): 1}  # one cycle to the right
+    assert min(walks.precision, walks.recall, walks.label_accuracy) >= 0.999 and walks.truth == 13, walks
     # the sword's wind-up (hands raised overhead, a dead stop before the cut) starts the slash, and the
     # breath after the cut is no guard: 0.62 / 0.62 / 0.78 (0.18 / 0.25 / 0.33 before)
     slash = score(bandai_dir, ("slash",), "sword", Thresholds(bursts=True))

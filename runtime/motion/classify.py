@@ -129,6 +129,11 @@ class Rules:
     """A walk in guard travels this far, metres ..."""
     walk_lifts: int = 3
     """... lifting the feet this many times or more (several steps) ..."""
+    cycle_lifts: int | None = None
+    """Captured takes only (``rules_for``): a walk on the move at both ends (the root at least ``moving``
+    fast over its first and last 15 %: a gait cycle cut out of a longer walk, ``analyzer._gait_cycles``)
+    needs only this many foot lifts; one cycle is two steps.  The generated fighters keep ``walk_lifts``
+    (None)."""
     walk_turn: float = 0.5
     """... facing the same way (turning less than this, rad) ..."""
     walk_curve: float = 0.3
@@ -209,6 +214,11 @@ CAPTURED_TURN = 0.5
 measured on the Bandai Namco jabs: a real boxer's stance pivots 0.31-0.37 rad into a stepping jab and back
 out of it with the step back, and that is a jab and a step, not a turn."""
 
+CAPTURED_CYCLE_LIFTS = 2
+"""Foot lifts of a captured gait cycle (``Rules.cycle_lifts``): one cycle, left touchdown to left
+touchdown, lifts each foot once (ours: the Bandai Namco walk to the right's middle cycle counted two and
+read as a step)."""
+
 LIMB_SPEEDS = ("kick_speed", "punch_speed", "hook_speed", "uppercut_up_speed", "parry_speed", "slash_speed")
 """The rules' least peak speeds of a fist, a foot or the blade: measured on a capture's frames, a peak
 reads lower at a lower frame rate (``capture_factor``).  Upper bounds (``parry_other``) stay: a blurred
@@ -254,6 +264,7 @@ def rules_for(capture_fps: float | None, rules: Rules = RULES) -> Rules:
     scaled["kick_flight"] = rules.flight
     scaled["run_is_walk"] = True
     scaled["turn"] = max(rules.turn, CAPTURED_TURN)
+    scaled["cycle_lifts"] = CAPTURED_CYCLE_LIFTS
     return replace(rules, **scaled)
 
 
@@ -321,7 +332,10 @@ def _walk(f: SegmentFeatures, r: Rules, *, circling: bool) -> tuple[str, list[st
     With ``circling`` (a vocabulary that has it) the path must also be nearly straight."""
     du, dv = f.displacement
     dist = math.hypot(du, dv)
-    if (dist < r.walk or f.lifts < r.walk_lifts or abs(f.turn) >= r.walk_turn
+    lifts = r.walk_lifts
+    if r.cycle_lifts is not None and f.speed_start >= r.moving and f.speed_end >= r.moving:
+        lifts = min(lifts, r.cycle_lifts)  # a gait cycle of a longer walk
+    if (dist < r.walk or f.lifts < lifts or abs(f.turn) >= r.walk_turn
             or (circling and abs(f.turn) >= r.walk_curve * dist)
             or f.head_snap >= r.walk_snap or f.trunk_roll >= r.walk_roll
             or (f.flight >= r.flight and not r.run_is_walk)):
