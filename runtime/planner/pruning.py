@@ -35,6 +35,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from . import constants as K
+from . import kernels
 from .batch import Batch, capsules_at, frame_of, pose2d
 from .contact import first_hits
 from .game import NEVER, Game
@@ -426,7 +427,10 @@ def _deepest(a: Body, o: Body) -> np.ndarray:
 
     Broad phase: each capsule's bounding sphere against the other body's floor circle (its root and
     reach), then the surviving pairs' spheres against each other; the exact segment distance only on
-    pairs whose spheres overlap by more than ``TOUCH_DEPTH``."""
+    pairs whose spheres overlap by more than ``TOUCH_DEPTH``.  With numba (``kernels``) the same loops
+    run compiled, to the same values."""
+    if kernels.available():
+        return kernels.deepest(a, o, K.TOUCH_DEPTH)
     ma, sa = a.spheres()
     mo, so = o.spheres()
     m = ma.shape[0]

@@ -1,0 +1,204 @@
+"""Compiled loops for the planner's hottest kernel, when numba is installed (the ``fast`` extra).
+
+The solid rule's penetration kernel (``pruning._deepest``) was about three quarters of a duel's
+planning time in numpy (issue 14): it gathers each candidate pair of capsules into long arrays, so
+most of its time goes to building and reading them.  The same loops compiled, row by row with the
+pairs in registers, do only the arithmetic.  ``deepest`` returns exactly the numpy kernel's values:
+every exact quantity (a capsule placed on the floor, Ericson's segment distance, the depth) is
+computed by the same operations in the same order, in IEEE double precision without fast-math
+(so no fused multiply-adds), and the broad phase culls only pairs that cannot touch, so the same
+pairs decide the maximum.  ``tests/test_kernels.py`` checks the two agree to the bit.
+
+Without numba (or with ``STAGEFIGHT_NO_NUMBA=1``) ``deepest`` is None and the numpy kernel runs.
+The first call compiles (about ``JIT_SECONDS``), and the machine code is cached beside this file
+(numba's ``cache=True``), so later runs load it.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+JIT_SECONDS = 3.0
+"""About what the first call's compilation costs on the 2-core machine (measured, docs/planner.md);
+later processes load the cached code."""
+
+EPS = 1e-12
+"""``geometry.EPS``: a segment shorter than this (squared) is a point, as in the numpy kernel."""
+
+
+def _clip01(x: float) -> float:
+    if x < 0.0:
+        return 0.0
+    if x > 1.0:
+        return 1.0
+    return x
+
+def _segment_distance(p1x: float, p1y: float, p1z: float, q1x: float, q1y: float, q1z: float,
+                      p2x: float, p2y: float, p2z: float, q2x: float, q2y: float, q2z: float) -> float:
+    # geometry.segment_distance, one pair, the same operations in the same order
+    d1x, d1y, d1z = q1x - p1x, q1y - p1y, q1z - p1z
+    d2x, d2y, d2z = q2x - p2x, q2y - p2y, q2z - p2z
+    rx, ry, rz = p1x - p2x, p1y - p2y, p1z - p2z
+    a = d1x * d1x + d1y * d1y + d1z * d1z
+    e = d2x * d2x + d2y * d2y + d2z * d2z
+    f = d2x * rx + d2y * ry + d2z * rz
+    c = d1x * rx + d1y * ry + d1z * rz
+    b = d1x * d2x + d1y * d2y + d1z * d2z
+    denom = a * e - b * b
+    a_ok = a > EPS
+    e_ok = e > EPS
+    safe_a = a if a_ok else 1.0
+    safe_e = e if e_ok else 1.0
+    d_ok = denom > EPS
+    safe_d = denom if d_ok else 1.0
+    s = _clip01((b * f - c * e) / safe_d) if d_ok else 0.0
+    t = (b * s + f) / safe_e
+    if t < 0.0:
+        s = _clip01(-c / safe_a)
+    elif t > 1.0:
+        s = _clip01((b - c) / safe_a)
+    t = _clip01(t)
+    if not a_ok:
+        s = 0.0
+        t = _clip01(f / safe_e)
+    if a_ok and not e_ok:
+        s = _clip01(-c / safe_a)
+    if not e_ok:
+        t = 0.0
+    wx = rx + d1x * s - d2x * t
+    wy = ry + d1y * s - d2y * t
+    wz = rz + d1z * s - d2z * t
+    return np.sqrt(wx * wx + wy * wy + wz * wz)
+
+def _deepest_rows(caps_a: Any, mid_a: Any, half_a: Any, rad_a: Any, root_a: Any, ext_a: Any,
+             act_a: Any, fr_a: Any, cs_a: Any, sn_a: Any, px_a: Any, py_a: Any, ex_a: Any, has_ex_a: bool,
+             caps_o: Any, mid_o: Any, half_o: Any, rad_o: Any, root_o: Any, ext_o: Any,
+             act_o: Any, fr_o: Any, cs_o: Any, sn_o: Any, px_o: Any, py_o: Any, ex_o: Any, has_ex_o: bool,
+             touch: float) -> Any:
+    m = act_a.shape[0]
+    P = rad_a.shape[0]
+    Q = rad_o.shape[0]
+    out = np.zeros(m)
+    # per row: the parts that pass the floor-circle test, their sphere centre and radius
+    pa = np.empty(P, np.int64)
+    sa = np.empty((P, 4))
+    po = np.empty(Q, np.int64)
+    so = np.empty((Q, 4))
+    for r in range(m):
+        ia, fa = act_a[r], fr_a[r]
+        io, fo = act_o[r], fr_o[r]
+        ca, sna, xa, ya = cs_a[r], sn_a[r], px_a[r], py_a[r]
+        co, sno, xo, yo = cs_o[r], sn_o[r], px_o[r], py_o[r]
+        u, v = root_a[ia, fa, 0], root_a[ia, fa, 1]
+        ax = xa + ca * u - sna * v
+        ay = ya + sna * u + ca * v
+        u, v = root_o[io, fo, 0], root_o[io, fo, 1]
+        ox = xo + co * u - sno * v
+        oy = yo + sno * u + co * v
+        ea = ext_a[ia, fa]
+        eo = ext_o[io, fo]
+        na = 0
+        for p in range(P):
+            if has_ex_a and ex_a[r, p]:
+                continue
+            u, v = mid_a[ia, fa, p, 0], mid_a[ia, fa, p, 1]
+            x = xa + ca * u - sna * v
+            y = ya + sna * u + ca * v
+            rr = half_a[ia, fa, p] + rad_a[p]
+            lim = rr + (eo - touch)
+            dx, dy = x - ox, y - oy
+            if dx * dx + dy * dy < lim * lim:
+                pa[na] = p
+                sa[na, 0], sa[na, 1], sa[na, 2], sa[na, 3] = x, y, mid_a[ia, fa, p, 2], rr
+                na += 1
+        if na == 0:
+            continue
+        no = 0
+        for q in range(Q):
+            if has_ex_o and ex_o[r, q]:
+                continue
+            u, v = mid_o[io, fo, q, 0], mid_o[io, fo, q, 1]
+            x = xo + co * u - sno * v
+            y = yo + sno * u + co * v
+            rr = half_o[io, fo, q] + rad_o[q]
+            lim = rr + (ea - touch)
+            dx, dy = x - ax, y - ay
+            if dx * dx + dy * dy < lim * lim:
+                po[no] = q
+                so[no, 0], so[no, 1], so[no, 2], so[no, 3] = x, y, mid_o[io, fo, q, 2], rr
+                no += 1
+        best = 0.0
+        for j in range(na):
+            p = pa[j]
+            placed = False
+            a1x = a1y = a1z = a2x = a2y = a2z = 0.0
+            for k in range(no):
+                lim = sa[j, 3] + so[k, 3] - touch
+                if lim <= 0.0:
+                    continue
+                dx, dy, dz = sa[j, 0] - so[k, 0], sa[j, 1] - so[k, 1], sa[j, 2] - so[k, 2]
+                if not dx * dx + dy * dy + dz * dz < lim * lim:
+                    continue
+                if not placed:
+                    u, v = caps_a[ia, fa, p, 0, 0], caps_a[ia, fa, p, 0, 1]
+                    a1x, a1y, a1z = xa + ca * u - sna * v, ya + sna * u + ca * v, caps_a[ia, fa, p, 0, 2]
+                    u, v = caps_a[ia, fa, p, 1, 0], caps_a[ia, fa, p, 1, 1]
+                    a2x, a2y, a2z = xa + ca * u - sna * v, ya + sna * u + ca * v, caps_a[ia, fa, p, 1, 2]
+                    placed = True
+                q = po[k]
+                u, v = caps_o[io, fo, q, 0, 0], caps_o[io, fo, q, 0, 1]
+                b1x, b1y, b1z = xo + co * u - sno * v, yo + sno * u + co * v, caps_o[io, fo, q, 0, 2]
+                u, v = caps_o[io, fo, q, 1, 0], caps_o[io, fo, q, 1, 1]
+                b2x, b2y, b2z = xo + co * u - sno * v, yo + sno * u + co * v, caps_o[io, fo, q, 1, 2]
+                d = _segment_distance(a1x, a1y, a1z, a2x, a2y, a2z, b1x, b1y, b1z, b2x, b2y, b2z)
+                depth = rad_a[p] + rad_o[q] - d
+                if depth > touch and depth > best:
+                    best = depth
+        out[r] = best
+    return out
+
+
+def _build() -> Callable[..., np.ndarray] | None:
+    """The compiled ``_deepest_rows`` (its helpers compiled first, so that it calls theirs), or None."""
+    global _clip01, _segment_distance
+    if os.environ.get("STAGEFIGHT_NO_NUMBA"):
+        return None
+    try:
+        import numba
+    except ImportError:
+        return None
+    jit = numba.njit(cache=True, nogil=True)
+    _clip01 = jit(_clip01)
+    _segment_distance = jit(_segment_distance)
+    return jit(_deepest_rows)  # type: ignore[no-any-return]
+
+
+_KERNEL: Callable[..., np.ndarray] | None = None
+_BUILT = False
+_NO_EXEMPT = np.zeros((0, 0), bool)
+
+
+def available() -> bool:
+    """Whether the compiled kernel runs (numba installed and not switched off).  numba is imported
+    here, on the first search, not when the planner is imported (it takes half a second)."""
+    global _KERNEL, _BUILT
+    if not _BUILT:
+        _KERNEL, _BUILT = _build(), True
+    return _KERNEL is not None
+
+
+def deepest(a: Any, o: Any, touch: float) -> np.ndarray:
+    """``pruning._deepest(a, o)`` by the compiled loops (``available()`` must be True); ``a`` and ``o``
+    are ``pruning.Body``s."""
+    assert _KERNEL is not None
+    va, vo = a.view, o.view
+    ea = a.exempt if a.exempt is not None else _NO_EXEMPT
+    eo = o.exempt if o.exempt is not None else _NO_EXEMPT
+    return _KERNEL(va.caps, va.cap_mid, va.cap_half, va.radii, va.root, va.body_extent,
+                   a.act, a.frame, a.cs, a.sn, a.px, a.py, ea, a.exempt is not None,
+                   vo.caps, vo.cap_mid, vo.cap_half, vo.radii, vo.root, vo.body_extent,
+                   o.act, o.frame, o.cs, o.sn, o.px, o.py, eo, o.exempt is not None, touch)
