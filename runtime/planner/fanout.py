@@ -51,6 +51,8 @@ from typing import Any, Protocol, TypeVar
 
 from runtime.workers import die_with_parent
 
+from . import kernels
+
 T = TypeVar("T")
 R = TypeVar("R")
 
@@ -117,6 +119,8 @@ class Workers:
     def __init__(self, count: int, inherited: Any) -> None:
         if _REMOTE.get() is not None:  # worker_count is the cluster's: forks here are bounded by our cores
             count = max(1, min(count, os.cpu_count() or 1))
+        if count > 1:  # the workers inherit the compiled penetration kernel instead of each loading it
+            kernels.warm()
         self._token = next(_TOKENS)
         _INHERITED[self._token] = inherited  # before the first submit: the workers fork then
         self._pool = ProcessPoolExecutor(max_workers=count, mp_context=mp.get_context("fork"),

@@ -202,3 +202,16 @@ def deepest(a: Any, o: Any, touch: float) -> np.ndarray:
                    a.act, a.frame, a.cs, a.sn, a.px, a.py, ea, a.exempt is not None,
                    vo.caps, vo.cap_mid, vo.cap_half, vo.radii, vo.root, vo.body_extent,
                    o.act, o.frame, o.cs, o.sn, o.px, o.py, eo, o.exempt is not None, touch)
+
+
+def warm() -> None:
+    """Load (or compile) the kernel in this process now: called before worker processes fork
+    (``fanout.Workers``), so that they inherit the machine code instead of each loading it again
+    (about 0.4 s a worker from numba's cache, seconds to compile when the cache is cold)."""
+    if not available():
+        return
+    assert _KERNEL is not None
+    f8, i8 = np.zeros(1), np.zeros(1, np.int64)
+    caps, mid, half, root, ext = np.zeros((1, 1, 1, 2, 3)), np.zeros((1, 1, 1, 3)), np.zeros((1, 1, 1)), np.zeros((1, 1, 3)), np.zeros((1, 1))
+    _KERNEL(caps, mid, half, f8, root, ext, i8, i8, f8, f8, f8, f8, _NO_EXEMPT, False,
+            caps, mid, half, f8, root, ext, i8, i8, f8, f8, f8, f8, _NO_EXEMPT, False, 0.0)
