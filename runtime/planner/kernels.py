@@ -10,8 +10,9 @@ computed by the same operations in the same order, in IEEE double precision with
 pairs decide the maximum.  ``tests/test_kernels.py`` checks the two agree to the bit.
 
 Without numba (or with ``STAGEFIGHT_NO_NUMBA=1``) ``deepest`` is None and the numpy kernel runs.
-The first call compiles (about ``JIT_SECONDS``), and the machine code is cached beside this file
-(numba's ``cache=True``), so later runs load it.
+The first call after this file changes compiles (about 2.6 s of CPU on the 2-core machine), and the
+machine code is cached beside this file (numba's ``cache=True``): later processes load it (about
+0.45 s, after numba's own import, about 0.5 s).
 """
 
 from __future__ import annotations
@@ -21,10 +22,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-
-JIT_SECONDS = 3.0
-"""About what the first call's compilation costs on the 2-core machine (measured, docs/planner.md);
-later processes load the cached code."""
 
 EPS = 1e-12
 """``geometry.EPS``: a segment shorter than this (squared) is a point, as in the numpy kernel."""
