@@ -307,16 +307,21 @@ GUIDE_REACH_SHARE = 0.8
 GUIDE_GAP_SCALE = 0.4
 """Metres of gap beyond range at which readiness halves (1 / (1 + (gap / scale)^2), ours)."""
 GUIDE_PATH_SPEED = 1.0
-"""Metres a second a fighter is assumed to cover on its path (a boxer's steps while it fights, ours):
-the leaf estimate of a timed check point counts the metres it would still be short at its time."""
-GUIDE_PATH_SHARE = 0.0
-"""OFF (0) for now: with 2.0, stories/circle-chase.story (Fig. 10's lap of nine timed check points) froze
-both runners turning on the spot 1.0-1.1 m short of the second point for the rest of the 30 s, 2 of 18
-directions kept where main kept 7 (measured on the merged code, 2026-12-22; cause not found yet, the
-docs/planner.md "Known limits" entry).  With it on, a leaf pays w_p * GUIDE_PATH_SHARE * (GUIDE_PATH_SPEED * seconds late)^2 for its current timed check point,
-arriving at that speed from where the leaf leaves it, on the root's clock (at the built-in boxing w_p 100: 200 for a second late,
-a landed blow's size; on top of the per-edge w_p |p - p_d|^2, which pulls by distance only, not by time
-left, and which a long action standing still pays only once; ours)."""
+"""The least metres a second a character is assumed to cover on its path (a boxer's steps while it fights,
+ours).  Charged on the leaf's clock, it must not be above what a character makes along its path, turns
+included: at running's median 2.3 m/s, a turn then a run (1.9 m in 1.9 s) looked later than standing
+still, and circle-chase's runners stood (ours)."""
+GUIDE_PATH_SHARE = 2.0
+"""A leaf pays w_p * GUIDE_PATH_SHARE * sum_j (v * seconds late_j)^2 over each character's remaining timed
+check points j, walking the rest of its path at GUIDE_PATH_SPEED from where and when its own last
+action at the leaf ends (at the built-in boxing w_p 100: 200 for a second late, a landed blow's size; on top
+of the per-edge w_p |p - p_d|^2, which pulls by distance only, not by time left; ours).  The first version
+counted only the current point, with the root's clock and 1 m/s for everyone: arriving at a point made the
+next one current and the leaf look later, so stories/circle-chase.story's runners froze 1.0-1.1 m short of
+the second point (2 of 18 directions kept, 8 with it off; issue 11)."""
+GUIDE_PATH_HORIZON = 6.0
+"""Seconds ahead of the root whose timed check points a leaf's estimate counts (at least the next one):
+the rest are too far for a 2-3 s tree to steer, and each would add its own pull (ours)."""
 GUIDE_GET_UP = 2.0
 """Seconds a character lying at the end of a fall still needs to get up before it can walk on: the leaf
 estimate of a timed check point adds them to its lateness (the built-in libraries' get_up, ~2 s), so a

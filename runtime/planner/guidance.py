@@ -49,7 +49,7 @@ import numpy as np
 
 from . import constants as K
 from .batch import Batch, pose2d, root_batch
-from .game import Game
+from .game import Game, Player
 from .geometry import wrap_angle
 from .libview import ATTACK, REACTION
 
@@ -136,48 +136,62 @@ def aims(game: Game) -> tuple[Aim, ...]:
     return game.guide
 
 
-def path_lateness(game: Game, b: Batch, t_leaf: np.ndarray) -> np.ndarray:
-    """The timed check points' share of the estimate, (N,): for every player heading for a timed check
-    point it has not reached, -w_p * GUIDE_PATH_SHARE * (GUIDE_PATH_SPEED * late)^2, late the seconds
-    after the point's time it would arrive walking at GUIDE_PATH_SPEED from where the leaf leaves it,
-    on the root's clock, plus ``GUIDE_GET_UP`` when the leaf leaves it lying at the end of a fall (0 if in
-    time): the same clock for every leaf, so that a line ending sooner does
-    not look less late (a potential of the leaf's position, ordered by how late the root already is)."""
+def _window(game: Game, p: Player, c: int) -> int:
+    """The last check point player c's leaf estimate counts (-1: none): every timed one due within
+    ``GUIDE_PATH_HORIZON`` of the root, and at least the first timed one from where the root stands.  Fixed
+    by the root, the same for every leaf of the tree, so reaching a point never brings a new one in."""
+    ck = game.root[c].checkpoint
+    timed = np.flatnonzero((p.path_t >= 0) & (np.arange(len(p.path_t)) >= ck))
+    if not timed.size:
+        return -1
+    soon = timed[p.path_t[timed] <= game.time + K.GUIDE_PATH_HORIZON * K.TICKS_PER_SECOND]
+    return int(max(timed[0], soon[-1] if soon.size else timed[0]))
+
+
+def path_lateness(game: Game, b: Batch) -> np.ndarray:
+    """The timed check points' share of the estimate, (N,): -w_p * GUIDE_PATH_SHARE * sum_j (v * late_j)^2
+    over each character's timed check points j from its current one to the last of ``_window``, late_j the
+    seconds after j's time it would arrive walking the rest of its path at v = ``GUIDE_PATH_SPEED`` from
+    where and when its own last action at the leaf ends (the leaf's clock: standing still costs time),
+    waiting at each timed point until its time, plus ``GUIDE_GET_UP`` when the leaf leaves it lying at the
+    end of a fall.  A cost-to-go of the path ahead, so reaching a check point never makes a leaf look later
+    (the one-point estimate it replaces froze circle-chase's runners short of a point: docs/planner.md)."""
     out = np.zeros(b.n)
-    if not K.GUIDE_PATH_SHARE:  # switched off (constants.GUIDE_PATH_SHARE says why)
+    if not K.GUIDE_PATH_SHARE:
         return out
+    R = K.CHECKPOINT_RADIUS
+    v = K.GUIDE_PATH_SPEED
     for c, p in enumerate(game.players):
-        K_ = len(p.path_xy)
-        if not K_ or not p.coop.w_p:
+        if not len(p.path_xy) or not p.coop.w_p:
             continue
+        last = _window(game, p, c)
         k = b.ck[:, c]
-        kk = np.minimum(k, K_ - 1)
-        due = p.path_t[kk]
-        on = (k < K_) & (due >= 0) & ~b.arrived[:, c]
-        nxt = np.minimum(k + 1, K_ - 1)
-        wait = (k + 1 < K_) & b.arrived[:, c] & ~p.path_needs[kk] & (due >= 0) & (p.path_t[nxt] >= 0)
-        if not (on.any() or wait.any()):
+        live = k <= last
+        if last < 0 or not live.any():
             continue
-        x, y, _ = pose2d(b, game.players, c, t_leaf)
-        d = np.hypot(p.path_xy[kk, 0] - x, p.path_xy[kk, 1] - y) - K.CHECKPOINT_RADIUS
-        # judged on the root's clock, as if the walk began now: a line that ends sooner must not look less late
-        lying = p.view.with_tag("fall").size and np.isin(b.act[:, c], p.view.with_tag("fall"))
-        late = np.maximum((game.time - due) / K.TICKS_PER_SECOND + d / K.GUIDE_PATH_SPEED
-                          + np.where(lying, K.GUIDE_GET_UP, 0.0), 0.0)
-        short = K.GUIDE_PATH_SPEED * late
+        t_end = b.t0[:, c] + b.dur[:, c]
+        x, y, _ = pose2d(b, game.players, c, t_end)
+        fall = p.view.with_tag("fall")
+        lying = np.isin(b.act[:, c], fall) if fall.size else np.zeros(b.n, bool)
+        clock = t_end / K.TICKS_PER_SECOND + np.where(lying, K.GUIDE_GET_UP, 0.0)
+        waiting = b.arrived[:, c]
+        cost = np.zeros(b.n)
+        for j in range(int(k[live].min()), last + 1):
+            here = live & (k == j)
+            go = here | (live & (k < j))
+            d_here = np.where(waiting, 0.0, np.maximum(np.hypot(p.path_xy[j, 0] - x, p.path_xy[j, 1] - y) - R, 0.0))
+            # centre to centre: the leg from the edge of the point before on a straight path, so arriving
+            # there never lengthens the estimate (it shortens it where the path turns)
+            leg = float(np.hypot(*(p.path_xy[j] - p.path_xy[j - 1]))) if j else 0.0
+            arrive = clock + np.where(here, d_here, leg) / v
+            if p.path_t[j] >= 0:
+                due = p.path_t[j] / K.TICKS_PER_SECOND
+                late = np.maximum(arrive - due, 0.0)
+                cost += np.where(go, late * late, 0.0)
+                arrive = np.maximum(arrive, due)
+            clock = np.where(go, arrive, clock)
         side = p.side if game.folded else 1
-        out -= np.where(on & (d > 0), side * p.coop.w_p * K.GUIDE_PATH_SHARE * short * short, 0.0)
-        # arrived early at a timed check point that asks for no action, a character waits there for free
-        # (evaluate.close_edge), but the next timed one must still be reachable by its time when it leaves
-        # this one at this one's time: a leaf pays for the lateness that leg would have, and nothing when it
-        # is in time (issue 11: aiming at the next point all the while walked fighters off their fight in
-        # knockout.story, and two on one path apart)
-        dn = np.hypot(p.path_xy[nxt, 0] - x, p.path_xy[nxt, 1] - y) - K.CHECKPOINT_RADIUS
-        leave = np.maximum(due, game.time)
-        late_n = np.maximum((leave - p.path_t[nxt]) / K.TICKS_PER_SECOND + dn / K.GUIDE_PATH_SPEED
-                            + np.where(lying, K.GUIDE_GET_UP, 0.0), 0.0)
-        short_n = K.GUIDE_PATH_SPEED * late_n
-        out -= np.where(wait & (dn > 0), side * p.coop.w_p * K.GUIDE_PATH_SHARE * short_n * short_n, 0.0)
+        out -= side * p.coop.w_p * K.GUIDE_PATH_SHARE * v * v * cost
     return out
 
 
@@ -185,7 +199,7 @@ def leaf_guidance(game: Game, b: Batch) -> np.ndarray:
     """The estimate (module docstring) for every row of the leaf batch ``b``, already closed: (N,), for
     S_coop (or, ``game.folded``, for S_comp, each owner's share with its side)."""
     t_leaf = (b.t0 + b.dur).max(axis=1)
-    out = path_lateness(game, b, t_leaf)
+    out = path_lateness(game, b)
     found = aims(game)
     if not found:
         return out
