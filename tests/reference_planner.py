@@ -369,56 +369,54 @@ class Reference:
         q = wrap(math.atan2(yv - ya, xv - xa) - ha)
         return max(r - self.pl[actor].view.attack_range * K.GUIDE_REACH_SHARE, 0.0), q
 
-    def lateness(self, n: Node, t_leaf: int) -> float:
-        """Timed check points at a leaf: -w_p * GUIDE_PATH_SHARE * (GUIDE_PATH_SPEED * seconds late)^2 for each
-        player heading for one it has not reached (arriving at GUIDE_PATH_SPEED from the leaf's pose)."""
+    def window(self, c: int) -> int:
+        """The last check point player c's estimate counts: every timed one due within GUIDE_PATH_HORIZON of
+        the root, at least the first timed one from the root's current point (-1: none)."""
+        p = self.pl[c]
+        timed = [j for j in range(self.g.root[c].checkpoint, len(p.path_t)) if p.path_t[j] >= 0]
+        if not timed:
+            return -1
+        soon = [j for j in timed if p.path_t[j] <= self.g.time + K.GUIDE_PATH_HORIZON * K.TICKS_PER_SECOND]
+        return max(timed[0], soon[-1] if soon else timed[0])
+
+    def lateness(self, n: Node) -> float:
+        """Timed check points at a leaf: -w_p * GUIDE_PATH_SHARE * sum_j (GUIDE_PATH_SPEED * seconds late_j)^2
+        over the timed check points from the current one to the window's last, walking the path at
+        GUIDE_PATH_SPEED from the pose and the tick its last action ends, waiting at each until its time."""
         total = 0.0
+        v = K.GUIDE_PATH_SPEED
         for c, p in enumerate(self.pl):
             s = n.ps[c]
-            if not len(p.path_xy) or not p.coop.w_p or s.ck >= len(p.path_xy):
+            if not len(p.path_xy) or not p.coop.w_p:
                 continue
-            if s.arrived:  # waiting early: the leg to the next timed point, leaving at this one's time
-                total -= self.next_leg(n, c, t_leaf)
+            last = self.window(c)
+            if last < 0 or s.ck > last:
                 continue
-            due = int(p.path_t[s.ck])
-            if due < 0:
-                continue
-            x, y, _ = self.pose(c, s, t_leaf)
-            d = math.hypot(float(p.path_xy[s.ck, 0]) - x, float(p.path_xy[s.ck, 1]) - y) - K.CHECKPOINT_RADIUS
-            if d <= 0:
-                continue
-            lying = "fall" in p.view.tags[s.act]
-            late = max((self.g.time - due) / K.TICKS_PER_SECOND + d / K.GUIDE_PATH_SPEED
-                       + (K.GUIDE_GET_UP if lying else 0.0), 0.0)
-            pen = p.coop.w_p * K.GUIDE_PATH_SHARE * (K.GUIDE_PATH_SPEED * late) ** 2
+            t_end = s.t0 + s.dur
+            x, y, _ = self.pose(c, s, t_end)
+            clock = t_end / K.TICKS_PER_SECOND + (K.GUIDE_GET_UP if "fall" in p.view.tags[s.act] else 0.0)
+            cost = 0.0
+            for j in range(s.ck, last + 1):
+                if j == s.ck:
+                    d = 0.0 if s.arrived else max(math.hypot(float(p.path_xy[j, 0]) - x, float(p.path_xy[j, 1]) - y)
+                                                  - K.CHECKPOINT_RADIUS, 0.0)
+                else:
+                    d = math.hypot(float(p.path_xy[j, 0] - p.path_xy[j - 1, 0]), float(p.path_xy[j, 1] - p.path_xy[j - 1, 1]))
+                clock += d / v
+                if p.path_t[j] >= 0:
+                    due = int(p.path_t[j]) / K.TICKS_PER_SECOND
+                    cost += max(clock - due, 0.0) ** 2
+                    clock = max(clock, due)
+            pen = p.coop.w_p * K.GUIDE_PATH_SHARE * v * v * cost
             total -= p.side * pen if self.g.folded else pen
         return total
-
-    def next_leg(self, n: Node, c: int, t_leaf: int) -> float:
-        """Player c waits at its (timed, action-free) check point: what the next timed one costs if it set off
-        from the leaf's pose at the later of now and this point's time, at GUIDE_PATH_SPEED."""
-        p, s = self.pl[c], n.ps[c]
-        here, there = s.ck, s.ck + 1
-        if there >= len(p.path_xy) or p.path_needs[here] or p.path_t[here] < 0 or p.path_t[there] < 0:
-            return 0.0
-        x, y, _ = self.pose(c, s, t_leaf)
-        gap = math.hypot(float(p.path_xy[there, 0]) - x, float(p.path_xy[there, 1]) - y) - K.CHECKPOINT_RADIUS
-        if gap <= 0:
-            return 0.0
-        setoff = max(int(p.path_t[here]), self.g.time)
-        secs = (setoff - int(p.path_t[there])) / K.TICKS_PER_SECOND + gap / K.GUIDE_PATH_SPEED
-        if "fall" in p.view.tags[s.act]:
-            secs += K.GUIDE_GET_UP
-        secs = max(secs, 0.0)
-        pen = p.coop.w_p * K.GUIDE_PATH_SHARE * (K.GUIDE_PATH_SPEED * secs) ** 2
-        return p.side * pen if self.g.folded else pen
 
     def guidance(self, n: Node) -> float:
         """At a closed leaf: w_a * GUIDE_SHARE * urgency * readiness over the positive requirements on a
         reaction or an attack, not kept on the line and still open (docs/planner.md)."""
         now = self.g.time
         t_leaf = max(s.t0 + s.dur for s in n.ps)
-        total = self.lateness(n, t_leaf)
+        total = self.lateness(n)
         for v, pv in enumerate(self.pl):
             if not pv.coop.w_a:
                 continue
