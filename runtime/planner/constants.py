@@ -316,8 +316,8 @@ GUIDE_PATH_SHARE = 2.0
 check points j, walking the rest of its path at GUIDE_PATH_SPEED from where and when its own last
 action at the leaf ends (at the built-in boxing w_p 100: 200 for a second late, a landed blow's size; on top
 of the per-edge w_p |p - p_d|^2, which pulls by distance only, not by time left; ours).  The first version
-counted only the current point, with the root's clock and 1 m/s for everyone: arriving at a point made the
-next one current and the leaf look later, so stories/circle-chase.story's runners froze 1.0-1.1 m short of
+counted only the current point, on the root's clock: arriving at a point made the next leg or the next
+point count and the leaf look later, so stories/circle-chase.story's runners froze 1.0-1.1 m short of
 the second point (2 of 18 directions kept, 8 with it off; issue 11)."""
 GUIDE_PATH_HORIZON = 6.0
 """Seconds ahead of the root whose timed check points a leaf's estimate counts (at least the next one):

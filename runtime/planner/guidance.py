@@ -27,11 +27,10 @@ attack the character must throw) and that the line has not already kept:
   GUIDE_RAMP seconds before that; so a pair 6 m apart is brought together from
   0:00 for a fall at 0:06 and a pair in reach is left to fight until ~0:03.
 
-A timed check point due beyond the tree steers the same way (``path_lateness``): a leaf that leaves a
-character farther from its current timed check point than it can walk by the point's time
-(``GUIDE_PATH_SPEED``), or that leaves it short of one whose time has passed, pays w_p * GUIDE_PATH_SHARE
-per square metre of lateness (seconds late at that speed); one waiting early at a timed check point pays
-the same for the next timed one, as if it left at this one's time.
+A timed check point due beyond the tree steers the same way (``path_lateness``): a leaf pays
+w_p * GUIDE_PATH_SHARE per square metre of lateness at each timed check point ahead (seconds late at
+``GUIDE_PATH_SPEED``), walking the rest of the path from where and when the leaf leaves the character and
+waiting at each point until its time: a cost-to-go, so arriving at a point never makes a leaf look later.
 
 The terms go to S_coop, the score both sides share (Eq. 1): the victim's
 cooperative score gains from the required fall as the attacker's does, so at
