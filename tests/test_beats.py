@@ -448,3 +448,34 @@ def test_requirement_rules_put_a_blow_on_the_victim_and_a_stay_down_before_its_t
     assert (blow.mask == (view().category == REACTION)).all() and (blow.cause_mask == view().mask(("hook",))).all()
     longest = int(view().dur[view().mask(("fall",))].max())
     assert (stay.start, stay.end, stay.sign) == (720 - longest, 720, 1)
+
+
+@pytest.mark.parametrize("due0, late", [(300, False), (180, True)])
+def test_reaching_a_timed_check_point_never_makes_a_leaf_look_later(due0: int, late: bool) -> None:
+    """The timed-check-point estimate is a cost-to-go of the path ahead (``guidance.path_lateness``): a leaf
+    that has stepped inside a point's radius (waiting there when early, the next point current when late)
+    pays no more than one left 5 cm outside it (issue 11: the one-point estimate charged arriving for the
+    next leg or point, and circle-chase's runners stood 1.0-1.1 m short of the second point)."""
+    import numpy as np
+
+    from runtime.planner import guidance
+    from runtime.planner.batch import pose2d, root_batch
+
+    from .planner_scenes import duel
+
+    game = duel(3.0, goal=None)
+    a = game.players[0]
+    a.path_xy = np.array([[3.0, 0.0], [9.0, 0.0]])
+    a.path_t = np.array([due0, 330], np.int64)
+    a.path_needs = np.zeros(2, bool)
+    b = root_batch(game).take(np.array([0, 0]))
+    b.t0[:, 0] = 240  # both leaves end at 4 s
+    x, _, _ = pose2d(b, game.players, 0, b.t0[:, 0])
+    b.px[:, 0] += np.array([1.95, 2.05]) - x  # 1.05 m short (outside the radius) and 0.95 m (inside)
+    if late:
+        b.ck[1, 0] = 1  # its time has passed: arriving makes the next point current
+    else:
+        b.arrived[1, 0] = True  # early: it waits there
+    cost = guidance.path_lateness(game, b)
+    assert cost[0] < 0.0
+    assert cost[1] >= cost[0]
