@@ -68,7 +68,9 @@ def root_analysis(game, depth: int, pv: bool) -> dict:  # type: ignore[no-untype
     o = game.players[mover].opponents[0] if game.players[mover].opponents else None
     detail = []
     for k in np.flatnonzero(is_att):
-        fails = [r for r in ("penetration", "facing", "range", "logic") if not m[r][k]]
+        fails = [r for r in ("facing", "range", "logic") if not m[r][k]]
+        if m["penetration_depth"][k] > 0:
+            fails.append("penetration")
         why[int(acts[k])] = fails
         if o is not None:
             ox, oy, _ = pose2d(cand, game.players, o, te)
@@ -142,11 +144,12 @@ def main() -> None:
 
     orig = scene_mod.Simulation.choose
 
-    def choose(self, a, t):  # type: ignore[no-untyped-def]
-        act = orig(self, a, t)
+    def choose(self, a, t, due=None, predicted=None):  # type: ignore[no-untyped-def]
+        act = orig(self, a, t, due, predicted)
         if args.who and a.name != args.who:
             return act
-        game = scene_mod.build_game(a, t, self.actors, scene_mod.requirement_rules, self.standing)
+        game = scene_mod.build_game(a, t, self.actors, self.rules_of, self.standing, self.standing_heights)
+        game.folded = self.limits.folded
         _x0, _y0 = game.root[0].x, game.root[0].y
         others = [(self.actors[p.name]) for p in game.players[1:]]
         ax, ay, _ = a.pose(t)
@@ -154,7 +157,7 @@ def main() -> None:
         if d > args.max_dist:
             print(f"t={t / 60:5.2f} {a.name} d={d:.2f} -> {name(a.view, act)} (far)")
             return act
-        depth = a.char.phase_at(t / 60).intelligence
+        depth = self.depth_of(a, t)
         r = root_analysis(game, depth, args.pv)
         view = a.view
         kept = r["kept"]
