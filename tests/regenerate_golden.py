@@ -25,8 +25,9 @@ import dataclasses
 import json
 import sys
 from collections import Counter
+from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = ROOT / "tests" / "golden"
@@ -62,8 +63,26 @@ def _r(x: float | None, digits: int = 4) -> float | None:
     return None if x is None else round(float(x), digits)
 
 
-def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLAN_DEPTH) -> dict[str, Any]:
-    """Plan the story's first ``seconds`` at ``depth`` and summarise the timeline (JSON-ready, rounded)."""
+class Planned(NamedTuple):
+    """A story's prefix as planned for its summary."""
+
+    timeline: Any
+    """The ``runtime.timeline.Timeline``."""
+    libraries: dict[str, Any]
+    """The motion libraries it was planned with, by name."""
+    seconds: float
+    """The prefix's length: the story's first ``PLAN_SECONDS``, or all of it if shorter."""
+
+
+def planned(story: Path, seconds: float = PLAN_SECONDS, depth: int = PLAN_DEPTH) -> Planned:
+    """The story's first ``seconds`` planned at ``depth`` (one job), once per process: the plan goldens
+    (``tests/test_plan_golden.py``) and the BVH-equals-timeline check (``tests/test_bvh_matches_timeline.py``)
+    look at the same plans, and planning is most of the suite's time.  Callers only read what it returns."""
+    return _planned(Path(story), float(seconds), int(depth))  # one cache key however the call spells it
+
+
+@lru_cache(maxsize=None)
+def _planned(story: Path, seconds: float, depth: int) -> Planned:
     from compiler.driver import compile_file
     from runtime.motion.libraries import load_library
     from runtime.planner import SearchLimits, plan_story
@@ -72,7 +91,12 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
     compiled = compile_file(story, catalog=builtin_catalog()).story
     short = dataclasses.replace(compiled, length=min(compiled.length, seconds))
     libraries = {name: load_library(name) for name in sorted({c.library for c in short.characters})}
-    tl = plan_story(short, libraries, limits=SearchLimits(depth=depth), jobs=1)
+    return Planned(plan_story(short, libraries, limits=SearchLimits(depth=depth), jobs=1), libraries, short.length)
+
+
+def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLAN_DEPTH) -> dict[str, Any]:
+    """Plan the story's first ``seconds`` at ``depth`` and summarise the timeline (JSON-ready, rounded)."""
+    tl, _, length = planned(story, seconds, depth)
     chars = {}
     for track in tl.characters:
         m = tl.metrics.characters[track.name]
@@ -96,7 +120,7 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
         "deepest_in_prop_m": _r(sol.deepest_in_prop.depth_m if sol.deepest_in_prop else None, 3),
     }
     return {
-        "story": story.name, "seconds": short.length, "depth": depth,
+        "story": story.name, "seconds": length, "depth": depth,
         "characters": chars, "solidity": solid,
         "events": dict(sorted(Counter(e.kind for e in tl.events).items())),
         "requirements": [{"who": r.who, "kind": r.kind, "tags": list(r.tags), "met": r.met}

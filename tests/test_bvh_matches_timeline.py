@@ -12,7 +12,6 @@ capsules (what the video and the glTF draw) must be the FK's too.
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +21,7 @@ from runtime.motion import bvh
 from runtime.motion.bodyparts import part_capsules
 from runtime.motion.skeleton import fk
 from runtime.render.export import export_bvh, safe_name
-from tests.regenerate_golden import PLAN_DEPTH, PLAN_SECONDS
+from tests.regenerate_golden import planned
 
 ROOT = Path(__file__).resolve().parent.parent
 STORIES = sorted((ROOT / "stories").glob("*.story"))
@@ -34,18 +33,6 @@ HIT_DUEL = ROOT / "stories" / "deep-vs-shallow.story"
 HIT_DUEL_SECONDS = 8.0
 
 pytestmark = pytest.mark.slow  # every test plans a story (1-5 s each here)
-
-
-def _plan(story: Path, seconds: float):  # type: ignore[no-untyped-def]
-    from compiler.driver import compile_file
-    from runtime.motion.libraries import load_library
-    from runtime.planner import SearchLimits, plan_story
-    from tests.catalogs import builtin_catalog
-
-    compiled = compile_file(story, catalog=builtin_catalog()).story
-    short = dataclasses.replace(compiled, length=min(compiled.length, seconds))
-    libraries = {name: load_library(name) for name in sorted({c.library for c in short.characters})}
-    return plan_story(short, libraries, limits=SearchLimits(depth=PLAN_DEPTH), jobs=1), libraries
 
 
 def _check(tl, libraries, out: Path) -> dict[str, float]:  # type: ignore[no-untyped-def]
@@ -72,12 +59,12 @@ def _check(tl, libraries, out: Path) -> dict[str, float]:  # type: ignore[no-unt
 
 @pytest.mark.parametrize("story", STORIES, ids=[s.stem for s in STORIES])
 def test_bvh_fk_equals_timeline_joints(story: Path, tmp_path: Path) -> None:
-    tl, libraries = _plan(story, PLAN_SECONDS)
+    tl, libraries, _ = planned(story)  # the plan test_plan_golden summarises: planned once for both
     _check(tl, libraries, tmp_path)
 
 
 def test_bvh_fk_equals_timeline_joints_after_hits(tmp_path: Path) -> None:
-    tl, libraries = _plan(HIT_DUEL, HIT_DUEL_SECONDS)
+    tl, libraries, _ = planned(HIT_DUEL, HIT_DUEL_SECONDS)
     landed = [e for e in tl.events if e.kind == "hit"]
     assert len(landed) >= 3, "the duel must land blows for the blends after hits to be covered"
     forced = [a for c in tl.characters for a in c.actions if a.forced and a.start > 0]
