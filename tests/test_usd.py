@@ -305,9 +305,9 @@ def test_blender_imports_the_scene(tmp_path: Path) -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["knockout", "screenplay"])  # the stories with props
 def test_planned_stories_with_props_read_back(tmp_path: Path, name: str) -> None:
-    from tests.test_bvh_matches_timeline import _plan
+    from tests.regenerate_golden import planned
 
-    tl, _ = _plan(ROOT / "stories" / f"{name}.story", 3.0)
+    tl = planned(ROOT / "stories" / f"{name}.story").timeline  # the plan golden's: planned once per run
     tl = saved(tl, tmp_path)
     assert tl.props, f"{name} has no props"
     path = usd.export_usd(tl, tmp_path / "scene.usdc")
