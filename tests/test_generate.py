@@ -260,8 +260,11 @@ def test_running_speeds() -> None:
 
 @pytest.mark.slow
 def test_full_libraries_have_at_least_200_actions() -> None:
-    for lib, spec in LIBRARIES.items():
-        count = sum(len(generate_session(lib, np.random.default_rng([spec.seed, k]))[1]) for k in range(spec.takes))
+    """Counted in the full sessions the libraries are built from, as ``session_files`` gives them: generated
+    on first use and cached (remade when the generator's code changes), so in a whole run the suite has
+    usually made them already and this reads them back."""
+    for lib in LIBRARIES:
+        count = sum(len(read_annotations(a, vocabulary=BUILTIN[lib]).actions) for _, a in session_files(lib))
         assert count >= 200, (lib, count)
 
 
