@@ -11,10 +11,14 @@ from runtime import cli
 
 
 def test_a_sheet_per_chosen_action(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from runtime.motion.libraries import load_library
+
     out = tmp_path / "sheets"
-    assert cli.main(["motions", "preview", "boxing", "-o", str(out), "--tag", "uppercut"]) == 0
+    # falls: the rarest tag of the library (3 actions; 15 uppercuts took four times as long to draw)
+    assert cli.main(["motions", "preview", "boxing", "-o", str(out), "--tag", "fall"]) == 0
     sheets = sorted(out.glob("*.png"))
-    assert sheets and all(p.name.startswith("uppercut") for p in sheets)
+    chosen = sorted(a.name for a in load_library("boxing").actions if "fall" in a.tags)
+    assert chosen and [p.stem for p in sheets] == chosen  # one sheet for each, and nothing else
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in sheets)
     assert f"wrote {len(sheets)} contact sheet(s) of boxing" in capsys.readouterr().out
 
