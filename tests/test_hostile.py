@@ -321,6 +321,9 @@ def test_a_killed_plan_leaves_no_worker_running(sig: signal.Signals, tmp_path: P
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+        for pipe in (proc.stdout, proc.stderr):  # left open, a pipe fails a later test (ResourceWarning)
+            if pipe is not None:
+                pipe.close()
     expected = {signal.SIGTERM: 143, signal.SIGINT: 130, signal.SIGKILL: -signal.SIGKILL}[sig]
     assert proc.returncode == expected, err
     if sig == signal.SIGTERM:
@@ -730,6 +733,9 @@ def test_a_killed_render_leaves_no_worker_running(sig: signal.Signals, tmp_path:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+        for pipe in (proc.stdout, proc.stderr):  # left open, a pipe fails a later test (ResourceWarning)
+            if pipe is not None:
+                pipe.close()
     expected = {signal.SIGTERM: 143, signal.SIGINT: 130, signal.SIGKILL: -signal.SIGKILL}[sig]
     assert proc.returncode == expected, err
     if sig != signal.SIGKILL:
