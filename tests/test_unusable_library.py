@@ -3,6 +3,9 @@ refuse a story that uses it with a located error (exit 2), never an internal err
 
 from __future__ import annotations
 
+import io
+from collections.abc import Iterator
+from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
 import pytest
@@ -26,22 +29,26 @@ RED and BLUE fight.
 """
 
 
-@pytest.fixture
-def falls(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> Path:
-    """A cache holding ``falls``: one session annotated as nothing but falls."""
-    cache = tmp_path / "cache"
-    monkeypatch.setenv("STAGEFIGHT_CACHE", str(cache))
-    src, _ = write_session(tmp_path / "src", "boxing", name="falls")
-    frames = bvh.load(src).frame_count
-    ann = tmp_path / "falls.txt"
-    half = frames // 2
-    ann.write_text("# stagefight annotations v1\n# session falls.bvh, 60 fps\n"
-                   f"0 {half} fall reaction\n{half} {frames} fall reaction\n")
-    code = cli.main(["motions", "import", str(src), "--as", "falls", "--annotations", str(ann)])
-    out, err = capsys.readouterr()
-    assert code == 0, err
-    assert "nothing a character can choose" in out and "no attack" in out
-    return tmp_path
+@pytest.fixture(scope="module")
+def falls(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    """A cache holding ``falls``: one session annotated as nothing but falls.  One for the module: the stories'
+    other fighter uses the built-in boxing library, which an empty cache compiles on first use (a few
+    seconds; it was compiled again for each test)."""
+    tmp = tmp_path_factory.mktemp("falls")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("STAGEFIGHT_CACHE", str(tmp / "cache"))
+        src, _ = write_session(tmp / "src", "boxing", name="falls")
+        frames = bvh.load(src).frame_count
+        ann = tmp / "falls.txt"
+        half = frames // 2
+        ann.write_text("# stagefight annotations v1\n# session falls.bvh, 60 fps\n"
+                       f"0 {half} fall reaction\n{half} {frames} fall reaction\n")
+        out, err = io.StringIO(), io.StringIO()
+        with redirect_stdout(out), redirect_stderr(err):
+            code = cli.main(["motions", "import", str(src), "--as", "falls", "--annotations", str(ann)])
+        assert code == 0, err.getvalue()
+        assert "nothing a character can choose" in out.getvalue() and "no attack" in out.getvalue()
+        yield tmp
 
 
 def test_info_says_what_is_missing(falls: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -51,10 +58,11 @@ def test_info_says_what_is_missing(falls: Path, capsys: pytest.CaptureFixture[st
 
 
 @pytest.mark.parametrize("command", ["check", "plan", "render"])
-def test_a_story_using_it_is_a_located_error(falls: Path, command: str, capsys: pytest.CaptureFixture[str]) -> None:
-    story = falls / "falls.story"
+def test_a_story_using_it_is_a_located_error(falls: Path, command: str, tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    story = tmp_path / "falls.story"
     story.write_text(STORY)
-    args = [command, str(story)] + (["-o", str(falls / "out"), "--jobs", "1"] if command != "check" else [])
+    args = [command, str(story)] + (["-o", str(tmp_path / "out"), "--jobs", "1"] if command != "check" else [])
     code = cli.main(args)
     err = capsys.readouterr().err
     assert code == 2, err
