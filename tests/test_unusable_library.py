@@ -30,13 +30,21 @@ RED and BLUE fight.
 
 
 @pytest.fixture(scope="module")
-def falls(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
-    """A cache holding ``falls``: one session annotated as nothing but falls.  One for the module: the stories'
-    other fighter uses the built-in boxing library, which an empty cache compiles on first use (a few
-    seconds; it was compiled again for each test)."""
+def falls(tmp_path_factory: pytest.TempPathFactory, built_in_libraries: None) -> Iterator[Path]:
+    """A cache holding ``falls``: one session annotated as nothing but falls, made once for the module.  The
+    story's other fighter uses the built-in boxing library, linked from the project's cache (an empty cache
+    compiled it again, a few seconds, for each test), as tests/test_hostile.py's ``cache`` does."""
+    from runtime.motion.cachedir import cache_root
+
     tmp = tmp_path_factory.mktemp("falls")
+    real, root = cache_root(), tmp / "cache"
+    (root / "libraries").mkdir(parents=True)
+    (root / "sessions").symlink_to(real / "sessions")
+    for f in (real / "libraries").iterdir():
+        if f.stem in ("boxing", "sword", "running"):
+            (root / "libraries" / f.name).symlink_to(f)
     with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("STAGEFIGHT_CACHE", str(tmp / "cache"))
+        mp.setenv("STAGEFIGHT_CACHE", str(root))
         src, _ = write_session(tmp / "src", "boxing", name="falls")
         frames = bvh.load(src).frame_count
         ann = tmp / "falls.txt"
