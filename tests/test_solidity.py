@@ -2,7 +2,7 @@
 independent measurement (tests/independent, which shares no geometry with the planner).
 
 The planned test plans a short scene whose bodies are known to overlap and to enter a wall
-(tests/stories/solid/wall-duel.story, its first seconds, shallow) and recomputes the numbers from the
+(stories/wall-duel.story, its first seconds, shallow) and recomputes the numbers from the
 files ``plan`` writes with ``tests.independent``: frame counts equal, the deepest within 1 mm.
 """
 
@@ -207,7 +207,7 @@ def test_a_planned_scene_agrees_with_the_independent_count(tmp_path: Path) -> No
     from runtime.planner import SearchLimits, plan_story
     from tests.catalogs import builtin_catalog
 
-    story = Path(__file__).parent / "stories" / "solid" / "wall-duel.story"
+    story = Path(__file__).parent.parent / "stories" / "wall-duel.story"
     compiled = compile_file(story, catalog=builtin_catalog()).story
     short = dataclasses.replace(compiled, length=min(compiled.length, PLANNED_SECONDS))
     libs = {name: load_library(name) for name in sorted({c.library for c in short.characters})}

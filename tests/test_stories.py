@@ -25,6 +25,9 @@ ROOT = Path(__file__).resolve().parent.parent
 STORIES = sorted((ROOT / "stories").glob("*.story"))
 KEPT_AS_WRITTEN = {"knockout", "alley"}
 """The two stories of LANGUAGE.md (Fig. 11 c and d), kept exactly as they were written (no header)."""
+SOLID_WORLD = {"bystander", "pincer-close", "tight-crowd", "tight-ring", "wall-duel"}
+"""Our own scenes for issue 10 (a solid world: tight crowds, walls, a bystander, two chasers of one runaway):
+no figure of the paper, so their opening comment names the issue instead."""
 APART = 1.0
 """Metres: closer than this, two characters' bodies (about 0.25 m in radius, arms out) may touch."""
 
@@ -35,7 +38,10 @@ def test_each_story_names_its_figure_and_checks_clean(story: Path) -> None:
     assert result.warnings == []
     if story.stem not in KEPT_AS_WRITTEN:
         first = story.read_text(encoding="utf-8").splitlines()[0]
-        assert first.startswith("# Fig. "), f"{story.name} should open with a comment naming its figure"
+        if story.stem in SOLID_WORLD:
+            assert first.startswith("# ") and "(issue 10)" in first, f"{story.name} should name its issue"
+        else:
+            assert first.startswith("# Fig. "), f"{story.name} should open with a comment naming its figure"
 
 
 @pytest.mark.slow
