@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from compiler.compiled import CameraDirective
-from runtime.render.camera import WHOLE_MAX_DISTANCE, YFOV, CameraPlanner
+from runtime.render.camera import WHOLE_MIN_SHARE, YFOV, CameraPlanner
 from runtime.render.sample import BLUE, RED, crowd_timeline, make_track, sample_timeline
 from runtime.timeline import ActionRecord, BlowDetail, Event, PropTrack, Timeline
 from tests.diagnostics.camera_framing import measure as framing
@@ -171,7 +171,9 @@ def test_a_cut_at_its_time() -> None:
 
 
 def test_a_crowd_s_whole_scene_keeps_the_fighters_a_sensible_size() -> None:
-    tl = crowd_timeline(100, 1.0)  # 10 x 10 walkers 2 m apart: 18 m across
+    tl = crowd_timeline(100, 1.0)  # 10 x 10 walkers 2 m apart: 18 m across, every one in the picture
+    m = framing(tl, ASPECT)
+    assert m["out_of_frame_frames"] == 0 and m["median_median"] >= WHOLE_MIN_SHARE, m
     far = crowd_timeline(16, 1.0)
     for i, c in enumerate(far.characters):  # four groups of four, 40 m apart
         shift = np.array([40.0 * (i // 4 % 2), 0.0, -40.0 * (i // 8)], np.float32)
@@ -184,7 +186,7 @@ def test_a_crowd_s_whole_scene_keeps_the_fighters_a_sensible_size() -> None:
         rel = (pts - p[f, :3, 3]) @ p[f, :3, :3]
         seen = (np.abs(rel[:, 1]) <= -rel[:, 2] * np.tan(YFOV / 2)) & (np.abs(rel[:, 0]) <= -rel[:, 2] * np.tan(YFOV / 2) * ASPECT)
         assert seen.sum() >= 4
-        assert np.sort(-rel[seen, 2])[3] < WHOLE_MAX_DISTANCE + 2.0  # a fighter is ~15 % of the frame tall or more
+        assert np.sort(-rel[seen, 2])[3] < 18.0  # a fighter is ~14 % of the frame tall or more
 
 
 def test_the_same_poses_every_run() -> None:

@@ -120,7 +120,7 @@ def test_whole_fits_everyone_and_cuts_at_its_start() -> None:
     poses = CameraPlanner(tl, 16 / 9).poses(np.arange(tl.frame_count))
     cut = int(0.5 * tl.fps)
     assert np.linalg.norm(poses[cut, :3, 3] - poses[cut - 1, :3, 3]) > 1.0
-    assert np.allclose(poses[cut], poses[-1])  # the wide shot holds still
+    assert np.abs(poses[cut:, :3, 3] - poses[cut, :3, 3]).max() < 0.05  # walkers on the spot: the shot holds
     for f in (cut, tl.frame_count - 1):
         pts = np.concatenate([c.capsules[f, :, 1] for c in tl.characters])
         assert in_view(poses[f], pts, 16 / 9).all()

@@ -20,11 +20,16 @@ looking north) and an elevation.
   the first target, or from a compass side, when the story says so.  Point,
   distance and azimuth are each smoothed by a critically damped spring, so the
   camera glides and never overshoots.
-* ``whole``: a steady wide shot fitting every character on stage during the
-  directive's span, their check points, and props that come near them; no
-  farther than ``WHOLE_MAX_DISTANCE`` (a fighter stays at least about a
-  seventh of the frame tall): a crowd too wide for that is framed on its
-  busiest group (the most characters, and blows, within reach of one spot).
+* ``whole``: a wide shot that frames every character on stage tightly
+  (``runtime/render/whole.py``: the exact fit of their feet and heads, with a
+  margin, where they are and ``WHOLE_AHEAD`` s later), from the view, of 24
+  azimuths by 6 elevations, that makes the median body largest on screen (a
+  higher view for a deep crowd), chosen every ``WHOLE_SAMPLE`` s with
+  hysteresis (``WHOLE_SWITCH_GAIN``, ``WHOLE_HOLD``) and glided to by the same
+  springs as a follow shot; the story's compass side, ``from above`` and
+  ``at 8 m`` fix the azimuth, elevation or distance.  A crowd too wide for
+  ``WHOLE_MIN_SHARE`` is framed on its busiest group (the most characters, and
+  blows, within reach of one spot).
 * ``orbit``: circles a floor point at a radius (6 m unless given), one turn
   per 24 seconds.
 * Heights: ``from above`` looks down at ``ABOVE_ELEVATION``, ``from below``
@@ -53,11 +58,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from compiler.compiled import CameraDirective
+from runtime.render import whole
+from runtime.render.whole import body_points
 from runtime.timeline import Timeline
 
 YFOV = np.radians(40.0)
 ELEVATION = np.radians(22.0)
-WHOLE_ELEVATION = np.radians(38.0)
 ABOVE_ELEVATION = np.radians(70.0)
 """``from above`` / ``a view from above``: steep enough to read the floor pattern of a fight (ours)."""
 BELOW_HEIGHT = 0.45
@@ -68,9 +74,33 @@ LOOK_HEIGHT = 0.9
 ORBIT_PERIOD = 24.0
 ORBIT_RADIUS = 6.0
 MIN_DISTANCE = 3.2
-WHOLE_MAX_DISTANCE = 16.0
-"""A whole-scene shot comes no farther: at 16 m a 1.8 m fighter is ~15 % of the frame's height (40 deg
-field of view), 80 px of a 540 px video; a crowd wider than that is framed on its busiest group (ours)."""
+WHOLE_SAMPLE = 0.5
+"""Seconds between the whole shot's choices of view (ours: as often as a crowd's layout changes noticeably)."""
+WHOLE_WINDOW = (0.0, 1.0, 2.0, 3.0)
+"""Seconds ahead at which the bodies a view is chosen for are taken: the view suits the next ``WHOLE_HOLD`` s,
+not only now (ours)."""
+WHOLE_HOLD = 3.0
+"""A whole shot's view is kept at least this long, unless a prop blocks it (ours: the azimuth spring takes
+about 2.7 s to turn; a camera that swings round the crowd more often wanders)."""
+WHOLE_SWITCH_GAIN = 1.2
+"""Another view is taken only when it makes the median body this many times larger (ours: a fifth larger is a
+visibly bigger shot; less and the view hops between near equals as the fighters sway)."""
+WHOLE_CUT_TURN = np.radians(30.0)
+"""A new view this far round the crowd from the old one is cut to, not swung to (the editor's 30-degree rule;
+ours: a swing round a crowd 25 m away ran the eye at 43 m/s), and nearer views glide (ours)."""
+WHOLE_CUT_RISE = np.radians(20.0)
+"""Likewise a new view this much higher or lower (ours)."""
+WHOLE_AHEAD = 1.0
+"""The whole shot frames the bodies where they are and this many seconds later: its springs' lag (ours)."""
+WHOLE_MIN_SHARE = 0.10
+"""A crowd so wide that from no view its median body is a tenth of the picture's height (54 px of 540) with
+everyone in frame is framed on its busiest group instead (ours: the old 16 m cap's ~15 % for the nearest)."""
+BUSY_RADIUS = 16.0 / 3
+"""Metres round the busiest spot whose characters are its group (ours: a third of the old 16 m cap)."""
+WHOLE_IN_FRAME_PAD = 0.15
+"""Metres round every framed body's feet and head that the whole shot keeps inside the picture after its
+springs, backing off at once when it must (ours: half the goal's ``whole.BODY_PAD``, so only a lagging spring
+triggers it)."""
 PROP_MARGIN = 0.3
 """The eye keeps this far outside a prop's box: more than the 0.25 m near plane, so no box is cut open (ours)."""
 BLOW_LEAD = 0.8
@@ -161,6 +191,9 @@ AZIMUTH_SPRING = Spring(1.5)
 BLOW_AZIMUTH_SPRING = Spring(3.0)
 """Stiffer while a blow is coming, so the side-on view is reached before it lands."""
 ELEVATION_SPRING = Spring(3.0)
+WHOLE_POINT_SPRING = Spring(2.0)
+"""The whole shot's look point: calmer than a follow shot's, the tight fit moving with every fighter's sway
+(ours: settles in ~2 s)."""
 SPREAD_SPRING = Spring(1.5)
 """How a turned shot's slide and turn glide in and out (ours: as slow as the azimuth's own spring)."""
 
@@ -198,15 +231,6 @@ def fit_distance(points: np.ndarray, centre: np.ndarray, azimuth: float, elevati
     tx = ty * aspect
     need = np.maximum(z + x / tx, z + y / ty) if len(rel) else np.zeros(1)
     return max(nearest, float(need.max()))
-
-
-def body_points(roots: np.ndarray, low: float = 0.0, high: float = 1.9) -> np.ndarray:
-    """Feet and head points above floor positions (n, 3): what must stay in frame of a body."""
-    feet = roots.copy()
-    feet[:, 1] = low
-    head = roots.copy()
-    head[:, 1] = high
-    return np.concatenate([feet, head])
 
 
 def _wrap(a: np.ndarray | float) -> np.ndarray | float:
@@ -442,6 +466,8 @@ class CameraPlanner:
         self._spread_state: tuple[np.ndarray, np.ndarray] = (np.zeros(2), np.zeros(2))  # (slide, turn), velocity
         self._spread_frame: int | None = None
         self._spread_span = np.zeros(3)
+        self.cut_frames: set[int] = set()
+        """Frames where the camera cuts inside a directive (a whole shot taking a new view), filled by ``poses``."""
 
     def directive_at(self, t: float) -> tuple[int, CameraDirective]:
         k = 0
@@ -457,7 +483,8 @@ class CameraPlanner:
         fps = self.tl.fps
         current = -1
         state: dict[str, np.ndarray] = {}
-        whole: tuple[np.ndarray, float, float, float] = (np.zeros(3), 1.0, 0.0, 0.0)
+        plan: tuple[int, int, list[tuple[float, float, tuple[int, ...], bool]]] = (0, 1, [])
+        view = 0  # the whole shot's choice in force
         orbit_centre: tuple[float, float] = (0.0, 0.0)
         keep: tuple[float, float, int] | None = None
         free = 0  # frames the follow goal asked for has been clear of the props in a row
@@ -467,6 +494,14 @@ class CameraPlanner:
             k, d = self.directive_at(t)
             cut = k != current
             current = k
+            if d.mode == "whole" and not cut and plan[2]:
+                j = min(len(plan[2]) - 1, max(0, (min(int(f), self.frames - 1) - plan[0]) // plan[1]))
+                if j != view and plan[2][j][3]:  # the whole shot takes a new view: a cut, as an editor makes it
+                    cut = True
+                    self.cut_frames.add(int(f))
+                view = j
+            elif cut:
+                view = 0
             ff = min(int(f), self.frames - 1)
             boxes = prop_boxes(self.tl, ff)
             if d.mode == "orbit":
@@ -477,18 +512,23 @@ class CameraPlanner:
                 dist = d.distance or ORBIT_RADIUS
                 dist = pull_in(target, dist, az, ELEVATION, boxes)
                 out[n] = orbit_pose(target, dist, az, rise_over(target, dist, az, ELEVATION, boxes))
-            elif d.mode == "whole":
-                if cut:
-                    whole = self._whole(d, k)
-                point, dist, az, elev = whole
-                dist = pull_in(point, dist, az, elev, boxes)
-                out[n] = orbit_pose(point, dist, az, rise_over(point, dist, az, elev, boxes))
             else:
-                point, dist, az, elev, omega, targets = self._follow_target(d, ff, state.get("az"))
-                obstacles = self._obstacles(d, ff)
+                keep_in = None  # body points the picture must hold whatever the springs lag
+                if d.mode == "whole":
+                    if cut:
+                        plan = self._whole_plan(d, k)
+                    point, dist, az, elev, targets, keep_in = self._whole_target(d, ff, plan)
+                    omega, point_spring, pad = AZIMUTH_SPRING.omega, WHOLE_POINT_SPRING, WHOLE_IN_FRAME_PAD
+                    members = sorted({i for v in plan[2] for i in v[2]})
+                else:
+                    point, dist, az, elev, omega, targets = self._follow_target(d, ff, state.get("az"))
+                    if (d.shot or "wide") == "wide" and len(self._indices(d.targets)) >= 2 and len(targets):
+                        keep_in = targets
+                    point_spring, pad, members = POINT_SPRING, IN_FRAME_PAD, self._indices(d.targets)
+                obstacles = self._obstacles_of(members, ff)
                 free = 0 if cut or not obstacles.clear(point + dist * orbit_offset(az, elev)) else free + 1
                 dist, az, elev, choice = clear_pose(point, dist, az, elev, obstacles,
-                                                    opposite_first=d.viewpoint in (None, "side"),
+                                                    opposite_first=d.mode == "follow" and d.viewpoint in (None, "side"),
                                                     keep=None if cut else keep, stay=free < KEEP_SECONDS * fps)
                 keep = choice if choice != (1.0, 0.0, 0) else None
                 if cut:
@@ -496,7 +536,7 @@ class CameraPlanner:
                              "az": np.array(az), "vaz": np.zeros(()), "e": np.array(elev), "ve": np.zeros(())}
                 else:
                     dt = t - prev_t
-                    state["p"], state["vp"] = POINT_SPRING.step(state["p"], state["vp"], point, dt)
+                    state["p"], state["vp"] = point_spring.step(state["p"], state["vp"], point, dt)
                     state["d"], state["vd"] = DISTANCE_SPRING.step(state["d"], state["vd"], np.array(dist), dt)
                     goal = state["az"] + _wrap(az - state["az"])
                     az1, vaz1 = Spring(omega).step(state["az"], state["vaz"], goal, dt)
@@ -508,11 +548,11 @@ class CameraPlanner:
                         state["az"], state["vaz"] = state["az"] + 0.5 * (state["vaz"] + v) * dt, v
                     state["e"], state["ve"] = ELEVATION_SPRING.step(state["e"], state["ve"], np.array(elev), dt)
                 p, dd, a, e = state["p"], float(state["d"]), float(state["az"]), float(state["e"])
-                if (d.shot or "wide") == "wide" and len(self._indices(d.targets)) >= 2 and len(targets):
-                    # whatever the springs lag behind (two walking apart after a throw), every target's hips
-                    # and shoulders stay in the picture: the distance gives way first (ours: the demo had
-                    # a fighter's hips out of frame at 38.0-38.1 s)
-                    need = fit_distance(targets, p, a, e, self.aspect, pad=IN_FRAME_PAD, nearest=0.0)
+                if keep_in is not None and len(keep_in):
+                    # whatever the springs lag behind (two walking apart after a throw, a crowd's view
+                    # turning), every target stays in the picture: the distance gives way first (ours: the
+                    # demo had a fighter's hips out of frame at 38.0-38.1 s)
+                    need = fit_distance(keep_in, p, a, e, self.aspect, pad=pad, nearest=0.0)
                     if need > dd:
                         state["d"], state["vd"] = np.array(need), np.zeros(())
                         dd = need
@@ -556,11 +596,10 @@ class CameraPlanner:
         frames = range(f, min(self.frames, f + int(PROP_LOOKAHEAD * self.tl.fps) + 1), step)
         return _union([prop_boxes(self.tl, k) for k in frames])
 
-    def _obstacles(self, d: CameraDirective, f: int) -> Obstacles:
-        """What the follow goal at frame ``f`` keeps clear of: the props' path over ``PROP_LOOKAHEAD`` s, and
-        the targets' sight points past the props at ``SIGHT_TIMES`` ahead (now only, when no prop moves)."""
+    def _obstacles_of(self, idx: list[int], f: int) -> Obstacles:
+        """What the goal at frame ``f`` keeps clear of: the props' path over ``PROP_LOOKAHEAD`` s, and the
+        targets' (``idx``) sight points past the props at ``SIGHT_TIMES`` ahead (now only, when no prop moves)."""
         path = self._ahead_boxes(f)
-        idx = self._indices(d.targets)
         moving = any(len(p.centres) and np.any(np.abs(p.centres - p.centres[0]) > 1e-6) for p in self.tl.props)
         views = []
         for dt in SIGHT_TIMES if moving else (0.0,):
@@ -734,74 +773,94 @@ class CameraPlanner:
                         cost, best = total, (slide, turn)
         return best[0], best[1], span
 
-    def _whole(self, d: CameraDirective, k: int) -> tuple[np.ndarray, float, float, float]:
+    def _whole_plan(self, d: CameraDirective, k: int) -> tuple[int, int, list[tuple[float, float, tuple[int, ...], bool]]]:
+        """The whole shot's views over the directive's span, chosen every ``WHOLE_SAMPLE`` s: the view (of
+        ``whole.AZIMUTHS`` x ``whole.ELEVATIONS``, or the story's compass side and ``from above``) whose tight
+        fit of the bodies now and ``WHOLE_WINDOW`` s ahead makes the median body largest, with its eye clear of
+        the props; kept until another is ``WHOLE_SWITCH_GAIN`` times larger and ``WHOLE_HOLD`` s have passed
+        (or it is blocked).  A crowd too wide for ``WHOLE_MIN_SHARE`` from any view is framed on its busiest
+        group.  Returns the first frame, the frames between choices and per choice (azimuth, elevation,
+        the characters framed, and whether the camera cuts to it: ``WHOLE_CUT_TURN`` or ``WHOLE_CUT_RISE``
+        from the last)."""
         fps = self.tl.fps
         end = self.directives[k + 1].start if k + 1 < len(self.directives) else self.tl.length
-        f0 = int(np.floor(d.start * fps))
-        f1 = max(f0 + 1, int(np.ceil(end * fps)))
-        sl = slice(min(f0, self.roots.shape[1] - 1), f1)
-        az = COMPASS.get(d.viewpoint or "south", 0.0)
-        elev = ABOVE_ELEVATION if d.elevation == "above" else WHOLE_ELEVATION
-        pts = []
-        for i, c in enumerate(self.tl.characters):
-            on = self.visible[i, sl]
-            if on.any():
-                pts.append(self.roots[i, sl][on])
-            for cp in c.path:
-                pts.append(np.array([[cp.position[0], 0.0, -cp.position[1]]]))
-        allp = np.concatenate(pts) if pts else np.zeros((1, 3))
-        lo, hi = allp.min(0), allp.max(0)
-        for p in self.tl.props:  # props that come within 4 m of the action, clipped to it
-            if not len(p.centres):
-                continue
-            c = p.centres[min(f0, len(p.centres) - 1):f1]
-            w = np.stack([c[:, 0], np.zeros(len(c)), -c[:, 1]], 1)
-            near = np.all((w[:, [0, 2]] > lo[[0, 2]] - 4) & (w[:, [0, 2]] < hi[[0, 2]] + 4), axis=1)
-            if near.any():
-                q = np.clip(w[near], lo - 4, hi + 4)
-                allp = np.concatenate([allp, q])
-        centre, dist = self._fit_box(allp, az, elev)
-        if d.distance:
-            dist = float(d.distance)
-        elif dist > WHOLE_MAX_DISTANCE:
-            busy = self._busiest(sl)
-            centre, dist = self._fit_box(busy, az, elev)
-            dist = min(dist, WHOLE_MAX_DISTANCE)
-        targets = sight_points(self.roots[:, sl.start], self.heads[:, sl.start]) if len(self.roots) else np.zeros((0, 3))
-        dist, az, elev, _ = clear_pose(centre, dist, az, elev,
-                                       Obstacles.still(prop_boxes(self.tl, sl.start, moving=False), targets))
-        return centre, dist, az, elev
+        f0 = min(int(np.floor(d.start * fps)), self.frames - 1)
+        f1 = min(self.frames, max(f0 + 1, int(np.ceil(end * fps))))
+        az = np.array([COMPASS[d.viewpoint]]) if d.viewpoint in COMPASS else whole.AZIMUTHS
+        el = np.array([ABOVE_ELEVATION]) if d.elevation == "above" else whole.ELEVATIONS
+        azs, els = (g.ravel() for g in np.meshgrid(az, el))
+        step = max(1, int(round(WHOLE_SAMPLE * fps)))
+        everyone = list(range(len(self.names)))
+        busy: list[int] | None = None
+        plan: list[tuple[float, float, tuple[int, ...]]] = []
+        cur, since, cut = -1, f0, False
+        tan_half = float(np.tan(YFOV / 2))
+        for f in range(f0, f1, step):
+            on = [i for i in everyone if self.visible[i, f]] or everyone
+            window = sorted({min(f1 - 1, f + int(round(s * fps))) for s in WHOLE_WINDOW})
+            members = on
+            for attempt in range(2):
+                hips = np.concatenate([self.roots[members, w] for w in window])
+                scores, eyes, _ = whole.group_scores(body_points(hips), hips, azs, els, tan_half, self.aspect)
+                if attempt or scores.max() >= WHOLE_MIN_SHARE or len(members) <= 2:
+                    break
+                busy = busy if busy is not None else self._busiest(slice(f0, f1))
+                members = [i for i in on if i in busy] or busy
+            obstacles = self._obstacles_of(members, f)
+            order = np.argsort(-scores, kind="stable")
+            best = next((int(c) for c in order if obstacles.clear(eyes[c])), int(order[0]))
+            blocked = cur < 0 or not obstacles.clear(eyes[cur])
+            if blocked or (scores[best] > WHOLE_SWITCH_GAIN * scores[cur] and f - since >= WHOLE_HOLD * fps):
+                if best != cur:
+                    far = cur >= 0 and (abs(float(_wrap(azs[best] - azs[cur]))) >= WHOLE_CUT_TURN
+                                        or abs(float(els[best] - els[cur])) >= WHOLE_CUT_RISE)
+                    cur, since, cut = best, f, far
+            plan.append((float(azs[cur]), float(els[cur]), tuple(members), cut))
+            cut = False
+        return f0, step, plan
 
-    def _fit_box(self, allp: np.ndarray, az: float, elev: float) -> tuple[np.ndarray, float]:
-        allp = allp.copy()
-        allp[:, 1] = LOOK_HEIGHT
-        lo, hi = allp.min(0), allp.max(0)
-        centre = (lo + hi) / 2
-        corners = np.array([[x, LOOK_HEIGHT, z] for x in (lo[0], hi[0]) for z in (lo[2], hi[2])])
-        return centre, fit_distance(body_points(corners), centre, az, elev, self.aspect, pad=0.5)
+    def _whole_target(self, d: CameraDirective, f: int, plan: tuple[int, int, list[tuple[float, float, tuple[int, ...], bool]]]
+                      ) -> tuple[np.ndarray, float, float, float, np.ndarray, np.ndarray]:
+        """The whole shot's goal at frame ``f``: the tight fit, in the view chosen for now, of the framed
+        characters where they are and ``WHOLE_AHEAD`` s later (the springs' lag), looking at the depth of their
+        hips.  Returns the look point, distance, azimuth, elevation, the sight points and the body points the
+        picture must keep."""
+        f0, step, views = plan
+        az, el, members, _ = views[min(len(views) - 1, max(0, (f - f0) // step))]
+        on = [i for i in members if self.visible[i, f]] or list(members)
+        ahead = min(self.frames - 1, f + int(round(WHOLE_AHEAD * self.tl.fps)))
+        now = self.roots[on, f]
+        eyes, fwd = whole.tight_eyes(body_points(np.concatenate([now, self.roots[on, ahead]])),
+                                     np.array([az]), np.array([el]), float(np.tan(YFOV / 2)), self.aspect)
+        eye, fwd = eyes[0], fwd[0]
+        depth = max(1.0, float(((now - eye) @ fwd).mean()))
+        point = eye + depth * fwd
+        dist = float(d.distance) if d.distance else depth
+        return point, dist, az, el, sight_points(now, self.heads[on, f]), body_points(now)
 
-    def _busiest(self, sl: slice) -> np.ndarray:
-        """The floor points of the busiest group of a span: sampled every half second, the spot with the
-        most characters (and blows, twice) within ``WHOLE_MAX_DISTANCE`` / 3, and the points near it."""
+    def _busiest(self, sl: slice) -> list[int]:
+        """The characters of the busiest group of a span: sampled every half second, the spot with the most
+        characters (and blows, twice) within ``BUSY_RADIUS``, and who comes within it."""
         fps = self.tl.fps
         step = max(1, int(round(0.5 * fps)))
         samples = range(sl.start, min(sl.stop, self.frames), step)
-        pts = [self.roots[i, f] for f in samples for i in range(len(self.names)) if self.visible[i, f]]
+        pts = [(i, self.roots[i, f]) for f in samples for i in range(len(self.names)) if self.visible[i, f]]
         if not pts:
-            return self.roots[:, sl.start]
-        P = np.array(pts)
+            return list(range(len(self.names)))
+        who = np.array([i for i, _ in pts])
+        P = np.array([p for _, p in pts])
         weight = np.ones(len(P))
         for e in self.tl.events:
             if e.kind == "hit" and e.who in self.names and sl.start <= e.time * fps < sl.stop:
                 i = self.names.index(e.who)
                 P = np.concatenate([P, self.roots[i, min(int(e.time * fps), self.frames - 1)][None]])
+                who = np.concatenate([who, [i]])
                 weight = np.concatenate([weight, [2.0]])
-        radius = WHOLE_MAX_DISTANCE / 3
         flat = P[:, [0, 2]]
         d2 = ((flat[:, None] - flat[None]) ** 2).sum(-1)
-        score = ((d2 <= radius * radius) * weight[None]).sum(1)
+        score = ((d2 <= BUSY_RADIUS ** 2) * weight[None]).sum(1)
         best = int(np.argmax(score))  # the first of the best: deterministic
-        return P[d2[best] <= radius * radius]
+        return sorted({int(i) for i in who[d2[best] <= BUSY_RADIUS ** 2]})
 
 
 def _headings(c: object, roots: np.ndarray, frames: int) -> np.ndarray:

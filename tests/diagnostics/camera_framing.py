@@ -11,7 +11,8 @@ frame and per target of the directive in force (every character for ``whole``):
   prop's box; ``all_hidden_frames`` counts frames where every target is;
 * ``height``: how tall a standing ``STANDING`` m body at the target's hips' depth is on screen, as a share
   of the frame's height (the shot's size, the same whether the fighter stands or lies); ``small_frames`` counts frames where the tallest target
-  is below ``--small``, ``tallest_median`` and ``tallest_p10`` summarise;
+  is below ``--small``, ``tallest_median`` and ``tallest_p10`` summarise; ``median_median`` and
+  ``median_p10`` the same of each frame's median target (a crowd's typical fighter, not its nearest);
 * ``out_of_frame_frames``: frames with a target's hips outside the picture.
 
 Prints JSON with spans in seconds.
@@ -68,6 +69,7 @@ def measure(tl: Timeline, aspect: float = 16 / 9, small: float = 0.2, t0: float 
         sel &= t <= t1
     all_hidden = np.zeros(F, bool)
     tallest = np.zeros(F)
+    median = np.zeros(F)
     out = np.zeros(F, bool)
     for f in range(F):
         d = cam.directive_at(f / fps)[1]
@@ -77,6 +79,7 @@ def measure(tl: Timeline, aspect: float = 16 / 9, small: float = 0.2, t0: float 
         pose = poses[f]
         eye = pose[:3, 3]
         hidden = []
+        sizes = []
         for i in idx:
             j = tl.characters[i].joints[f].astype(float)
             blocked = np.zeros(len(j), bool)
@@ -89,9 +92,13 @@ def measure(tl: Timeline, aspect: float = 16 / 9, small: float = 0.2, t0: float 
             hidden.append(blocked.mean() >= HIDDEN_SHARE)
             hx, hz = project(j[:1], pose, aspect)
             if hz[0] > 0:  # a standing body's height at the hips' depth: the shot's size, whether it stands or lies
-                tallest[f] = max(tallest[f], STANDING / (2 * hz[0] * np.tan(YFOV / 2)))
+                sizes.append(STANDING / (2 * hz[0] * np.tan(YFOV / 2)))
+                tallest[f] = max(tallest[f], sizes[-1])
+            else:
+                sizes.append(0.0)
             if hz[0] <= 0 or np.abs(hx[0]).max() > 1:
                 out[f] = True
+        median[f] = float(np.median(sizes)) if sizes else 0.0
         all_hidden[f] = bool(hidden) and all(hidden) and bool(tl.props)
     sm = (tallest < small) & sel
     return {
@@ -101,17 +108,20 @@ def measure(tl: Timeline, aspect: float = 16 / 9, small: float = 0.2, t0: float 
         "out_of_frame_frames": int((out & sel).sum()), "out_of_frame_spans": spans(out & sel, fps)[:12],
         "tallest_median": round(float(np.median(tallest[sel])), 3) if sel.any() else None,
         "tallest_p10": round(float(np.percentile(tallest[sel], 10)), 3) if sel.any() else None,
+        "median_median": round(float(np.median(median[sel])), 3) if sel.any() else None,
+        "median_p10": round(float(np.percentile(median[sel], 10)), 3) if sel.any() else None,
         "largest_eye_step_m": round(float(max_step(poses, cam, fps)), 3),
     }
 
 
 def max_step(poses: np.ndarray, cam: CameraPlanner, fps: float) -> float:
-    """The largest move of the eye between two frames under one directive (a jump; cuts excluded)."""
+    """The largest move of the eye between two frames under one directive (a jump; cuts excluded, and the
+    camera's own cuts inside a directive: ``CameraPlanner.cut_frames``, filled when it planned ``poses``)."""
     if len(poses) < 2:
         return 0.0
     steps = np.linalg.norm(np.diff(poses[:, :3, 3], axis=0), axis=1)
     same = np.array([cam.directive_at(k / fps)[0] for k in range(len(poses))])
-    keep = same[1:] == same[:-1]
+    keep = (same[1:] == same[:-1]) & ~np.isin(np.arange(1, len(poses)), sorted(getattr(cam, "cut_frames", ())))
     return float(steps[keep].max()) if keep.any() else 0.0
 
 
