@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import json
 import sys
 from collections import Counter
@@ -62,8 +63,11 @@ def _r(x: float | None, digits: int = 4) -> float | None:
     return None if x is None else round(float(x), digits)
 
 
-def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLAN_DEPTH) -> dict[str, Any]:
-    """Plan the story's first ``seconds`` at ``depth`` and summarise the timeline (JSON-ready, rounded)."""
+@functools.lru_cache(maxsize=None)
+def planned(story: Path, seconds: float = PLAN_SECONDS, depth: int = PLAN_DEPTH) -> tuple[Any, dict[str, Any], float]:
+    """The story's first ``seconds`` planned at ``depth`` (the timeline, its libraries and the length planned),
+    once per process: the plan goldens and tests/test_bvh_matches_timeline.py plan the same prefix of every
+    story, and whichever runs second reads the first's (treat both as read-only)."""
     from compiler.driver import compile_file
     from runtime.motion.libraries import load_library
     from runtime.planner import SearchLimits, plan_story
@@ -72,7 +76,12 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
     compiled = compile_file(story, catalog=builtin_catalog()).story
     short = dataclasses.replace(compiled, length=min(compiled.length, seconds))
     libraries = {name: load_library(name) for name in sorted({c.library for c in short.characters})}
-    tl = plan_story(short, libraries, limits=SearchLimits(depth=depth), jobs=1)
+    return plan_story(short, libraries, limits=SearchLimits(depth=depth), jobs=1), libraries, short.length
+
+
+def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLAN_DEPTH) -> dict[str, Any]:
+    """Plan the story's first ``seconds`` at ``depth`` and summarise the timeline (JSON-ready, rounded)."""
+    tl, _, length = planned(story, seconds, depth)
     chars = {}
     for track in tl.characters:
         m = tl.metrics.characters[track.name]
@@ -96,7 +105,7 @@ def plan_summary(story: Path, *, seconds: float = PLAN_SECONDS, depth: int = PLA
         "deepest_in_prop_m": _r(sol.deepest_in_prop.depth_m if sol.deepest_in_prop else None, 3),
     }
     return {
-        "story": story.name, "seconds": short.length, "depth": depth,
+        "story": story.name, "seconds": length, "depth": depth,
         "characters": chars, "solidity": solid,
         "events": dict(sorted(Counter(e.kind for e in tl.events).items())),
         "requirements": [{"who": r.who, "kind": r.kind, "tags": list(r.tags), "met": r.met}

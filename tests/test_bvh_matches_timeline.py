@@ -12,7 +12,6 @@ capsules (what the video and the glTF draw) must be the FK's too.
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +21,7 @@ from runtime.motion import bvh
 from runtime.motion.bodyparts import part_capsules
 from runtime.motion.skeleton import fk
 from runtime.render.export import export_bvh, safe_name
-from tests.regenerate_golden import PLAN_DEPTH, PLAN_SECONDS
+from tests.regenerate_golden import PLAN_DEPTH, PLAN_SECONDS, planned
 
 ROOT = Path(__file__).resolve().parent.parent
 STORIES = sorted((ROOT / "stories").glob("*.story"))
@@ -37,15 +36,9 @@ pytestmark = pytest.mark.slow  # every test plans a story (1-5 s each here)
 
 
 def _plan(story: Path, seconds: float):  # type: ignore[no-untyped-def]
-    from compiler.driver import compile_file
-    from runtime.motion.libraries import load_library
-    from runtime.planner import SearchLimits, plan_story
-    from tests.catalogs import builtin_catalog
-
-    compiled = compile_file(story, catalog=builtin_catalog()).story
-    short = dataclasses.replace(compiled, length=min(compiled.length, seconds))
-    libraries = {name: load_library(name) for name in sorted({c.library for c in short.characters})}
-    return plan_story(short, libraries, limits=SearchLimits(depth=PLAN_DEPTH), jobs=1), libraries
+    # planned once per process: the plan goldens (tests/test_plan_golden.py) plan the same prefix
+    tl, libraries, _ = planned(story, seconds, PLAN_DEPTH)
+    return tl, libraries
 
 
 def _check(tl, libraries, out: Path) -> dict[str, float]:  # type: ignore[no-untyped-def]

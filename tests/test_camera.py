@@ -222,3 +222,38 @@ def test_knockout_is_seen_from_the_side_and_never_from_inside_the_car(tmp_path) 
     f = framing(tl, ASPECT)
     assert f["all_hidden_frames"] == 0 and f["out_of_frame_frames"] == 0, f
     assert f["tallest_p10"] >= 0.33, f
+
+
+def pairs_in_a_row(gap: float, pairs: int = 4, seconds: float = 4.0, fps: float = 30.0) -> Timeline:
+    """``pairs`` pairs 1.2 m apart in a row along the floor's x, their middles ``gap`` m apart, on the spot."""
+    frames = int(seconds * fps)
+    tracks = []
+    for k in range(pairs):
+        for j, dx in enumerate((-0.6, 0.6)):
+            x = gap * (k - (pairs - 1) / 2) + dx
+            tracks.append(make_track(f"P{k}{j}", (BLUE, RED)[j], [(x, 0.0), (x + 0.01, 0.0)], fps, frames, speed=0.2))
+    return Timeline(title="Row", source="row.story", seed=1, fps=fps, frame_count=frames, length=seconds,
+                    camera=(CameraDirective(0.0, "whole"),), characters=tracks)
+
+
+def test_a_small_crowd_s_whole_scene_frames_everyone_large() -> None:
+    """Eight walkers in a grid (6 x 4 m) fill the picture: every one in it in every frame and the median one at
+    least 35 % of its height (the old fixed shot from the south: 25.8 %); four pairs in a row 6 m apart (19 m
+    long) are all in the picture (the old shot cut them at its 16 m cap in every frame), and the shot glides."""
+    m = framing(crowd_timeline(8, 4.0), ASPECT)
+    assert m["out_of_frame_frames"] == 0 and m["median_median"] >= 0.35 and m["median_p10"] >= 0.33, m
+    assert m["largest_eye_step_m"] < 0.1, m
+    row = framing(pairs_in_a_row(6.0), ASPECT)
+    assert row["out_of_frame_frames"] == 0 and row["median_median"] >= 0.18, row
+
+
+def test_the_whole_scene_takes_its_side_and_height_from_the_story() -> None:
+    tl = crowd_timeline(8, 2.0)
+    tl.camera = (CameraDirective(0.0, "whole", viewpoint="north", elevation="above"),)
+    p = poses(tl)
+    centre = np.mean([c.joints[0, 0] for c in tl.characters], axis=0)
+    eye = p[0, :3, 3]
+    look = -p[0, :3, 2]  # the camera looks down its -Z
+    assert eye[2] < centre[2] and abs(look[0]) < 1e-6  # on the north side (world -Z), looking due south
+    assert abs(np.degrees(np.arcsin(-look[1])) - 70.0) < 1.0  # from above
+    assert framing(tl, ASPECT)["out_of_frame_frames"] == 0
