@@ -800,8 +800,9 @@ class CameraPlanner:
             window = sorted({min(f1 - 1, f + int(round(s * fps))) for s in WHOLE_WINDOW})
             members = on
             for attempt in range(2):
-                hips = np.concatenate([self.roots[members, w] for w in window])
-                scores, eyes, _ = whole.group_scores(body_points(hips), hips, azs, els, tan_half, self.aspect)
+                hips = np.stack([self.roots[members, w] for w in window])
+                scores, eyes, _ = whole.group_scores(body_points(hips.reshape(-1, 3)), hips, azs, els, tan_half,
+                                                     self.aspect)
                 if attempt or scores.max() >= WHOLE_MIN_SHARE or len(members) <= 2:
                     break
                 busy = busy if busy is not None else self._busiest(slice(f0, f1))

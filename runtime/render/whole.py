@@ -26,6 +26,15 @@ BODY_PAD = 0.3
 """Metres round every body's feet and head points kept inside the picture too: arms and a sword out (ours)."""
 STANDING = 1.8
 """A fighter's standing height, metres: the size of a body on screen is this at its hips' depth."""
+BODY_WIDTH = 0.6
+"""A fighter's width on screen, metres: shoulders and arms up (ours)."""
+OVERLAP = 0.6
+"""A body counts as covered when a nearer one's middle is within 0.6 of their mean width across and of their
+mean height up and down (ours: more than about half of it hidden)."""
+COVERED_SHARE = 0.5
+"""A covered body counts at half its size in a view's score: a view that lines fighters up behind each other
+loses to one that shows them side by side unless it is much closer (ours: the screenplay's pair seen from the
+north at 22 degrees, one behind the other)."""
 
 
 def view_axes(az: np.ndarray, elev: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -70,9 +79,33 @@ def body_points(roots: np.ndarray, low: float = 0.0, high: float = 1.9) -> np.nd
     return np.concatenate([feet, head])
 
 
+def occluded_in(hips: np.ndarray, eyes: np.ndarray, right: np.ndarray, up: np.ndarray, forward: np.ndarray,
+                tan_half: float, aspect: float) -> np.ndarray:
+    """(n, C) whether a nearer body covers much of each body (hips (n, 3) at one time) on screen in each view:
+    their middles closer than ``OVERLAP`` of their mean width across and of their mean height up and down."""
+    rel = np.asarray(hips, float)[:, None] - eyes[None]  # (n, C, 3)
+    depth = np.maximum(np.einsum("ncx,cx->nc", rel, forward), 0.3)
+    sx = np.einsum("ncx,cx->nc", rel, right) / (depth * tan_half * aspect)
+    sy = np.einsum("ncx,cx->nc", rel, up) / (depth * tan_half)
+    w = BODY_WIDTH / (depth * tan_half * aspect)
+    h = STANDING / (depth * tan_half)
+    nearer = depth[None] < depth[:, None] - 0.1  # [i, j]: j is nearer than i
+    across = np.abs(sx[:, None] - sx[None]) < OVERLAP * (w[:, None] + w[None]) / 2
+    upright = np.abs(sy[:, None] - sy[None]) < OVERLAP * (h[:, None] + h[None]) / 2
+    return np.any(nearer & across & upright, axis=1)
+
+
 def group_scores(points: np.ndarray, hips: np.ndarray, az: np.ndarray, elev: np.ndarray, tan_half: float,
                  aspect: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For every view: the median body's size on screen (the score: how large the group is), and the eyes and
-    forward axes of its tight fit."""
+    """For every view: the median body's size on screen, a body mostly covered by a nearer one counting at
+    ``COVERED_SHARE`` of its size (the score: how large, and how clearly, the group is seen), and the eyes
+    and forward axes of its tight fit.  ``hips`` is (times, n, 3): the bodies at a few times; ``points``
+    what must be in the picture at all of them."""
     eyes, forward = tight_eyes(points, az, elev, tan_half, aspect)
-    return np.median(screen_sizes(hips, eyes, forward, tan_half), axis=0), eyes, forward
+    right, up, _ = view_axes(az, elev)
+    sizes = []
+    for at in np.asarray(hips, float):
+        size = screen_sizes(at, eyes, forward, tan_half)
+        covered = occluded_in(at, eyes, right, up, forward, tan_half, aspect)
+        sizes.append(np.where(covered, COVERED_SHARE * size, size))
+    return np.median(np.concatenate(sizes), axis=0), eyes, forward
