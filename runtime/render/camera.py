@@ -90,11 +90,24 @@ WHOLE_CUT_TURN = np.radians(30.0)
 ours: a swing round a crowd 25 m away ran the eye at 43 m/s), and nearer views glide (ours)."""
 WHOLE_CUT_RISE = np.radians(20.0)
 """Likewise a new view this much higher or lower (ours)."""
+WHOLE_ALONG = np.radians(30.0)
+"""A whole shot's view within this of the line from an attacker to its nearest other fighter, while a blow is
+coming, looks along the blow (the follow camera's measure of it, tests/diagnostics/issue10_camera.py)."""
+WHOLE_ALONG_ELEVATION = np.radians(50.0)
+"""Below this elevation a view along the line hides the blow behind the attacker; from higher it is seen."""
+WHOLE_ALONG_SHARE = 0.7
+"""Such a view's score is this share of its size (ours: a view along a blow must frame the group 1.4 times
+larger to be taken; 0.5 turned the camera round a crowd at every jab)."""
+WHOLE_BLOW_MEMBERS = 4
+"""Only a whole shot of this many or fewer weighs the blows: in a crowd of fighting pairs some pair always
+fights along any view (ours: weighing them, crossing-swords' median fighter 14.5 -> 13.2 %)."""
 WHOLE_AHEAD = 1.0
 """The whole shot frames the bodies where they are and this many seconds later: its springs' lag (ours)."""
-WHOLE_MIN_SHARE = 0.10
-"""A crowd so wide that from no view its median body is a tenth of the picture's height (54 px of 540) with
-everyone in frame is framed on its busiest group instead (ours: the old 16 m cap's ~15 % for the nearest)."""
+WHOLE_MIN_SHARE = 0.08
+"""A crowd so wide that from no view its median body is drawn 8 % of the picture's height (43 px of 540) with
+everyone in frame is framed on its busiest group instead (ours: 10 x 10 walkers 18 m across, drawn 10.1 %
+from their best view, score under a tenth with the covered ones at half, and at 0.1 were cut to a group
+with walkers at the lens; the old 16 m cap gave ~15 % for the nearest)."""
 BUSY_RADIUS = 16.0 / 3
 """Metres round the busiest spot whose characters are its group (ours: a third of the old 16 m cap)."""
 WHOLE_IN_FRAME_PAD = 0.15
@@ -807,6 +820,8 @@ class CameraPlanner:
                     break
                 busy = busy if busy is not None else self._busiest(slice(f0, f1))
                 members = [i for i in on if i in busy] or busy
+            if len(members) <= WHOLE_BLOW_MEMBERS:
+                scores = scores * np.min([self._blow_factor(members, w, azs, els) for w in window], axis=0)
             obstacles = self._obstacles_of(members, f)
             order = np.argsort(-scores, kind="stable")
             best = next((int(c) for c in order if obstacles.clear(eyes[c])), int(order[0]))
@@ -816,9 +831,31 @@ class CameraPlanner:
                     far = cur >= 0 and (abs(float(_wrap(azs[best] - azs[cur]))) >= WHOLE_CUT_TURN
                                         or abs(float(els[best] - els[cur])) >= WHOLE_CUT_RISE)
                     cur, since, cut = best, f, far
+            if plan and tuple(members) != plan[-1][2]:
+                cut = True  # framing another group is another shot
             plan.append((float(azs[cur]), float(els[cur]), tuple(members), cut))
             cut = False
         return f0, step, plan
+
+    def _blow_factor(self, members: list[int], f: int, azs: np.ndarray, els: np.ndarray) -> np.ndarray:
+        """(C,) ``WHOLE_ALONG_SHARE`` for the views that look within ``WHOLE_ALONG`` of the line from an
+        attacker among ``members`` (a blow coming or under way at frame ``f``) to its nearest other member,
+        below ``WHOLE_ALONG_ELEVATION``; 1 elsewhere: a whole shot, too, sees a blow across, not along."""
+        out = np.ones(len(azs))
+        look = np.stack([-np.sin(azs), -np.cos(azs)], 1)  # the views' floor (x, z) direction
+        for a in (i for i in members if self.attacks[i, f]):
+            others = [i for i in members if i != a]
+            if not others:
+                continue
+            pa = self.roots[a, f][[0, 2]]
+            b = min(others, key=lambda i: float(np.linalg.norm(self.roots[i, f][[0, 2]] - pa)))
+            line = self.roots[b, f][[0, 2]] - pa
+            n = float(np.linalg.norm(line))
+            if n < 1e-3:
+                continue
+            along = np.abs(look @ (line / n)) > np.cos(WHOLE_ALONG)
+            out = np.where(along & (els < WHOLE_ALONG_ELEVATION), WHOLE_ALONG_SHARE, out)
+        return out
 
     def _whole_target(self, d: CameraDirective, f: int, plan: tuple[int, int, list[tuple[float, float, tuple[int, ...], bool]]]
                       ) -> tuple[np.ndarray, float, float, float, np.ndarray, np.ndarray]:

@@ -72,6 +72,25 @@ def screen_sizes(hips: np.ndarray, eyes: np.ndarray, forward: np.ndarray, tan_ha
     return STANDING / (2.0 * np.maximum(depth, 0.3) * tan_half)
 
 
+def drawn_heights(hips: np.ndarray, eyes: np.ndarray, up: np.ndarray, forward: np.ndarray, tan_half: float
+                  ) -> np.ndarray:
+    """(n, C) how tall each body (a ``STANDING`` m upright segment from the floor under its hips) is drawn in
+    each view, as a share of the picture's height: seen from above a body is foreshortened, so a steep view
+    wins only when it brings the camera much closer (ours: the standing size alone chose 70 degrees for three
+    fencers close together, their heads and shoulders filling the frame)."""
+    feet = np.asarray(hips, float).copy()
+    feet[:, 1] = 0.0
+    head = feet.copy()
+    head[:, 1] = STANDING
+
+    def screen_y(p: np.ndarray) -> np.ndarray:
+        rel = p[:, None] - eyes[None]
+        depth = np.maximum(np.einsum("ncx,cx->nc", rel, forward), 0.3)
+        return np.einsum("ncx,cx->nc", rel, up) / (depth * tan_half)
+
+    return np.abs(screen_y(head) - screen_y(feet)) / 2.0
+
+
 def body_points(roots: np.ndarray, low: float = 0.0, high: float = 1.9) -> np.ndarray:
     """Feet and head points (2n, 3) above hip points (n, 3): what must stay in the picture of a body."""
     feet, head = roots.copy(), roots.copy()
@@ -97,7 +116,7 @@ def occluded_in(hips: np.ndarray, eyes: np.ndarray, right: np.ndarray, up: np.nd
 
 def group_scores(points: np.ndarray, hips: np.ndarray, az: np.ndarray, elev: np.ndarray, tan_half: float,
                  aspect: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For every view: the median body's size on screen, a body mostly covered by a nearer one counting at
+    """For every view: the median body's drawn height (``drawn_heights``), a body mostly covered by a nearer one counting at
     ``COVERED_SHARE`` of its size (the score: how large, and how clearly, the group is seen), and the eyes
     and forward axes of its tight fit.  ``hips`` is (times, n, 3): the bodies at a few times; ``points``
     what must be in the picture at all of them."""
@@ -105,7 +124,7 @@ def group_scores(points: np.ndarray, hips: np.ndarray, az: np.ndarray, elev: np.
     right, up, _ = view_axes(az, elev)
     sizes = []
     for at in np.asarray(hips, float):
-        size = screen_sizes(at, eyes, forward, tan_half)
+        size = drawn_heights(at, eyes, up, forward, tan_half)
         covered = occluded_in(at, eyes, right, up, forward, tan_half, aspect)
         sizes.append(np.where(covered, COVERED_SHARE * size, size))
     return np.median(np.concatenate(sizes), axis=0), eyes, forward
