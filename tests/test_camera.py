@@ -257,3 +257,16 @@ def test_the_whole_scene_takes_its_side_and_height_from_the_story() -> None:
     assert eye[2] < centre[2] and abs(look[0]) < 1e-6  # on the north side (world -Z), looking due south
     assert abs(np.degrees(np.arcsin(-look[1])) - 70.0) < 1.0  # from above
     assert framing(tl, ASPECT)["out_of_frame_frames"] == 0
+
+
+def test_a_whole_scene_in_a_walled_yard_never_stands_in_or_behind_a_wall() -> None:
+    """Eight walkers (0-6 x 0-4 m) in a yard walled on three sides 2 m from them, the walls higher than the
+    camera's low views: the whole shot's best view must come from the open side or from above."""
+    tl = crowd_timeline(8, 3.0)
+    F = tl.frame_count
+    tl.props = [wall("NORTH", (3.0, 6.0), (14.0, 0.4, 5.0), F), wall("SOUTH", (3.0, -2.0), (14.0, 0.4, 5.0), F),
+                wall("WEST", (-2.0, 2.0), (0.4, 8.0, 5.0), F)]
+    m = measure(tl, ASPECT)
+    assert m["eye_inside_a_prop_frames"] == 0 and m["every_target_hidden_by_a_prop_frames"] == 0, m
+    f = framing(tl, ASPECT)
+    assert f["all_hidden_frames"] == 0 and f["out_of_frame_frames"] == 0, f
