@@ -23,8 +23,9 @@ looking north) and an elevation.
 * ``whole``: a wide shot that frames every character on stage tightly
   (``runtime/render/whole.py``: the exact fit of their feet and heads, with a
   margin, where they are and ``WHOLE_AHEAD`` s later), from the view, of 24
-  azimuths by 6 elevations, that makes the median body largest on screen (a
-  higher view for a deep crowd), chosen every ``WHOLE_SAMPLE`` s with
+  azimuths by 6 elevations, that draws the median body largest (a higher view
+  for a deep crowd; a covered body counts half, and for a few fighters a view
+  along a coming blow less), chosen every ``WHOLE_SAMPLE`` s with
   hysteresis (``WHOLE_SWITCH_GAIN``, ``WHOLE_HOLD``) and glided to by the same
   springs as a follow shot; the story's compass side, ``from above`` and
   ``at 8 m`` fix the azimuth, elevation or distance.  A crowd too wide for
