@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from compiler.compiled import CameraDirective
-from runtime.render.camera import WHOLE_MAX_DISTANCE, YFOV, CameraPlanner
+from runtime.render.camera import WHOLE_MIN_SHARE, YFOV, CameraPlanner
 from runtime.render.sample import BLUE, RED, crowd_timeline, make_track, sample_timeline
 from runtime.timeline import ActionRecord, BlowDetail, Event, PropTrack, Timeline
 from tests.diagnostics.camera_framing import measure as framing
@@ -171,7 +171,9 @@ def test_a_cut_at_its_time() -> None:
 
 
 def test_a_crowd_s_whole_scene_keeps_the_fighters_a_sensible_size() -> None:
-    tl = crowd_timeline(100, 1.0)  # 10 x 10 walkers 2 m apart: 18 m across
+    tl = crowd_timeline(100, 1.0)  # 10 x 10 walkers 2 m apart: 18 m across, every one in the picture
+    m = framing(tl, ASPECT)
+    assert m["out_of_frame_frames"] == 0 and m["median_median"] >= WHOLE_MIN_SHARE, m
     far = crowd_timeline(16, 1.0)
     for i, c in enumerate(far.characters):  # four groups of four, 40 m apart
         shift = np.array([40.0 * (i // 4 % 2), 0.0, -40.0 * (i // 8)], np.float32)
@@ -184,7 +186,7 @@ def test_a_crowd_s_whole_scene_keeps_the_fighters_a_sensible_size() -> None:
         rel = (pts - p[f, :3, 3]) @ p[f, :3, :3]
         seen = (np.abs(rel[:, 1]) <= -rel[:, 2] * np.tan(YFOV / 2)) & (np.abs(rel[:, 0]) <= -rel[:, 2] * np.tan(YFOV / 2) * ASPECT)
         assert seen.sum() >= 4
-        assert np.sort(-rel[seen, 2])[3] < WHOLE_MAX_DISTANCE + 2.0  # a fighter is ~15 % of the frame tall or more
+        assert np.sort(-rel[seen, 2])[3] < 18.0  # a fighter is ~14 % of the frame tall or more
 
 
 def test_the_same_poses_every_run() -> None:
@@ -220,3 +222,51 @@ def test_knockout_is_seen_from_the_side_and_never_from_inside_the_car(tmp_path) 
     f = framing(tl, ASPECT)
     assert f["all_hidden_frames"] == 0 and f["out_of_frame_frames"] == 0, f
     assert f["tallest_p10"] >= 0.33, f
+
+
+def pairs_in_a_row(gap: float, pairs: int = 4, seconds: float = 4.0, fps: float = 30.0) -> Timeline:
+    """``pairs`` pairs 1.2 m apart in a row along the floor's x, their middles ``gap`` m apart, on the spot."""
+    frames = int(seconds * fps)
+    tracks = []
+    for k in range(pairs):
+        for j, dx in enumerate((-0.6, 0.6)):
+            x = gap * (k - (pairs - 1) / 2) + dx
+            tracks.append(make_track(f"P{k}{j}", (BLUE, RED)[j], [(x, 0.0), (x + 0.01, 0.0)], fps, frames, speed=0.2))
+    return Timeline(title="Row", source="row.story", seed=1, fps=fps, frame_count=frames, length=seconds,
+                    camera=(CameraDirective(0.0, "whole"),), characters=tracks)
+
+
+def test_a_small_crowd_s_whole_scene_frames_everyone_large() -> None:
+    """Eight walkers in a grid (6 x 4 m) fill the picture: every one in it in every frame and the median one at
+    least 35 % of its height (the old fixed shot from the south: 25.8 %); four pairs in a row 6 m apart (19 m
+    long) are all in the picture (the old shot cut them at its 16 m cap in every frame), and the shot glides."""
+    m = framing(crowd_timeline(8, 4.0), ASPECT)
+    assert m["out_of_frame_frames"] == 0 and m["median_median"] >= 0.35 and m["median_p10"] >= 0.33, m
+    assert m["largest_eye_step_m"] < 0.1, m
+    row = framing(pairs_in_a_row(6.0), ASPECT)
+    assert row["out_of_frame_frames"] == 0 and row["median_median"] >= 0.18, row
+
+
+def test_the_whole_scene_takes_its_side_and_height_from_the_story() -> None:
+    tl = crowd_timeline(8, 2.0)
+    tl.camera = (CameraDirective(0.0, "whole", viewpoint="north", elevation="above"),)
+    p = poses(tl)
+    centre = np.mean([c.joints[0, 0] for c in tl.characters], axis=0)
+    eye = p[0, :3, 3]
+    look = -p[0, :3, 2]  # the camera looks down its -Z
+    assert eye[2] < centre[2] and abs(look[0]) < 1e-6  # on the north side (world -Z), looking due south
+    assert abs(np.degrees(np.arcsin(-look[1])) - 70.0) < 1.0  # from above
+    assert framing(tl, ASPECT)["out_of_frame_frames"] == 0
+
+
+def test_a_whole_scene_in_a_walled_yard_never_stands_in_or_behind_a_wall() -> None:
+    """Eight walkers (0-6 x 0-4 m) in a yard walled on three sides 2 m from them, the walls higher than the
+    camera's low views: the whole shot's best view must come from the open side or from above."""
+    tl = crowd_timeline(8, 3.0)
+    F = tl.frame_count
+    tl.props = [wall("NORTH", (3.0, 6.0), (14.0, 0.4, 5.0), F), wall("SOUTH", (3.0, -2.0), (14.0, 0.4, 5.0), F),
+                wall("WEST", (-2.0, 2.0), (0.4, 8.0, 5.0), F)]
+    m = measure(tl, ASPECT)
+    assert m["eye_inside_a_prop_frames"] == 0 and m["every_target_hidden_by_a_prop_frames"] == 0, m
+    f = framing(tl, ASPECT)
+    assert f["all_hidden_frames"] == 0 and f["out_of_frame_frames"] == 0, f
