@@ -21,6 +21,7 @@ from runtime.experiments import NAMES, chase, cost, intelligence, module, path, 
 from runtime.experiments.common import Column, Result, polyline_distance
 from runtime.experiments.runner import (
     csv_text,
+    make_config,
     markdown_table,
     run_experiment,
     write_index,
@@ -180,3 +181,21 @@ def test_intelligence_gap_moves_the_second_boxer() -> None:
     story = intelligence.with_gap(project_story("deep-vs-shallow"), 1.5)
     a, b = story.characters
     assert a.start == (0.0, 0.0) and np.allclose(b.start, (1.5, 0.0))
+
+
+def test_exact_reaches_only_the_experiments_that_have_the_switch() -> None:
+    assert make_config("chase", quick=True, exact=True).exact is True
+    assert make_config("chase", quick=True).exact is False
+    assert make_config("pruning", quick=True, exact=True).exact is True
+    assert make_config("intelligence", quick=True, exact=True) == make_config("intelligence", quick=True)
+
+
+def test_an_exact_chase_searches_every_variant(monkeypatch: pytest.MonkeyPatch) -> None:
+    seen = []
+    import runtime.planner as planner
+
+    real = planner.plan_story
+    monkeypatch.setattr(planner, "plan_story", lambda *a, **k: seen.append(k["limits"].exact) or real(*a, **k))
+    config = chase.Config(seeds=1, length=0.5, chaser_depths=(1,), exact=True)
+    run_experiment("chase", stories=project_story, config=config, jobs=1)
+    assert seen == [True]

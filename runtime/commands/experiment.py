@@ -38,6 +38,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("name", choices=CHOICES, metavar="NAME", help="intelligence, chase, path, pruning, cost or all")
     p.add_argument("--seeds", type=options.count, default=None, metavar="N", help="seeds per configuration (default: per experiment)")
     p.add_argument("--quick", action="store_true", help="smaller sizes (fewer seeds, shorter scenes)")
+    p.add_argument("--exact", action="store_true",
+                   help="search every variant at every ply (the paper's full tree; chase and pruning, slower)")
     p.add_argument("--json", action="store_true", help="print the numbers as JSON instead of the table")
     p.add_argument("-o", "--out", default="out/experiments", metavar="DIR",
                    help="where the plots and tables go (default: out/experiments)")
@@ -59,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     if args.name == "all":
         progress = None if args.quiet else line_printer("all")
         results = run_all(args.out, stories=project_story, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress,
-                          command=command_line(args))
+                          command=command_line(args), exact=args.exact)
         if args.json:
             print(json.dumps({r.name: r.payload() for r in results}, indent=1))
         else:
@@ -70,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
         return 0
     assert args.name in NAMES
     progress = None if args.quiet else line_printer(args.name)
-    result = run_experiment(args.name, stories=project_story, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress)
+    result = run_experiment(args.name, stories=project_story, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress,
+                            exact=args.exact)
     paths = write_result(result, args.out)
     if args.json:
         print(json.dumps(result.payload(), indent=1))
@@ -85,6 +88,8 @@ def command_line(args: argparse.Namespace) -> str:
     words = ["stagefight", "experiment", args.name]
     if args.quick:
         words.append("--quick")
+    if args.exact:
+        words.append("--exact")
     if args.seeds is not None:
         words += ["--seeds", str(args.seeds)]
     words += ["-o", args.out]

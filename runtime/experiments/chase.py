@@ -56,6 +56,12 @@ class Config:
     ``stories/fig9-face-off.story``) for each chaser depth over the same seeds, for at most its own
     length; its rows say ``scene`` = the stem.  The open-ground chase above cannot be won by depth
     with equal speed and grip (docs/results.md, section 2); issue 11 asks for the paper's scene."""
+    exact: bool = False
+    """Search every variant at every ply (``SearchLimits(exact=True)``, the paper's tree) instead of one
+    clip per kind beyond the decider's own choice (``constants.FINE_PLIES``).  With the coarse plies a
+    depth-4 chaser plans its catch against the runaway's median sidestep, and the runaway's own (fine)
+    root choice slips out of it: the-catch, depth 4 against 2, missed 4 of 20 runs that way; exact, it
+    missed none of them (docs/results.md, section 2).  About 15 times the planning time of a chase."""
 
     @classmethod
     def full(cls) -> Config:
@@ -86,12 +92,12 @@ COLUMNS = [
 
 def chase_run(story: CompiledStory, config: Config, depth: int, seed: int, libraries: dict) -> dict[str, Any]:
     """Plan one chase; its catch time (None: never) and distances."""
-    from runtime.planner import plan_story
+    from runtime.planner import SearchLimits, plan_story
 
     chaser, runaway = _roles(story)
     s = variant(story, seed=seed, length=config.length)
     s = with_intelligence(with_intelligence(s, chaser, depth), runaway, config.runaway_depth)
-    tl = plan_story(s, libraries, jobs=1)
+    tl = plan_story(s, libraries, limits=SearchLimits(exact=config.exact), jobs=1)
     times = [e.time for e in tl.events if e.kind == "catch" and e.who == chaser and e.other == runaway]
     a, b = tl.character(chaser), tl.character(runaway)
     seen = a.visible & b.visible
@@ -144,7 +150,8 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
         finding = "; ".join(parts) + "."
     setup = (f"stories/{'.story and stories/'.join(scenes)}.story, first {config.length:g} s, seeds 0..{config.seeds - 1}; chaser depth "
              f"{', '.join(map(str, config.chaser_depths))} against a runaway of depth {config.runaway_depth}; styles "
-             "chaser and runaway (running library).")
+             "chaser and runaway (running library)"
+             + ("; every variant searched at every ply (exact)." if config.exact else "."))
     return Result(
         name="chase", title="Time to catch a depth-2 runaway",
         claim="A chaser two levels deeper than its runaway catches it quickly; deeper still gives similar results "

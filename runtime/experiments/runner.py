@@ -34,10 +34,13 @@ from . import NAMES, module
 from .common import Column, Result, StoryLoader
 
 
-def make_config(name: str, *, seeds: int | None = None, quick: bool = False) -> Any:
-    """The experiment's sizes: quick or full, with ``seeds`` seeds when given."""
+def make_config(name: str, *, seeds: int | None = None, quick: bool = False, exact: bool = False) -> Any:
+    """The experiment's sizes: quick or full, with ``seeds`` seeds when given; ``exact``: every variant at
+    every ply, for the experiments whose ``Config`` has that switch (chase, pruning; the others ignore it)."""
     cfg_type = module(name).Config
     config = cfg_type.quick() if quick else cfg_type.full()
+    if exact and "exact" in {f.name for f in dataclasses.fields(config)}:
+        config = dataclasses.replace(config, exact=True)
     if seeds is not None:
         if seeds < 1:
             raise ValueError("--seeds must be at least 1")
@@ -46,9 +49,10 @@ def make_config(name: str, *, seeds: int | None = None, quick: bool = False) -> 
 
 
 def run_experiment(name: str, *, stories: StoryLoader, seeds: int | None = None, quick: bool = False,
-                   jobs: int | None = None, progress: LineProgress | None = None, config: Any = None) -> Result:
+                   jobs: int | None = None, progress: LineProgress | None = None, config: Any = None,
+                   exact: bool = False) -> Result:
     """Run experiment ``name`` on the stories ``stories`` gives, and time it (wall clock)."""
-    config = config if config is not None else make_config(name, seeds=seeds, quick=quick)
+    config = config if config is not None else make_config(name, seeds=seeds, quick=quick, exact=exact)
     start = time.perf_counter()
     result: Result = module(name).run(config, stories=stories, jobs=jobs, progress=progress)
     result.seconds = round(time.perf_counter() - start, 1)
@@ -184,13 +188,13 @@ def write_index(results: Sequence[Result], out_dir: str | os.PathLike[str], *, c
 
 def run_all(out_dir: str | os.PathLike[str], *, stories: StoryLoader, seeds: int | None = None, quick: bool = False,
             jobs: int | None = None, progress: LineProgress | None = None, names: Sequence[str] = NAMES,
-            command: str = "") -> list[Result]:
+            command: str = "", exact: bool = False) -> list[Result]:
     """Every experiment in turn, each written as soon as it is done; then the page."""
     results = []
     for name in names:
         if progress:
             progress(f"running {name}")
-        result = run_experiment(name, stories=stories, seeds=seeds, quick=quick, jobs=jobs, progress=progress)
+        result = run_experiment(name, stories=stories, seeds=seeds, quick=quick, jobs=jobs, progress=progress, exact=exact)
         write_result(result, out_dir)
         results.append(result)
         write_index(results, out_dir, command=command)
