@@ -160,17 +160,25 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
 
 
 def plot(result: Result, ax: Any) -> None:
-    """Mean distance by chaser depth (one dot per seed), with the catch rate written above."""
+    """Mean distance by chaser depth (one dot per seed), one line and colour per scene, with the catch rate
+    written beside each point."""
     rows = result.rows
-    for r in rows:
-        ys = [y for y in r["mean_distance_by_seed_m"] if y is not None]
-        ax.scatter([r["chaser_depth"]] * len(ys), ys, color="#7d5ba6", alpha=0.6, s=18)
-        ax.annotate(f"caught {r['caught']}/{r['runs']}", (r["chaser_depth"], max(ys, default=0)),
-                    textcoords="offset points", xytext=(0, 8), ha="center", fontsize=8)
-    ax.plot([r["chaser_depth"] for r in rows], [r["mean_distance_m"] for r in rows], "o-", color="#d1495b",
-            label="mean over seeds")
-    ax.set_xticks([r["chaser_depth"] for r in rows])
+    scenes = list(dict.fromkeys(r.get("scene", "") for r in rows))
+    colours = ("#d1495b", "#2e86ab", "#3a7d44", "#7d5ba6")
+    for k, stem in enumerate(scenes):
+        mine = [r for r in rows if r.get("scene", "") == stem]
+        colour = colours[k % len(colours)]
+        shift = 0.08 * (k - (len(scenes) - 1) / 2)
+        for r in mine:
+            ys = [y for y in r["mean_distance_by_seed_m"] if y is not None]
+            ax.scatter([r["chaser_depth"] + shift] * len(ys), ys, color=colour, alpha=0.35, s=14)
+            if r["mean_distance_m"] is not None:
+                ax.annotate(f"{r['caught']}/{r['runs']}", (r["chaser_depth"] + shift, r["mean_distance_m"]),
+                            textcoords="offset points", xytext=(6, 4), fontsize=8, color=colour)
+        ax.plot([r["chaser_depth"] + shift for r in mine], [r["mean_distance_m"] for r in mine], "o-", color=colour,
+                label=f"{stem or 'chase'}: mean distance (caught/runs beside)")
+    ax.set_xticks(sorted({r["chaser_depth"] for r in rows}))
     ax.set_xlabel(f"chaser depth (runaway depth {rows[0]['runaway_depth'] if rows else '-'})")
     ax.set_ylabel("mean chaser-runaway distance (m)")
     ax.set_title("chase: distance kept and catches")
-    ax.legend()
+    ax.legend(fontsize=8)
