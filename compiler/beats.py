@@ -17,8 +17,10 @@ from dsl import ast
 from . import constants as C
 from . import crowds as geometry
 from .compiled import q, qp
-from .diagnostics import fail
+from .diagnostics import Skip, fail
 from .directions import CameraShot, CheckPointIndex, Need, Opposition, PathPoint, PathStep, PhaseChange
+from .libraries import MIXED
+from .validate import clock
 
 if TYPE_CHECKING:
     from .resolve import _Resolver
@@ -200,6 +202,40 @@ def fights_like(r: "_Resolver", beat: ast.Beat, c: ast.FightsLike, time: float, 
     r.mention(names, time, c.subject.span)
     for n in dict.fromkeys(names):
         r.emit(PhaseChange(n, time, style, None, c.span))
+
+
+def fights_with(r: "_Resolver", beat: ast.Beat, c: ast.FightsWith, time: float, crowd: str | None) -> None:
+    """``From 0:08, RUNNER fights with the boxing motions.``: from then on RUNNER chooses its actions from
+    the boxing library's (the resolver has already added boxing to RUNNER's library, ``widen_libraries``)."""
+    _at_a_time(beat, "a change of motions")
+    names = r.names(c.subject, crowd)
+    libraries: list[str] = []
+    for w in c.libraries:
+        lib = r.library(w)
+        if lib in libraries:
+            fail(f'this beat names the motion library "{lib}" twice', w)
+        r.info(lib, w)
+        libraries.append(lib)
+    end = min(r.scene_end, r.length)
+    where = beat.prefix.time if isinstance(beat.prefix, (ast.AtTime, ast.FromTime)) else c
+    if time >= r.length - 1e-9:
+        fail(f"{clock(time)} is not before the end of the story (Length {clock(r.length)}): "
+             f"the motions would never change", where, hint="give a time within the story")
+    if time > end + 1e-9:
+        fail(f"{clock(time)} is after the end of this scene (the next one starts at {clock(end)})",
+             where, hint="move the beat to the scene it happens in")
+    r.mention(names, time, c.subject.span)
+    for n in dict.fromkeys(names):
+        have = r.members[n].library.split(MIXED)
+        for lib, w in zip(libraries, c.libraries):
+            if lib not in have:
+                why = r.mix_problem(tuple(have + [lib]))
+                if why is None:
+                    raise Skip()  # left out of the library for a reason another error already gives
+                fail(f"{n}'s motions cannot mix {' and '.join(have + [lib])}: {why}", w,
+                     hint="mix libraries of one skeleton (the built-in running and boxing are)")
+        motions = () if set(libraries) == set(have) else tuple(libraries)
+        r.emit(PhaseChange(n, time, None, None, c.span, motions=motions))
 
 
 def intelligence_change(r: "_Resolver", beat: ast.Beat, c: ast.IntelligenceChange, time: float,
@@ -405,7 +441,7 @@ def camera_orbit(r: "_Resolver", beat: ast.Beat, c: ast.CameraOrbit, time: float
 
 
 HANDLERS: dict[type, Callable[..., None]] = {
-    ast.Fight: fight, ast.Chase: chase, ast.FightsLike: fights_like,
+    ast.Fight: fight, ast.Chase: chase, ast.FightsLike: fights_like, ast.FightsWith: fights_with,
     ast.IntelligenceChange: intelligence_change, ast.FollowPath: follow_path,
     ast.MoveToward: move_toward, ast.MoveAlong: move_along, ast.KnockDown: knock_down,
     ast.Action: action, ast.Blow: blow, ast.StaysDown: stays_down, ast.CameraFollow: camera_follow, ast.CameraWhole: camera_whole,

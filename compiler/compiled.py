@@ -98,6 +98,11 @@ class CooperativeTerms:
         return f"Coop(w_q={self.w_q:g}, w_p={self.w_p:g}, w_a={self.w_a:g})"
 
 
+_OMIT_DEFAULT = {"omit_default": True}
+"""Field metadata: ``to_data`` leaves the field out while it holds its default, so stories that do
+not use it compile to the same text as before it existed (``from_data`` fills the default back)."""
+
+
 @dataclass(frozen=True)
 class Phase:
     """From ``start`` on (until the next phase), how a character fights and thinks."""
@@ -110,6 +115,9 @@ class Phase:
     cooperative: CooperativeTerms
     intelligence: int
     """Game-tree depth, 1..6."""
+    motions: tuple[str, ...] = dataclasses.field(default=(), metadata=_OMIT_DEFAULT)
+    """The libraries of the character's (mixed) library it chooses its actions from (``From 0:08, RUNNER
+    fights with the boxing motions.``); empty: every one of them."""
 
 
 # --------------------------------------------------------------------------
@@ -125,11 +133,6 @@ class CheckPoint:
     """Not before this time: on arrival the character waits until it has passed."""
     actions: tuple[tuple[str, ...], ...] = ()
     """Required actions on arrival, each an all-of set of tags (A+ while there)."""
-
-
-_OMIT_DEFAULT = {"omit_default": True}
-"""Field metadata: ``to_data`` leaves the field out while it holds its default, so stories that do
-not use it compile to the same text as before it existed (``from_data`` fills the default back)."""
 
 
 @dataclass(frozen=True)

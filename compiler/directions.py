@@ -52,6 +52,9 @@ class Member:
     side: Literal["red", "blue"] | None = None
     pair: int | None = None
     """0-based pair index within the crowd."""
+    first_motions: tuple[str, ...] = ()
+    """The libraries chosen from at the start when beats (``fights with the boxing motions``) add
+    libraries to the CAST's: the CAST's; empty: every library of ``library``."""
 
 
 @dataclass(frozen=True)
@@ -74,6 +77,9 @@ class PhaseChange:
     style: Style | None
     intelligence: int | None
     span: Span
+    motions: tuple[str, ...] | None = None
+    """``fights with the boxing motions``: the libraries chosen from from ``start`` on (() for all of the
+    character's); None: unchanged."""
 
 
 @dataclass(frozen=True)

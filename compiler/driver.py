@@ -24,7 +24,7 @@ from pathlib import Path
 from dsl.errors import (
     NameKind, Span, StoryError, StoryErrors, StoryFileError, StoryWarning, UnknownNameError,
 )
-from dsl.parser import MAX_ERRORS, normalise, parse_partial
+from dsl.parser import capped, normalise, parse_partial
 
 from .compiled import CompiledStory
 from .diagnostics import Diagnostics
@@ -74,13 +74,8 @@ def _raise(errors: list[StoryError], warnings: list[StoryWarning], filename: str
     for e in [*errors, *warnings]:
         e.located(filename=filename, source=source)
     errors = sorted(errors, key=lambda e: e.sort_key())
-    if len(errors) > MAX_ERRORS:
-        # the count said truthfully, as the parser's own cap says it (issue 16): how many more, and where
-        shown, rest = errors[:MAX_ERRORS - 1], errors[MAX_ERRORS - 1:]
-        lines = [e.span.line for e in rest if e.span is not None]
-        where = f", lines {min(lines)} to {max(lines)}" if lines else ""
-        errors = shown + [StoryError(f"... and {len(rest)} more errors{where} (not shown)", span=rest[0].span,
-                                     filename=filename, source=source)]
+    # the count said truthfully, as the parser's own cap says it (issue 16): how many more, and where
+    errors = capped(errors, filename=filename, source=source)
     raise StoryErrors(errors, warnings)
 
 

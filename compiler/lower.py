@@ -1,7 +1,7 @@
 """Lower: a validated ``Resolved`` story -> the ``CompiledStory`` the runtime reads.
 
-Per character: phases (the CAST style and intelligence from 0, then each
-change in time order), opponents, allies, the check points and the action
+Per character: phases (the CAST style, intelligence and motions from 0, then
+each change in time order), opponents, allies, the check points and the action
 requirements; colours and default facings are settled here.
 """
 
@@ -46,7 +46,7 @@ def lower(resolved: Resolved) -> CompiledStory:
 
 
 def _phases(m: Member, resolved: Resolved) -> tuple[Phase, ...]:
-    phases = [Phase(0.0, m.style.name, m.style.competitive, m.style.cooperative, m.intelligence)]
+    phases = [Phase(0.0, m.style.name, m.style.competitive, m.style.cooperative, m.intelligence, m.first_motions)]
     changes = sorted((d for d in resolved.directions if isinstance(d, PhaseChange) and d.character == m.name),
                      key=lambda d: d.start)
     for d in changes:
@@ -58,6 +58,7 @@ def _phases(m: Member, resolved: Resolved) -> tuple[Phase, ...]:
             style.competitive if style else current.competitive,
             style.cooperative if style else current.cooperative,
             d.intelligence if d.intelligence is not None else current.intelligence,
+            d.motions if d.motions is not None else current.motions,
         )
         if abs(current.start - d.start) < 1e-9:
             phases[-1] = new

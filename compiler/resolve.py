@@ -11,7 +11,7 @@ construct, and the pass carries on.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import PurePath
 from typing import Iterable
 
@@ -176,12 +176,45 @@ class _Resolver:
                 fail(f'{cm.name.text} names the motion library "{lib}" twice', w)
             names.append(lib)
         infos = tuple(self.info(n, w) for n, w in zip(names, cm.libraries))
-        problem = getattr(self.catalog, "mix_problem", None)
-        why = problem(tuple(names)) if problem is not None else None
+        why = self.mix_problem(tuple(names))
         if why:
             fail(f"{cm.name.text}'s motions cannot mix {' and '.join(names)}: {why}", cm.libraries[-1],
                  hint="mix libraries of one skeleton (the built-in running and boxing are)")
         return mixed_name(tuple(names)), mixed_info(infos)
+
+    def mix_problem(self, names: tuple[str, ...]) -> str | None:
+        """Why ``names`` cannot be one character's motions (different skeletons), or None; a catalog
+        without ``mix_problem`` lets every mix pass."""
+        problem = getattr(self.catalog, "mix_problem", None)
+        return problem(names) if problem is not None else None
+
+    def widen_libraries(self) -> None:
+        """Add to each character's library the libraries its beats name (``From 0:08, RUNNER fights with
+        the boxing motions.``), before any beat is resolved, so that every beat's actions are checked
+        against all of them, whichever line comes first.  ``RUNNER: running`` becomes ``running+boxing``,
+        chosen from as running alone until the beat (``Member.first_motions``).  Leniently: a library
+        unknown, unusable or of another skeleton is left out here, and the beat's own pass reports it."""
+        extra: dict[str, list[str]] = {}
+        for beat, _, crowd in self.all_beats():
+            if not isinstance(beat.clause, ast.FightsWith):
+                continue
+            libs = [lib for w in beat.clause.libraries if (lib := self.library_or_none(w.text)) is not None]
+            for n in self.names_in(beat, crowd):
+                extra.setdefault(n, []).extend(libs)
+        for n, libs in extra.items():
+            m = self.members.get(n)
+            if m is None:
+                continue
+            have = m.library.split(MIXED)
+            for lib in libs:
+                info = self.catalog.info(lib)
+                if lib in have or info is None or info.unusable or self.mix_problem(tuple(have + [lib])):
+                    continue
+                have.append(lib)
+            if len(have) > len(m.library.split(MIXED)):
+                infos = tuple(self.catalog.info(x) for x in have)
+                self.members[n] = replace(m, library=mixed_name(tuple(have)), info=mixed_info(infos),  # type: ignore[arg-type]
+                                          first_motions=tuple(m.library.split(MIXED)))
 
     def info(self, library: str, node: object) -> LibraryInfo:
         info = self.catalog.info(library)
@@ -480,20 +513,30 @@ class _Resolver:
         story = self.story
         starts = self.scene_starts()
         scenes = tuple(Scene(s.heading, q(t)) for s, t in zip(story.scenes, starts))
-        todo: list[tuple[ast.Beat, float, str | None]] = []
+        # a scene ends where the next one starts later, else with the story (a crowd's beats: the story)
+        ends = [next((u for u in starts[i + 1:] if u > t), self.length) for i, t in enumerate(starts)]
+        todo: list[tuple[ast.Beat, float, str | None, float]] = []
         for cd in story.crowds:
             for b in cd.beats:
-                todo.append((b, 0.0, cd.name.text))
-        for s, t in zip(story.scenes, starts):
+                todo.append((b, 0.0, cd.name.text, self.length))
+        for s, t, end in zip(story.scenes, starts, ends):
             for b in s.beats:
-                todo.append((b, t, None))
+                todo.append((b, t, None, end))
         todo.sort(key=lambda item: (item[0].span.line, item[0].span.column))
         self.out: list[Direction] = list(self.crowd_oppositions)
         self.mentions: list[Mention] = []
-        for beat, scene_start, crowd in todo:
+        self.widen_libraries()
+        for beat, scene_start, crowd, end in todo:
+            self.scene_end = end
             with self.diag.guard():
                 self.beat(beat, _explicit_time(beat) if _explicit_time(beat) is not None else scene_start, crowd)
         return scenes, self.out, self.mentions
+
+    def all_beats(self) -> list[tuple[ast.Beat, float, str | None]]:
+        """Every beat, the crowds' (with the crowd's name) and the scenes', not yet timed."""
+        out: list[tuple[ast.Beat, float, str | None]] = [(b, 0.0, cd.name.text) for cd in self.story.crowds
+                                                         for b in cd.beats]
+        return out + [(b, 0.0, None) for s in self.story.scenes for b in s.beats]
 
     def scene_starts(self) -> list[float]:
         first_scene: dict[str, int] = {}
@@ -511,13 +554,13 @@ class _Resolver:
             starts.append(max(starts[-1], min(times)) if times else starts[-1])
         return starts
 
-    def names_in(self, beat: ast.Beat) -> list[str]:
+    def names_in(self, beat: ast.Beat, crowd_here: str | None = None) -> list[str]:
         """Characters a beat names (leniently: unknown names are left to the full pass)."""
         out: list[str] = []
         for subject in _subjects(beat.clause):
             for ref in subject.refs:
                 try:
-                    out += [n for m in self.movers_of(ref, _beat_crowd(beat, None, self)) for n in m.names]
+                    out += [n for m in self.movers_of(ref, _beat_crowd(beat, crowd_here, self)) for n in m.names]
                 except (StoryError, Skip):
                     # An unknown or broken name, or an unnamed crowd: the beat's own pass reports it.
                     pass

@@ -18,6 +18,7 @@ from dsl.errors import Span
 
 from .diagnostics import Diagnostics
 from .directions import Member, Need, Opposition, PhaseChange, Resolved, Style
+from .libraries import MIXED
 from .paths import assemble, locate
 
 BODY_RADIUS = 0.2
@@ -51,6 +52,7 @@ def validate(story: ast.Story, resolved: Resolved, diag: Diagnostics, *, complet
     _past_length(story, resolved, diag)
     _reachable(resolved, paths, diag)
     _styles_the_motions_lack(resolved, diag)
+    _motions_unchanged(resolved, diag)
     _blows_between_strangers(resolved, diag)
     _windows_too_short(resolved, diag)
 
@@ -238,6 +240,24 @@ def _styles_the_motions_lack(resolved: Resolved, diag: Diagnostics) -> None:
             why = _lacks(m, d.style)
             if why is not None:
                 diag.warn(f"from {clock(d.start)}, " + why, d.span, hint=_lack_hint(m))
+
+
+def _motions_unchanged(resolved: Resolved, diag: Diagnostics) -> None:
+    """``fights with the boxing motions`` when the character already chooses from exactly those: no effect."""
+    for m in resolved.members:
+        every = tuple(m.library.split(MIXED))
+        current, since = set(m.first_motions or every), None
+        changes = sorted((d for d in resolved.directions if isinstance(d, PhaseChange) and d.character == m.name
+                          and d.motions is not None), key=lambda d: d.start)
+        for d in changes:
+            wanted = set(d.motions or every)
+            if wanted == current:
+                names = " and ".join(x for x in every if x in wanted)
+                when = f" (since {clock(since)})" if since is not None else ""
+                diag.warn(f"{m.name} already fights with the {names} motions{when}", d.span,
+                          hint="leave this beat out, or name other motions")
+            else:
+                current, since = wanted, d.start
 
 
 def _lack_hint(m: Member) -> str:

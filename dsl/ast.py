@@ -410,6 +410,16 @@ class FightsLike:
 
 
 @dataclass(frozen=True)
+class FightsWith:
+    """``RUNNER fights with the boxing motions.`` (``... with the running and boxing motions.``)"""
+
+    subject: Subject
+    libraries: tuple[Word, ...]
+    """The motion libraries named, in order (one or more)."""
+    span: Span = field(kw_only=True)
+
+
+@dataclass(frozen=True)
 class Chase:
     """``SEEKER chases RUNNER.`` (``RUNNER flees from SEEKER.`` is written the same way)."""
 
@@ -549,7 +559,7 @@ class Action:
 
 
 Clause = Union[
-    Fight, FightsLike, Chase, FollowPath, MoveToward, MoveAlong, KnockDown,
+    Fight, FightsLike, FightsWith, Chase, FollowPath, MoveToward, MoveAlong, KnockDown,
     IntelligenceChange, CameraFollow, CameraWhole, CameraOrbit, Action, Blow, StaysDown,
 ]
 
@@ -602,7 +612,7 @@ Node = Union[
     TitleEntry, StyleSetting, StyleDef, CastMember, PropRoute, PropDef, ActionWords, TableRow,
     CrowdPairs, SpiralLayout, CircleLayout, GridLayout, CrowdSide, EachPair, Subject,
     CheckPointRef, AtTime, AtPlace, AtProp, FromTime, WhenReaches, Before, After, Between, AtCheckPoint,
-    PathPoint, Fight, FightsLike, Chase, FollowPath, MoveToward, MoveAlong, KnockDown,
+    PathPoint, Fight, FightsLike, FightsWith, Chase, FollowPath, MoveToward, MoveAlong, KnockDown,
     IntelligenceChange, CameraOption, CameraFollow, CameraWhole, CameraOrbit, Action, Blow, StaysDown, Beat, CrowdDef,
     SceneBlock,
 ]

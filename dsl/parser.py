@@ -520,20 +520,28 @@ def _limited(story: ast.Story) -> tuple[ast.Story, list[StoryError]]:
     return story, errors
 
 
-def _capped(errors: list[StoryError], stopped_at: int | None, last_line: int) -> list[StoryError]:
-    """At most ``MAX_ERRORS``: the first ones and a last that counts the rest and says where they are
-    (and which lines were not read, if the walk stopped)."""
+def capped(errors: list[StoryError], *, unread: str = "", kind: type[StoryError] = StoryError,
+           **located: Any) -> list[StoryError]:
+    """At most ``MAX_ERRORS``: the first ones in the order given and a last one of ``kind`` that counts the
+    rest and says where they are, then ``unread`` (which lines were not read); ``located`` (``filename``,
+    ``source``, ``hint``) go to that last error.  The one spelling of the cap, the parser's and the
+    driver's (``compiler.driver``, which caps the syntax and the compile errors together)."""
     if len(errors) <= MAX_ERRORS:
         return errors
     shown, rest = errors[:MAX_ERRORS - 1], errors[MAX_ERRORS - 1:]
     lines = [e.span.line for e in rest if e.span is not None]
     where = f", lines {min(lines)} to {max(lines)}" if lines else ""
+    return [*shown, kind(f"... and {len(rest)} more errors{where} (not shown){unread}", span=rest[0].span,
+                         **located)]
+
+
+def _capped(errors: list[StoryError], stopped_at: int | None, last_line: int) -> list[StoryError]:
+    """``capped``, saying which lines were not read if the walk stopped."""
     unread = ""
     if stopped_at is not None:
         unread = f"; lines {stopped_at} to {last_line} were not read" if stopped_at < last_line \
             else f"; line {stopped_at} was not read"
-    return [*shown, StorySyntaxError(f"... and {len(rest)} more errors{where} (not shown){unread}",
-                                     span=rest[0].span, hint="is this a .story file?")]
+    return capped(errors, unread=unread, kind=StorySyntaxError, hint="is this a .story file?")
 
 
 def parse_partial(text: str, filename: str = "<story>") -> tuple[ast.Story, list[StoryError]]:

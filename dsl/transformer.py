@@ -539,6 +539,10 @@ class StoryTransformer(Transformer):  # type: ignore[type-arg]
         subject, style = children
         return ast.FightsLike(subject, self._word(style), span=self._span(meta))
 
+    def fights_with(self, meta: Any, children: Sequence[Any]) -> ast.FightsWith:
+        subject, *libraries = children
+        return ast.FightsWith(subject, tuple(self._word(w) for w in libraries), span=self._span(meta))
+
     def chase(self, meta: Any, children: Sequence[ast.Subject]) -> ast.Chase:
         chasers, runaways = children
         return ast.Chase(chasers, runaways, span=self._span(meta))

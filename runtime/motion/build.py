@@ -233,6 +233,8 @@ def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Se
         dropped={infos[a]["source"]: why for a, why in plan.dropped.items()}, warnings=list(plan.warnings),
         build_seconds=round(time.perf_counter() - started, 3),
     )
+    if session_library is not None:  # per action, which library of the mixed one it comes from (-1: borrowed)
+        lib.meta["action_library"] = [owner[o] for o in kept]
     if borrowed:
         lib.meta["borrowed"] = {"from": borrowed_from, "actions": int(sum(foreign[o] for o in kept)),
                                 "kinds": sorted({infos[o]["tags"][0] for o in kept if foreign[o]})}

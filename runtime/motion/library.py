@@ -24,6 +24,7 @@ the front door, ``runtime.motion.libraries``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -145,3 +146,15 @@ class MotionLibrary:
     def out_actions(self, node: int) -> list[int]:
         """Indices of the actions that start at a graph node, ascending."""
         return sorted(a.index for a in self.actions if a.start_node == node)
+
+    def from_libraries(self, names: Sequence[str]) -> np.ndarray:
+        """(actions,) bool: the actions of a mixed library (``running+boxing``) that come from one of the
+        libraries ``names`` (a story's ``fights with the boxing motions``); borrowed ones, which come
+        from none, count as every library's.  Every action for an empty ``names`` or a library not mixed."""
+        combined = self.meta.get("combined")
+        owner = self.meta.get("action_library")
+        if not names or not combined or owner is None:
+            return np.ones(len(self.actions), bool)
+        wanted = [k for k, n in enumerate(combined) if n in names]
+        owner = np.asarray(owner, np.int64)
+        return np.isin(owner, wanted) | (owner < 0)

@@ -21,7 +21,7 @@ from compiler.compiled import Character
 from . import constants as K
 from .game import NEVER, Game, Player, PlayerState, Rule
 from .geometry import place
-from .libview import REACTION, LibView
+from .libview import REACTION, LibView, chosen_from
 from .props import detour
 from .pruning import Obstacle, SolidGame
 from .search import SearchStats
@@ -216,7 +216,8 @@ def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, stand
         role = "flees" if "flees" in roles else ("chases" if "chases" in roles else "fights")
         path = a.char.path
         players.append(Player(
-            name=a.name, side=side[a.name], view=a.view, comp=phase.competitive, coop=phase.cooperative,
+            name=a.name, side=side[a.name], view=chosen_from(a.view, phase.motions), comp=phase.competitive,
+            coop=phase.cooperative,
             role=role, opponents=tuple(opps),
             path_xy=_round_props(a, t, standing_props),
             path_t=np.array([ticks(cp.time) for cp in path], np.int64),

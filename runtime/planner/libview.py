@@ -8,6 +8,7 @@ works for any batch of (action, frame) pairs.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -289,6 +290,64 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
         **solid_bounds(names, strike, strike_other, body_extent, grid),
     )
+
+
+# ---- a phase's motions (issue 12 item 7) ----------------------------------
+
+
+def chosen_from(view: LibView, motions: tuple[str, ...]) -> LibView:
+    """The view of a character whose phase chooses only from the libraries ``motions`` of its mixed
+    library (``From 0:08, RUNNER fights with the boxing motions.``; ``Phase.motions``); ``view`` itself
+    for an empty ``motions``.  The same arrays, so an action index means the same clip in both: only the
+    choices searched at each node differ (``restrict``).  Built once per view and motions."""
+    base = view.__dict__.get("_base", view)
+    if not motions:
+        return base
+    cache = base.__dict__.setdefault("_motions_cache", {})
+    if motions not in cache:
+        cache[motions] = restrict(base, base.lib.from_libraries(motions))
+        cache[motions].__dict__["_base"] = base
+    return cache[motions]
+
+
+def restrict(view: LibView, allowed: np.ndarray) -> LibView:
+    """``view`` searching only the choosable actions ``allowed``, and, at a node where none of them
+    starts (a runner mid-stride when it is told to box), the actions of the others that bring it
+    nearer, in actions, to a node where one does: the way to where the libraries' poses meet
+    (``graph.join_libraries``), so the character is never left without a choice."""
+    A = view.count
+    n_nodes = len(view.node_ptr) - 1
+    choosable = view.choosable
+    mine = choosable & allowed
+    if not mine.any():  # nothing of those libraries to choose (the compiler refuses such a library)
+        return view
+    start, end = view.start_node, view.end_node
+    has = np.bincount(start[mine], minlength=n_nodes) > 0
+    far = n_nodes + 1
+    dist = np.where(has, 0, far)
+    for _ in range(n_nodes):  # shortest paths, in actions, over the choosable edges
+        new = dist.copy()
+        np.minimum.at(new, start[choosable], np.minimum(dist[end[choosable]] + 1, far))
+        if np.array_equal(new, dist):
+            break
+        dist = new
+    keep = mine | (choosable & ~has[start] & (dist[end] < dist[start]))
+    # variant groups of the clips kept only (a running and a boxing step may be variants of one another),
+    # each searched by its lowest kept clip; a choosable clip left out is a group of its own, and the
+    # forced reactions keep theirs
+    variant_of = np.where(choosable, np.arange(A), view.variant_of)
+    for g in np.unique(view.variant_of[keep]):
+        members = np.flatnonzero((view.variant_of == g) & keep)
+        variant_of[members] = members[0]
+    order = np.lexsort((np.arange(A), start))
+    order = order[keep[order] & (variant_of[order] == order)]
+    node_ptr = np.concatenate([[0], np.cumsum(np.bincount(start[order], minlength=n_nodes))]).astype(np.int64)
+    kinds = kind_representatives(view.lib, view.dur + 1, keep)
+    korder = np.lexsort((np.arange(A), start))
+    korder = korder[kinds[korder]]
+    kind_ptr = np.concatenate([[0], np.cumsum(np.bincount(start[korder], minlength=n_nodes))]).astype(np.int64)
+    return dataclasses.replace(view, node_ptr=node_ptr, node_idx=order.astype(np.int64), kind_ptr=kind_ptr,
+                               kind_idx=korder.astype(np.int64), variant_of=variant_of)
 
 
 # ---- gathers and bounds for the hot loops (issue 14) ---------------------

@@ -38,7 +38,7 @@ from .contact import Hits, first_hits, response_tag
 from .directions import Directions
 from .game import Game, Player, PlayerState
 from .geometry import place3, segment_distance, turn3
-from .libview import LibView
+from .libview import LibView, chosen_from
 from .physics import heading_frame, match_response, push_clear, response_costs, simulate
 from .props import Box, capsule_points, slide, throw, throw_side
 from .pruning import Obstacle, solid_depth
@@ -194,6 +194,8 @@ class Simulation:
             # seeing what the others have just chosen; each predicts its opponents' choices by their
             # own shallower searches and commits them in its tree (``choose``, PREDICT_SHALLOWER)
             due = [a for a in self.order if a.entered and a.end <= t]
+            for a in due:  # the motions of its phase (``libview.chosen_from``): what it chooses and its variants
+                a.view = chosen_from(a.view, a.char.phase_at(t / K.TICKS_PER_SECOND).motions)
             predicted: dict[tuple[str, int], int] = {}
             chosen = [(a, self.choose(a, t, due, predicted)) for a in due]
             chosen = self.settle_together(chosen, t)
