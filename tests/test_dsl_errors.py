@@ -38,8 +38,8 @@ def test_tabs_and_control_characters_keep_the_caret_in_place() -> None:
 def test_long_lines_are_shown_around_the_caret() -> None:
     text = "SCENE 1\nHERO " + "and HERO " * 40 + "fights @.\n"
     out = formatted(text).splitlines()
-    assert out[0] == ('s.story:2:373: error: expected a full stop, a name in capitals like HERO, "each", "like" '
-                      'or "the", found "@"')
+    assert out[0] == ('s.story:2:373: error: expected a full stop, a name in capitals like HERO, "each", "like", '
+                      '"the" or "with", found "@"')
     assert out[1].startswith("    ...") and out[1].endswith("fights @.")
     assert out[2].index("^") == out[1].index("@")
 

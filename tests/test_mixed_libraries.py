@@ -4,6 +4,8 @@ graph linked where their poses meet (``graph.join_libraries``), and the planner 
 
 from __future__ import annotations
 
+import dataclasses
+import json
 from pathlib import Path
 
 import numpy as np
@@ -144,3 +146,126 @@ def test_the_catalog_and_the_language_server_know_the_mixed_library() -> None:
     doc = analyse(text, "run.story", catalog)
     labels = {i.label for i in complete(doc, Position(text.count("\n"), len("RUNNER ")))}
     assert {"jabs", "sprints"} <= labels, sorted(labels)[:40]
+
+
+# ---- mixing from a time on: "From 0:08, RUNNER fights with the boxing motions." ----------------
+
+SWITCH = """Title: t
+Length: 20s
+CAST:
+    RUNNER: running, chaser, at (-9, 0), blue.
+    BRUTE: boxer, at (0, 0), red.
+EXT. STREET - NIGHT
+RUNNER must hit BRUTE with a jab between 0:10 and 0:16.
+From 0:08, RUNNER fights with the boxing motions.
+From 0:08, RUNNER fights like a boxer.
+RUNNER and BRUTE fight.
+"""
+
+
+def phases(text: str) -> tuple[str, list[tuple[float, str, tuple[str, ...]]], list[str]]:
+    result = compile_source(text, "s.story", catalog=mix_catalog())
+    runner = result.story.character("RUNNER")
+    return runner.library, [(p.start, p.style, p.motions) for p in runner.phases], [w.message for w in result.warnings]
+
+
+def test_a_beat_adds_its_library_and_switches_the_motions_at_its_time() -> None:
+    story = parse(SWITCH, "s.story")
+    beat = story.scenes[0].beats[1].clause
+    assert type(beat).__name__ == "FightsWith" and [w.text for w in beat.libraries] == ["boxing"]
+    # the jab, a line before the beat, is checked against running and boxing both
+    assert phases(SWITCH) == ("running+boxing", [(0.0, "chaser", ("running",)), (8.0, "boxer", ("boxing",))], [])
+    both = SWITCH.replace("the boxing motions", "the running and boxing motions")
+    assert phases(both)[1] == [(0.0, "chaser", ("running",)), (8.0, "boxer", ())]  # () is every library
+    cast = SWITCH.replace("RUNNER: running,", "RUNNER: running and boxing,")
+    assert phases(cast)[1] == [(0.0, "chaser", ()), (8.0, "boxer", ("boxing",))]
+
+
+def test_the_switch_is_compiled_only_when_used() -> None:
+    compiled = compile_source(TEXT, "s.story", catalog=mix_catalog()).story
+    assert '"motions"' not in compiled.to_json()
+    switched = compile_source(SWITCH, "s.story", catalog=mix_catalog()).story
+    data = json.loads(switched.to_json())
+    runner = next(c for c in data["characters"] if c["name"] == "RUNNER")
+    assert [p.get("motions") for p in runner["phases"]] == [["running"], ["boxing"]]
+    assert type(switched).from_json(switched.to_json()) == switched
+
+
+def test_fights_with_errors_are_located() -> None:
+    assert errors(SWITCH.replace("the boxing motions", "the boxin motions")) == [
+        ("7:30", "unknown action \"jab\": RUNNER's motions (running) have no such action"),
+        ("8:35", 'unknown motion library "boxin"')]
+    assert errors(SWITCH.replace("the boxing motions", "the sword motions"))[-1] == (
+        "8:35", "RUNNER's motions cannot mix running and sword: they are of different skeletons (21 and 22 joints)")
+    assert errors(SWITCH.replace("From 0:08, RUNNER fights with", "From 0:25, RUNNER fights with")) == [
+        ("8:6", "0:25 is not before the end of the story (Length 0:20): the motions would never change")]
+    assert errors(SWITCH.replace("the boxing motions", "the boxing and boxing motions")) == [
+        ("8:46", 'this beat names the motion library "boxing" twice')]
+    two = SWITCH.replace("RUNNER and BRUTE fight.\n", "RUNNER and BRUTE fight.\nINT. GARAGE\nAt 0:12, BRUTE falls.\n")
+    assert errors(two.replace("From 0:08, RUNNER fights with", "From 0:14, RUNNER fights with")) == [
+        ("8:6", "0:14 is after the end of this scene (the next one starts at 0:12)")]
+
+
+def test_the_same_motions_again_is_a_warning() -> None:
+    same = SWITCH.replace("RUNNER: running,", "RUNNER: boxing, chaser,").replace("chaser, chaser", "chaser")
+    assert phases(same)[2][-1] == "RUNNER already fights with the boxing motions"
+    again = SWITCH + "From 0:12, RUNNER fights with the boxing motions.\n"
+    assert phases(again)[2] == ["RUNNER already fights with the boxing motions (since 0:08)"]
+
+
+def test_the_language_server_offers_the_libraries_after_fights_with() -> None:
+    catalog = default_catalog()
+    base = SWITCH.rstrip("\n")
+    for line, want in (("RUNNER fights with the ", {"boxing", "running"}), ("RUNNER fights with the boxing ", {"motions", "and"}),
+                       ("RUNNER fights with the running and ", {"boxing"})):
+        text = base + "\n" + line
+        doc = analyse(text, "s.story", catalog)
+        labels = {i.label for i in complete(doc, Position(text.count("\n"), len(line)))}
+        assert want <= labels, (line, sorted(labels)[:20])
+    text = base + "\nRUNNER "
+    doc = analyse(text, "s.story", catalog)
+    labels = {i.label for i in complete(doc, Position(text.count("\n"), len("RUNNER ")))}
+    assert {"fights with the", "jabs", "sprints"} <= labels, sorted(labels)[:40]  # the beat widened the library
+
+
+def test_a_planned_runner_runs_first_and_boxes_after_the_switch() -> None:
+    """stories/run-then-box.story planned (depth 2, 8 s): every action RUNNER chooses before 0:03 is
+    running's, every one it begins from the first decision after 0:03 on is boxing's (the stop that
+    takes it from a stride to the guard, where the libraries meet, may come between), and it throws
+    a boxing blow."""
+    from runtime.planner import SearchLimits, plan_story
+
+    story = compile_file(ROOT / "stories" / "run-then-box.story", catalog=default_catalog()).story
+    story = dataclasses.replace(story, length=8.0)
+    libraries = {name: load_library(name) for name in sorted({c.library for c in story.characters})}
+    tl = plan_story(story, libraries, limits=SearchLimits(depth=2), jobs=1)
+    lib = libraries["running+boxing"]
+    owner = {a.name: lib.meta["combined"][lib.meta["action_library"][a.index]] for a in lib.actions}
+    runner = next(c for c in tl.characters if c.name == "RUNNER")
+    chosen = [(r.start, owner[r.action], r.category) for r in runner.actions if not r.forced]
+    before = [o for t, o, _ in chosen if t < 3.0]
+    after = [(o, c) for t, o, c in chosen if t >= 3.0]
+    assert before and set(before) == {"running"}, chosen
+    bridge = 1 if after and after[0][0] == "running" else 0  # a stride's way back to the guard
+    assert after[bridge:] and {o for o, _ in after[bridge:]} == {"boxing"}, chosen
+    assert "attack" in {c for _, c in after[bridge:]}, chosen
+
+
+def test_a_phase_view_chooses_only_its_libraries_and_the_way_to_them() -> None:
+    from runtime.planner.libview import build_view, chosen_from
+
+    lib = load_library("running+boxing")
+    view = build_view(lib)
+    assert chosen_from(view, ()) is view
+    boxing = chosen_from(view, ("boxing",))
+    assert chosen_from(boxing, ("boxing",)) is boxing and chosen_from(boxing, ()) is view
+    own = lib.from_libraries(("boxing",))
+    starts = set(int(n) for n in view.start_node[own & view.choosable])
+    for node in range(len(view.node_ptr) - 1):
+        acts = boxing.out_actions(node)
+        assert acts.size, node  # never left without a choice
+        if node in starts:
+            assert own[acts].all(), node
+        else:  # a node of running's alone: only the way toward boxing's
+            assert not own[acts].any(), node
+    assert (boxing.dur == view.dur).all() and boxing.caps is view.caps

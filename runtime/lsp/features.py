@@ -334,6 +334,12 @@ def _in_beat(doc: Document, head: str, stripped: str) -> list[Item]:
     library = doc.library_of(names[0] if names else None)
     if re.search(r"(^|\W)like(\s+an?)?\s*$", head, re.I):
         return _styles(doc)
+    # "fights with the " running and boxing " motions": a library, then "and" another or "motions"
+    if _FIGHTS_WITH.search(head):
+        return _libraries(doc, rank=1)
+    if _FIGHTS_WITH_LIBRARY.search(head):
+        return [Item("motions", "keyword", "ends the list of libraries", insert="motions.", rank=1),
+                Item("and", "keyword", "another library", insert="and ", rank=2)]
     joined = re.match(r"(.*?)(?:,|\band)\s*\Z", head, re.I | re.S)
     if joined and _only_names_before(joined.group(1)):  # "HERO, " / "HERO and ": another name
         return _names(doc)
@@ -384,6 +390,11 @@ def _after_inner_subject(head: str) -> list[Item]:
 
 
 _NAME = re.compile(r"[A-Z][A-Z0-9_]*(?![A-Za-z0-9_])")
+_FIGHTS_WITH = re.compile(r"\bfights?\s+with(\s+the)?(\s+[a-z][a-z0-9_]*\s+and)*\s+\Z", re.I)
+"""``fights with the `` (or ``... the running and ``): a motion library comes next."""
+_FIGHTS_WITH_LIBRARY = re.compile(r"\bfights?\s+with(\s+the)?(\s+(?!the\b)[a-z][a-z0-9_]*\s+and)*"
+                                  r"\s+(?!the\b|and\b)[a-z][a-z0-9_]*\s+\Z", re.I)
+"""``fights with the boxing ``: "motions" (or "and" another library) comes next."""
 _PREFIX = re.compile(r"\s*(?:(?:at|from)\s+(?:\+?\([^)]*\)|[^,(]+)|when\s.*?\bcheck[\s-]?points?\b(?:\s+\d+)?)"
                      r"\s*,(.*)\Z", re.I | re.S)
 """A beat's time or place before its comma (``At 0:20,``, ``At (9, 14),``, ``When HERO reaches the
