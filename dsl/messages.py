@@ -62,6 +62,7 @@ _KEYWORD_SPELLING: dict[str, str] = {
     "_PATHS": "paths", "_OPPONENT": "opponent", "_DIRECTIONS": "directions",
     "_CAMERA": "CAMERA", "_CAST": "CAST", "_STYLE": "STYLE", "_PROP": "PROP", "_TABLE": "TABLE",
     "_CROWD": "CROWD", "_CUT": "CUT", "_HITS": "hits", "_LANDS": "lands", "_WITH": "with",
+    "_MOTIONS": "motions",
 }
 
 _KEYWORD_FORMS: dict[str, tuple[str, ...]] = {
