@@ -145,3 +145,39 @@ def test_bandai_takes_borrow_reactions(bandai_dir: Path, tmp_path: Path, capsys:
     assert lib.meta["borrowed"]["actions"] == 6 and "no reaction" not in missing_kinds(lib)
     assert cli.main(["motions", "info", "bandai"]) == 0
     assert "reactions: 6 borrowed from boxing" in capsys.readouterr().out
+
+
+def test_a_sword_import_borrows_the_sword_librarys_reactions(bandai_dir: Path, tmp_path: Path,
+                                                             capsys: pytest.CaptureFixture[str],
+                                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    """The Bandai slash take imported with the sword vocabulary: no reaction of its own, so six of the
+    built-in sword library's, retargeted to the performer's skeleton (which has no sword: the swordsman's
+    sword is left behind), their bodies as tall as the performer's and something of them on the floor."""
+    monkeypatch.setenv("STAGEFIGHT_CACHE", str(tmp_path))
+    lib = import_library("slasher", [bandai_dir / "slash_normal_001.bvh"], vocabulary="sword", cache_dir=tmp_path,
+                         progress=QUIET)
+    assert lib.meta["vocabulary"] == "sword" and "sword" not in lib.part_names
+    assert lib.meta["borrowed"] == {"from": "sword", "actions": 6,
+                                    "kinds": ["fall", "get_up", "hit_body", "hit_head", "lose_balance", "stagger"]}
+    assert "no reaction" not in missing_kinds(lib)
+    borrowed = [x for x in lib.actions if x.source.startswith("sword:")]
+    assert len(borrowed) == 6 and {x.category for x in borrowed} == {"reaction"}
+    own_h = np.median([lib.joints[lib.offsets[x.index], :, 2].max() for x in lib.actions if not x.source.startswith("sword:")])
+    for x in borrowed:
+        if x.base != "get_up":
+            assert lib.joints[lib.offsets[x.index], :, 2].max() == pytest.approx(own_h, rel=0.08), x.name
+        assert lib.joints[lib.rows(x.index), :, 2].min(1).max() < 0.12, x.name  # something on the floor
+    assert cli.main(["motions", "info", "slasher"]) == 0
+    assert "reactions: 6 borrowed from sword (fall, get_up, hit_body, hit_head, lose_balance, stagger)" \
+        in capsys.readouterr().out
+
+
+def test_a_source_part_the_target_lacks_is_not_its_lowest_point() -> None:
+    from runtime.motion.retarget import _unplayed
+
+    b, _ = generate.session_files("sword", cache_dir=cache_root(), progress=QUIET)[0]
+    sk = bvh.load(b, fps=FPS).skeleton
+    parts = map_body_parts(sk)
+    sword = sk.names.index("Sword")
+    assert _unplayed(sk, parts, [p for p in parts if p.name != "sword"]) == {sword}
+    assert _unplayed(sk, parts, parts) == frozenset()

@@ -36,7 +36,8 @@ def test_cmu_swordplay_is_cut_into_plausible_actions(cmu_dir: Path, tmp_path: Pa
     assert len(actions) >= 4 and all(0.3 <= t <= 3.0 for t in lengths), lengths
     assert any(a.category == "attack" for a in actions)
     lib = import_library("cmu_sword", [path], cache_dir=tmp_path, progress=QUIET)
-    assert len(lib.actions) == len(actions)
+    own = [a for a in lib.actions if not a.source.startswith("sword:")]  # no reaction: six borrowed besides
+    assert len(own) == len(actions) and lib.meta["borrowed"]["from"] == "sword"
     assert sum((a.frames - 1) / 60 for a in lib.actions) > 8.0
 
 

@@ -3,10 +3,11 @@
 Issue 12, item 6.  Real takes rarely hold a performer being knocked down, yet the planner needs a
 reaction for every blow that lands (``planner.contact.RESPONSE_CHAIN``).  When the performer's own
 takes give no reaction, the library borrows one stretch of each kind in ``BORROW_KINDS`` from the
-first take of the built-in library ``BORROW_FROM`` that holds it, retargeted to the performer's
+first take that holds it of the built-in library of its vocabulary (``BORROW_FROM``: boxing's for a
+boxing library, sword's for a sword library), retargeted to the performer's
 skeleton (``runtime.motion.retarget``), and builds again with them: they join its motion graph at the
 performer's nearest poses (``graph.join_foreign``) and ``meta["borrowed"]`` says so (``motions info``:
-``reactions: 6 borrowed from boxing``).  A fall brings the get-up that follows it in the session, so
+``reactions: 6 borrowed from boxing``, ``... from sword``).  A fall brings the get-up that follows it in the session, so
 the fallen body stands again.
 
 What is borrowed is fixed by the built-in session and this code (no randomness), so the same takes
@@ -26,13 +27,14 @@ from .skeleton import Motion
 
 __all__ = ["BORROW_FOR", "BORROW_FROM", "BORROW_KINDS", "borrowed_sessions"]
 
-BORROW_FROM = "boxing"
-"""The built-in library whose reactions are borrowed: its generated boxers are knocked about most
-(ours; the sword library's reactions are the same kinds, fewer of them)."""
-BORROW_FOR = ("boxing",)
-"""Only libraries labelled with boxing's vocabulary borrow, from boxing: reactions of the same kind.  A
-running library's reactions are its own kind (``stumble``), and a sword library would borrow the sword
-library's, whose skeleton holds a sword joint (not done yet; ours)."""
+BORROW_FROM: dict[str, str] = {"boxing": "boxing", "sword": "sword"}
+"""Per vocabulary of the importing library, the built-in library whose reactions it borrows: reactions
+of the same kind, performed as that vocabulary's fighters are knocked about (a swordsman falls holding
+its sword).  The sword library's skeleton holds a sword joint a performer's take has not: retargeting
+drives the target's own parts only (``retarget``), so the sword is left behind and the hands fall as
+the swordsman's do."""
+BORROW_FOR = tuple(BORROW_FROM)
+"""The vocabularies that borrow.  A running library's reactions are its own kind (``stumble``)."""
 BORROW_KINDS = ("hit_head", "hit_body", "stagger", "lose_balance", "fall")
 """One of each reaction the planner's response chains ask for (``fall`` brings its ``get_up``): six
 actions in all."""

@@ -172,13 +172,17 @@ def build_from(spec: Inputs, *, progress: Progress | None = None,
         owner = [k for k, n in enumerate(mixed) for _ in inputs_for(n, cache_dir=cache_dir).bvh]
     lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=spec.vocabulary,
                         sources=[b.name for b in spec.bvh], session_library=owner)
-    if spec.name not in BUILTIN and lib.meta.get("vocabulary") in BORROW_FOR and "no reaction" in missing_kinds(lib):
-        borrowed = borrow_reactions(spec.name, motions, parts or lib.parts, cache_dir=cache_dir, progress=say)
+    voc = lib.meta.get("vocabulary")
+    if spec.name not in BUILTIN and voc in BORROW_FOR and "no reaction" in missing_kinds(lib):
+        source = BORROW_FROM[voc]
+        borrowed = borrow_reactions(spec.name, motions, parts or lib.parts, cache_dir=cache_dir, progress=say,
+                                    source=source)
         if borrowed:
             say(f"building {spec.name}: no reaction of its own: borrowing {len(borrowed)} stretch(es) of "
-                f"{BORROW_FROM}'s reactions, retargeted to its skeleton")
-            lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=spec.vocabulary,
-                                sources=[b.name for b in spec.bvh], borrowed=borrowed, borrowed_from=BORROW_FROM,
+                f"{source}'s reactions, retargeted to its skeleton")
+            # the vocabulary the first build settled on: a borrowed session's name must not sway the guess
+            lib = build_library(spec.name, motions, anns, parts=parts, progress=say, vocabulary=voc,
+                                sources=[b.name for b in spec.bvh], borrowed=borrowed, borrowed_from=source,
                                 session_library=owner)
     if combined_names(spec.name) is not None:
         lib.meta["combined"] = combined_names(spec.name)
@@ -190,15 +194,17 @@ def build_from(spec: Inputs, *, progress: Progress | None = None,
 
 def borrow_reactions(name: str, motions: Sequence[Motion], parts: Sequence[BodyPart], *,
                      cache_dir: str | os.PathLike[str] | None = None,
-                     progress: Progress | None = None) -> list[tuple[Motion, list[ann_io.ActionAnnotation]]]:
-    """``BORROW_FROM``'s reactions retargeted to the skeleton of ``motions`` (``runtime.motion.borrow``),
-    read from the built-in library's generated session (made if missing)."""
-    files = generate.session_files(BORROW_FROM, cache_dir=cache_root(cache_dir), progress=progress)
+                     progress: Progress | None = None,
+                     source: str = "boxing") -> list[tuple[Motion, list[ann_io.ActionAnnotation]]]:
+    """The built-in library ``source``'s reactions (``borrow.BORROW_FROM`` of the vocabulary) retargeted
+    to the skeleton of ``motions`` (``runtime.motion.borrow``), read from its generated session (made if
+    missing)."""
+    files = generate.session_files(source, cache_dir=cache_root(cache_dir), progress=progress)
     sources = []
     for b, a in files:
         m = bvh.load(b, fps=FPS)
         sources.append((m, list(ann_io.read_resampled(a, FPS, float(m.meta.get("file_fps", FPS)), m.frame_count,
-                                                      BORROW_FROM))))
+                                                      source))))
     source_parts = map_body_parts(sources[0][0].skeleton)
     takes = merge_takes(name, motions)
     return borrowed_sessions(sources, source_parts, takes[0], parts,

@@ -28,7 +28,9 @@ turned from the hips toward the opponent, while a performer's first frame may st
 The root travels as the source's, scaled by the ratio of leg lengths (a longer body steps farther),
 and each frame is lifted so that the target's lowest point (a foot, or a shoulder when lying) is as
 high above the floor as the source's, scaled the same: feet stay on the ground and a fallen body lies
-on the floor, whatever the bone lengths.
+on the floor, whatever the bone lengths.  A part of the source's that the target lacks (the sword
+library's sword, for a performer's take held empty-handed) is not played, and its tip does not count
+as the source's lowest point.
 """
 
 from __future__ import annotations
@@ -127,13 +129,26 @@ def leg_length(skeleton: Skeleton, parts: Sequence[BodyPart]) -> float:
     return total / 2
 
 
-def _lowest(skeleton: Skeleton, pos: np.ndarray, rot: np.ndarray) -> np.ndarray:
-    """(frames,) height of the lowest joint or End Site."""
+def _lowest(skeleton: Skeleton, pos: np.ndarray, rot: np.ndarray, skip: frozenset[int] = frozenset()) -> np.ndarray:
+    """(frames,) height of the lowest joint or End Site, leaving out the joints ``skip`` and theirs."""
+    keep = [j for j in range(skeleton.joint_count) if j not in skip]
     ends = end_site_positions(skeleton, pos, rot)
-    low = pos[..., 1].min(axis=1)
-    if ends.shape[1]:
-        low = np.minimum(low, ends[..., 1].min(axis=1))
+    low = pos[:, keep, 1].min(axis=1)
+    mine = [k for k, (j, _) in enumerate(skeleton.end_sites) if j not in skip]
+    if ends.shape[1] and mine:
+        low = np.minimum(low, ends[:, mine, 1].min(axis=1))
     return low
+
+
+def _unplayed(skeleton: Skeleton, source_parts: Sequence[BodyPart], target_parts: Sequence[BodyPart]) -> frozenset[int]:
+    """The source's joints of parts the target has not (the sword library's sword, when a performer's
+    take is held empty-handed), with every joint below them: they do not touch the floor for it."""
+    names = {p.name for p in target_parts}
+    out = {p.joint_a for p in source_parts if p.name not in names and p.joint_a == p.joint_b}
+    for j, parent in enumerate(skeleton.parents):  # parents come before their children
+        if parent in out:
+            out.add(j)
+    return frozenset(out)
 
 
 def retarget(source: Motion, source_parts: Sequence[BodyPart], source_ref: int,
@@ -183,7 +198,7 @@ def retarget(source: Motion, source_parts: Sequence[BodyPart], source_ref: int,
     scale = leg_length(target, target_parts) / max(leg_length(s_sk, source_parts), 1e-9)
     root = np.asarray(source.root_positions, float) * scale
     t_pos, t_rot = fk(target, root, local)
-    lift = scale * _lowest(s_sk, s_pos, s_rot) - _lowest(target, t_pos, t_rot)
+    lift = scale * _lowest(s_sk, s_pos, s_rot, _unplayed(s_sk, source_parts, target_parts)) - _lowest(target, t_pos, t_rot)
     root[:, 1] += lift
     return Motion(target, source.fps, root, R.normalize(local), name or source.name,
                   {"retargeted_from": source.name, "scale": round(float(scale), 5)})
