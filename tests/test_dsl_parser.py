@@ -363,3 +363,12 @@ def test_what_animators_also_write() -> None:
     assert [(s.key, s.value) for s in story.styles[0].settings] == [
         ("r_d", 0.6), ("w_b_short", 1000), ("w_b_long", 1000), ("w_d", 10)]
     assert story.styles[0].like is not None and len(story.cast) == 1
+
+
+def test_fights_with_names_the_motion_libraries() -> None:
+    text = "SCENE 1\nFrom 0:08, RUNNER fights with the boxing motions.\nRUNNER fights with running and boxing motion.\n"
+    beats = parse(text, "s.story").scenes[0].beats
+    assert [type(b.clause).__name__ for b in beats] == ["FightsWith", "FightsWith"]
+    assert [[w.text for w in b.clause.libraries] for b in beats] == [["boxing"], ["running", "boxing"]]  # type: ignore[union-attr]
+    word = beats[0].clause.libraries[0]  # type: ignore[union-attr]
+    assert (word.span.line, word.span.column, word.span.end_column) == (2, 35, 41)

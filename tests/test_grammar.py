@@ -225,6 +225,9 @@ def test_the_scopes_a_reader_sees(tokeniser: Tokeniser) -> None:
     assert scope_at("Title: The Duel", "The") == ["meta.title-page.story", "string.unquoted.title-value.story"]
     assert scope_at("EXT. STREET - NIGHT # rain", "STREET") == ["entity.name.section.scene-heading.story"]
     assert scope_at("EXT. STREET - NIGHT # rain", "rain") == ["comment.line.number-sign.story"]
+    line = "From 0:08, RUNNER fights with the boxing motions."
+    assert scope_at(line, "with") == ["keyword.other.story"] and scope_at(line, "motions") == ["keyword.other.story"]
+    assert scope_at(line, "RUNNER") == ["variable.other.name.story"]
 
 
 def test_the_extension_declares_the_language_the_grammar_and_the_server() -> None:

@@ -318,6 +318,8 @@ def test_completion_follows_the_place() -> None:
     assert {"falls", "must not"} <= set(_labels(KNOCKOUT, "When HERO reaches the last check point, BRUTE "))
     assert {"HERO", "BRUTE"} <= set(_labels(KNOCKOUT, "At 0:20, HERO, "))
     assert "brawler" in _labels(KNOCKOUT, "From 0:20, BRUTE fights like a ")
+    assert {"boxing", "running", "sword"} <= set(_labels(KNOCKOUT, "From 0:20, BRUTE fights with the "))
+    assert _labels(KNOCKOUT, "From 0:20, BRUTE fights with the boxing ")[:2] == ["motions", "and"]
     assert {"before", "after", "between"} <= set(_labels(KNOCKOUT, "BRUTE falls "))
     assert set(_labels(KNOCKOUT, "When HERO ")) == {"reach", "reaches"}
     assert "down" in _labels(KNOCKOUT, "HERO knocks BRUTE ")[:1]
@@ -347,7 +349,8 @@ def test_the_keywords_come_from_the_grammar() -> None:
     assert "must not" in forms("MODAL") and "never" in forms("MODAL")
     assert forms("NAME") == () and forms("NUMBER") == ()
     verbs = {p.text for p in phrases("clause", after=("subject",))}
-    assert {"fights", "chases", "knocks down", "follows the path", "goes to", "flees from"} <= verbs
+    assert {"fights", "chases", "knocks down", "follows the path", "goes to", "flees from", "fights with the"} <= verbs
+    assert forms("_MOTIONS") == ("motion", "motions")
     for h in HEADINGS:
         assert header_kind(h + "STREET - NIGHT") == "heading", h
 
