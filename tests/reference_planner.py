@@ -587,9 +587,11 @@ class Reference:
                 continue
             skip_mine: set[int] = set()
             skip_theirs: set[int] = set()
-            if self.g.is_enemy(c, o):
-                skip_mine = self.striking_parts(c, n.ps[c], t)
-                skip_theirs = self.striking_parts(o, n.ps[o], t)
+            if self.g.is_enemy(c, o):  # no blow lands on a downed body: nothing strikes into one
+                if not self.pl[o].view.downed[n.ps[o].act]:
+                    skip_mine = self.striking_parts(c, n.ps[c], t)
+                if not pv.downed[n.ps[c].act]:
+                    skip_theirs = self.striking_parts(o, n.ps[o], t)
             others.append((self.pl[o].view.radii, self.caps(o, n.ps[o], t), skip_mine, skip_theirs))
         for ob in getattr(self.g, "obstacles", ()):
             others.append((ob.view.radii, self.obstacle_caps(ob, t), set(), set()))

@@ -230,11 +230,9 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
         near_e = _near(mex, mey, ext_e, oex, oey, oee)
         if near_g.size:
             r, t = rows_g[near_g], tick_g[near_g]
-            dg[near_g] = np.maximum(dg[near_g], _deepest(_player(game, b, c, r, t, enemy), _player(game, b, o, r, t, enemy)))
+            dg[near_g] = np.maximum(dg[near_g], _deepest(*_pair(game, b, c, o, r, t, enemy)))
         if near_e.size:
-            t = te[near_e]
-            de[near_e] = np.maximum(de[near_e], _deepest(_player(game, b, c, near_e, t, enemy),
-                                                         _player(game, b, o, near_e, t, enemy)))
+            de[near_e] = np.maximum(de[near_e], _deepest(*_pair(game, b, c, o, near_e, te[near_e], enemy)))
     for ob in obstacles:
         for rows, t, mx, my, ext, out in ((rows_g, tick_g, mgx, mgy, ext_g, dg), (np.arange(n), te, mex, mey, ext_e, de)):
             ox, oy, oe = ob.xy_ext(t)
@@ -398,17 +396,29 @@ class Body:
         return np.stack([x, y, seg[..., 2]], axis=-1)
 
 
-def _player(game: Game, b: Batch, x: int, rows: np.ndarray, t: np.ndarray, enemy: bool) -> Body:
-    """Player x of the batch at ticks t on rows; facing an opponent (``enemy``), the parts that strike
-    are exempt: the striking part (both hands of a grab) and the limb behind it, from the attack's first
+def _pair(game: Game, b: Batch, c: int, o: int, rows: np.ndarray, t: np.ndarray, enemy: bool) -> tuple[Body, Body]:
+    """The mover ``c`` and the other player ``o`` at ticks t on rows, as the solid rule sees them: facing
+    an opponent, each one's striking parts are exempt unless the other is down (falling or getting up,
+    ``LibView.downed``): no blow lands on a downed body (``contact.first_hits``), so a fist or a blade
+    there is not contact but a body passed through (bystander: a jab 19 cm into a rival getting up)."""
+    if not enemy:
+        return _player(game, b, c, rows, t, False), _player(game, b, o, rows, t, False)
+    up_c = ~game.players[c].view.downed[b.act[rows, c]]
+    up_o = ~game.players[o].view.downed[b.act[rows, o]]
+    return _player(game, b, c, rows, t, up_o), _player(game, b, o, rows, t, up_c)
+
+
+def _player(game: Game, b: Batch, x: int, rows: np.ndarray, t: np.ndarray, enemy: bool | np.ndarray) -> Body:
+    """Player x of the batch at ticks t on rows; facing an opponent who can be struck (``enemy``, per row
+    or for all), the parts that strike are exempt: the striking part (both hands of a grab) and the limb behind it, from the attack's first
     active frame to its end (the blow's way back out of what it hit is contact's business)."""
     v = game.players[x].view
     act = b.act[rows, x]
     f = np.clip(t - b.t0[rows, x], 0, b.dur[rows, x])
     th = b.th[rows, x]
     exempt = None
-    if enemy:
-        on = (v.category[act] == ATTACK) & (t - b.t0[rows, x] >= v.active[act, 0])
+    if np.any(enemy):
+        on = (v.category[act] == ATTACK) & (t - b.t0[rows, x] >= v.active[act, 0]) & enemy
         if on.any():
             exempt = v.strike_limb[act] & on[:, None]
     return Body(v, act, f, np.cos(th), np.sin(th), b.px[rows, x], b.py[rows, x], exempt)
