@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -134,3 +135,13 @@ def test_a_fast_blow_to_the_head_forces_a_fall() -> None:
     assert b.records[-2].cut and b.records[-1].sim is not None  # the guard was cut, the fall starts from the simulation
     assert lib.actions[b.action].category == "reaction"
     assert np.all(b.records[-1].sim[..., 2] >= 0.0)
+
+
+def test_nothing_strikes_into_a_downed_body() -> None:
+    """No blow lands on a body that is falling or getting up (``contact.first_hits``), so there the
+    jab's hand and forearm are not exempt: at 0.8 m they would sink into it, and the jab is pruned
+    (bystander: a jab 19 cm into a rival getting up)."""
+    v = view()
+    down = dataclasses.replace(v, downed=np.ones_like(v.downed))
+    assert "jab_0" in names(search(duel(0.8), SearchLimits(1)))
+    assert "jab_0" not in names(search(duel(0.8, lib_view=down), SearchLimits(1)))

@@ -297,7 +297,7 @@ def test_groups_that_can_meet_are_simulated_together() -> None:
 def test_non_opponents_who_choose_together_settle() -> None:
     """Two boxers of neighbouring pairs side by side, 0.6 m apart: stepping toward each other at the same
     tick collides (``collide``), and the later of the cast chooses again seeing the other's choice as
-    begun; opponents are left to choose together."""
+    begun; opponents too (only when their moves would run into each other)."""
     story = crowd(2)
     names = [c.name for c in story.characters]
     sim = Simulation(story, names, {"toy": view()})
@@ -314,4 +314,5 @@ def test_non_opponents_who_choose_together_settle() -> None:
     foe = sim.actors["P0B"]
     foe.x, foe.y, foe.heading = 0.0, 0.6, 0.0
     assert sim.collide(a, left, foe, right, 0)
-    assert sim.settle_together([(a, left), (foe, right)], 0) == [(a, left), (foe, right)]
+    settled = sim.settle_together([(a, left), (foe, right)], 0)
+    assert settled[0] == (a, left) and settled[1][1] != right

@@ -23,7 +23,7 @@ from .game import NEVER, Game, Player, PlayerState, Rule
 from .geometry import place
 from .libview import REACTION, LibView
 from .props import detour
-from .pruning import Obstacle, SolidGame
+from .pruning import Obstacle, SolidGame, begun_depth
 from .search import SearchStats
 
 MAX_PLAYERS = 4
@@ -250,6 +250,40 @@ def obstacles_near(decider: Actor, t: int, actors: dict[str, Actor], members: se
         if math.hypot(ax - x, ay - y) < K.SOLID_OBSTACLE_RADIUS:
             out.append(Obstacle(a.view, a.action, a.start, a.duration, a.x, a.y, a.heading, a.offset))
     return tuple(out)
+
+
+def clear_clip(a: Actor, clips: list[int], t: int, actors: dict[str, Actor]) -> int:
+    """Of ``clips`` (in order of preference), the first that, begun by ``a`` at tick t where it stands,
+    passes into no other body within ``SOLID_OBSTACLE_RADIUS`` as they are committed (the solid rule's
+    measure, the striking parts exempt facing an opponent: ``pruning.begun_depth``), tested every
+    ``PERFORMED_STEP`` ticks; when every one does, the least deep (the first on ties).
+
+    The search judges one clip per variant group (``LibView.variant_of``) every ``PENETRATION_STEP``
+    ticks, and the scene performs one clip of the group: clips of a group move alike
+    (``VARIANT_METRES``) but their arms and legs do not, and a limb can cross another between two of
+    the search's samples (pincer-close: a turn's arm 9 cm through the ally's at a tick between them),
+    so the clip performed is tested itself, finely."""
+    x, y, h = a.pose(t) if a.records or a.duration else (a.x, a.y, a.heading)
+    foes = {o.name for o in a.char.opponents}
+    others = []
+    for o in actors.values():
+        if o is a or not o.entered or math.dist(o.pose(t)[:2], (x, y)) >= K.SOLID_OBSTACLE_RADIUS:
+            continue
+        enemy = o.name in foes or a.name in {f.name for f in o.char.opponents}
+        others.append((Obstacle(o.view, o.action, o.start, o.duration, o.x, o.y, o.heading, o.offset), enemy))
+    if not others:
+        return clips[0]
+    best, best_depth = clips[0], math.inf
+    for clip in clips:
+        d = int(a.view.dur[clip])
+        tk = np.append(np.arange(t + K.PERFORMED_STEP, t + d, K.PERFORMED_STEP), t + d)
+        me = Obstacle(a.view, clip, t, d, x, y, h)
+        depth = max(float(begun_depth(me, ob, tk, enemy).max()) for ob, enemy in others)
+        if depth <= 0.0:
+            return clip
+        if depth < best_depth:
+            best, best_depth = clip, depth
+    return best
 
 
 def _round_props(a: Actor, t: int, standing_props) -> np.ndarray:  # type: ignore[no-untyped-def]

@@ -33,6 +33,12 @@ every part of every pair; kept for the record (``tests.independent`` reproduces 
 PENETRATION_STEP = 10
 """Penetration is tested every this many ticks (6 Hz) and at the last frame: bodies move slowly,
 and a brutal overlap lasts longer than a sixth of a second."""
+PERFORMED_STEP = 2
+"""The clip a character is about to perform (its chosen variant, ``actors.clear_clip``) and two
+same-tick choices (``Simulation.collide``) are tested against the bodies around every this many ticks
+(30 Hz, the video's frame rate): a running turn's arm crosses another body's in under a sixth of a
+second, between two of the search's samples (pincer-close: 11 cm at one tick, 0 at the next sample);
+once per decision it costs little, where halving ``PENETRATION_STEP`` in the search cost 1.7x (ours)."""
 
 # ---- honest numbers (issue 10 item 5: what the summary, the metrics and the report count) ----------
 

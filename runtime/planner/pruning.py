@@ -28,6 +28,7 @@ rules that can be satisfied.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from types import SimpleNamespace
@@ -416,12 +417,44 @@ def _player(game: Game, b: Batch, x: int, rows: np.ndarray, t: np.ndarray, enemy
     act = b.act[rows, x]
     f = np.clip(t - b.t0[rows, x], 0, b.dur[rows, x])
     th = b.th[rows, x]
-    exempt = None
-    if np.any(enemy):
-        on = (v.category[act] == ATTACK) & (t - b.t0[rows, x] >= v.active[act, 0]) & enemy
-        if on.any():
-            exempt = v.strike_limb[act] & on[:, None]
+    exempt = striking(v, act, t - b.t0[rows, x], enemy) if np.any(enemy) else None
     return Body(v, act, f, np.cos(th), np.sin(th), b.px[rows, x], b.py[rows, x], exempt)
+
+
+def striking(v: LibView, act: np.ndarray, since: np.ndarray, up: bool | np.ndarray) -> np.ndarray | None:
+    """(m, P) the parts of actions ``act``, ``since`` ticks after their start, that the solid rule
+    exempts facing an opponent who can be struck (``up``): an attack's striking part (both hands of a
+    grab) from its first active frame to its end, and the limb behind it during the active frames only
+    (after them the arm is drawn back: a forearm or an upper arm still inside the other is a body moved
+    into it, not the blow; tight-ring: a jab's upper arm 10 cm through the guard's after the blow)."""
+    on = (v.category[act] == ATTACK) & (since >= v.active[act, 0]) & up
+    if not on.any():
+        return None
+    limb = on & (since < v.active[act, 1])
+    return (v.strike_limb[act] & limb[:, None]) | (_strike_parts(v)[act] & on[:, None])
+
+
+def _strike_parts(v: LibView) -> np.ndarray:
+    """(A, P) each action's striking part (both hands of a grab) alone, built once per view."""
+    if "_strike_parts" not in v.__dict__:
+        m = np.zeros(v.strike_limb.shape, bool)
+        for part in (v.strike_part, v.strike_other):
+            k = np.flatnonzero(part >= 0)
+            m[k, part[k]] = True
+        v.__dict__["_strike_parts"] = m
+    return v.__dict__["_strike_parts"]
+
+
+def begun_depth(a: Obstacle, b: Obstacle, ticks: np.ndarray, enemy: bool) -> np.ndarray:
+    """(m,) how deep two actions, each begun where its body stands, pass into each other at ``ticks``
+    beyond ``TOUCH_DEPTH`` (the solid rule's measure): between opponents (``enemy``) with the striking
+    parts exempt as in the search (``_pair``), for the scene's same-tick check (``Simulation.collide``)."""
+    ba, bb = a.body(ticks), b.body(ticks)
+    if enemy:
+        fa, fb = ticks - a.start, ticks - b.start
+        ba = dataclasses.replace(ba, exempt=striking(a.view, ba.act, fa, ~b.view.downed[bb.act]))
+        bb = dataclasses.replace(bb, exempt=striking(b.view, bb.act, fb, ~a.view.downed[ba.act]))
+    return _deepest(ba, bb)
 
 
 def solid_depth(a: Body, o: Body) -> np.ndarray:

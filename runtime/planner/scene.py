@@ -32,7 +32,7 @@ from runtime.progress import Progress
 from runtime.timeline import BlockDetail, BlowDetail, Event, PropCollisionDetail
 
 from . import constants as K
-from .actors import Actor, PathProgress, build_game, requirement_rules, ticks
+from .actors import Actor, PathProgress, build_game, clear_clip, requirement_rules, ticks
 from .batch import root_batch
 from .contact import Hits, first_hits, response_tag
 from .directions import Directions
@@ -41,7 +41,7 @@ from .geometry import place3, segment_distance, turn3
 from .libview import LibView
 from .physics import heading_frame, match_response, push_clear, response_costs, simulate
 from .props import Box, capsule_points, slide, throw, throw_side
-from .pruning import Obstacle, solid_depth
+from .pruning import Obstacle, begun_depth
 from .search import SearchLimits, SubtreePool, search
 
 
@@ -198,7 +198,7 @@ class Simulation:
             chosen = [(a, self.choose(a, t, due, predicted)) for a in due]
             chosen = self.settle_together(chosen, t)
             for a, act in chosen:
-                self.begin(a, self.pick_variant(a, act), t)
+                self.begin(a, self.solid_variant(a, act, t), t)
             if self.progress:
                 self.progress(min(t, self.end_tick), self.end_tick)
             if t >= self.end_tick:
@@ -281,15 +281,16 @@ class Simulation:
         return result.action
 
     def settle_together(self, chosen: list[tuple[Actor, int]], t: int) -> list[tuple[Actor, int]]:
-        """Characters who are not opponents and chose at the same tick without seeing each other's
-        choice, and whose chosen actions would pass into each other (``collide``): the later of the
-        cast chooses again, seeing the earlier ones' choices as begun (issue 10 item 1; opponents keep
-        choosing together, so that neither answers a move it knows)."""
+        """Characters who chose at the same tick without seeing each other's choice, and whose chosen
+        actions would pass into each other (``collide``): the later of the cast chooses again, seeing the
+        earlier ones' choices as begun (issue 10 item 1).  Opponents too, with the striking parts exempt
+        as in the search: they choose together so that neither answers a move it knows, and only when
+        the two moves would run into each other does the later see the earlier's (sword-duel: both
+        fencers stepped in at 0 s, a blade 18 cm through a torso for a second; tight-crowd: thighs)."""
         out = list(chosen)
         for j in range(1, len(out)):
             b, act_b = out[j]
-            foes = {o.name for o in b.char.opponents}
-            earlier = [(a, act) for a, act in out[:j] if a.name not in foes and b.name not in {o.name for o in a.char.opponents}]
+            earlier = out[:j]
             if not any(self.collide(a, act, b, act_b, t) for a, act in earlier):
                 continue
             saved = {a.name: self.actors[a.name] for a, _ in earlier}
@@ -310,15 +311,27 @@ class Simulation:
 
     def collide(self, a: Actor, act_a: int, b: Actor, act_b: int, t: int) -> bool:
         """Whether the two actions, begun at tick t where each stands, would pass into each other deeper
-        than ``TOUCH_DEPTH`` at any ``PENETRATION_STEP`` sample (and the last frame of the shorter)."""
+        than ``TOUCH_DEPTH`` at any ``PERFORMED_STEP`` sample (and the last frame of the shorter)."""
         va, vb = self.pick_variant(a, act_a), self.pick_variant(b, act_b)
         end = t + min(int(a.view.dur[va]), int(b.view.dur[vb]))
-        tk = np.unique(np.append(np.arange(t + K.PENETRATION_STEP, end, K.PENETRATION_STEP), end))
+        tk = np.unique(np.append(np.arange(t + K.PERFORMED_STEP, end, K.PERFORMED_STEP), end))
         bodies = []
         for x, act in ((a, va), (b, vb)):
             px, py, h = x.pose(t) if x.records or x.duration else (x.x, x.y, x.heading)
-            bodies.append(Obstacle(x.view, act, t, int(x.view.dur[act]), px, py, h).body(tk))
-        return bool((solid_depth(bodies[0], bodies[1]) > 0).any())
+            bodies.append(Obstacle(x.view, act, t, int(x.view.dur[act]), px, py, h))
+        enemy = b.name in {o.name for o in a.char.opponents} or a.name in {o.name for o in b.char.opponents}
+        return bool((begun_depth(bodies[0], bodies[1], tk, enemy) > 0).any())
+
+    def solid_variant(self, a: Actor, action: int, t: int) -> int:
+        """The clip ``a`` performs for its chosen ``action`` at tick t: the least recently used of its
+        variant group (``pick_variant``'s order) that passes into no other body, else the least deep
+        (``actors.clear_clip``)."""
+        group = a.view.variants(action)
+        if group.size == 1:
+            return int(group[0])
+        recent = a.history[-K.VARIANT_MEMORY:]
+        last = {int(g): max((i for i, h in enumerate(recent) if h == g), default=-1) for g in group}
+        return clear_clip(a, sorted((int(g) for g in group), key=lambda g: (last[g], g)), t, self.actors)
 
     @staticmethod
     def pick_variant(a: Actor, action: int) -> int:
