@@ -542,8 +542,7 @@ class Reference:
 
     def striking_parts(self, i: int, s: P, t: int) -> set[int]:
         """Parts of player i exempt at tick t when facing an opponent: an attack's striking part (and a
-        grab's other hand) once its active frames began, with the arm or leg behind a hand or a foot while
-        they last."""
+        grab's other hand), with the arm or leg behind a hand or a foot, once its active frames began."""
         v = self.pl[i].view
         if v.category[s.act] != ATTACK or t - s.t0 < int(v.active[s.act, 0]):
             return set()
@@ -553,8 +552,6 @@ class Reference:
             if k < 0:
                 continue
             out.add(k)
-            if t - s.t0 >= int(v.active[s.act, 1]):  # the limb behind it only while the attack strikes
-                continue
             for tip, chain in (("_hand", ("_upper_arm", "_lower_arm")), ("_foot", ("_thigh", "_shin"))):
                 side = names[k][: -len(tip)]
                 if names[k].endswith(tip) and side in ("left", "right"):

@@ -4,9 +4,9 @@
    deeper than ``TOUCH_DEPTH`` into any capsule of another player of the game
    (opponent or ally) or of an obstacle (``SolidGame.obstacles``: characters of
    the scene outside the game, within reach) during the action, nor may its root
-   enter a standing prop; between opponents only, an attack's striking limb is
-   exempt from its first active frame on (a blow, block or grab, which contact
-   resolves).  If every action goes deeper, keep the least deep (within
+   enter a standing prop; between opponents only, facing one who can be struck
+   (not falling or getting up), an attack's striking limb is exempt from its
+   first active frame on (a blow, block or grab, which contact resolves).  If every action goes deeper, keep the least deep (within
    ``TOUCH_SLACK``).  A catch is judged only until it
    lands (ours: a grab ends in contact, and the runaway then stumbles).
    Props (``prop_blocks``): no capsule of the mover, any part, may be deeper
@@ -182,7 +182,8 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
     root enters a standing prop's footprint).
 
     Every part of the mover against every part of every other player of the game and of every obstacle
-    (``SolidGame.obstacles``), except, between opponents, a striking limb while its attack strikes.
+    (``SolidGame.obstacles``), except, between opponents, a striking limb while its attack strikes
+    (``striking``).
     Samples every ``PENETRATION_STEP`` ticks after the start and the last frame.  Siblings share their
     parent's opponents, so the others' sample poses are computed once per parent.
     """
@@ -423,26 +424,12 @@ def _player(game: Game, b: Batch, x: int, rows: np.ndarray, t: np.ndarray, enemy
 
 def striking(v: LibView, act: np.ndarray, since: np.ndarray, up: bool | np.ndarray) -> np.ndarray | None:
     """(m, P) the parts of actions ``act``, ``since`` ticks after their start, that the solid rule
-    exempts facing an opponent who can be struck (``up``): an attack's striking part (both hands of a
-    grab) from its first active frame to its end, and the limb behind it during the active frames only
-    (after them the arm is drawn back: a forearm or an upper arm still inside the other is a body moved
-    into it, not the blow; tight-ring: a jab's upper arm 10 cm through the guard's after the blow)."""
+    exempts facing an opponent who can be struck (``up``): an attack's striking limb from its first
+    active frame on; None when there is none.  (Exempting the limb behind the striking part only during
+    the active frames was tried: tight-ring 23 -> 20 frames over 5 cm, but a close fighter's every
+    blow was pruned by its forearm after them, and bystander's HERO threw none, 2 -> 0 directions.)"""
     on = (v.category[act] == ATTACK) & (since >= v.active[act, 0]) & up
-    if not on.any():
-        return None
-    limb = on & (since < v.active[act, 1])
-    return (v.strike_limb[act] & limb[:, None]) | (_strike_parts(v)[act] & on[:, None])
-
-
-def _strike_parts(v: LibView) -> np.ndarray:
-    """(A, P) each action's striking part (both hands of a grab) alone, built once per view."""
-    if "_strike_parts" not in v.__dict__:
-        m = np.zeros(v.strike_limb.shape, bool)
-        for part in (v.strike_part, v.strike_other):
-            k = np.flatnonzero(part >= 0)
-            m[k, part[k]] = True
-        v.__dict__["_strike_parts"] = m
-    return v.__dict__["_strike_parts"]
+    return v.strike_limb[act] & on[:, None] if on.any() else None
 
 
 def begun_depth(a: Obstacle, b: Obstacle, ticks: np.ndarray, enemy: bool) -> np.ndarray:
