@@ -17,7 +17,8 @@ import pytest
 from runtime.commands.common import solidity_lines, summary
 from runtime.planner import constants as K
 from runtime.planner.game import Game
-from runtime.planner.pruning import Obstacle, SolidGame
+from runtime.planner.actors import clear_clip
+from runtime.planner.pruning import Obstacle, SolidGame, begun_depth
 from runtime.planner.scene import Simulation, components, linked_groups
 from runtime.planner.search import SearchLimits, search
 from runtime.planner.solidity import segment_box_depth, solidity
@@ -316,3 +317,31 @@ def test_non_opponents_who_choose_together_settle() -> None:
     assert sim.collide(a, left, foe, right, 0)
     settled = sim.settle_together([(a, left), (foe, right)], 0)
     assert settled[0] == (a, left) and settled[1][1] != right
+
+
+def test_the_clip_performed_is_tested_itself() -> None:
+    """``actors.clear_clip``: of the clips offered (a variant group, least recently used first), the
+    first that passes into no body around is performed, else the least deep; a foe's striking limb is
+    exempt as in the search, an ally's or a bystander's is not."""
+    story = crowd(2)
+    sim = Simulation(story, [c.name for c in story.characters], {"toy": view()})
+    a, b = sim.actors["P0R"], sim.actors["P1R"]
+    a.x, a.y, a.heading = 0.0, 0.0, 0.0
+    b.x, b.y, b.heading = 0.0, 0.6, 0.0
+    for actor in sim.order:
+        sim.enter(actor, 0)
+    left, right = action("step_left_0"), action("step_right_0")
+    assert clear_clip(a, [left, right], 0, sim.actors) == right  # the step toward b sinks into it
+    assert clear_clip(a, [right, left], 0, sim.actors) == right
+    assert clear_clip(a, [left], 0, sim.actors) == left  # nothing clear: the least deep
+
+
+def test_opponents_exempt_the_blow_in_the_same_tick_check() -> None:
+    """``pruning.begun_depth``: a jab begun 0.8 m from a guard goes into it with the striking limb (the
+    blow, which contact resolves); between opponents that is no overlap, between others it is."""
+    v = view()
+    jab = Obstacle(v, action("jab_0"), 0, int(v.dur[action("jab_0")]), 0.0, 0.0, 0.0)
+    guard = Obstacle(v, action("guard_0"), 0, int(v.dur[action("guard_0")]), 0.8, 0.0, np.pi)
+    tk = np.arange(1, int(v.dur[action("jab_0")]) + 1)
+    assert (begun_depth(jab, guard, tk, False) > 0).any()
+    assert not (begun_depth(jab, guard, tk, True) > 0).any()
