@@ -33,6 +33,12 @@ every part of every pair; kept for the record (``tests.independent`` reproduces 
 PENETRATION_STEP = 10
 """Penetration is tested every this many ticks (6 Hz) and at the last frame: bodies move slowly,
 and a brutal overlap lasts longer than a sixth of a second."""
+PERFORMED_STEP = 2
+"""The clip a character is about to perform (its chosen variant, ``actors.clear_clip``) and two
+same-tick choices (``Simulation.collide``) are tested against the bodies around every this many ticks
+(30 Hz, the video's frame rate): a running turn's arm crosses another body's in under a sixth of a
+second, between two of the search's samples (pincer-close: 11 cm at one tick, 0 at the next sample);
+once per decision it costs little, where halving ``PENETRATION_STEP`` in the search cost 1.7x (ours)."""
 
 # ---- honest numbers (issue 10 item 5: what the summary, the metrics and the report count) ----------
 
@@ -227,8 +233,9 @@ ally, or a character of the scene who is not in the game at all (an obstacle, ``
 Ours: the paper asks only that bodies not "brutally overlap"; issue 10 asks that no overlap exceed 5 cm,
 and the rule is sampled (``PENETRATION_STEP``), so 3 cm are left for the motion between samples: two
 bodies may graze (clothes, a guard touching a guard) but not pass into each other.  Exempt, between
-opponents only: an attack's striking part(s) and the limb behind them, from its first active frame to
-its end, against any part of the other (the blow, block or grab that ``contact.first_hits`` resolves)."""
+opponents only and facing one who can be struck (not ``DOWNED``): an attack's striking part(s) from its
+first active frame to its end, and the limb behind them, against any part of the other (the blow, block
+or grab that ``contact.first_hits`` resolves)."""
 TOUCH_SLACK = 0.02
 """The rule's fallback when every action of a node sinks deeper than ``TOUCH_DEPTH`` (bodies already
 tangled at the decision, or hemmed in): keep the least deep, and those within this much (metres) of it,

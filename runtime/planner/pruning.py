@@ -4,9 +4,9 @@
    deeper than ``TOUCH_DEPTH`` into any capsule of another player of the game
    (opponent or ally) or of an obstacle (``SolidGame.obstacles``: characters of
    the scene outside the game, within reach) during the action, nor may its root
-   enter a standing prop; between opponents only, an attack's striking limb is
-   exempt from its first active frame on (a blow, block or grab, which contact
-   resolves).  If every action goes deeper, keep the least deep (within
+   enter a standing prop; between opponents only, facing one who can be struck
+   (not falling or getting up), an attack's striking limb is exempt from its
+   first active frame on (a blow, block or grab, which contact resolves).  If every action goes deeper, keep the least deep (within
    ``TOUCH_SLACK``).  A catch is judged only until it
    lands (ours: a grab ends in contact, and the runaway then stumbles).
    Props (``prop_blocks``): no capsule of the mover, any part, may be deeper
@@ -28,6 +28,7 @@ rules that can be satisfied.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from types import SimpleNamespace
@@ -182,7 +183,8 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
     root enters a standing prop's footprint).
 
     Every part of the mover against every part of every other player of the game and of every obstacle
-    (``SolidGame.obstacles``), except, between opponents, a striking limb while its attack strikes.
+    (``SolidGame.obstacles``), except, between opponents, a striking limb while its attack strikes
+    (``striking``).
     Samples every ``PENETRATION_STEP`` ticks after the start and the last frame.  Siblings share their
     parent's opponents, so the others' sample poses are computed once per parent.
     """
@@ -231,11 +233,9 @@ def penetration(game: Game, b: Batch, c: int, T: np.ndarray, te: np.ndarray,
         near_e = _near(mex, mey, ext_e, oex, oey, oee)
         if near_g.size:
             r, t = rows_g[near_g], tick_g[near_g]
-            dg[near_g] = np.maximum(dg[near_g], _deepest(_player(game, b, c, r, t, enemy), _player(game, b, o, r, t, enemy)))
+            dg[near_g] = np.maximum(dg[near_g], _deepest(*_pair(game, b, c, o, r, t, enemy)))
         if near_e.size:
-            t = te[near_e]
-            de[near_e] = np.maximum(de[near_e], _deepest(_player(game, b, c, near_e, t, enemy),
-                                                         _player(game, b, o, near_e, t, enemy)))
+            de[near_e] = np.maximum(de[near_e], _deepest(*_pair(game, b, c, o, near_e, te[near_e], enemy)))
     for ob in obstacles:
         for rows, t, mx, my, ext, out in ((rows_g, tick_g, mgx, mgy, ext_g, dg), (np.arange(n), te, mex, mey, ext_e, de)):
             ox, oy, oe = ob.xy_ext(t)
@@ -399,20 +399,50 @@ class Body:
         return np.stack([x, y, seg[..., 2]], axis=-1)
 
 
-def _player(game: Game, b: Batch, x: int, rows: np.ndarray, t: np.ndarray, enemy: bool) -> Body:
-    """Player x of the batch at ticks t on rows; facing an opponent (``enemy``), the parts that strike
-    are exempt: the striking part (both hands of a grab) and the limb behind it, from the attack's first
+def _pair(game: Game, b: Batch, c: int, o: int, rows: np.ndarray, t: np.ndarray, enemy: bool) -> tuple[Body, Body]:
+    """The mover ``c`` and the other player ``o`` at ticks t on rows, as the solid rule sees them: facing
+    an opponent, each one's striking parts are exempt unless the other is down (falling or getting up,
+    ``LibView.downed``): no blow lands on a downed body (``contact.first_hits``), so a fist or a blade
+    there is not contact but a body passed through (bystander: a jab 19 cm into a rival getting up)."""
+    if not enemy:
+        return _player(game, b, c, rows, t, False), _player(game, b, o, rows, t, False)
+    up_c = ~game.players[c].view.downed[b.act[rows, c]]
+    up_o = ~game.players[o].view.downed[b.act[rows, o]]
+    return _player(game, b, c, rows, t, up_o), _player(game, b, o, rows, t, up_c)
+
+
+def _player(game: Game, b: Batch, x: int, rows: np.ndarray, t: np.ndarray, enemy: bool | np.ndarray) -> Body:
+    """Player x of the batch at ticks t on rows; facing an opponent who can be struck (``enemy``, per row
+    or for all), the parts that strike are exempt: the striking part (both hands of a grab) and the limb behind it, from the attack's first
     active frame to its end (the blow's way back out of what it hit is contact's business)."""
     v = game.players[x].view
     act = b.act[rows, x]
     f = np.clip(t - b.t0[rows, x], 0, b.dur[rows, x])
     th = b.th[rows, x]
-    exempt = None
-    if enemy:
-        on = (v.category[act] == ATTACK) & (t - b.t0[rows, x] >= v.active[act, 0])
-        if on.any():
-            exempt = v.strike_limb[act] & on[:, None]
+    exempt = striking(v, act, t - b.t0[rows, x], enemy) if np.any(enemy) else None
     return Body(v, act, f, np.cos(th), np.sin(th), b.px[rows, x], b.py[rows, x], exempt)
+
+
+def striking(v: LibView, act: np.ndarray, since: np.ndarray, up: bool | np.ndarray) -> np.ndarray | None:
+    """(m, P) the parts of actions ``act``, ``since`` ticks after their start, that the solid rule
+    exempts facing an opponent who can be struck (``up``): an attack's striking limb from its first
+    active frame on; None when there is none.  (Exempting the limb behind the striking part only during
+    the active frames was tried: tight-ring 23 -> 20 frames over 5 cm, but a close fighter's every
+    blow was pruned by its forearm after them, and bystander's HERO threw none, 2 -> 0 directions.)"""
+    on = (v.category[act] == ATTACK) & (since >= v.active[act, 0]) & up
+    return v.strike_limb[act] & on[:, None] if on.any() else None
+
+
+def begun_depth(a: Obstacle, b: Obstacle, ticks: np.ndarray, enemy: bool) -> np.ndarray:
+    """(m,) how deep two actions, each begun where its body stands, pass into each other at ``ticks``
+    beyond ``TOUCH_DEPTH`` (the solid rule's measure): between opponents (``enemy``) with the striking
+    parts exempt as in the search (``_pair``), for the scene's same-tick check (``Simulation.collide``)."""
+    ba, bb = a.body(ticks), b.body(ticks)
+    if enemy:
+        fa, fb = ticks - a.start, ticks - b.start
+        ba = dataclasses.replace(ba, exempt=striking(a.view, ba.act, fa, ~b.view.downed[bb.act]))
+        bb = dataclasses.replace(bb, exempt=striking(b.view, bb.act, fb, ~a.view.downed[ba.act]))
+    return _deepest(ba, bb)
 
 
 def solid_depth(a: Body, o: Body) -> np.ndarray:
