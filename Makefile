@@ -11,8 +11,10 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 
+# With the `fast` extra (numba: the planner's penetration kernel compiled, the same plans about twice as
+# fast at depth 4); without it, or with STAGEFIGHT_NO_NUMBA=1, the numpy kernel gives the same bytes.
 $(VENV)/.installed: $(BIN)/python pyproject.toml
-	$(BIN)/python -m pip install -q -e .
+	$(BIN)/python -m pip install -q -e '.[fast]'
 	touch $@
 
 # The test extra pulls in every optional extra (lsp: pygls; usd: usd-core).  With npm, VS Code's TextMate engine
