@@ -110,7 +110,10 @@ def test_cooperative_scheme_follows_the_path_where_folded_min_max_blocks_it() ->
 
     lib = {"toy": build_toy_library()}
     reached = {False: 0, True: 0}
-    for seed in (1, 2, 3, 4):
+    # eight seeds: one seed's plan reaches at most one or two points either way, and with every part solid
+    # (issue 10: same-tick opponents settle, the performed clip is tested) seeds 1 and 4 reach none with
+    # either scheme, so four seeds tied 2 to 2 (seeds 1-8 now: 6 to 3)
+    for seed in range(1, 9):
         for folded in (False, True):
             tl = plan_story(dataclasses.replace(_story(3), seed=seed), lib, limits=SearchLimits(folded=folded))
             reached[folded] += sum(cp.reached is not None for c in tl.characters for cp in c.path)
