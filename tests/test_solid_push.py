@@ -2,7 +2,8 @@
 
 Hand-made capsules: a victim's response that would pass into the striker is pushed away from it,
 never faster than ``RESPONSE_PUSH_SPEED`` and never back; a response that stays clear is not pushed;
-a push that cannot clear (the body held between two others) is refused.
+a neighbour on the far side turns the push (a fan of directions); a push that cannot clear (the body
+held in a ring of others) is refused.
 """
 
 from __future__ import annotations
@@ -52,11 +53,44 @@ def test_a_response_that_stays_clear_is_not_pushed() -> None:
 
 
 def test_a_push_that_cannot_clear_is_refused() -> None:
+    """Held in rings of bodies closer than a push can carry it out of, in every direction of the fan."""
     n = 20
     victim = _pole(np.full(n, 0.2))
     behind = _pole(np.zeros(n))
-    wall = [(_pole(np.full(n, 0.4 + 0.25 * k)), R) for k in range(4)]  # a row of bodies ahead, farther than a push
-    assert push_clear(victim, R, [(behind, R), *wall], np.array([1.0, 0.0])) is None
+    ring = [(_pole(np.full(n, 0.2 + d * np.cos(a)), d * np.sin(a)), R)       # rings, farther than a push
+            for d in (0.32, 0.57, 0.82) for a in np.radians(np.arange(-150, 151, 15))]
+    assert push_clear(victim, R, [(behind, R), *ring], np.array([1.0, 0.0])) is None
+
+
+def test_a_neighbour_on_the_far_side_turns_the_push() -> None:
+    """Issue 10, tight-ring: a crowd's neighbour stands right behind the victim, away from the striker;
+    the push turns (a fan either side of away-from-the-striker, at most a right angle) and carries the
+    victim clear of both, never toward the striker, within the push's speed and size limits."""
+    n = 30
+    victim = _pole(np.linspace(0.30, 0.10, n))      # the stagger steps back into the striker at x = 0
+    striker = _pole(np.zeros(n))
+    neighbour = _pole(np.full(n, 0.45))              # behind the victim, a straight push runs into it
+    away = np.array([1.0, 0.0])
+    off = push_clear(victim, R, [(striker, R), (neighbour, R)], away)
+    assert off is not None
+    assert np.abs(off[:, 1]).max() > 0.0                                # turned off the straight line
+    assert (off @ away >= -1e-12).all()                                 # never back toward the striker
+    step = np.linalg.norm(np.diff(off, axis=0), axis=1)
+    assert step.max() <= K.RESPONSE_PUSH_SPEED * DT + 1e-9
+    assert np.linalg.norm(off, axis=1).max() <= K.RESPONSE_PUSH_MAX + 1e-9
+    moved = victim.copy()
+    moved[..., :2] += off[:, None, None, :]
+    assert _depth(moved, striker, 0.15).max() <= K.SOLID_DEEP_DEPTH
+    assert _depth(moved, neighbour, 0.15).max() <= K.SOLID_DEEP_DEPTH
+
+
+def test_a_clear_straight_push_is_not_turned() -> None:
+    """When away-from-the-striker clears, the push goes that way (the fan is only for a neighbour)."""
+    n = 30
+    victim = _pole(np.linspace(0.35, 0.10, n))
+    striker = _pole(np.zeros(n))
+    off = push_clear(victim, R, [(striker, R), (_pole(np.zeros(n), 2.0), R)], np.array([1.0, 0.0]))
+    assert off is not None and np.allclose(off[:, 1], 0.0)
 
 
 def test_particles_struck_by_a_prop_keep_their_clearance() -> None:

@@ -277,6 +277,14 @@ of one capsule needs one, a limb at a slant a few more; ours)."""
 RESPONSE_PUSH_EPS = 0.002
 """What each step of ``physics.push_clear`` adds beyond the depth left, metres, so that it ends clear
 rather than on the limit (ours)."""
+RESPONSE_PUSH_FAN_DEGREES = 30.0
+"""When the push away from the striker leaves a tick deeper than ``SOLID_DEEP_DEPTH`` (a crowd's neighbour
+stands on that side: tight-ring, the stagger pushed from the striker into the next pair and refused),
+``physics.push_clear`` tries directions turned this many degrees at a time either way (ours: fine enough
+to pass between two bodies a shoulder apart, few enough to cost little)."""
+RESPONSE_PUSH_FAN_MAX = 90.0
+"""The farthest the push turns from away-from-the-striker, degrees: beyond a right angle it would carry
+the victim back toward the one who struck it, which no blow does (ours)."""
 
 # ---- directions and fights (issue 11) ------------------------------------------------
 

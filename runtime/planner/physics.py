@@ -16,6 +16,8 @@ Positions are floor space (x, y, h) in metres; one step is one tick (1/60 s).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from . import constants as K
@@ -153,14 +155,50 @@ def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarra
     ``mine`` (n, P, 2, 3): the response's floor capsules, one row per tick from the response's start;
     ``theirs``: each other body's capsules over the same ticks (n, Q, 2, 3) and radii (Q,);
     ``direction`` (2,): the floor direction of the push (from the one who struck toward the victim).
-    Per tick the push s along ``direction`` is found by fixed-point steps (each adds the remaining
-    depth); a body once pushed stays pushed (s never decreases), and the push starts early enough
-    that it never moves faster than ``RESPONSE_PUSH_SPEED``; at most ``RESPONSE_PUSH_MAX``.
+    The push goes along ``direction`` when that leaves no tick deeper than ``SOLID_DEEP_DEPTH``; when it
+    does not (a crowd's neighbour stands on that side, issue 10: tight-ring), along the fan of directions
+    turned ``RESPONSE_PUSH_FAN_DEGREES`` at a time up to ``RESPONSE_PUSH_FAN_MAX`` either way, the one
+    that leaves fewest ticks that deep, then the least push (then the least turn). A push that leaves
+    as many ticks that deep as it found is not made.
     """
     n = mine.shape[0]
     if n == 0 or not theirs:
         return None
-    d = np.array([float(direction[0]), float(direction[1]), 0.0])
+    base = _push_along(mine, radii, theirs, np.array([float(direction[0]), float(direction[1]), 0.0]), limit)
+    if base is None:
+        return None
+    s, d, before, after = base
+    if before == 0:  # nothing deeper than SOLID_DEEP_DEPTH to leave: no push (as along one direction)
+        return None
+    if after == 0:
+        return s[:, None] * d[None, :2]
+    best = (after, float(s.max()), 0.0, s, d)
+    step = math.radians(K.RESPONSE_PUSH_FAN_DEGREES)
+    c0, s0 = float(direction[0]), float(direction[1])
+    for k in range(1, int(K.RESPONSE_PUSH_FAN_MAX // K.RESPONSE_PUSH_FAN_DEGREES) + 1):
+        for sign in (1.0, -1.0):
+            a = sign * k * step
+            dk = np.array([c0 * math.cos(a) - s0 * math.sin(a), c0 * math.sin(a) + s0 * math.cos(a), 0.0])
+            got = _push_along(mine, radii, theirs, dk, limit)
+            if got is None:
+                continue
+            sk, _, _, ak = got
+            key = (ak, float(sk.max()), abs(a))
+            if key < best[:3]:
+                best = (*key, sk, dk)
+    if best[0] >= before:
+        return None
+    return best[3][:, None] * best[4][None, :2]
+
+
+def _push_along(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarray, np.ndarray]],
+                d: np.ndarray, limit: float) -> tuple[np.ndarray, np.ndarray, int, int] | None:
+    """``push_clear`` along one floor direction d (3,): the push s (n,), d, and the ticks deeper than
+    ``SOLID_DEEP_DEPTH`` before and after it; None when the response never goes deeper than ``limit``.
+    Per tick the push s is found by fixed-point steps (each adds the remaining depth); a body once
+    pushed stays pushed (s never decreases), and the push starts early enough that it never moves
+    faster than ``RESPONSE_PUSH_SPEED``; at most ``RESPONSE_PUSH_MAX``."""
+    n = mine.shape[0]
 
     def deepest(s: np.ndarray) -> np.ndarray:
         deep = np.full(n, -np.inf)
@@ -185,8 +223,4 @@ def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarra
     ramp = K.RESPONSE_PUSH_SPEED * DT
     for k in range(n - 2, -1, -1):  # start early enough not to jump
         s[k] = max(s[k], s[k + 1] - ramp)
-    # a push that leaves as many ticks deep as it found (pushed into a third body, or held on by a grab
-    # moving along) is no push
-    if (deepest(s) > K.SOLID_DEEP_DEPTH).sum() >= (before > K.SOLID_DEEP_DEPTH).sum():
-        return None
-    return s[:, None] * d[None, :2]
+    return s, d, int((before > K.SOLID_DEEP_DEPTH).sum()), int((deepest(s) > K.SOLID_DEEP_DEPTH).sum())
