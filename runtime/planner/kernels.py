@@ -71,6 +71,27 @@ def _segment_distance(p1x: float, p1y: float, p1z: float, q1x: float, q1y: float
     wz = rz + d1z * s - d2z * t
     return np.sqrt(wx * wx + wy * wy + wz * wz)
 
+def _cull(mid: Any, half: Any, rad: Any, i: int, f: int, x0: float, y0: float, c: float, sn: float,
+          cx: float, cy: float, reach: float, touch: float, ex: Any, has_ex: bool, r: int,
+          idx: Any, sph: Any) -> int:
+    # one body's floor-circle test against the other's root (cx, cy) and reach: the parts that pass
+    # go into idx, their placed sphere (centre, radius) into sph; returns how many
+    n = 0
+    for p in range(rad.shape[0]):
+        if has_ex and ex[r, p]:
+            continue
+        u, v = mid[i, f, p, 0], mid[i, f, p, 1]
+        x = x0 + c * u - sn * v
+        y = y0 + sn * u + c * v
+        rr = half[i, f, p] + rad[p]
+        lim = rr + (reach - touch)
+        dx, dy = x - cx, y - cy
+        if dx * dx + dy * dy < lim * lim:
+            idx[n] = p
+            sph[n, 0], sph[n, 1], sph[n, 2], sph[n, 3] = x, y, mid[i, f, p, 2], rr
+            n += 1
+    return n
+
 def _deepest_rows(caps_a: Any, mid_a: Any, half_a: Any, rad_a: Any, root_a: Any, ext_a: Any,
              act_a: Any, fr_a: Any, cs_a: Any, sn_a: Any, px_a: Any, py_a: Any, ex_a: Any, has_ex_a: bool,
              caps_o: Any, mid_o: Any, half_o: Any, rad_o: Any, root_o: Any, ext_o: Any,
@@ -98,36 +119,10 @@ def _deepest_rows(caps_a: Any, mid_a: Any, half_a: Any, rad_a: Any, root_a: Any,
         oy = yo + sno * u + co * v
         ea = ext_a[ia, fa]
         eo = ext_o[io, fo]
-        na = 0
-        for p in range(P):
-            if has_ex_a and ex_a[r, p]:
-                continue
-            u, v = mid_a[ia, fa, p, 0], mid_a[ia, fa, p, 1]
-            x = xa + ca * u - sna * v
-            y = ya + sna * u + ca * v
-            rr = half_a[ia, fa, p] + rad_a[p]
-            lim = rr + (eo - touch)
-            dx, dy = x - ox, y - oy
-            if dx * dx + dy * dy < lim * lim:
-                pa[na] = p
-                sa[na, 0], sa[na, 1], sa[na, 2], sa[na, 3] = x, y, mid_a[ia, fa, p, 2], rr
-                na += 1
+        na = _cull(mid_a, half_a, rad_a, ia, fa, xa, ya, ca, sna, ox, oy, eo, touch, ex_a, has_ex_a, r, pa, sa)
         if na == 0:
             continue
-        no = 0
-        for q in range(Q):
-            if has_ex_o and ex_o[r, q]:
-                continue
-            u, v = mid_o[io, fo, q, 0], mid_o[io, fo, q, 1]
-            x = xo + co * u - sno * v
-            y = yo + sno * u + co * v
-            rr = half_o[io, fo, q] + rad_o[q]
-            lim = rr + (ea - touch)
-            dx, dy = x - ax, y - ay
-            if dx * dx + dy * dy < lim * lim:
-                po[no] = q
-                so[no, 0], so[no, 1], so[no, 2], so[no, 3] = x, y, mid_o[io, fo, q, 2], rr
-                no += 1
+        no = _cull(mid_o, half_o, rad_o, io, fo, xo, yo, co, sno, ax, ay, ea, touch, ex_o, has_ex_o, r, po, so)
         best = 0.0
         for j in range(na):
             p = pa[j]
@@ -161,7 +156,7 @@ def _deepest_rows(caps_a: Any, mid_a: Any, half_a: Any, rad_a: Any, root_a: Any,
 
 def _build() -> Callable[..., np.ndarray] | None:
     """The compiled ``_deepest_rows`` (its helpers compiled first, so that it calls theirs), or None."""
-    global _clip01, _segment_distance
+    global _clip01, _segment_distance, _cull
     if os.environ.get("STAGEFIGHT_NO_NUMBA"):
         return None
     try:
@@ -171,6 +166,7 @@ def _build() -> Callable[..., np.ndarray] | None:
     jit = numba.njit(cache=True, nogil=True)
     _clip01 = jit(_clip01)
     _segment_distance = jit(_segment_distance)
+    _cull = jit(_cull)
     return jit(_deepest_rows)  # type: ignore[no-any-return]
 
 
