@@ -295,18 +295,23 @@ def test_groups_that_can_meet_are_simulated_together() -> None:
     assert components(dataclasses.replace(story, characters=tuple(far))) == linked_groups(story)
 
 
-def test_non_opponents_who_choose_together_settle() -> None:
-    """Two boxers of neighbouring pairs side by side, 0.6 m apart: stepping toward each other at the same
-    tick collides (``collide``), and the later of the cast chooses again seeing the other's choice as
-    begun; opponents too (only when their moves would run into each other)."""
+def _side_by_side():  # type: ignore[no-untyped-def]
+    """Two boxers of neighbouring pairs of a crowd of two, side by side 0.6 m apart, entered at tick 0."""
     story = crowd(2)
-    names = [c.name for c in story.characters]
-    sim = Simulation(story, names, {"toy": view()})
+    sim = Simulation(story, [c.name for c in story.characters], {"toy": view()})
     a, b = sim.actors["P0R"], sim.actors["P1R"]
     a.x, a.y, a.heading = 0.0, 0.0, 0.0
     b.x, b.y, b.heading = 0.0, 0.6, 0.0
     for actor in sim.order:
         sim.enter(actor, 0)
+    return sim, a, b
+
+
+def test_non_opponents_who_choose_together_settle() -> None:
+    """Two boxers of neighbouring pairs side by side, 0.6 m apart: stepping toward each other at the same
+    tick collides (``collide``), and the later of the cast chooses again seeing the other's choice as
+    begun; opponents too (only when their moves would run into each other)."""
+    sim, a, b = _side_by_side()
     left, right = action("step_left_0"), action("step_right_0")
     assert sim.collide(a, left, b, right, 0) and not sim.collide(a, right, b, left, 0)
     settled = sim.settle_together([(a, left), (b, right)], 0)
@@ -323,13 +328,7 @@ def test_the_clip_performed_is_tested_itself() -> None:
     """``actors.clear_clip``: of the clips offered (a variant group, least recently used first), the
     first that passes into no body around is performed, else the least deep; a foe's striking limb is
     exempt as in the search, an ally's or a bystander's is not."""
-    story = crowd(2)
-    sim = Simulation(story, [c.name for c in story.characters], {"toy": view()})
-    a, b = sim.actors["P0R"], sim.actors["P1R"]
-    a.x, a.y, a.heading = 0.0, 0.0, 0.0
-    b.x, b.y, b.heading = 0.0, 0.6, 0.0
-    for actor in sim.order:
-        sim.enter(actor, 0)
+    sim, a, b = _side_by_side()
     left, right = action("step_left_0"), action("step_right_0")
     assert clear_clip(a, [left, right], 0, sim.actors) == right  # the step toward b sinks into it
     assert clear_clip(a, [right, left], 0, sim.actors) == right
