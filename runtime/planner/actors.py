@@ -174,6 +174,12 @@ class Actor:
         self.records.append(rec)
         return rec
 
+    def opposes(self, other: Actor) -> bool:
+        """Whether either names the other as an opponent (at any time): the solid rule's test for
+        exempting a striking part."""
+        return (other.name in {o.name for o in self.char.opponents}
+                or self.name in {o.name for o in other.char.opponents})
+
     def active_opponents(self, t: int, actors: dict[str, Actor]) -> list[tuple[Actor, str]]:
         out = []
         for o in self.char.opponents:
@@ -265,12 +271,11 @@ def clear_clip(a: Actor, clips: list[int], t: int, actors: dict[str, Actor]) -> 
     the search's samples (pincer-close: a turn's arm 9 cm through the ally's at a tick between them),
     so the clip performed is tested itself, finely."""
     x, y, h = a.pose(t) if a.records or a.duration else (a.x, a.y, a.heading)
-    foes = {o.name for o in a.char.opponents}
     others = []
     for o in actors.values():
         if o is a or not o.entered or math.dist(o.pose(t)[:2], (x, y)) >= K.SOLID_OBSTACLE_RADIUS:
             continue
-        enemy = o.name in foes or a.name in {f.name for f in o.char.opponents}
+        enemy = a.opposes(o)
         others.append((Obstacle(o.view, o.action, o.start, o.duration, o.x, o.y, o.heading, o.offset), enemy))
     if not others:
         return clips[0]

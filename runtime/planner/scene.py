@@ -321,29 +321,31 @@ class Simulation:
         for x, act in ((a, va), (b, vb)):
             px, py, h = x.pose(t) if x.records or x.duration else (x.x, x.y, x.heading)
             bodies.append(Obstacle(x.view, act, t, int(x.view.dur[act]), px, py, h))
-        enemy = b.name in {o.name for o in a.char.opponents} or a.name in {o.name for o in b.char.opponents}
+        enemy = a.opposes(b)
         return bool((begun_depth(bodies[0], bodies[1], tk, enemy) > 0).any())
 
     def solid_variant(self, a: Actor, action: int, t: int) -> int:
         """The clip ``a`` performs for its chosen ``action`` at tick t: the least recently used of its
         variant group (``pick_variant``'s order) that passes into no other body, else the least deep
         (``actors.clear_clip``)."""
-        group = a.view.variants(action)
-        if group.size == 1:
-            return int(group[0])
-        recent = a.history[-K.VARIANT_MEMORY:]
-        last = {int(g): max((i for i, h in enumerate(recent) if h == g), default=-1) for g in group}
-        return clear_clip(a, sorted((int(g) for g in group), key=lambda g: (last[g], g)), t, self.actors)
+        order = self.variant_order(a, action)
+        return order[0] if len(order) == 1 else clear_clip(a, order, t, self.actors)
 
     @staticmethod
     def pick_variant(a: Actor, action: int) -> int:
         """The least recently performed clip of the chosen action's variant group (lowest index on ties)."""
-        group = a.view.variants(action)
-        if group.size == 1:
-            return int(group[0])
+        return Simulation.variant_order(a, action)[0]
+
+    @staticmethod
+    def variant_order(a: Actor, action: int) -> list[int]:
+        """The clips of the chosen action's variant group, least recently performed first (lowest index
+        on ties)."""
+        group = [int(g) for g in a.view.variants(action)]
+        if len(group) == 1:
+            return group
         recent = a.history[-K.VARIANT_MEMORY:]
         last = {g: max((i for i, h in enumerate(recent) if h == g), default=-1) for g in group}
-        return int(min(group, key=lambda g: (last[int(g)], int(g))))
+        return sorted(group, key=lambda g: (last[g], g))
 
     def begin(self, a: Actor, act: int, t: int, *, forced: bool = False, cause: Actor | None = None,
               sim: np.ndarray | None = None, offset: np.ndarray | None = None,
