@@ -109,19 +109,41 @@ def forward_kinematics(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
 
 
 def fk(skeleton: Skeleton, root_positions: np.ndarray, rotations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Forward kinematics, vectorised over frames (a loop over joints only)."""
+    """Forward kinematics, vectorised over frames and over the joints of each level of the tree (a loop
+    over levels only: every joint's parent is on the level before, so a level's joints are one step of
+    numpy; each joint gets the same operations as one at a time, so the same bits)."""
     frames, joints = rotations.shape[:2]
     positions = np.empty((frames, joints, 3))
     global_rot = np.empty((frames, joints, 4))
     offsets = np.asarray(skeleton.offsets, dtype=float)
-    for j, p in enumerate(skeleton.parents):
-        if p < 0:
-            global_rot[:, j] = rotations[:, j]
-            positions[:, j] = root_positions
-        else:
-            global_rot[:, j] = R.qmul(global_rot[:, p], rotations[:, j])
-            positions[:, j] = positions[:, p] + R.rotate(global_rot[:, p], np.broadcast_to(offsets[j], (frames, 3)))
+    roots, levels = _levels(skeleton.parents)
+    global_rot[:, roots] = rotations[:, roots]
+    positions[:, roots] = np.asarray(root_positions)[:, None]
+    for js, ps in levels:
+        parent_rot = global_rot[:, ps]
+        global_rot[:, js] = R.qmul(parent_rot, rotations[:, js])
+        positions[:, js] = positions[:, ps] + R.rotate(parent_rot, np.broadcast_to(offsets[js], (frames, js.size, 3)))
     return positions, global_rot
+
+
+_LEVELS: dict[tuple[int, ...], tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]] = {}
+
+
+def _levels(parents: tuple[int, ...]) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
+    """The root joints, and per level of the tree below them its joints and their parents (parents come
+    first in ``parents``, so each level needs only the ones before it); cached per skeleton shape."""
+    got = _LEVELS.get(parents)
+    if got is None:
+        depth = [0] * len(parents)
+        for j, p in enumerate(parents):
+            depth[j] = 0 if p < 0 else depth[p] + 1
+        roots = np.array([j for j, p in enumerate(parents) if p < 0], np.int64)
+        levels = []
+        for d in range(1, max(depth, default=0) + 1):
+            js = np.array([j for j in range(len(parents)) if depth[j] == d], np.int64)
+            levels.append((js, np.array([parents[j] for j in js], np.int64)))
+        got = _LEVELS.setdefault(tuple(parents), (roots, levels))
+    return got
 
 
 def end_site_positions(skeleton: Skeleton, positions: np.ndarray, global_rot: np.ndarray) -> np.ndarray:
