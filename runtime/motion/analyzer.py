@@ -178,29 +178,28 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
     rises = np.flatnonzero(burst[1:] & ~burst[:-1]) + first
     falls = np.flatnonzero(burst[:-1] & ~burst[1:]) + first - 1
     raised = _hands_raised(sig)
+    down = sig.planted.all(axis=1)
     onsets, settles = [], []
     for i, r in enumerate(rises):  # down the rising speed to the last local minimum before it
         t = int(r)
         lo = int(falls[i - 1]) + 1 if i else first
         while t > lo and v[t - 1] <= v[t]:
             t -= 1
-        while raised[t] > th.overhead and t > lo:  # winding up (a sword raised overhead): over the hump before
-            while t > lo and v[t - 1] >= v[t]:
-                t -= 1
-            while t > lo and v[t - 1] <= v[t]:
-                t -= 1
-        onsets.append(t)
-    quiet = th.settle * th.burst_speed
-    for f in falls:  # down the falling speed to the first local minimum after it that is quiet
-        t = int(f)
-        while t < F - 1 and (v[t + 1] <= v[t] or v[t] > quiet):
-            t += 1
-        while raised[t] > th.overhead and t < F - 1:  # wound up, not settled: over the next hump (the cut)
-            while t < F - 1 and v[t + 1] >= v[t]:
-                t += 1
-            while t < F - 1 and (v[t + 1] <= v[t] or v[t] > quiet):
-                t += 1
-        settles.append(t)
+        # winding up (a sword raised overhead), or a foot lifted in the hump before (a step's first
+        # stride: the step started before it): over the hump
+        while t > lo:
+            k = t
+            while k > lo and v[k - 1] >= v[k]:
+                k -= 1
+            while k > lo and v[k - 1] <= v[k]:
+                k -= 1
+            if raised[t] > th.overhead or not down[k + 1:t].all():
+                t = k
+            else:
+                break
+        onsets.append(_last_stillest(v, t, lo, max(1, int(round(HELD_SPAN * fps)))))
+    for i, f in enumerate(falls):  # down the falling speed to the first valley after it where the body settled
+        settles.append(_settled(v, int(f), raised, th))
     cuts: list[int] = []
     guard_len = max(min_len, int(round(th.guard_length * fps)))
     for i, (on, off, r) in enumerate(zip(onsets, settles, rises)):
@@ -212,8 +211,10 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
             calm = np.flatnonzero(v[k:on + 1] <= STILLEST * float(v[k:on + 1].min()))
             cuts = [c for c in cuts if c != k]  # (bursts that settle together share the cut)
             cuts.append(k + int(calm[len(calm) // 2]))  # the middle of the stillest stretch
-        elif on > cuts[-1]:
+        elif on > cuts[-1] and v[on] <= th.dip * min(float(v[max(first, on - pw):on + 1].max()),
+                                                      float(v[on:on + pw + 1].max())):
             cuts[-1] = on  # the bursts run into each other: one cut, where the next action starts
+        # (else the speed only wavered about ``burst_speed``: one burst, a step whose feet lift in turn)
         cuts.append(off)
         # dips inside the burst (not in a wind-up before it: the sword stops dead overhead before the cut)
         inner = np.arange(max(on + min_len, int(r)), off - min_len + 1)
@@ -251,6 +252,60 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
         out.append(e)
     return list(zip(out[:-1], out[1:]))
 
+
+def _settled(v: np.ndarray, t: int, raised: np.ndarray, th: Thresholds) -> int:
+    """Where a burst that falls below ``burst_speed`` at ``t`` has settled: the first local minimum of ``v`` after it below ``settle`` x ``burst_speed`` (a kick's leg comes
+    down in two stages, and its first minimum is not the end), the hands not raised overhead (wound up for
+    the next cut), and no ledge: a minimum after which the speed falls below ``FURTHER`` of it before it
+    rises to ``LEDGE`` times it is the hands still easing down into the guard (the sword lowered at a
+    steady 0.25 m/s after a step back), and the body settles at the bottom of that fall."""
+    quiet = th.settle * th.burst_speed
+    stop = len(v)
+
+    def next_min(t: int) -> int:
+        while t < stop - 1 and (v[t + 1] <= v[t] or v[t] > quiet):
+            t += 1
+        return t
+
+    t = next_min(t)
+    while t < stop - 1:
+        if raised[t] > th.overhead:  # wound up, not settled: over the next hump (the cut)
+            while t < stop - 1 and v[t + 1] >= v[t]:
+                t += 1
+            t = next_min(t)
+            continue
+        after = v[t:stop]
+        above = np.flatnonzero(after >= LEDGE * v[t])
+        below = np.flatnonzero(after < FURTHER * v[t])
+        if len(below) and (not len(above) or below[0] < above[0]):
+            t = next_min(t + int(below[0]))
+            continue
+        break
+    return t
+
+
+def _last_stillest(v: np.ndarray, t: int, lo: int, span: int) -> int:
+    """The onset at the local minimum ``t`` (no earlier than ``lo``).  Held still there (``v`` under
+    ``HELD``), the noise makes the last local minimum up to 0.15 s off where the body stops: the onset is
+    the last frame within ``STILLEST`` of the least speed over the ``span`` frames up to ``t``."""
+    if v[t] >= HELD:  # a valley of motion (the top of a guard's bounce): its minimum
+        return t
+    a = max(lo, t - span)
+    calm = np.flatnonzero(v[a:t + 1] <= STILLEST * float(v[a:t + 1].min()))
+    return a + int(calm[-1])
+
+
+HELD = 0.05
+"""m/s (body size 1): a body held still (ours: the Bandai Namco sword held before the cut, 0.006-0.03;
+the bottoms of a guard's bounces, 0.07-0.15)."""
+HELD_SPAN = 0.2
+"""... over this many seconds before the last local minimum (ours: the Bandai Namco sword held before its
+third cut stops at 606, the noise's last minimum is at 614)."""
+LEDGE = 1.25
+"""A settling minimum is a ledge when the speed rises from it by less than this factor ..."""
+FURTHER = 0.5
+"""... before falling below this fraction of it (the hands easing down: the Bandai Namco sword lowered at
+0.25 m/s for 0.25 s after each step back, mean joint speed 0.10-0.12 m/s, then still at 0.02)."""
 
 STILLEST = 1.25
 """A pause's stillest stretch: its frames at most this many times its least speed (a pause held still
