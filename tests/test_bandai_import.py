@@ -97,12 +97,11 @@ def test_the_analyzer_against_our_annotations(bandai_dir: Path) -> None:
 
 
 def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
-    """The burst rule (opt-in, ``Thresholds.bursts``): 0.97 / 0.97 / 0.92 on the boxing takes (0.81 / 0.87 / 0.92
-    before session 5) (the pause
-    rule: 0.32 / 0.37 / 0.89); its walks are cut into gait cycles at the left touchdowns, as the truth is,
+    """The burst rule (opt-in, ``Thresholds.bursts``): 0.97 / 0.97 / 0.97 on the boxing takes (0.81 / 0.87 / 0.92
+    before session 5; the pause rule: 0.32 / 0.37 / 0.89); its walks are cut into gait cycles at the left touchdowns, as the truth is,
     and a cycle on the move at both ends is a walk with two foot lifts (``Rules.cycle_lifts``)."""
     fight = score(bandai_dir, FIGHT, "boxing", Thresholds(bursts=True))
-    assert fight.precision >= 0.95 and fight.recall >= 0.95 and fight.label_accuracy >= 0.91
+    assert fight.precision >= 0.95 and fight.recall >= 0.95 and fight.label_accuracy >= 0.95
     punch = score(bandai_dir, ("punch",), "boxing", Thresholds(bursts=True))
     assert punch.precision >= 0.9 and punch.recall >= 0.9 and punch.label_accuracy >= 0.9
     walks = score(bandai_dir, ("walk", "walk-back", "walk-left", "walk-right", "dash"), "boxing",
@@ -111,10 +110,12 @@ def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
     # the kick take's steps start with a weight shift before the foot leaves (the onset goes back over a hump
     # with a foot lifted), and the slash take's step backs end where the sword has settled (no ledge):
     # 1.0 / 1.0 on both (kick 0.44 / 0.57, slash 0.62 / 0.62 before; session 5)
+    # (labels: a captured step also sets a foot down 15 cm away, a dodge leans out and back, a thrust is
+    # something happening; kick 0.75 -> 1.0, slash 0.78 -> 1.0)
     kick = score(bandai_dir, ("kick",), "boxing", Thresholds(bursts=True))
-    assert kick.precision >= 0.9 and kick.recall >= 0.9, kick
+    assert min(kick.precision, kick.recall, kick.label_accuracy) >= 0.9, kick
     slash = score(bandai_dir, ("slash",), "sword", Thresholds(bursts=True))
-    assert slash.precision >= 0.9 and slash.recall >= 0.9 and slash.label_accuracy >= 0.6, slash
+    assert min(slash.precision, slash.recall, slash.label_accuracy) >= 0.9, slash
 
 
 def test_a_take_recorded_apart_is_bridged_not_dropped() -> None:

@@ -158,8 +158,12 @@ def _captured_segment(sig: Signals, th: Thresholds, min_len: int, max_len: int) 
     A performer never rests exactly: the guard bounces, a walk take never pauses, and a blow starts at
     the bottom of the last bounce rather than at the stillest frame of the pause.  So: *bursts* are the
     stretches where the mean joint speed ``v`` is above ``burst_speed`` (body size 1); a burst runs back
-    from its first frame down the rising speed to the last local minimum before it (the onset) and on
-    from its last frame down the falling speed to the first local minimum after it (the body settled).
+    from its first frame down the rising speed to the last local minimum before it (the onset; further
+    back over the hump before it when a foot left the floor in that hump: a step's weight shift and first
+    foot come before the speed reaches ``burst_speed``; at the end of a held stillness, ``_last_stillest``)
+    and on from its last frame down the falling speed to the first quiet local minimum after it that is
+    no ledge (the body settled, ``_settled``).  A burst that rises again before the last one settled is
+    the same action unless the speed between is a ``dip`` (the fist back before the step back).
     A cut is at every onset and every settling, so a pause between two bursts is an action of its own
     (a guard) when it lasts ``guard_length``, and one cut (in its stillest stretch) when shorter.  Arms
     raised overhead (``overhead``, ``_hands_raised``) are winding up: no onset, settling or dip there.  Inside a burst an

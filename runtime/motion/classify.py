@@ -125,6 +125,10 @@ class Rules:
     """A slip takes the head aside this far, metres."""
     step: float = 0.12
     """A step travels this far, metres."""
+    step_foot: float | None = None
+    """Captured takes only (``rules_for``): a step also sets a foot down this far from where it was, metres,
+    however little the root follows it (a boxer's step to the side with the back foot dragging after it).
+    The generated fighters keep the root's rule (None)."""
     walk: float = 0.40
     """A walk in guard travels this far, metres ..."""
     walk_lifts: int = 3
@@ -174,6 +178,14 @@ class Rules:
     """A block or parry moves the point this far away and back (ending within half of it)."""
     dodge_lean: float = 0.10
     """A dodge is a step with the trunk leaning this far (rad) away from the blow."""
+    lean_and_back: bool = False
+    """Captured takes only (``rules_for``): a dodge's lean is a lean out and back again (``trunk_sway``,
+    ``trunk_back_sway``), not a trunk that ends otherwise than it started (a swordsman straightening up from
+    his cut as he steps back).  The generated swordsmen start every action upright and keep the rule (False)."""
+    attack_active: bool = False
+    """Captured takes only (``rules_for``): a thrust is something happening, the mean joint speed peaking at
+    ``active`` or more (a guard's hands creeping forward 10 cm are no thrust).  The generated swordsmen keep
+    the rule without it (False)."""
     hand_for_blade: float = 0.37
     """Without a sword joint the sword hand stands for the blade's point: its distances are about this
     fraction of the point's (a 0.55 m arm and a 0.95 m blade turning about the shoulder) ..."""
@@ -218,6 +230,11 @@ CAPTURED_CYCLE_LIFTS = 2
 """Foot lifts of a captured gait cycle (``Rules.cycle_lifts``): one cycle, left touchdown to left
 touchdown, lifts each foot once (ours: the Bandai Namco walk to the right's middle cycle counted two and
 read as a step)."""
+
+CAPTURED_STEP_FOOT = 0.15
+"""Metres (body size 1): a captured step sets a foot down this far from where it was (``Rules.step_foot``).
+Ours, measured on the Bandai Namco takes: a guard's feet shift 6 cm at most between the steps, the steps set a
+foot down 21-39 cm away (a step to the right after a kick: the right foot 21 cm, the root 11 cm)."""
 
 LIMB_SPEEDS = ("kick_speed", "punch_speed", "hook_speed", "uppercut_up_speed", "parry_speed", "slash_speed")
 """The rules' least peak speeds of a fist, a foot or the blade: measured on a capture's frames, a peak
@@ -265,6 +282,9 @@ def rules_for(capture_fps: float | None, rules: Rules = RULES) -> Rules:
     scaled["run_is_walk"] = True
     scaled["turn"] = max(rules.turn, CAPTURED_TURN)
     scaled["cycle_lifts"] = CAPTURED_CYCLE_LIFTS
+    scaled["step_foot"] = CAPTURED_STEP_FOOT
+    scaled["lean_and_back"] = True
+    scaled["attack_active"] = True
     return replace(rules, **scaled)
 
 
@@ -313,7 +333,8 @@ def _common_start(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]] | None:
 def _step(f: SegmentFeatures, r: Rules, names: dict[str, str]) -> tuple[str, list[str]] | None:
     """A step: which way the root travelled (``names`` maps forward/back/left/right to tags)."""
     du, dv = f.displacement
-    if (du * du + dv * dv) ** 0.5 < r.step or f.lifts < 1:
+    far = (du * du + dv * dv) ** 0.5 >= r.step or (r.step_foot is not None and f.foot_travel >= r.step_foot)
+    if not far or f.lifts < 1:
         return None
     if abs(du) >= abs(dv):
         way = "forward" if du > 0 else "back"
@@ -459,9 +480,13 @@ def _sword(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
         return "turn", [_side(f.turn)]
     got = _step(f, r, {"forward": "step_forward", "back": "step_back", "left": "step_left", "right": "step_right"})
     if got:
-        leaning = f.trunk_roll >= r.dodge_lean or f.trunk_back >= r.dodge_lean
+        if r.lean_and_back:
+            leaning = f.trunk_sway >= r.dodge_lean or f.trunk_back_sway >= r.dodge_lean
+        else:
+            leaning = f.trunk_roll >= r.dodge_lean or f.trunk_back >= r.dodge_lean
         return ("dodge", [got[1][1]]) if leaning and got[1][1] != "forward" else got
-    if tip.reach >= r.thrust_reach * k and tip.extension >= r.thrust_extension:
+    if (tip.reach >= r.thrust_reach * k and tip.extension >= r.thrust_extension
+            and (not r.attack_active or f.still >= r.active)):
         return "thrust", []
     if tip.excursion >= r.blade_excursion * k and tip.away <= 0.5 * tip.excursion:
         return ("parry" if f.duration < r.beat_time else "block"), []

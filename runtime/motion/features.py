@@ -139,6 +139,12 @@ class SegmentFeatures:
     """... and over the last 15 %."""
     still: float
     """Peak mean joint speed over the segment, m/s / size."""
+    foot_travel: float = 0.0
+    """The farther of the two feet's floor travel from the first frame to the last, metres / size (a step
+    sets a foot down somewhere else, however little the root follows it)."""
+    trunk_back_sway: float = 0.0
+    """Largest backward bend of the trunk away from the even change between its first and last pitch
+    (leaning back and up again, not straightening from a bow), rad."""
 
 
 def _tip_track(tips: np.ndarray, anchor: np.ndarray, length: float, chest_h: float, fps: float,
@@ -301,4 +307,7 @@ def measure(sig: Signals, start: int, end: int) -> SegmentFeatures:
         speed_start=float(fsp[:max(3, int(0.15 * n))].mean() / size),
         speed_end=float(fsp[-max(3, int(0.15 * n)):].mean() / size),
         still=float(sig.speed[sl].max()),
+        foot_travel=float(max(np.linalg.norm(cap(f"{s}_foot", 0)[-1, :2] - cap(f"{s}_foot", 0)[0, :2])
+                              for s in ("left", "right")) / size),
+        trunk_back_sway=float(-(pitch - np.linspace(pitch[0], pitch[-1], n)).min()) if n else 0.0,
     )

@@ -73,8 +73,8 @@ class Thresholds:
     # sessions rest exactly between actions and keep the rules above, byte for byte
     bursts: bool = False
     """Cut captured takes by bursts of motion (``analyzer._captured_segment``) rather than at pauses.  Off
-    by default: on the Bandai Namco boxing takes it scores 0.81 / 0.87 (boundary precision / recall) where
-    the pause rule scores 0.32 / 0.37, and the motion graph now keeps its walk cycles, but two fighters of
+    by default: on the Bandai Namco boxing takes it scores 0.97 / 0.97 (boundary precision / recall; 0.81 /
+    0.87 before session 5) where the pause rule scores 0.32 / 0.37, and the motion graph now keeps its walk cycles, but two fighters of
     the library land fewer blows with it (2 on seven seeds of the duel, the pause rule's 12: it leaves
     them few short steps to close in with; docs/motion-library.md)."""
     burst_speed: float = 0.55
