@@ -84,10 +84,12 @@ class Thresholds:
     """... and settles at the first local minimum of the speed after it below this fraction of
     ``burst_speed`` (ours: a kick's leg comes down in two stages, and its first minimum is not the end;
     the onset needs no such level: a jab starts at the bottom of the guard's last bounce, at any height)."""
-    guard_length: float = 0.5
+    guard_length: float = 0.47
     """... and a pause between two bursts is a guard of its own when it lasts this many seconds, else one
-    cut at its stillest frame (ours: the Bandai Namco guards between jabs last 0.6-0.7 s; a sword
-    settling after the cut before the step back, 0.3 s, is a breath between two moves)."""
+    cut at its stillest frame (ours: the Bandai Namco guards last 0.5 s (the sword's, after its first step
+    back) to 0.7 s (between jabs); a sword settling after the cut before the step back, 0.33 s, and a kick's
+    leg down before the step after it, 0.43 s, are breaths between two moves.  Session 5 moved it from 0.5,
+    the shortest guard itself, to between the classes: at 50 fps that guard read as a breath)."""
     overhead: float = 0.2
     """... and a burst does not start where a hand is this far (metres, body size 1) above the head joint:
     the arms are winding up (a sword raised overhead stops dead before the cut), and the onset is before
