@@ -110,8 +110,8 @@ def test_cutting_captured_takes_by_bursts(bandai_dir: Path) -> None:
     # the kick take's steps start with a weight shift before the foot leaves (the onset goes back over a hump
     # with a foot lifted), and the slash take's step backs end where the sword has settled (no ledge):
     # 1.0 / 1.0 on both (kick 0.44 / 0.57, slash 0.62 / 0.62 before; session 5)
-    # (labels: a captured step also sets a foot down 15 cm away, a dodge leans out and back, a thrust is
-    # something happening; kick 0.75 -> 1.0, slash 0.78 -> 1.0)
+    # (labels: a captured step also sets a foot down 15 cm away, a dodge leans out and back, a thrust drives
+    # the point fast; kick 0.75 -> 1.0, slash 0.78 -> 1.0)
     kick = score(bandai_dir, ("kick",), "boxing", Thresholds(bursts=True))
     assert min(kick.precision, kick.recall, kick.label_accuracy) >= 0.9, kick
     slash = score(bandai_dir, ("slash",), "sword", Thresholds(bursts=True))

@@ -182,10 +182,9 @@ class Rules:
     """Captured takes only (``rules_for``): a dodge's lean is a lean out and back again (``trunk_sway``,
     ``trunk_back_sway``), not a trunk that ends otherwise than it started (a swordsman straightening up from
     his cut as he steps back).  The generated swordsmen start every action upright and keep the rule (False)."""
-    attack_active: bool = False
-    """Captured takes only (``rules_for``): a thrust is something happening, the mean joint speed peaking at
-    ``active`` or more (a guard's hands creeping forward 10 cm are no thrust).  The generated swordsmen keep
-    the rule without it (False)."""
+    thrust_speed: float | None = None
+    """Captured takes only (``rules_for``): a thrust drives the point this fast, m/s (a guard's hands creeping
+    forward 10 cm are no thrust).  The generated swordsmen keep the rule without it (None)."""
     hand_for_blade: float = 0.37
     """Without a sword joint the sword hand stands for the blade's point: its distances are about this
     fraction of the point's (a 0.55 m arm and a 0.95 m blade turning about the shoulder) ..."""
@@ -236,6 +235,11 @@ CAPTURED_STEP_FOOT = 0.15
 Ours, measured on the Bandai Namco takes: a guard's feet shift 6 cm at most between the steps, the steps set a
 foot down 21-39 cm away (a step to the right after a kick: the right foot 21 cm, the root 11 cm)."""
 
+CAPTURED_THRUST_SPEED = 4.0
+"""m/s, the blade's point (``Rules.thrust_speed``; the sword hand standing in for it, ``hand_speed_for_blade``
+of it: 1 m/s).  Ours: the Bandai Namco swordsman's hands creep 10 cm forward in his guard at 0.44 m/s and
+read as a thrust; CMU 02_09's thrusts drive the hand at 2.4-3.5 m/s."""
+
 LIMB_SPEEDS = ("kick_speed", "punch_speed", "hook_speed", "uppercut_up_speed", "parry_speed", "slash_speed")
 """The rules' least peak speeds of a fist, a foot or the blade: measured on a capture's frames, a peak
 reads lower at a lower frame rate (``capture_factor``).  Upper bounds (``parry_other``) stay: a blurred
@@ -284,7 +288,7 @@ def rules_for(capture_fps: float | None, rules: Rules = RULES) -> Rules:
     scaled["cycle_lifts"] = CAPTURED_CYCLE_LIFTS
     scaled["step_foot"] = CAPTURED_STEP_FOOT
     scaled["lean_and_back"] = True
-    scaled["attack_active"] = True
+    scaled["thrust_speed"] = CAPTURED_THRUST_SPEED * k
     return replace(rules, **scaled)
 
 
@@ -486,7 +490,7 @@ def _sword(f: SegmentFeatures, r: Rules) -> tuple[str, list[str]]:
             leaning = f.trunk_roll >= r.dodge_lean or f.trunk_back >= r.dodge_lean
         return ("dodge", [got[1][1]]) if leaning and got[1][1] != "forward" else got
     if (tip.reach >= r.thrust_reach * k and tip.extension >= r.thrust_extension
-            and (not r.attack_active or f.still >= r.active)):
+            and (r.thrust_speed is None or tip.speed >= r.thrust_speed * ks)):
         return "thrust", []
     if tip.excursion >= r.blade_excursion * k and tip.away <= 0.5 * tip.excursion:
         return ("parry" if f.duration < r.beat_time else "block"), []
