@@ -126,6 +126,19 @@ def _stick_figure() -> Skeleton:
     return Skeleton(names, parents, offsets, end_sites=((11, (0.0, 0.12, 0.0)),))
 
 
+@pytest.mark.parametrize("library", ["boxing", "sword"])
+def test_a_generated_session_read_from_its_file_keeps_its_rules(library: str) -> None:
+    """``motions build --score`` reads the built-in sessions back from their BVH files (a file rate): marked
+    ``generated``, they keep the pause cutter and the rules they were tuned with, whatever the captured
+    takes' rules and cutter (session 5: the captured step, dodge and thrust rules changed their scores)."""
+    from dataclasses import replace
+
+    motion, _ = short_session(library)
+    want = analyze(motion, vocabulary=library)
+    read = replace(motion, meta={**motion.meta, "file_fps": 60.0, "generated": True})
+    assert analyze(read, vocabulary=library, thresholds=Thresholds(bursts=True)) == want
+
+
 def _swings(frames: int, bumps: list[tuple[int, int]], joint: int = 15, angle: float = 1.4) -> Motion:
     """A standing figure that raises its right arm and lowers it again during each ``(start, end)``
     while sweeping it across (from rest to rest; at the top it reverses but keeps sweeping), still in

@@ -109,8 +109,9 @@ def _score(name: str, cache: str | None) -> None:
     from runtime.motion.annotations import read_resampled
     from runtime.motion.bodyparts import map_body_parts
     from runtime.motion.build import FPS, guess_vocabulary, merge_takes
-    from runtime.motion.libraries import inputs_for
+    from runtime.motion.libraries import combined_names, inputs_for
     from runtime.motion.signals import facing_calibration, signals
+    from runtime.motion.vocabulary import BUILTIN
 
     spec = inputs_for(name, cache_dir=cache)
     pairs = [(b, a) for b, a in zip(spec.bvh, spec.annotations) if a is not None]
@@ -122,6 +123,9 @@ def _score(name: str, cache: str | None) -> None:
     voc = None
     loaded = [bvh.load(b, scale=spec.scale, fps=FPS) for b, _ in pairs]
     loaded = merge_takes(name, loaded, [b.name for b, _ in pairs])
+    if all(n in BUILTIN for n in (combined_names(name) or [name])):
+        for m in loaded:  # the built-in libraries' generated sessions keep their rules (classify.capture_rate)
+            m.meta["generated"] = True
     parts = map_body_parts(loaded[0].skeleton, spec.overrides) if spec.overrides else None
     head_forward = facing_calibration(loaded, parts or map_body_parts(loaded[0].skeleton))
     for (b, a), m in zip(pairs, loaded):

@@ -307,8 +307,12 @@ def classify(sig: Signals, segments: Sequence[tuple[int, int]], vocabulary: str 
 
 
 def capture_rate(sig: Signals) -> float | None:
-    """The frame rate the session was captured at (its file's, before any resampling)."""
+    """The frame rate the session was captured at (its file's, before any resampling); None for a generated
+    session, even read back from its BVH file (``meta["generated"]``, ``motions build --score``): the
+    built-in libraries keep the rules they were tuned with, none of the captured takes' rules."""
     meta = sig.motion.meta
+    if meta.get("generated"):
+        return None
     got = meta.get("resampled_from", meta.get("file_fps"))
     return float(got) if got else None
 

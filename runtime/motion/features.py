@@ -260,7 +260,7 @@ def measure(sig: Signals, start: int, end: int) -> SegmentFeatures:
     rh = sig.root_height[sl]
     up = rh > LYING_FRACTION * stand
     airborne = lifted[:, 0] & lifted[:, 1] & up
-    if "file_fps" in sig.motion.meta:
+    if "file_fps" in sig.motion.meta and not sig.motion.meta.get("generated"):
         # a captured take: a foot rolling from heel to toe has neither end still for a frame or two of
         # every stride, though it is on the floor; flight is both feet off it (generated feet plant
         # exactly, and keep the rule as it was)
