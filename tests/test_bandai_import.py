@@ -223,3 +223,30 @@ def test_a_fighter_of_the_library_walks_where_the_story_sends_it(bandai_dir: Pat
     x, y = root[:, 0], -root[:, 2]  # story axes: y is the world's -z
     near = [float(np.hypot(x - px, y - py).min()) for px, py in ((2.0, 0.0), (2.0, 2.0))]
     assert near[0] < 0.8 and near[1] < 0.2, near  # measured 0.67 (the corner cut) and 0.04 m
+
+
+def test_a_captured_walk_gives_its_cycles_and_their_half_steps(bandai_dir: Path) -> None:
+    """The burst cutter's gait cycles (1.4 m each) stay, and each cycle also gives the two half-cycle steps
+    between the left and right touchdowns (``build.half_steps``): 0.6-0.75 m, what a fighter 2 m from
+    its opponent closes in with; the side walks' cycles give none (``build.SIDEWAYS``)."""
+    from runtime.motion.build import half_steps
+
+    every = takes(bandai_dir)
+    motions = merge_takes("walks", [bvh.load(f, fps=FPS) for f in every])
+    parts = map_body_parts(motions[0].skeleton)
+    head = facing_calibration(motions, parts)
+    got = {}
+    for f, m in zip(every, motions):
+        if f.name.removesuffix("_normal_001.bvh") not in ("walk", "walk-left"):
+            continue
+        sig = signals(m, parts, head_forward=head)
+        cut = analyzer.analyze(m, vocabulary="boxing", sig=sig, thresholds=Thresholds(bursts=True))
+        got[f.name] = (cut, half_steps(sig, cut, "boxing"), sig)
+    cycles, halves, sig = got["walk_normal_001.bvh"]
+    root = sig.positions[:, 0][:, [0, 2]]
+    walk = [a for a in cycles if a.base == "walk"]
+    assert len(walk) == 5 and len(halves) >= 2 * (len(walk) - 2)
+    for h in halves:
+        assert h.base == "walk" and any(a.start <= h.start and h.end <= a.end for a in walk)
+        assert 0.5 <= float(np.linalg.norm(root[h.end] - root[h.start])) <= 0.8
+    assert not got["walk-left_normal_001.bvh"][1]

@@ -29,11 +29,12 @@ from runtime.errors import LibraryError
 from runtime.progress import LineProgress
 
 from . import rotations as R
+from . import signals as _signals
 from .analyzer import segment
 from .annotate import attack_info, defence_info, striking_part
 from .annotations import ActionAnnotation
 from .bodyparts import map_body_parts
-from .classify import classify
+from .classify import capture_rate, classify
 from .combination import combination_table
 from .features import to_action_frame
 from .graph import pose_features, plan_graph, to_networkx
@@ -53,6 +54,16 @@ BONE_SLACK = 0.002
 """... plus this many metres (bones of zero length, mocap rounding)."""
 LOCOMOTION_MIN = 0.10
 """A transition counts as locomotion for ``top_speed`` when it travels at least this far, metres."""
+GAIT_BASES = frozenset({"walk", "walk_back", "run"})
+"""The base tags of a gait cycle: a captured take's cycles also give their half-cycle steps (``half_steps``)."""
+SIDEWAYS = frozenset({"left", "right"})
+"""... but not a sideways gait's (``walk_left``): its half steps would give the guard node steps whose trunk
+faces 45-55 degrees off the heading (the side-walk takes' trunk and travel disagree that much); measured
+on the duel story: fewer blows with them (docs/motion-library.md)."""
+HALF_STEP = (0.3, 0.9)
+"""Metres (body size 1): a half-cycle step, from one foot's touchdown to the other's, travels this far to
+be kept (ours: the Bandai Namco walks' half cycles carry 0.6-0.75 m; shorter is a shuffle at a gait's
+edge, longer a stride of a dash the planner cannot stop)."""
 
 Progress = LineProgress
 
@@ -113,7 +124,10 @@ def _actions_of(sig: Signals, manual: Sequence[ActionAnnotation] | None, vocabul
         manual = [m for m in manual if m.start < F]
     if manual and manual[0].start <= sig.start + 1 and manual[-1].end >= F - 1:
         return list(manual)
-    analyzed = classify(sig, segment(sig, cycles=vocabulary == "running"), vocabulary)
+    th = _signals.THRESHOLDS  # looked up now: a measurement may switch the cutter
+    analyzed = classify(sig, segment(sig, cycles=vocabulary == "running", thresholds=th), vocabulary)
+    if th.bursts and capture_rate(sig) is not None and vocabulary != "running":
+        analyzed = analyzed + half_steps(sig, analyzed, vocabulary)
     if not manual:
         return analyzed
     merged = amend(analyzed, manual)
@@ -123,6 +137,35 @@ def _actions_of(sig: Signals, manual: Sequence[ActionAnnotation] | None, vocabul
         relabelled = {(r.start, r.end): r for r in classify(sig, trimmed, vocabulary)}
         merged = [relabelled.get((a.start, a.end), a) if id(a) not in manual_ids else a for a in merged]
     return merged
+
+
+def half_steps(sig: Signals, actions: Sequence[ActionAnnotation], vocabulary: str) -> list[ActionAnnotation]:
+    """Each gait cycle's two half-cycle steps, as actions of their own beside the cycle (which stays).
+
+    The burst cutter cuts a captured walk into whole cycles (left touchdown to left touchdown, 1.1 s and
+    1.4 m for the Bandai Namco performer): no fighter closes the last metre into reach with them.  Cut
+    again at the right foot's touchdown inside the cycle (the one nearest its middle), a cycle gives a
+    step from the left touchdown to the right and one from the right to the left, each of ``HALF_STEP``
+    metres (labelled by the classifier), whose right-touchdown pose the motion graph places with the
+    poses it is near (``graph.plan_graph``).  Only pieces of at least ``min_length`` are kept."""
+    th = _signals.THRESHOLDS
+    min_len = max(2, int(round(th.min_length * sig.fps)))
+    right = sig.planted[:, 1]
+    downs = np.flatnonzero(right[1:] & ~right[:-1]) + 1
+    root = sig.positions[:, 0][:, [0, 2]]
+    pieces = []
+    for a in actions:
+        if a.base not in GAIT_BASES or SIDEWAYS & set(a.modifiers):
+            continue
+        inner = downs[(downs >= a.start + min_len) & (downs <= a.end - min_len)]
+        if not len(inner):
+            continue
+        k = int(inner[np.argmin(np.abs(inner - 0.5 * (a.start + a.end)))])
+        for s, e in ((a.start, k), (k, a.end)):
+            d = float(np.linalg.norm(root[min(e, sig.frames - 1)] - root[s])) / sig.size
+            if HALF_STEP[0] <= d <= HALF_STEP[1]:
+                pieces.append((s, e))
+    return classify(sig, pieces, vocabulary) if pieces else []
 
 
 def build_library(name: str, motions: Sequence[Motion], annotations: Sequence[Sequence[ActionAnnotation] | None],
