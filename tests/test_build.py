@@ -154,3 +154,28 @@ def test_vocabulary_guess() -> None:
     assert guess_vocabulary("cmu_sword", [box], parts) == "sword"
     assert guess_vocabulary("mine", [box], parts, ["02_03_run.bvh"]) == "running"
     assert guess_vocabulary("mine", [box], parts) == "boxing"
+
+
+def test_a_gait_cycle_also_gives_its_half_steps(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``build.half_steps``: a forward gait cycle (left touchdown to left touchdown) is cut again at the right
+    foot's touchdown nearest its middle, into two steps offered beside it; a side walk's cycle, a guard and
+    a half that travels too little give none."""
+    from types import SimpleNamespace
+
+    from runtime.motion import build
+
+    monkeypatch.setattr(build, "classify", lambda sig, pieces, voc: [ActionAnnotation(s, e, "walk", "transition", ())
+                                                                     for s, e in pieces])
+    F, fps = 300, 60.0
+    planted = np.zeros((F, 2), bool)
+    for t in (60, 100, 230):  # right touchdowns (each held 10 frames)
+        planted[t:t + 10, 1] = True
+    pos = np.zeros((F, 1, 3))
+    pos[:, 0, 0] = np.r_[np.linspace(0.0, 1.4, 130), np.full(F - 130, 1.4)]  # 1.4 m over the first cycle
+    sig = SimpleNamespace(fps=fps, frames=F, size=1.0, planted=planted, positions=pos)
+    cycle = ActionAnnotation(0, 129, "walk", "transition", ())
+    side = ActionAnnotation(0, 129, "walk", "transition", ("left",))  # the same stretch, walked sideways
+    still = ActionAnnotation(200, 299, "walk", "transition", ())  # a right touchdown, but no travel
+    guard = ActionAnnotation(0, 129, "guard", "transition", ())
+    got = build.half_steps(sig, [cycle, side, still, guard], "boxing")  # type: ignore[arg-type]
+    assert [(a.start, a.end) for a in got] == [(0, 60), (60, 129)]  # 60 is nearer the middle than 100 (0.65, 0.75 m)
