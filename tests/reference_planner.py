@@ -540,7 +540,8 @@ class Reference:
 
     def striking_parts(self, i: int, s: P, t: int) -> set[int]:
         """Parts of player i exempt at tick t when facing an opponent: an attack's striking part (and a
-        grab's other hand), with the arm or leg behind a hand or a foot, once its active frames began."""
+        grab's other hand), with the forearm or shin behind a hand or a foot, once its active frames began
+        (a blow's upper arm and thigh stay solid, a grab's do not: ``pruning.striking``)."""
         v = self.pl[i].view
         if v.category[s.act] != ATTACK or t - s.t0 < int(v.active[s.act, 0]):
             return set()
@@ -550,7 +551,9 @@ class Reference:
             if k < 0:
                 continue
             out.add(k)
-            for tip, chain in (("_hand", ("_upper_arm", "_lower_arm")), ("_foot", ("_thigh", "_shin"))):
+            upper = bool(v.is_catch[s.act])  # a blow's upper arm or thigh stays solid, a grab's does not
+            for tip, chain in (("_hand", ("_upper_arm", "_lower_arm") if upper else ("_lower_arm",)),
+                               ("_foot", ("_thigh", "_shin") if upper else ("_shin",))):
                 side = names[k][: -len(tip)]
                 if names[k].endswith(tip) and side in ("left", "right"):
                     out.update(names.index(side + x) for x in chain if side + x in names)

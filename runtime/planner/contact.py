@@ -60,8 +60,19 @@ def _placed(p: np.ndarray, px: np.ndarray, py: np.ndarray, cs: np.ndarray, sn: n
     return place3(p, px.reshape(shape), py.reshape(shape), cs.reshape(shape), sn.reshape(shape))
 
 
-def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Hits:
-    """The earliest contact on each row within ticks [lo, hi] (inclusive), over all attacker/victim pairs."""
+def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray, *,
+               performed: bool = False) -> Hits:
+    """The earliest contact on each row within ticks [lo, hi] (inclusive), over all attacker/victim pairs.
+
+    ``performed``: the scene's contact pass over the clips as they play (``Simulation.step_contacts``,
+    issue 10 item 2): a blow's striking part (not a catch's hands) meets what it touches over the whole
+    clip, not only over its active frames.  The captured active frames are where the blow was meant to
+    land, but against a body nearer than the capture's the fist arrives earlier (tight-ring: a hook 11
+    cm into a torso at frames 4-9 of its 10-17 active, a jab through a guarding forearm at frame 5 of
+    7-14), and a touch nobody records is neither stopped at the surface (``reach``) nor a block.  A
+    touch before the active frames is the blow arriving early (a hit or a block as in them); one after
+    them is the strike on its way back and counts as a block (no damage, no response: it stops there).
+    The search keeps the active frames (its samples are coarser, and it scores the blow as captured)."""
     n = rows.size
     best = Hits(rows, np.full(n, NEVER, np.int64), np.full(n, -1, np.int64), np.full(n, -1, np.int64),
                 np.full(n, -1, np.int64), np.zeros(n), np.zeros(n, bool), np.zeros(n, bool))
@@ -74,8 +85,11 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
         cand = (sp >= 0) & ~b.landed[rows, i] & (vi.category[act] == ATTACK)
         if not cand.any():
             continue
-        w0 = b.t0[rows, i] + vi.active[act, 0]
-        w1 = np.minimum(b.t0[rows, i] + vi.active[act, 1] - 1, b.t0[rows, i] + b.dur[rows, i])
+        whole = performed & ~vi.is_catch[act]  # the performed clip's contact: over the whole of it
+        # the whole clip from its first frame on the active frames' grid (the samples the search takes, and more)
+        w0 = b.t0[rows, i] + np.where(whole, vi.active[act, 0] % step, vi.active[act, 0])
+        late = b.t0[rows, i] + vi.active[act, 1]  # from here on a touch is the strike coming back
+        w1 = np.minimum(np.where(whole, b.t0[rows, i] + b.dur[rows, i], late - 1), b.t0[rows, i] + b.dur[rows, i])
         s0 = np.maximum(lo, w0)
         s1 = np.minimum(hi, w1)
         cand &= s0 <= s1
@@ -193,7 +207,8 @@ def first_hits(game: Game, b: Batch, rows: np.ndarray, lo: np.ndarray, hi: np.nd
                 best.victim[idx] = j
                 best.part[idx] = part[better]
                 best.speed[idx] = speed[better]
-                best.blocked[idx] = blocked[better] & ~catch[better]
+                back = tick >= late[sel]  # the strike on its way back (only where ``performed``)
+                best.blocked[idx] = (blocked[better] | back[better]) & ~catch[better]
                 best.catch[idx] = catch[better]
     return best
 

@@ -428,9 +428,19 @@ def striking(v: LibView, act: np.ndarray, since: np.ndarray, up: bool | np.ndarr
     exempts facing an opponent who can be struck (``up``): an attack's striking limb from its first
     active frame on; None when there is none.  (Exempting the limb behind the striking part only during
     the active frames was tried: tight-ring 23 -> 20 frames over 5 cm, but a close fighter's every
-    blow was pruned by its forearm after them, and bystander's HERO threw none, 2 -> 0 directions.)"""
+    blow was pruned by its forearm after them, and bystander's HERO threw none, 2 -> 0 directions.)
+    The upper arm or thigh of a blow (not of a grab, whose arms close round the body) is never
+    exempt: the blow's contact, a block or a hit, is the
+    striking part's (``contact.first_hits``), and after it the drawn fist or foot and the forearm or shin
+    that carries it rest on the surface (``reach``), but nothing moves an upper arm out of a body
+    (tight-ring: a jab's upper arm 10 cm through the guarding upper arm, two blocks recorded)."""
     on = (v.category[act] == ATTACK) & (since >= v.active[act, 0]) & up
-    return v.strike_limb[act] & on[:, None] if on.any() else None
+    if not on.any():
+        return None
+    if "_strike_exempt" not in v.__dict__:  # built once per view: a blow's limb without its upper part
+        upper = np.array([n.endswith(("_upper_arm", "_thigh")) for n in v.lib.part_names])
+        v.__dict__["_strike_exempt"] = v.strike_limb & ~(upper[None, :] & ~v.is_catch[:, None])
+    return v.__dict__["_strike_exempt"][act] & on[:, None]
 
 
 def begun_depth(a: Obstacle, b: Obstacle, ticks: np.ndarray, enemy: bool) -> np.ndarray:

@@ -415,7 +415,7 @@ class Simulation:
         h: Hits | None = None
         if len(present) > 1:
             b = root_batch(game)
-            h = first_hits(game, b, np.array([0]), np.array([lo]), np.array([hi]))
+            h = first_hits(game, b, np.array([0]), np.array([lo]), np.array([hi]), performed=True)
             if h.tick[0] <= hi:
                 hit_tick = int(h.tick[0])
         prop = self.first_prop_collision(lo, hit_tick if hit_tick is not None else hi)
@@ -446,7 +446,7 @@ class Simulation:
             b = root_batch(game)
             b.landed[0, :] = True  # only k's blow is looked for
             b.landed[0, k] = game.root[k].landed
-            h = first_hits(game, b, np.array([0]), np.array([tick]), np.array([tick]))
+            h = first_hits(game, b, np.array([0]), np.array([tick]), np.array([tick]), performed=True)
             if int(h.tick[0]) == tick:
                 out.append((present[k], present[int(h.victim[0])], h))
         return out
