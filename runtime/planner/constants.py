@@ -234,8 +234,9 @@ Ours: the paper asks only that bodies not "brutally overlap"; issue 10 asks that
 and the rule is sampled (``PENETRATION_STEP``), so 3 cm are left for the motion between samples: two
 bodies may graze (clothes, a guard touching a guard) but not pass into each other.  Exempt, between
 opponents only and facing one who can be struck (not ``DOWNED``): an attack's striking part(s) from its
-first active frame to its end, and the limb behind them, against any part of the other (the blow, block
-or grab that ``contact.first_hits`` resolves)."""
+first active frame to its end, and the forearm or shin behind them (a grab's whole arms; never a blow's
+upper arm or thigh: ``pruning.striking``), against any part of the other (the blow, block or grab that
+``contact.first_hits`` resolves)."""
 TOUCH_SLACK = 0.02
 """The rule's fallback when every action of a node sinks deeper than ``TOUCH_DEPTH`` (bodies already
 tangled at the decision, or hemmed in): keep the least deep, and those within this much (metres) of it,

@@ -9,6 +9,11 @@ samples).  The first contact decides: touching an arm, a hand or a sword is a
 block (no damage); otherwise the most vulnerable part touched is hit, with
 D = |V| / V0 * w_part, V the tip's speed at that tick.  A catch (the running
 library's grab) counts any contact of either hand: both reach out and close.
+That is the search's rule.  The scene, playing the chosen clips out between
+decisions, tests a blow's striking part over the whole clip (``performed``):
+a touch before the active frames is the blow arriving early, one after them
+the strike coming back, which counts as a block, so that every touch of a
+fist, foot or blade is recorded and stopped at the surface (``reach``).
 
 The response a blow forces is chosen from its speed and the part hit
 (``response_tag``) and, among the library's clips of that kind, the one whose

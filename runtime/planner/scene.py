@@ -461,8 +461,8 @@ class Simulation:
         blocked, catch = bool(h.blocked[0]), bool(h.catch[0])
         w = float(view.part_weight[int(h.part[0])])
         damage = 0.0 if blocked or catch else speed / K.VELOCITY_NORMALISER * w
-        if striking is None:
-            att.landed = True
+        if striking is None or (att.action, att.start) == striking:
+            att.landed = True  # a trade's attack not cut by the first blow is spent too (else found again)
         sec = t / K.TICKS_PER_SECOND
         if blocked:
             self.events.append(Event(sec, "blocked", att.name, vic.name, BlockDetail(part, att.view.lib.actions[act].name)))
