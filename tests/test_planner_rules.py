@@ -126,7 +126,9 @@ def test_a_fast_blow_to_the_head_forces_a_fall() -> None:
     sim = Simulation(story, ["A", "B"], {"toy": view()})
     a, b = sim.actors["A"], sim.actors["B"]
     a.x, a.y, a.heading = 0.0, 0.0, 0.0
-    b.x, b.y, b.heading = 0.8, 0.0, math.pi
+    # 5 cm aside: the scene meets the jab over its whole way (``first_hits(performed=True)``), and square on
+    # at 0.8 m its fist sweeps through B's guarding hands before the head (a block)
+    b.x, b.y, b.heading = 0.76, 0.05, math.pi
     for actor in (a, b):
         sim.enter(actor, 0)
     sim.begin(a, action("jab_0"), 0)
