@@ -415,7 +415,7 @@ class Simulation:
         h: Hits | None = None
         if len(present) > 1:
             b = root_batch(game)
-            h = first_hits(game, b, np.array([0]), np.array([lo]), np.array([hi]))
+            h = first_hits(game, b, np.array([0]), np.array([lo]), np.array([hi]), performed=True)
             if h.tick[0] <= hi:
                 hit_tick = int(h.tick[0])
         prop = self.first_prop_collision(lo, hit_tick if hit_tick is not None else hi)
@@ -446,7 +446,7 @@ class Simulation:
             b = root_batch(game)
             b.landed[0, :] = True  # only k's blow is looked for
             b.landed[0, k] = game.root[k].landed
-            h = first_hits(game, b, np.array([0]), np.array([tick]), np.array([tick]))
+            h = first_hits(game, b, np.array([0]), np.array([tick]), np.array([tick]), performed=True)
             if int(h.tick[0]) == tick:
                 out.append((present[k], present[int(h.victim[0])], h))
         return out
@@ -461,8 +461,8 @@ class Simulation:
         blocked, catch = bool(h.blocked[0]), bool(h.catch[0])
         w = float(view.part_weight[int(h.part[0])])
         damage = 0.0 if blocked or catch else speed / K.VELOCITY_NORMALISER * w
-        if striking is None:
-            att.landed = True
+        if striking is None or (att.action, att.start) == striking:
+            att.landed = True  # a trade's attack not cut by the first blow is spent too (else found again)
         sec = t / K.TICKS_PER_SECOND
         if blocked:
             self.events.append(Event(sec, "blocked", att.name, vic.name, BlockDetail(part, att.view.lib.actions[act].name)))
