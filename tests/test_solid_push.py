@@ -3,7 +3,8 @@
 Hand-made capsules: a victim's response that would pass into the striker is pushed away from it,
 never faster than ``RESPONSE_PUSH_SPEED`` and never back; a response that stays clear is not pushed;
 a neighbour on the far side turns the push (a fan of directions); a push that cannot clear (the body
-held in a ring of others) is refused.
+held in a ring of others) is refused; the push is measured on the body as drawn (the blend from where
+the blow found it), and the simulated posture the blend starts from is carried with it.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import numpy as np
 
 from runtime.planner import constants as K
 from runtime.planner.geometry import segment_distance
-from runtime.planner.physics import DT, push_clear, simulate
+from runtime.planner.physics import DT, as_drawn, carry_sim, push_clear, response_blend_weights, simulate
 from runtime.planner.props import Box
 
 
@@ -91,6 +92,31 @@ def test_a_clear_straight_push_is_not_turned() -> None:
     striker = _pole(np.zeros(n))
     off = push_clear(victim, R, [(striker, R), (_pole(np.zeros(n), 2.0), R)], np.array([1.0, 0.0]))
     assert off is not None and np.allclose(off[:, 1], 0.0)
+
+
+def test_the_push_is_measured_as_drawn() -> None:
+    """Issue 10, spiral-knockdown: the response clip steps clear of the striker at once, but the drawn blend
+    starts where the blow found the victim (in the striker's arm) and takes ``RESPONSE_BLEND_TICKS`` to
+    reach the clip; measured on the clip alone there was nothing to push, measured as drawn the push
+    clears the drawn body, and the blend's start is carried by the same push."""
+    n = 30
+    victim = _pole(np.full(n, 0.35))                  # the clip: clear of the striker from its first tick
+    found = _pole(np.full(K.RESPONSE_BLEND_TICKS, 0.22))  # where the blow found it: 8 cm into the striker
+    striker = _pole(np.zeros(n))
+    away = np.array([1.0, 0.0])
+    assert push_clear(victim, R, [(striker, R)], away) is None
+    off = push_clear(victim, R, [(striker, R)], away, start=found)
+    assert off is not None and (off[:, 0] >= 0).all() and np.allclose(off[:, 1], 0.0)
+    drawn = as_drawn(victim, found)
+    w = response_blend_weights(K.RESPONSE_BLEND_TICKS)
+    assert np.allclose(drawn[:K.RESPONSE_BLEND_TICKS, 0, 0, 0], 0.22 * (1 - w) + 0.35 * w)
+    assert (np.diff(w) > 0).all() and w[-1] < 1.0
+    drawn[..., :2] += off[:, None, None, :]
+    assert _depth(drawn, striker, 0.15).max() <= K.RESPONSE_PUSH_DEPTH + 1e-9
+    sim = np.zeros((K.PHYSICS_TICKS + 1, 3, 3))
+    carried = carry_sim(sim, off)
+    assert np.allclose(carried[..., :2], off[: K.PHYSICS_TICKS + 1, None])
+    assert np.allclose(carried[..., 2], 0.0) and carry_sim(sim, None) is sim
 
 
 def test_particles_struck_by_a_prop_keep_their_clearance() -> None:

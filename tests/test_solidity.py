@@ -344,3 +344,30 @@ def test_opponents_exempt_the_blow_in_the_same_tick_check() -> None:
     tk = np.arange(1, int(v.dur[action("jab_0")]) + 1)
     assert (begun_depth(jab, guard, tk, False) > 0).any()
     assert not (begun_depth(jab, guard, tk, True) > 0).any()
+
+
+def test_a_blocked_blow_drives_the_guard_back() -> None:
+    """``Simulation.drive_back`` (issue 10 item 2, wall-duel: a blocked jab's forearm 19 cm in the guard's
+    torso): the striker's jab plays on, its arm exempt in the search; the guard it met is carried away
+    from the striker, from the block's tick on, until the jab no longer passes into it."""
+    sim, a, _ = _side_by_side()
+    foe = sim.actors["P0B"]
+    jab, guard = action("jab_0"), action("guard_0")
+    sim.begin(a, jab, 0, at=(0.0, 0.0, 0.0))
+    sim.begin(foe, guard, 0, at=(0.55, 0.0, np.pi))
+    tk = np.arange(0, int(a.view.dur[jab]) + 1)
+
+    def depth() -> np.ndarray:
+        mine, theirs = sim.caps_at(a, tk), sim.caps_at(foe, tk)
+        dist = np.stack([np.linalg.norm(mine[:, :, None, e] - theirs[:, None, :, f], axis=-1)
+                         for e in (0, 1) for f in (0, 1)]).min(axis=0)  # end-point distance: enough to see it move
+        return (a.view.radii[None, :, None] + foe.view.radii[None, None, :] - dist).max(axis=(1, 2))
+
+    before = depth()
+    t = int(np.argmax(before > K.RESPONSE_PUSH_DEPTH))
+    assert t > 0 and before.max() > K.SOLID_DEEP_DEPTH
+    sim.drive_back(foe, t, a)
+    assert foe.offset is not None and foe.records[-1].offset is foe.offset
+    assert np.allclose(foe.offset[:t], 0.0) and (foe.offset[t:, 0] >= -1e-12).all()
+    assert foe.offset[-1, 0] > 0.0
+    assert depth()[t + 1:].max() < before[t + 1:].max()

@@ -174,6 +174,17 @@ class Actor:
         self.records.append(rec)
         return rec
 
+    def carry(self, t: int, push: np.ndarray) -> None:
+        """Carry the body along the floor by ``push`` (n, 2), row k at tick t + k (held after its last row),
+        from tick t on through the rest of the current action: its ``offset`` (and its record's) gains the
+        push, zero before t.  A guard driven back by the blow it stopped (``Simulation.blow``)."""
+        rows = self.duration + 1
+        k = np.clip(np.arange(rows) - (t - self.start), 0, len(push) - 1)
+        add = np.where((np.arange(rows) >= t - self.start)[:, None], push[k], 0.0)
+        self.offset = add if self.offset is None else self.offset[np.minimum(np.arange(rows), len(self.offset) - 1)] + add
+        if self.records:
+            self.records[-1].offset = self.offset
+
     def opposes(self, other: Actor) -> bool:
         """Whether either names the other as an opponent (at any time): the solid rule's test for
         exempting a striking part."""

@@ -147,15 +147,42 @@ def match_response(sim_rel: np.ndarray, sim_vel: np.ndarray, starts: np.ndarray,
     return int(np.argmin(d))
 
 
+def response_blend_weights(m: int) -> np.ndarray:
+    """The weight (m,) of the response clip in the drawn pose at each of its first m ticks: the drawn
+    response is blended in from the simulated posture over ``RESPONSE_BLEND_TICKS`` by a smoothstep
+    (``tracks.tick_poses``, whose weights these are), so its first ticks are mostly the posture of the
+    blow, not the clip's."""
+    x = (np.arange(m) + 1.0) / (K.RESPONSE_BLEND_TICKS + 1.0)
+    return np.minimum(x * x * (3.0 - 2.0 * x), 1.0)
+
+
+def as_drawn(mine: np.ndarray, start: np.ndarray | None) -> np.ndarray:
+    """A response's capsules (n, P, 2, 3) as the drawn blend shows them: over its first ticks mixed from
+    ``start`` (m, P, 2, 3: the body as the blow found it, at those ticks) by ``response_blend_weights``
+    (capsule ends interpolated: near enough to the slerped rotations over a sixth of a second).  Issue 10:
+    the push was measured on the clip alone while the drawn body, still mostly where the blow found it,
+    stayed in the striker's arm (spiral-knockdown, 15 cm two ticks after the hit)."""
+    if start is None or len(start) == 0:
+        return mine
+    m = min(len(start), len(mine), K.RESPONSE_BLEND_TICKS)
+    w = response_blend_weights(m)[:, None, None, None]
+    out = mine.copy()
+    out[:m] = start[:m] * (1.0 - w) + mine[:m] * w
+    return out
+
+
 def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarray, np.ndarray]],
-               direction: np.ndarray, limit: float = K.RESPONSE_PUSH_DEPTH) -> np.ndarray | None:
+               direction: np.ndarray, limit: float = K.RESPONSE_PUSH_DEPTH,
+               start: np.ndarray | None = None) -> np.ndarray | None:
     """The floor offset (n, 2) that carries a forced response clear of the other bodies, or None when it
     never goes deeper than ``limit`` into them.
 
     ``mine`` (n, P, 2, 3): the response's floor capsules, one row per tick from the response's start;
     ``theirs``: each other body's capsules over the same ticks (n, Q, 2, 3) and radii (Q,);
-    ``direction`` (2,): the floor direction of the push (from the one who struck toward the victim).
-    The push goes along ``direction`` when that leaves no tick deeper than ``SOLID_DEEP_DEPTH``; when it
+    ``direction`` (2,): the floor direction of the push (from the one who struck toward the victim);
+    ``start``: the body as the blow found it over the blend's first ticks (``as_drawn``): the push is
+    measured on the body as drawn, and the caller carries the simulated posture the blend starts from
+    by the same push (``carry_sim``).  The push goes along ``direction`` when that leaves no tick deeper than ``SOLID_DEEP_DEPTH``; when it
     does not (a crowd's neighbour stands on that side, issue 10: tight-ring), along the fan of directions
     turned ``RESPONSE_PUSH_FAN_DEGREES`` at a time up to ``RESPONSE_PUSH_FAN_MAX`` either way, the one
     that leaves fewest ticks that deep, then the least push (then the least turn). A push that leaves
@@ -164,6 +191,7 @@ def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarra
     n = mine.shape[0]
     if n == 0 or not theirs:
         return None
+    mine = as_drawn(mine, start)
     base = _push_along(mine, radii, theirs, np.array([float(direction[0]), float(direction[1]), 0.0]), limit)
     if base is None:
         return None
@@ -189,6 +217,17 @@ def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarra
     if best[0] >= before:
         return None
     return best[3][:, None] * best[4][None, :2]
+
+
+def carry_sim(sim: np.ndarray, offset: np.ndarray | None) -> np.ndarray:
+    """The simulated particles (k, J, 3) a response's drawn blend starts from, carried by its push
+    ``offset`` (n, 2) tick by tick (held after its last row): the blend mixes the particles' posture into
+    the pushed clip, so unpushed particles would bring the body back into what the push cleared."""
+    if offset is None:
+        return sim
+    out = np.array(sim, np.float64, copy=True)
+    out[..., :2] += offset[np.minimum(np.arange(len(out)), len(offset) - 1)][:, None]
+    return out
 
 
 def _push_along(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarray, np.ndarray]],

@@ -39,7 +39,7 @@ from .directions import Directions
 from .game import Game, Player, PlayerState
 from .geometry import place3, segment_distance, turn3
 from .libview import LibView, chosen_from
-from .physics import heading_frame, match_response, push_clear, response_costs, simulate
+from .physics import carry_sim, heading_frame, match_response, push_clear, response_costs, simulate
 from .props import Box, capsule_points, slide, throw, throw_side
 from .pruning import Obstacle, begun_depth
 from .search import SearchLimits, SubtreePool, search
@@ -382,7 +382,9 @@ class Simulation:
         d = np.array([x - ax, y - ay])
         n = float(np.linalg.norm(d))
         d = d / n if n > 1e-9 else np.array([-math.cos(h), -math.sin(h)])
-        offset = push_clear(mine, vic.view.radii, theirs, d)
+        # measured as drawn: the blend's first ticks show the body as the blow found it (its action played on)
+        start = self.caps_at(vic, t + frames[:K.RESPONSE_BLEND_TICKS])
+        offset = push_clear(mine, vic.view.radii, theirs, d, start=start)
         if self.standing_boxes:
             pts, r = capsule_points(mine if offset is None else mine + np.concatenate(
                 [offset, np.zeros((len(offset), 1))], axis=1)[:, None, None], vic.view.radii)
@@ -390,6 +392,33 @@ class Simulation:
             if slid is not None:
                 offset = slid if offset is None else offset + slid
         return offset
+
+    def drive_back(self, vic: Actor, t: int, att: Actor) -> None:
+        """A blocked blow drives the guard back: ``vic``'s current action, from tick t to its end, carried
+        clear of the other bodies as a forced response is (``physics.push_clear``: the striker's blow
+        plays on, its arm exempt in the search, and went on through the guard into the torso; issue 10,
+        wall-duel: a blocked jab's forearm 19 cm in the guard's torso)."""
+        if vic.duration <= 0 or t >= vic.end:
+            return
+        ticks_on = t + np.arange(vic.end - t + 1)
+        x, y, h = vic.pose(t)
+        theirs = [(self.caps_at(o, ticks_on), o.view.radii) for o in self.order
+                  if o is not vic and o.entered and math.dist(o.pose(t)[:2], (x, y)) < K.SOLID_OBSTACLE_RADIUS]
+        ax, ay, _ = att.pose(t)
+        d = np.array([x - ax, y - ay])
+        n = float(np.linalg.norm(d))
+        d = d / n if n > 1e-9 else np.array([-math.cos(h), -math.sin(h)])
+        mine = self.caps_at(vic, ticks_on)
+        push = push_clear(mine, vic.view.radii, theirs, d)
+        if push is None:
+            return
+        if self.standing_boxes:  # not into a wall
+            pts, r = capsule_points(mine + np.concatenate([push, np.zeros((len(push), 1))], axis=1)[:, None, None],
+                                    vic.view.radii)
+            slid = slide(pts, r, self.standing_boxes)
+            if slid is not None:
+                push = push + slid
+        vic.carry(t, push)
 
     # ---- blows and props ---------------------------------------------------
     def exec_game(self) -> tuple[Game, list[Actor]]:
@@ -466,6 +495,7 @@ class Simulation:
         sec = t / K.TICKS_PER_SECOND
         if blocked:
             self.events.append(Event(sec, "blocked", att.name, vic.name, BlockDetail(part, att.view.lib.actions[act].name)))
+            self.drive_back(vic, t, att)
             return
         kind = "catch" if catch else "hit"
         tag = response_tag(view, part, speed, catch, int(view.reeling[vic.action]))
@@ -478,7 +508,8 @@ class Simulation:
         tip_dir = self.tip_direction(att, t, act, start)
         struck = view.lib.parts[int(h.part[0])].joint_a
         clip, sim = self.physical_response(vic, tag, t, struck, tip_dir * speed * K.IMPULSE_TRANSFER)
-        self.begin(vic, clip, t, forced=True, cause=att, sim=sim, offset=self.clear_of_bodies(vic, clip, t, att))
+        offset = self.clear_of_bodies(vic, clip, t, att)
+        self.begin(vic, clip, t, forced=True, cause=att, sim=carry_sim(sim, offset), offset=offset)
 
     def tip_direction(self, a: Actor, t: int, act: int, start: int) -> np.ndarray:
         """The floor-space direction the striking tip of ``a``'s attack ``act`` (begun at ``start``) moves in at
