@@ -68,9 +68,11 @@ def test_a_neighbour_on_the_far_side_turns_the_push() -> None:
     the push turns (a fan either side of away-from-the-striker, at most a right angle) and carries the
     victim clear of both, never toward the striker, within the push's speed and size limits."""
     n = 30
-    victim = _pole(np.linspace(0.30, 0.10, n))      # the stagger steps back into the striker at x = 0
+    # the stagger steps back into the striker at x = 0, then forward again: pushed straight, it ends in the
+    # neighbour behind, clear of it at the blow (a push starts from nothing: it cannot leave a body it starts in)
+    victim = _pole(np.concatenate([np.linspace(0.32, 0.10, 15), np.linspace(0.10, 0.32, 15)]))
     striker = _pole(np.zeros(n))
-    neighbour = _pole(np.full(n, 0.45))              # behind the victim, a straight push runs into it
+    neighbour = _pole(np.full(n, 0.64))
     away = np.array([1.0, 0.0])
     off = push_clear(victim, R, [(striker, R), (neighbour, R)], away)
     assert off is not None
@@ -101,7 +103,7 @@ def test_the_push_is_measured_as_drawn() -> None:
     clears the drawn body, and the blend's start is carried by the same push."""
     n = 30
     victim = _pole(np.full(n, 0.35))                  # the clip: clear of the striker from its first tick
-    found = _pole(np.full(K.RESPONSE_BLEND_TICKS, 0.22))  # where the blow found it: 8 cm into the striker
+    found = _pole(np.linspace(0.30, 0.0, K.RESPONSE_BLEND_TICKS))  # as the blow found it: stepping in
     striker = _pole(np.zeros(n))
     away = np.array([1.0, 0.0])
     assert push_clear(victim, R, [(striker, R)], away) is None
@@ -109,7 +111,7 @@ def test_the_push_is_measured_as_drawn() -> None:
     assert off is not None and (off[:, 0] >= 0).all() and np.allclose(off[:, 1], 0.0)
     drawn = as_drawn(victim, found)
     w = response_blend_weights(K.RESPONSE_BLEND_TICKS)
-    assert np.allclose(drawn[:K.RESPONSE_BLEND_TICKS, 0, 0, 0], 0.22 * (1 - w) + 0.35 * w)
+    assert np.allclose(drawn[:K.RESPONSE_BLEND_TICKS, 0, 0, 0], found[:, 0, 0, 0] * (1 - w) + 0.35 * w)
     assert (np.diff(w) > 0).all() and w[-1] < 1.0
     drawn[..., :2] += off[:, None, None, :]
     assert _depth(drawn, striker, 0.15).max() <= K.RESPONSE_PUSH_DEPTH + 1e-9

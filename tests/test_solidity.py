@@ -371,3 +371,8 @@ def test_a_blocked_blow_drives_the_guard_back() -> None:
     assert np.allclose(foe.offset[:t], 0.0) and (foe.offset[t:, 0] >= -1e-12).all()
     assert foe.offset[-1, 0] > 0.0
     assert depth()[t + 1:].max() < before[t + 1:].max()
+    end = foe.end  # a search after the push places the guard where it is drawn (``Actor.carried_frame``)
+    assert np.allclose(foe.carried_frame(end), (foe.x + foe.offset[-1, 0], foe.y + foe.offset[-1, 1]))
+    game, present = sim.exec_game(end)  # the contact pass too
+    root = game.root[present.index(foe)]
+    assert np.allclose((root.x, root.y), foe.carried_frame(end))

@@ -174,6 +174,16 @@ class Actor:
         self.records.append(rec)
         return rec
 
+    def carried_frame(self, t: int) -> tuple[float, float]:
+        """The current action's floor frame (x, y) carried by its ``offset`` as it stands at tick t: where a
+        search, which has no offsets, places the action (a pushed response or a guard driven back is drawn
+        there, not where it began; issue 10, spiral-knockdown: a boxer circling onto the hand of a fallen
+        fighter pushed 20 cm from where its opponent's search saw it)."""
+        if self.offset is None:
+            return self.x, self.y
+        o = self.offset[min(max(t - self.start, 0), len(self.offset) - 1)]
+        return self.x + float(o[0]), self.y + float(o[1])
+
     def carry(self, t: int, push: np.ndarray) -> None:
         """Carry the body along the floor by ``push`` (n, 2), row k at tick t + k (held after its last row),
         from tick t on through the rest of the current action: its ``offset`` (and its record's) gains the
@@ -241,8 +251,9 @@ def build_game(decider: Actor, t: int, actors: dict[str, Actor], rules_of, stand
             path_needs=np.array([bool(cp.actions) for cp in path], bool),
             rules=tuple(rules_of(a, index, actors)),
         ))
+        ax, ay = a.carried_frame(t)
         root.append(PlayerState(
-            action=a.action, start=a.start, x=a.x, y=a.y, heading=a.heading, forced=a.forced,
+            action=a.action, start=a.start, x=ax, y=ay, heading=a.heading, forced=a.forced,
             cause=_cause_index(a, index, actors) if a.cause >= 0 else -1,
             landed=a.landed, checkpoint=a.path.checkpoint, arrived=a.path.arrived, req_done=a.path.required_done,
             history=tuple(a.history[-K.RECENT_ACTIONS:]), zero_length=a.duration == 0,

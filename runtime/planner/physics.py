@@ -186,7 +186,8 @@ def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarra
     does not (a crowd's neighbour stands on that side, issue 10: tight-ring), along the fan of directions
     turned ``RESPONSE_PUSH_FAN_DEGREES`` at a time up to ``RESPONSE_PUSH_FAN_MAX`` either way, the one
     that leaves fewest ticks that deep, then the least push (then the least turn). A push that leaves
-    as many ticks that deep as it found is not made.
+    as many ticks that deep as it found, or carries the body deeper into another than it ever was, is
+    not made.
     """
     n = mine.shape[0]
     if n == 0 or not theirs:
@@ -195,12 +196,12 @@ def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarra
     base = _push_along(mine, radii, theirs, np.array([float(direction[0]), float(direction[1]), 0.0]), limit)
     if base is None:
         return None
-    s, d, before, after = base
+    s, d, before, after, worst_before, worst_after = base
     if before == 0:  # nothing deeper than SOLID_DEEP_DEPTH to leave: no push (as along one direction)
         return None
     if after == 0:
         return s[:, None] * d[None, :2]
-    best = (after, float(s.max()), 0.0, s, d)
+    best = (after, float(s.max()), 0.0, s, d, worst_after)
     step = math.radians(K.RESPONSE_PUSH_FAN_DEGREES)
     c0, s0 = float(direction[0]), float(direction[1])
     for k in range(1, int(K.RESPONSE_PUSH_FAN_MAX // K.RESPONSE_PUSH_FAN_DEGREES) + 1):
@@ -210,11 +211,11 @@ def push_clear(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarra
             got = _push_along(mine, radii, theirs, dk, limit)
             if got is None:
                 continue
-            sk, _, _, ak = got
+            sk, _, _, ak, _, wk = got
             key = (ak, float(sk.max()), abs(a))
             if key < best[:3]:
-                best = (*key, sk, dk)
-    if best[0] >= before:
+                best = (*key, sk, dk, wk)
+    if best[0] >= before or best[5] > worst_before:  # no fewer deep ticks, or deeper into someone than before
         return None
     return best[3][:, None] * best[4][None, :2]
 
@@ -231,12 +232,14 @@ def carry_sim(sim: np.ndarray, offset: np.ndarray | None) -> np.ndarray:
 
 
 def _push_along(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarray, np.ndarray]],
-                d: np.ndarray, limit: float) -> tuple[np.ndarray, np.ndarray, int, int] | None:
-    """``push_clear`` along one floor direction d (3,): the push s (n,), d, and the ticks deeper than
-    ``SOLID_DEEP_DEPTH`` before and after it; None when the response never goes deeper than ``limit``.
+                d: np.ndarray, limit: float) -> tuple[np.ndarray, np.ndarray, int, int, float, float] | None:
+    """``push_clear`` along one floor direction d (3,): the push s (n,), d, the ticks deeper than
+    ``SOLID_DEEP_DEPTH`` before and after it, and the deepest overlap before and after it; None when the response never goes deeper than ``limit``.
     Per tick the push s is found by fixed-point steps (each adds the remaining depth); a body once
     pushed stays pushed (s never decreases), and the push starts early enough that it never moves
-    faster than ``RESPONSE_PUSH_SPEED``; at most ``RESPONSE_PUSH_MAX``."""
+    faster than ``RESPONSE_PUSH_SPEED``, from nothing at the response's start (at most that speed
+    times k + 1 ticks at row k: where the first ticks need more, the body is left that much short);
+    at most ``RESPONSE_PUSH_MAX``."""
     n = mine.shape[0]
 
     def deepest(s: np.ndarray) -> np.ndarray:
@@ -262,4 +265,9 @@ def _push_along(mine: np.ndarray, radii: np.ndarray, theirs: list[tuple[np.ndarr
     ramp = K.RESPONSE_PUSH_SPEED * DT
     for k in range(n - 2, -1, -1):  # start early enough not to jump
         s[k] = max(s[k], s[k + 1] - ramp)
-    return s, d, int((before > K.SOLID_DEEP_DEPTH).sum()), int((deepest(s) > K.SOLID_DEEP_DEPTH).sum())
+    # ...but never before the blow: from nothing at the response's start, at most that speed (a push the
+    # first ticks need faster is cut to it; measured as drawn, the blend's start no longer hides a jump)
+    s = np.minimum(s, ramp * np.arange(1, n + 1))
+    after = deepest(s)
+    return s, d, int((before > K.SOLID_DEEP_DEPTH).sum()), int((after > K.SOLID_DEEP_DEPTH).sum()), \
+        float(before.max()), float(after.max())

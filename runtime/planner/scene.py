@@ -421,13 +421,13 @@ class Simulation:
         vic.carry(t, push)
 
     # ---- blows and props ---------------------------------------------------
-    def exec_game(self) -> tuple[Game, list[Actor]]:
+    def exec_game(self, t: int) -> tuple[Game, list[Actor]]:
         present = [a for a in self.order if a.entered]
         players, root = [], []
         for a in present:
             phase = a.char.phase_at(0)
             players.append(Player(a.name, +1, a.view, phase.competitive, phase.cooperative))
-            root.append(PlayerState(a.action, a.start, a.x, a.y, a.heading, a.forced, -1, a.landed,
+            root.append(PlayerState(a.action, a.start, *a.carried_frame(t), a.heading, a.forced, -1, a.landed,
                                     zero_length=a.duration == 0))
         idx = {a.name: i for i, a in enumerate(present)}
         enemies = np.zeros((len(present), len(present)), bool)
@@ -439,7 +439,7 @@ class Simulation:
 
     def step_contacts(self, lo: int, hi: int) -> int | None:
         """Apply the earliest blow or prop collision in [lo, hi]; its tick, or None when there is none."""
-        game, present = self.exec_game()
+        game, present = self.exec_game(lo)
         hit_tick = None
         h: Hits | None = None
         if len(present) > 1:

@@ -135,6 +135,13 @@ def _box_signed_distance(q: np.ndarray, half: np.ndarray) -> np.ndarray:
 
 GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 
+PROP_INSIDE_DEPTH = 1.0e-4
+"""A body is counted inside a prop when a part is deeper than this (metres), not merely > 0: a body slid
+along a wall (``props.slide``) rests exactly on its face, and there the sign of a depth of a few
+micrometres depends on the rounding of the prop's size in timeline.json and on float32 capsules (issue 10:
+the planner's count and the independent one from the files differed by 5 frames of wall-duel, all at
+depths under 0.01 mm).  0.1 mm is far under anything drawn (ours)."""
+
 
 def segment_box_depth(p: np.ndarray, q: np.ndarray, radius: np.ndarray, half: np.ndarray) -> np.ndarray:
     """How deep capsules p-q (..., 3, box frame) of ``radius`` are in a box of half extents ``half``:
@@ -211,7 +218,7 @@ def solidity(tracks: Sequence[CharacterTrack], props: Sequence[PropTrack], fps: 
                           a=a, part_a=pa, b=o, part_b=pb)
     in_prop, which = _bodies_in_props(b, props, frame_count)
     deepest_in_prop = None
-    if np.isfinite(in_prop).any() and in_prop.max() > 0:
+    if np.isfinite(in_prop).any() and in_prop.max() > PROP_INSIDE_DEPTH:
         k = int(np.argmax(in_prop))
         name, part, prop = which[k]
         deepest_in_prop = PropOverlap(depth_m=round(float(in_prop[k]), 4), frame=k, time=round(k / fps, 3),
@@ -221,7 +228,7 @@ def solidity(tracks: Sequence[CharacterTrack], props: Sequence[PropTrack], fps: 
         frames_over_2cm=int((best > K.SOLID_TOUCH_DEPTH).sum()),
         frames_over_5cm=int((best > K.SOLID_DEEP_DEPTH).sum()),
         deepest=deepest,
-        prop_frames=int((in_prop > 0.0).sum()),
+        prop_frames=int((in_prop > PROP_INSIDE_DEPTH).sum()),
         prop_frames_over_5cm=int((in_prop > K.SOLID_DEEP_DEPTH).sum()),
         deepest_in_prop=deepest_in_prop,
     )

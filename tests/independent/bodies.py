@@ -26,6 +26,10 @@ PENETRATION_DEPTH), to reproduce its number beside ours."""
 THRESHOLDS = (0.02, 0.05)
 """Frames are counted over 2 cm and over 5 cm (issue 10)."""
 
+INSIDE_DEPTH = 1.0e-4
+"""A part counts as inside a prop when deeper than 0.1 mm: a body resting on a wall's face is at a depth of a
+few micrometres either side of 0, set by the rounding of the files (the planner counts the same way)."""
+
 CONTACT_WINDOW = 0.25
 """Seconds around a hit, block or catch between two characters in which their touching counts as the
 blow's contact (reported apart: issue 10 lets opponents touch where a blow makes contact)."""
@@ -184,17 +188,17 @@ def props_inside(scene: Scene) -> dict[str, Any]:
             dmax = dep.max(axis=1)
             pbest[f] = np.maximum(pbest[f], dmax)
             kk = int(np.argmax(dmax))
-            if dmax[kk] > 0 and (deepest is None or dmax[kk] > deepest["depth_m"]):
+            if dmax[kk] > INSIDE_DEPTH and (deepest is None or dmax[kk] > deepest["depth_m"]):
                 deepest = {"depth_m": round(float(dmax[kk]), 4), "frame": int(f[kk]), "time": round(f[kk] / scene.fps, 3),
                            "who": c.name, "part": c.part_names[int(np.argmax(dep[kk]))], "prop": p.name,
                            "joints_inside": int(joints_in[kk]), "joints": int(c.joints.shape[1])}
-        inside = pbest > 0
+        inside = pbest > INSIDE_DEPTH
         runs = _runs(np.flatnonzero(inside))
         per_prop.append({"prop": p.name, "moving": p.moving, "frames_inside": int(inside.sum()),
                          "frames_over_5cm": int((pbest > 0.05).sum()),
                          "spans": [[round(s / scene.fps, 3), round(e / scene.fps, 3)] for s, e in runs]})
         best = np.maximum(best, pbest)
-    return {"frames_inside": int((best > 0).sum()), "frames_over_5cm": int((best > 0.05).sum()),
+    return {"frames_inside": int((best > INSIDE_DEPTH).sum()), "frames_over_5cm": int((best > 0.05).sum()),
             "deepest": deepest, "props": per_prop}
 
 
