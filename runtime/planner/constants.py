@@ -218,6 +218,13 @@ to recoil (ours)."""
 CATCH_RELEASE_TICKS = 10
 """A catch's hands rest on the runaway while the grab is active (its active frames), then let go over
 this many ticks (1/6 s, about a blend; ours)."""
+CATCH_ARM_DEPTH = 0.03
+"""A catch's hold is let go at the ticks where drawing a hand onto the runaway carries the catcher's arm
+(hand, forearm, upper arm) deeper than this, metres, into the runaway's body (``reach._hold_limbs``):
+``TOUCH_DEPTH`` and a centimetre for the frames between ticks, under the 5 cm of issue 10 (ours)."""
+CATCH_HOLD_ROUNDS = 3
+"""Rounds of ``reach._hold_limbs``: rest the hands with the hold, let it go where an arm went in, again;
+the last round's pose stands (measured: two suffice on chase-lanes' and pincer-close's catches; ours)."""
 CATCH_MAX_PULL = 0.35
 """While a catch holds, a hand that is off the body is drawn onto it by at most this much, metres: the
 second hand of a grab closing on the runaway (measured on chase-lanes: it starts up to 78 cm off, the

@@ -41,6 +41,7 @@ from runtime.timeline import Event
 
 from . import constants as K
 from .actors import Actor, Record
+from .geometry import segment_distance
 
 
 @dataclass(frozen=True)
@@ -359,8 +360,56 @@ def rest_on_surfaces(actors: Sequence[Actor], poses: Mapping[str, Mapping[str, n
                     if who is not att or part not in parts:
                         _rest_limb(who.view.lib, pw, tt, part, other.view.lib, body, free)
         body = world_points(vic.view.lib, pv["root"][tt], pv["rots"][tt])[2]
+        if catch:
+            _hold_limbs(lib, pa, tt, parts, vic.view.lib, body, hold)
+        else:
+            for part in parts:
+                _rest_limb(lib, pa, tt, part, vic.view.lib, body, hold)
+
+
+def _hold_limbs(lib: MotionLibrary, pose: Mapping[str, np.ndarray], tt: np.ndarray, parts: list[int],
+                other: MotionLibrary, body: np.ndarray, hold: np.ndarray) -> None:
+    """A catch's hands ``parts`` rested on ``body`` and drawn onto it by ``hold`` (``_rest_limb``), with the
+    hold let go at the ticks where drawing a hand there carries its arm (upper arm, forearm or hand)
+    deeper than ``CATCH_ARM_DEPTH`` into the body, eased over ``CATCH_RELEASE_TICKS`` either side.
+
+    Issue 10 item 2: the two-bone IK carries the hand onto the runaway and bends the elbow where it must,
+    and a hand drawn round to the runaway's back or flank took the forearm and upper arm 5-10 cm through
+    the runaway's arm or torso (chase-lanes, pincer-close, the-catch: every catch frame over 5 cm once the
+    catcher is held back, ``scene.Simulation.hold_back``).  There the hand only rests where it is."""
+    saved = pose["rots"][tt].copy()
+    arm = _arm_parts(lib, parts)
+    radii_a = np.array([lib.parts[i].radius for i in arm])
+    radii = np.array([p.radius for p in other.parts])
+    for rnd in range(K.CATCH_HOLD_ROUNDS):
         for part in parts:
-            _rest_limb(lib, pa, tt, part, vic.view.lib, body, hold)
+            _rest_limb(lib, pose, tt, part, other, body, hold)
+        if rnd == K.CATCH_HOLD_ROUNDS - 1 or not arm:
+            break
+        caps = world_points(lib, pose["root"][tt], pose["rots"][tt])[2][:, arm]
+        dist = segment_distance(caps[:, :, None, 0], caps[:, :, None, 1], body[:, None, :, 0], body[:, None, :, 1])
+        deep = (radii_a[None, :, None] + radii[None, None, :] - dist).max(axis=(1, 2))
+        bad = (deep > K.CATCH_ARM_DEPTH) & (hold > 0.0)
+        if not bad.any():
+            break
+        k = np.arange(tt.size)
+        near = np.abs(k[:, None] - k[bad][None, :]).min(axis=1)  # ticks to the nearest bad one
+        hold = np.minimum(hold, np.clip(near / K.CATCH_RELEASE_TICKS, 0.0, 1.0))
+        pose["rots"][tt] = saved
+
+
+def _arm_parts(lib: MotionLibrary, parts: list[int]) -> list[int]:
+    """The parts of the limbs that carry ``parts`` (each hand, its forearm and upper arm)."""
+    out: list[int] = []
+    for part in parts:
+        chain = limb_chain(lib, part) if part >= 0 else None
+        if chain is None:
+            continue
+        joints = {chain.root, chain.mid, chain.end}
+        out += [i for i, p in enumerate(lib.parts) if p.joint_a in joints and p.joint_b in joints and i not in out]
+        if part not in out:
+            out.append(part)
+    return out
 
 
 def _rest_limb(lib: MotionLibrary, pose: Mapping[str, np.ndarray], tt: np.ndarray, part: int,
