@@ -218,6 +218,10 @@ to recoil (ours)."""
 CATCH_RELEASE_TICKS = 10
 """A catch's hands rest on the runaway while the grab is active (its active frames), then let go over
 this many ticks (1/6 s, about a blend; ours)."""
+CATCH_EASE_TICKS = 30
+"""After a grab that caught, the catcher's drawn body, held back from the runaway (``reach._hold_back``),
+eases back onto its planned path over this many ticks (half a second: at most ``RESPONSE_PUSH_MAX`` over
+it, about a third of a run's speed; ours)."""
 CATCH_ARM_DEPTH = 0.03
 """A catch's hold is let go at the ticks where drawing a hand onto the runaway carries the catcher's arm
 (hand, forearm, upper arm) deeper than this, metres, into the runaway's body (``reach._hold_limbs``):

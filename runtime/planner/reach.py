@@ -42,6 +42,7 @@ from runtime.timeline import Event
 from . import constants as K
 from .actors import Actor, Record
 from .geometry import segment_distance
+from .physics import push_clear
 
 
 @dataclass(frozen=True)
@@ -349,6 +350,8 @@ def rest_on_surfaces(actors: Sequence[Actor], poses: Mapping[str, Mapping[str, n
         if catch:  # the hands close on the runaway while the grab is active, then let go
             release = rec.start + int(view.active[act, 1])
             hold = np.clip(1.0 - (tt - release) / K.CATCH_RELEASE_TICKS, 0.0, 1.0)
+        if catch:  # the catcher's body first: held back from the runaway as drawn (both sides of a catch)
+            _hold_back(by_name, att, vic, poses, tc, rec.start, min(nxt, rec.end))
         # first the other hands, the victim's and the attacker's (a guard, a clinch), kept out of the other body
         # over the same ticks, without a hold; then the striking part, fitted to the victim as finally drawn
         free = np.zeros(tt.size)
@@ -365,6 +368,61 @@ def rest_on_surfaces(actors: Sequence[Actor], poses: Mapping[str, Mapping[str, n
         else:
             for part in parts:
                 _rest_limb(lib, pa, tt, part, vic.view.lib, body, hold)
+
+
+def _hold_back(by_name: Mapping[str, Actor], att: Actor, vic: Actor, poses: Mapping[str, Mapping[str, np.ndarray]], tc: int, start: int,
+               end: int) -> None:
+    """Carry the catcher's drawn body (its root, in ``poses``; ``by_name``: every actor) clear of the runaway's as drawn, and of every
+    other body near, over the grab caught at tick ``tc`` (performed from ``start`` to ``end``), pushed back
+    from the runaway (``physics.push_clear``: no part deeper than ``RESPONSE_PUSH_DEPTH``, at most
+    ``RESPONSE_PUSH_MAX``, starting early enough not to jump), then eased back onto the planned path over
+    ``CATCH_EASE_TICKS`` after the grab.
+
+    Issue 10 item 2, a catch's hands rest on the body they hold: the grab was captured alone, at a run, and
+    plays on after contact; the runaway's response is pushed clear in the plan, but its first
+    ``RESPONSE_BLEND_TICKS`` are drawn from the simulated particles, where it stood, so the catcher's arms,
+    thighs and torso ran 7-19 cm into it (chase-lanes, pincer-close, the-catch).  Drawn only, like every
+    correction here: holding the catcher back in the plan itself met the same frames, but moved where the
+    chase went on and cost circle-chase its check points (measured: 13 -> 4 of 18 kept; seeds 2-3 too)."""
+    pa, pv = poses[att.name], poses[vic.name]
+    n = min(pa["rots"].shape[0], pv["rots"].shape[0])
+    t0, t1 = max(start, tc - K.BLEND_TICKS, 0), min(end, n)
+    tt = np.arange(t0, t1)
+    tt = tt[pa["visible"][tt] & pv["visible"][tt]]
+    if tt.size == 0 or tt[-1] - tt[0] + 1 != tt.size:
+        return
+    lib = att.view.lib
+
+    def floor_caps(who: Actor, pw: Mapping[str, np.ndarray]) -> np.ndarray:
+        c = world_points(who.view.lib, pw["root"][tt], pw["rots"][tt])[2]
+        return np.stack([c[..., 0], -c[..., 2], c[..., 1]], axis=-1)
+
+    here = pa["root"][tc if tc < n else n - 1]
+    theirs = []
+    for name, pw in poses.items():
+        if name == att.name or not pw["visible"][tt].all():
+            continue
+        there = pw["root"][tc if tc < n else n - 1]
+        if name != vic.name and float(np.hypot(*(there - here)[[0, 2]])) >= K.SOLID_OBSTACLE_RADIUS:
+            continue
+        who = by_name.get(name)
+        if who is None:
+            continue
+        theirs.append((floor_caps(who, pw), np.array([p.radius for p in who.view.lib.parts])))
+    there = pv["root"][tc if tc < n else n - 1]
+    d = np.array([here[0] - there[0], -(here[2] - there[2])])
+    norm = float(np.linalg.norm(d))
+    if norm < 1e-9:
+        return
+    push = push_clear(floor_caps(att, pa), np.array([p.radius for p in lib.parts]), theirs, d / norm)
+    if push is None:
+        return
+    tail = np.arange(tt[-1] + 1, min(tt[-1] + 1 + K.CATCH_EASE_TICKS, pa["rots"].shape[0]))
+    w = 1.0 - (tail - tt[-1]) / (K.CATCH_EASE_TICKS + 1.0)
+    off = np.concatenate([push, push[-1][None] * (w * w * (3.0 - 2.0 * w))[:, None]])
+    ticks = np.concatenate([tt, tail])
+    pa["root"][ticks, 0] += off[:, 0]
+    pa["root"][ticks, 2] -= off[:, 1]
 
 
 def _hold_limbs(lib: MotionLibrary, pose: Mapping[str, np.ndarray], tt: np.ndarray, parts: list[int],

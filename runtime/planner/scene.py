@@ -478,46 +478,7 @@ class Simulation:
         tip_dir = self.tip_direction(att, t, act, start)
         struck = view.lib.parts[int(h.part[0])].joint_a
         clip, sim = self.physical_response(vic, tag, t, struck, tip_dir * speed * K.IMPULSE_TRANSFER)
-        if catch and (att.action, att.start) == (act, start):
-            self.hold_back(att, vic, clip, t)
         self.begin(vic, clip, t, forced=True, cause=att, sim=sim, offset=self.clear_of_bodies(vic, clip, t, att))
-
-    def hold_back(self, att: Actor, vic: Actor, clip: int, t: int) -> None:
-        """A catch lands at tick t: the rest of the catcher's grab is carried clear of the runaway's response
-        ``clip`` (begun where the runaway stands) and of every other body near, pushed back from the
-        runaway (``physics.push_clear``); the response is then pushed clear of the held-back grab as a
-        blow's is (``clear_of_bodies``): both sides of a catch.  Issue 10 item 2, a catch's hands rest on
-        the body they hold: the grab was captured alone, at a run, and played on after contact, so the
-        catcher's arms, thighs and torso ran on 7-19 cm into the stumbling runaway (chase-lanes,
-        pincer-close, the-catch), faster than the response's push (``RESPONSE_PUSH_SPEED``) carries it
-        away.  The catcher is held first, against the response where it begins, because its push is drawn
-        as planned, while the response's first ``RESPONSE_BLEND_TICKS`` are drawn from the simulated
-        particles, where the runaway stood.  The grab's frames before t are kept; from t on the catcher
-        is held back and stays where the push left it (its next action begins there); its hands rest on
-        the runaway's surface, and are drawn onto it while the grab holds (``reach.rest_on_surfaces``)."""
-        f0 = t - att.start
-        if f0 < 0 or f0 >= att.duration:
-            return
-        tk = np.arange(t, att.end + 1)
-        x, y, h = att.pose(t)
-        vx, vy, vh = vic.pose(t)
-        frames = np.minimum(tk - t, int(vic.view.dur[clip]))
-        theirs = [(place3(vic.view.caps[clip, frames], vx, vy, math.cos(vh), math.sin(vh)), vic.view.radii)]
-        theirs += [(self.caps_at(o, tk), o.view.radii) for o in self.order
-                   if o is not att and o is not vic and o.entered
-                   and math.dist(o.pose(t)[:2], (x, y)) < K.SOLID_OBSTACLE_RADIUS]
-        d = np.array([x - vx, y - vy])
-        n = float(np.linalg.norm(d))
-        d = d / n if n > 1e-9 else np.array([-math.cos(h), -math.sin(h)])
-        push = push_clear(self.caps_at(att, tk), att.view.radii, theirs, d)
-        if push is None:
-            return
-        offset = np.zeros((att.duration + 1, 2))
-        if att.offset is not None:
-            offset += att.offset[np.minimum(np.arange(att.duration + 1), len(att.offset) - 1)]
-        offset[f0:] += push
-        att.offset = offset
-        att.records[-1].offset = offset
 
     def tip_direction(self, a: Actor, t: int, act: int, start: int) -> np.ndarray:
         """The floor-space direction the striking tip of ``a``'s attack ``act`` (begun at ``start``) moves in at
