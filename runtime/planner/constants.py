@@ -226,9 +226,15 @@ CATCH_ARM_DEPTH = 0.03
 """A catch's hold is let go at the ticks where drawing a hand onto the runaway carries the catcher's arm
 (hand, forearm, upper arm) deeper than this, metres, into the runaway's body (``reach._hold_limbs``):
 ``TOUCH_DEPTH`` and a centimetre for the frames between ticks, under the 5 cm of issue 10 (ours)."""
-CATCH_HOLD_ROUNDS = 3
-"""Rounds of ``reach._hold_limbs``: rest the hands with the hold, let it go where an arm went in, again;
-the last round's pose stands (measured: two suffice on chase-lanes' and pincer-close's catches; ours)."""
+CATCH_HOLD_ROUNDS = 4
+"""Bisections of ``reach._hold_limbs`` for the share of a catch's hold its arm allows, tick by tick: the
+share to 1/16 (a 35 cm pull to 2 cm; ours)."""
+CATCH_SHARE_EASE_TICKS = 4
+"""Where an arm allows a catch's hold only a share (``reach._hold_limbs``), the share changes by at most
+1/this a tick on either side, so the hand does not jump (ours, measured over the 10 catches of
+chase-lanes, pincer-close, two-chasers, the-catch and circle-chase: a hand within 3 cm of the runaway
+in 51 of their first 79 frames with 4 ticks, 42 when eased over ``CATCH_RELEASE_TICKS``' 10; 69 before
+the share, with arms 5-9 cm through the runaway's; no catch frame over 5 cm with either)."""
 CATCH_MAX_PULL = 0.35
 """While a catch holds, a hand that is off the body is drawn onto it by at most this much, metres: the
 second hand of a grab closing on the runaway (measured on chase-lanes: it starts up to 78 cm off, the

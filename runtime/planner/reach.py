@@ -23,7 +23,10 @@ through round the body); a part whose axis has passed the victim's axis
 (the normal would point to the far side) is pushed back to the near side,
 the one the attacker stands on.  A catch's hands are also pulled onto the
 body they hold while the grab is active (the hold), up to
-``constants.CATCH_MAX_PULL``, and released over ``constants.CATCH_RELEASE_TICKS``.
+``constants.CATCH_MAX_PULL``, and released over ``constants.CATCH_RELEASE_TICKS``; the
+hold is scaled down where it would carry the catcher's arm into the runaway
+(``_hold_limbs``), and the catcher's whole body is first held back from the
+runaway as drawn over the rest of the grab (``_hold_back``).
 """
 
 from __future__ import annotations
@@ -383,7 +386,7 @@ def _hold_back(by_name: Mapping[str, Actor], att: Actor, vic: Actor, poses: Mapp
     ``RESPONSE_BLEND_TICKS`` are drawn from the simulated particles, where it stood, so the catcher's arms,
     thighs and torso ran 7-19 cm into it (chase-lanes, pincer-close, the-catch).  Drawn only, like every
     correction here: holding the catcher back in the plan itself met the same frames, but moved where the
-    chase went on and cost circle-chase its check points (measured: 13 -> 4 of 18 kept; seeds 2-3 too)."""
+    chase went on and cost circle-chase its check points (measured: 13 -> 4 of 18 kept; 34 -> 27 over seeds 1-4)."""
     pa, pv = poses[att.name], poses[vic.name]
     n = min(pa["rots"].shape[0], pv["rots"].shape[0])
     t0, t1 = max(start, tc - K.BLEND_TICKS, 0), min(end, n)
@@ -427,33 +430,44 @@ def _hold_back(by_name: Mapping[str, Actor], att: Actor, vic: Actor, poses: Mapp
 
 def _hold_limbs(lib: MotionLibrary, pose: Mapping[str, np.ndarray], tt: np.ndarray, parts: list[int],
                 other: MotionLibrary, body: np.ndarray, hold: np.ndarray) -> None:
-    """A catch's hands ``parts`` rested on ``body`` and drawn onto it by ``hold`` (``_rest_limb``), with the
-    hold let go at the ticks where drawing a hand there carries its arm (upper arm, forearm or hand)
-    deeper than ``CATCH_ARM_DEPTH`` into the body, eased over ``CATCH_RELEASE_TICKS`` either side.
+    """A catch's hands ``parts`` rested on ``body`` and drawn onto it by ``hold`` (``_rest_limb``), the hold
+    scaled down, tick by tick, to the largest share (found by ``CATCH_HOLD_ROUNDS`` bisections) that keeps
+    the arm (upper arm, forearm and hand) within ``CATCH_ARM_DEPTH`` of the body, and eased over
+    ``CATCH_SHARE_EASE_TICKS`` either side of a tick where it is less.
 
-    Issue 10 item 2: the two-bone IK carries the hand onto the runaway and bends the elbow where it must,
-    and a hand drawn round to the runaway's back or flank took the forearm and upper arm 5-10 cm through
-    the runaway's arm or torso (chase-lanes, pincer-close, the-catch: every catch frame over 5 cm once the
-    catcher is held back, ``scene.Simulation.hold_back``).  There the hand only rests where it is."""
+    Issue 10 item 2: the two-bone IK carries the hand onto the runaway and bends the elbow where it must;
+    a hand drawn round the runaway's arm to its torso took the forearm and upper arm 5-10 cm through that
+    arm (chase-lanes, pincer-close, the-catch: every catch frame over 5 cm once the catcher is held back,
+    ``_hold_back``).  Letting the hold go there entirely left the hands up to 60 cm off the body; a share
+    keeps them as near as the arm allows."""
     saved = pose["rots"][tt].copy()
     arm = _arm_parts(lib, parts)
     radii_a = np.array([lib.parts[i].radius for i in arm])
     radii = np.array([p.radius for p in other.parts])
-    for rnd in range(K.CATCH_HOLD_ROUNDS):
+
+    def held(share: np.ndarray) -> np.ndarray:
+        """Rest the hands with ``hold * share``; per tick the arm's deepest in the body."""
+        pose["rots"][tt] = saved
         for part in parts:
-            _rest_limb(lib, pose, tt, part, other, body, hold)
-        if rnd == K.CATCH_HOLD_ROUNDS - 1 or not arm:
-            break
+            _rest_limb(lib, pose, tt, part, other, body, hold * share)
         caps = world_points(lib, pose["root"][tt], pose["rots"][tt])[2][:, arm]
         dist = segment_distance(caps[:, :, None, 0], caps[:, :, None, 1], body[:, None, :, 0], body[:, None, :, 1])
-        deep = (radii_a[None, :, None] + radii[None, None, :] - dist).max(axis=(1, 2))
-        bad = (deep > K.CATCH_ARM_DEPTH) & (hold > 0.0)
-        if not bad.any():
-            break
-        k = np.arange(tt.size)
-        near = np.abs(k[:, None] - k[bad][None, :]).min(axis=1)  # ticks to the nearest bad one
-        hold = np.minimum(hold, np.clip(near / K.CATCH_RELEASE_TICKS, 0.0, 1.0))
-        pose["rots"][tt] = saved
+        return (radii_a[None, :, None] + radii[None, None, :] - dist).max(axis=(1, 2))
+
+    if not arm or not (hold > 0).any():
+        held(np.ones(tt.size))
+        return
+    ok = (held(np.ones(tt.size)) <= K.CATCH_ARM_DEPTH) | (hold <= 0.0)
+    if ok.all():
+        return
+    lo, hi = np.where(ok, 1.0, 0.0), np.ones(tt.size)
+    for _ in range(K.CATCH_HOLD_ROUNDS):
+        mid = np.where(ok, 1.0, 0.5 * (lo + hi))
+        good = (held(mid) <= K.CATCH_ARM_DEPTH) | ok
+        lo, hi = np.where(good, mid, lo), np.where(good, hi, mid)
+    k = np.arange(tt.size)
+    share = np.clip((lo[None, :] + np.abs(k[:, None] - k[None, :]) / K.CATCH_SHARE_EASE_TICKS).min(axis=1), 0.0, 1.0)
+    held(share)
 
 
 def _arm_parts(lib: MotionLibrary, parts: list[int]) -> list[int]:
