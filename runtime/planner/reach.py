@@ -23,7 +23,10 @@ through round the body); a part whose axis has passed the victim's axis
 (the normal would point to the far side) is pushed back to the near side,
 the one the attacker stands on.  A catch's hands are also pulled onto the
 body they hold while the grab is active (the hold), up to
-``constants.CATCH_MAX_PULL``, and released over ``constants.CATCH_RELEASE_TICKS``.
+``constants.CATCH_MAX_PULL``, and released over ``constants.CATCH_RELEASE_TICKS``; the
+hold is scaled down where it would carry the catcher's arm into the runaway
+(``_hold_limbs``), and the catcher's whole body is first held back from the
+runaway as drawn over the rest of the grab (``_hold_back``).
 """
 
 from __future__ import annotations
@@ -41,6 +44,8 @@ from runtime.timeline import Event
 
 from . import constants as K
 from .actors import Actor, Record
+from .geometry import segment_distance
+from .physics import push_clear
 
 
 @dataclass(frozen=True)
@@ -375,6 +380,8 @@ def rest_on_surfaces(actors: Sequence[Actor], poses: Mapping[str, Mapping[str, n
         if catch:  # the hands close on the runaway while the grab is active, then let go
             release = rec.start + int(view.active[act, 1])
             hold = np.clip(1.0 - (tt - release) / K.CATCH_RELEASE_TICKS, 0.0, 1.0)
+        if catch:  # the catcher's body first: held back from the runaway as drawn (both sides of a catch)
+            _hold_back(by_name, att, vic, poses, tc, rec.start, min(nxt, rec.end))
         # first the other hands, the victim's and the attacker's (a guard, a clinch), kept out of the other body
         # over the same ticks, without a hold; then the striking part, fitted to the victim as finally drawn
         free = np.zeros(tt.size)
@@ -387,8 +394,122 @@ def rest_on_surfaces(actors: Sequence[Actor], poses: Mapping[str, Mapping[str, n
                         _rest_limb(who.view.lib, pw, tt, part, other.view.lib, body, free)
         if att is vic:  # the loop's last body is the victim's; the attacker's guard moved only the attacker
             body = world_points(vic.view.lib, pv["root"][tt], pv["rots"][tt])[2]
+        if catch:
+            _hold_limbs(lib, pa, tt, parts, vic.view.lib, body, hold)
+        else:
+            for part in parts:
+                _rest_limb(lib, pa, tt, part, vic.view.lib, body, hold)
+
+
+def _hold_back(by_name: Mapping[str, Actor], att: Actor, vic: Actor, poses: Mapping[str, Mapping[str, np.ndarray]], tc: int, start: int,
+               end: int) -> None:
+    """Carry the catcher's drawn body (its root, in ``poses``; ``by_name``: every actor) clear of the runaway's as drawn, and of every
+    other body near, over the grab caught at tick ``tc`` (performed from ``start`` to ``end``), pushed back
+    from the runaway (``physics.push_clear``: no part deeper than ``RESPONSE_PUSH_DEPTH``, at most
+    ``RESPONSE_PUSH_MAX``, starting early enough not to jump), then eased back onto the planned path over
+    ``CATCH_EASE_TICKS`` after the grab.
+
+    Issue 10 item 2, a catch's hands rest on the body they hold: the grab was captured alone, at a run, and
+    plays on after contact; the runaway's response is pushed clear in the plan, but its first
+    ``RESPONSE_BLEND_TICKS`` are drawn from the simulated particles, where it stood, so the catcher's arms,
+    thighs and torso ran 7-19 cm into it (chase-lanes, pincer-close, the-catch).  Drawn only, like every
+    correction here: holding the catcher back in the plan itself met the same frames, but moved where the
+    chase went on and cost circle-chase its check points (measured: 13 -> 4 of 18 kept; 34 -> 27 over seeds 1-4)."""
+    pa, pv = poses[att.name], poses[vic.name]
+    n = min(pa["rots"].shape[0], pv["rots"].shape[0])
+    t0, t1 = max(start, tc - K.BLEND_TICKS, 0), min(end, n)
+    tt = np.arange(t0, t1)
+    tt = tt[pa["visible"][tt] & pv["visible"][tt]]
+    if tt.size == 0 or tt[-1] - tt[0] + 1 != tt.size:
+        return
+    lib = att.view.lib
+
+    def floor_caps(who: Actor, pw: Mapping[str, np.ndarray]) -> np.ndarray:
+        c = world_points(who.view.lib, pw["root"][tt], pw["rots"][tt])[2]
+        return np.stack([c[..., 0], -c[..., 2], c[..., 1]], axis=-1)
+
+    here = pa["root"][tc if tc < n else n - 1]
+    theirs = []
+    for name, pw in poses.items():
+        if name == att.name or not pw["visible"][tt].all():
+            continue
+        there = pw["root"][tc if tc < n else n - 1]
+        if name != vic.name and float(np.hypot(*(there - here)[[0, 2]])) >= K.SOLID_OBSTACLE_RADIUS:
+            continue
+        who = by_name.get(name)
+        if who is None:
+            continue
+        theirs.append((floor_caps(who, pw), np.array([p.radius for p in who.view.lib.parts])))
+    there = pv["root"][tc if tc < n else n - 1]
+    d = np.array([here[0] - there[0], -(here[2] - there[2])])
+    norm = float(np.linalg.norm(d))
+    if norm < 1e-9:
+        return
+    push = push_clear(floor_caps(att, pa), np.array([p.radius for p in lib.parts]), theirs, d / norm)
+    if push is None:
+        return
+    tail = np.arange(tt[-1] + 1, min(tt[-1] + 1 + K.CATCH_EASE_TICKS, pa["rots"].shape[0]))
+    w = 1.0 - (tail - tt[-1]) / (K.CATCH_EASE_TICKS + 1.0)
+    off = np.concatenate([push, push[-1][None] * (w * w * (3.0 - 2.0 * w))[:, None]])
+    ticks = np.concatenate([tt, tail])
+    pa["root"][ticks, 0] += off[:, 0]
+    pa["root"][ticks, 2] -= off[:, 1]
+
+
+def _hold_limbs(lib: MotionLibrary, pose: Mapping[str, np.ndarray], tt: np.ndarray, parts: list[int],
+                other: MotionLibrary, body: np.ndarray, hold: np.ndarray) -> None:
+    """A catch's hands ``parts`` rested on ``body`` and drawn onto it by ``hold`` (``_rest_limb``), the hold
+    scaled down, tick by tick, to the largest share (found by ``CATCH_HOLD_ROUNDS`` bisections) that keeps
+    the arm (upper arm, forearm and hand) within ``CATCH_ARM_DEPTH`` of the body, and eased over
+    ``CATCH_SHARE_EASE_TICKS`` either side of a tick where it is less.
+
+    Issue 10 item 2: the two-bone IK carries the hand onto the runaway and bends the elbow where it must;
+    a hand drawn round the runaway's arm to its torso took the forearm and upper arm 5-10 cm through that
+    arm (chase-lanes, pincer-close, the-catch: every catch frame over 5 cm once the catcher is held back,
+    ``_hold_back``).  Letting the hold go there entirely left the hands up to 60 cm off the body; a share
+    keeps them as near as the arm allows."""
+    saved = pose["rots"][tt].copy()
+    arm = _arm_parts(lib, parts)
+    radii_a = np.array([lib.parts[i].radius for i in arm])
+    radii = np.array([p.radius for p in other.parts])
+
+    def held(share: np.ndarray) -> np.ndarray:
+        """Rest the hands with ``hold * share``; per tick the arm's deepest in the body."""
+        pose["rots"][tt] = saved
         for part in parts:
-            _rest_limb(lib, pa, tt, part, vic.view.lib, body, hold)
+            _rest_limb(lib, pose, tt, part, other, body, hold * share)
+        caps = world_points(lib, pose["root"][tt], pose["rots"][tt])[2][:, arm]
+        dist = segment_distance(caps[:, :, None, 0], caps[:, :, None, 1], body[:, None, :, 0], body[:, None, :, 1])
+        return (radii_a[None, :, None] + radii[None, None, :] - dist).max(axis=(1, 2))
+
+    if not arm or not (hold > 0).any():
+        held(np.ones(tt.size))
+        return
+    ok = (held(np.ones(tt.size)) <= K.CATCH_ARM_DEPTH) | (hold <= 0.0)
+    if ok.all():
+        return
+    lo, hi = np.where(ok, 1.0, 0.0), np.ones(tt.size)
+    for _ in range(K.CATCH_HOLD_ROUNDS):
+        mid = np.where(ok, 1.0, 0.5 * (lo + hi))
+        good = (held(mid) <= K.CATCH_ARM_DEPTH) | ok
+        lo, hi = np.where(good, mid, lo), np.where(good, hi, mid)
+    k = np.arange(tt.size)
+    share = np.clip((lo[None, :] + np.abs(k[:, None] - k[None, :]) / K.CATCH_SHARE_EASE_TICKS).min(axis=1), 0.0, 1.0)
+    held(share)
+
+
+def _arm_parts(lib: MotionLibrary, parts: list[int]) -> list[int]:
+    """The parts of the limbs that carry ``parts`` (each hand, its forearm and upper arm)."""
+    out: list[int] = []
+    for part in parts:
+        chain = limb_chain(lib, part) if part >= 0 else None
+        if chain is None:
+            continue
+        joints = {chain.root, chain.mid, chain.end}
+        out += [i for i, p in enumerate(lib.parts) if p.joint_a in joints and p.joint_b in joints and i not in out]
+        if part not in out:
+            out.append(part)
+    return out
 
 
 def _rest_limb(lib: MotionLibrary, pose: Mapping[str, np.ndarray], tt: np.ndarray, part: int,
