@@ -98,7 +98,7 @@ def search(game: Game, limits: SearchLimits, pool: SubtreePool | None = None) ->
         raise ValueError(f"a search needs a depth of at least 1, not {depth}")
     stats = SearchStats(nodes=1)
     root = root_batch(game)
-    fine = depth if limits.exact else K.FINE_PLIES
+    fine = depth if limits.exact else min(p.view.fine_plies for p in game.players)
     child, parent, action, mover = expand(game, root, stats, coarse=fine < 1)
     if child.n == 0:
         raise RuntimeError("the root has no actions to choose from")
