@@ -21,7 +21,6 @@ from typing import Protocol
 
 import numpy as np
 
-from . import constants as K
 from .batch import Batch, pose2d, root_batch
 from .contact import Hits, first_hits, nearest_clips, relative_poses, response_tag
 from .evaluate import close_edge, start_edge
