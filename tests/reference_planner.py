@@ -123,7 +123,16 @@ class Reference:
             return
         p = self.pl[c]
         x, y, h = self.pose(c, s, t)
-        f_comp = self.movement(n, c, t, x, y, h) * (t - max(s.t0, self.g.time)) / (K.MOVEMENT_SECONDS * K.TICKS_PER_SECOND)
+        f_comp = 0.0
+        for o in p.opponents:
+            ox, oy, _ = self.pose(o, n.ps[o], t)
+            dx, dy = ox - x, oy - y
+            r = math.sqrt(dx * dx + dy * dy)
+            q = wrap(math.atan2(dy, dx) - h)
+            gap = r - p.comp.r_d
+            if p.role == "flees":
+                gap = min(gap, 0.0)
+            f_comp = f_comp - (p.comp.w_q * (q - math.radians(p.comp.q_d)) ** 2 + p.comp.w_r * gap ** 2)
         w_b = p.comp.w_b_short if p.view.base[s.act] in SHORT_RANGE_ATTACKS else p.comp.w_b_long
         f_comp = f_comp + (w_b * s.dealt - p.comp.w_d * s.taken)
         f_comp = f_comp + (p.comp.w_catch * s.caught - p.comp.w_caught * s.escaped)
@@ -154,31 +163,6 @@ class Reference:
             n.s_coop = n.s_coop + f_coop
         s.open = False
         s.dealt = s.taken = s.caught = s.escaped = s.pre_comp = s.pre_coop = 0.0
-
-    def movement(self, n: Node, c: int, t: int, x: float, y: float, h: float) -> float:
-        p = self.pl[c]
-        f = 0.0
-        for o in p.opponents:
-            ox, oy, _ = self.pose(o, n.ps[o], t)
-            dx, dy = ox - x, oy - y
-            r = math.sqrt(dx * dx + dy * dy)
-            q = wrap(math.atan2(dy, dx) - h)
-            gap = r - p.comp.r_d
-            if p.role == "flees":
-                gap = min(gap, 0.0)
-            f = f - (p.comp.w_q * (q - math.radians(p.comp.q_d)) ** 2 + p.comp.w_r * gap ** 2)
-        return f
-
-    def hold(self, n: Node) -> None:
-        """evaluate.hold_to_horizon: players whose last action ended early pay movement until the last ends."""
-        ends = [s.t0 + s.dur for s in n.ps]
-        horizon = max(ends)
-        for c, s in enumerate(n.ps):
-            p = self.pl[c]
-            if p.opponents and ends[c] < horizon:
-                x, y, h = self.pose(c, s, horizon)
-                held = (horizon - ends[c]) / (K.MOVEMENT_SECONDS * K.TICKS_PER_SECOND)
-                n.s_comp = n.s_comp + p.side * self.movement(n, c, horizon, x, y, h) * held
 
     def start(self, n: Node, c: int, a: int, t: int, forced: bool = False, cause: int = -1) -> None:
         s = n.ps[c]
@@ -357,7 +341,6 @@ class Reference:
             ends = [s.t0 + s.dur if s.open else NEVER for s in n.ps]
             hi = min(ends)
             if hi >= NEVER:
-                self.hold(n)
                 g = self.guidance(n)
                 if self.g.folded:
                     return n.s_comp + g, n.s_coop

@@ -109,18 +109,6 @@ at depth 4, and this backup rule (two scores, different selections at max and mi
 no alpha-beta cut-off; narrowing the far plies, as game programs do, keeps depth 4 within a few
 times real time.  ``SearchLimits(exact=True)`` (``stagefight plan --exact``) searches every variant at every ply."""
 
-MOVEMENT_SECONDS = 1.0
-"""The movement terms of Eq. 4 (facing and distance, F_comp) are a rate: each edge pays them times its
-length in units of this many seconds, counted from the tree's root, and at a leaf a player whose last
-action ended early pays them for the time it is held still until the last one ends
-(``evaluate.hold_to_horizon``).  Why: summed once per edge (the paper's Eq. 1 read literally) they
-cancel between two fighters of one style only when both have as many edges in the line; a decider who
-picks one long action while the opponent gets two decisions *gains* from every metre between them
-(issue 11 diagnosis M2: two boxers 1.6 m apart drifted to 1.0-3.3 m and held 1.4-1.8 s guards for the
-rest of a 10 s bout, docs/results.md 7b).  Per second and over one span for everyone, the terms of
-two fighters of one style cancel exactly, and those of different styles weigh by time.  One second
-is about one action, so the weights keep the paper's scale (ours)."""
-
 SMALL_GRAPH_CHOICES = 50
 SMALL_GRAPH_FINE_PLIES = 2
 """Fine plies by graph size: a tree whose every player's library offers at most SMALL_GRAPH_CHOICES

@@ -3,7 +3,7 @@
 For an edge e of player c (an action it performs inside the tree, chosen or
 forced), closing at tick t (its end, or the moment a blow cut it):
 
-    F_comp(e) = - sum_o [ w_q (q - q_d)^2 + w_r (r - r_d)^2 ] * s(e)     movement (Eq. 4)
+    F_comp(e) = - sum_o [ w_q (q - q_d)^2 + w_r (r - r_d)^2 ]            movement (Eq. 4)
                 + w_b D+ - w_d D-  + w_catch n_catch - w_caught n_caught   scoring (Eq. 5, 6)
                 + w_s S(action, opponent's action at the start)            combination (Eq. 7)
                 - w_repeat * (uses of the same action among the last few)  recent-action penalty
@@ -14,9 +14,6 @@ forced), closing at tick t (its end, or the moment a blow cut it):
 REQUIREMENT_DISCOUNT_FLOOR w_a; one broken costs the full w_a; and every leaf adds the estimate of
 ``guidance`` for requirements due beyond the tree)
 
-s(e) is the edge's length in seconds from the tree's root (``constants.MOVEMENT_SECONDS``) and every
-leaf holds the players whose last action ended early still until the last one ends
-(``hold_to_horizon``), so that each player's movement covers the same time.
 q and r are the relative orientation and distance to each opponent o at t (a
 runaway's distance term is one-sided, -w_r min(r - r_d, 0)^2: the paper gives
 "high scores to actions that increase the distance" for a character who
@@ -51,8 +48,17 @@ def close_edge(game: Game, b: Batch, rows: np.ndarray, c: int, t: np.ndarray) ->
     p = players[c]
     x, y, h = pose2d(b, players, c, t, rows)
     comp, coop = p.comp, p.coop
-    span = (t - np.maximum(b.t0[rows, c], game.time)) / (K.MOVEMENT_SECONDS * K.TICKS_PER_SECOND)
-    f_comp = movement(game, b, rows, c, t, x, y, h) * span
+    f_comp = np.zeros(rows.size)
+    for o in p.opponents:
+        ox, oy, _ = pose2d(b, players, o, t, rows)
+        dx = ox - x
+        dy = oy - y
+        r = np.sqrt(dx * dx + dy * dy)
+        q = wrap_angle(np.arctan2(dy, dx) - h)
+        gap = r - comp.r_d
+        if p.role == "flees":  # a runaway is content anywhere beyond r_d (see the module's docstring)
+            gap = np.minimum(gap, 0.0)
+        f_comp = f_comp - (comp.w_q * (q - p.q_d) ** 2 + comp.w_r * gap ** 2)
     act = b.act[rows, c]
     w_b = np.where(p.view.short_range[act], comp.w_b_short, comp.w_b_long)
     f_comp = f_comp + (w_b * b.dealt[rows, c] - comp.w_d * b.taken[rows, c])
@@ -98,50 +104,6 @@ def close_edge(game: Game, b: Batch, rows: np.ndarray, c: int, t: np.ndarray) ->
     b.escaped[rows, c] = 0.0
     b.pre_comp[rows, c] = 0.0
     b.pre_coop[rows, c] = 0.0
-
-
-def movement(game: Game, b: Batch, rows: np.ndarray, c: int, t: np.ndarray,
-             x: np.ndarray, y: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """Eq. 4's movement terms of player c standing at (x, y, h) at ticks t, as a rate per
-    ``constants.MOVEMENT_SECONDS``: -sum_o [w_q (q - q_d)^2 + w_r (r - r_d)^2]."""
-    players = game.players
-    p = players[c]
-    comp = p.comp
-    f = np.zeros(rows.size)
-    for o in p.opponents:
-        ox, oy, _ = pose2d(b, players, o, t, rows)
-        dx = ox - x
-        dy = oy - y
-        r = np.sqrt(dx * dx + dy * dy)
-        q = wrap_angle(np.arctan2(dy, dx) - h)
-        gap = r - comp.r_d
-        if p.role == "flees":  # a runaway is content anywhere beyond r_d (see the module's docstring)
-            gap = np.minimum(gap, 0.0)
-        f = f - (comp.w_q * (q - p.q_d) ** 2 + comp.w_r * gap ** 2)
-    return f
-
-
-def hold_to_horizon(game: Game, b: Batch) -> None:
-    """At a leaf whose every edge is closed: each player whose last action ended before the last
-    one to end is held still there until then, and pays its movement terms for the time held
-    (in place, into S_comp).  With the movement scored per second of each edge this makes every
-    player's movement cover the same span, from the root to the leaf's horizon, so the terms of two
-    fighters of one style cancel exactly in the zero-sum S_comp instead of paying the one with fewer,
-    longer edges for distance (constants.MOVEMENT_SECONDS)."""
-    if b.n == 0:
-        return
-    ends = b.t0 + b.dur
-    horizon = ends.max(axis=1)
-    for c, p in enumerate(game.players):
-        if not p.opponents:
-            continue
-        rows = np.flatnonzero(ends[:, c] < horizon)
-        if rows.size == 0:
-            continue
-        t = horizon[rows]
-        x, y, h = pose2d(b, game.players, c, t, rows)
-        held = (t - ends[rows, c]) / (K.MOVEMENT_SECONDS * K.TICKS_PER_SECOND)
-        b.s_comp[rows] = b.s_comp[rows] + p.side * movement(game, b, rows, c, t, x, y, h) * held
 
 
 def start_edge(game: Game, b: Batch, rows: np.ndarray, c: int, actions: np.ndarray, t: np.ndarray,

@@ -23,7 +23,7 @@ import numpy as np
 
 from .batch import Batch, pose2d, root_batch
 from .contact import Hits, first_hits, nearest_clips, relative_poses, response_tag
-from .evaluate import close_edge, hold_to_horizon, start_edge
+from .evaluate import close_edge, start_edge
 from .game import NEVER, Game
 from .guidance import leaf_guidance
 from .pruning import prune
@@ -267,7 +267,6 @@ def closure(game: Game, b: Batch) -> tuple[np.ndarray, np.ndarray]:
                     close_edge(game, b, m, c, hi[m])
             lo[rest] = hi[rest] + 1
     del n
-    hold_to_horizon(game, b)
     guide = leaf_guidance(game, b)
     if game.folded:  # the baseline of [1]: cooperative terms ride in S_comp with the owner's side
         b.s_comp = b.s_comp + guide
