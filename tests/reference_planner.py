@@ -486,6 +486,8 @@ class Reference:
             x, y, _ = self.pose(c, s, T)
             xe, ye, he = self.pose(c, s, te)
             r_min, attacking, best_e, ang = math.inf, False, math.inf, 0.0
+            ta = T + int(view.aim_frame[s.act])
+            best_a, aim_off = math.inf, 0.0
             for o in p.opponents:
                 so = n.ps[o]
                 ox, oy, _ = self.pose(o, so, T)
@@ -496,6 +498,10 @@ class Reference:
                 de = math.sqrt((oxe - xe) ** 2 + (oye - ye) ** 2)
                 if de < best_e:
                     best_e, ang = de, abs(wrap(math.atan2(oye - ye, oxe - xe) - he))
+                oxa, oya, _ = self.pose(o, so, ta)
+                da = math.sqrt((oxa - s.px) ** 2 + (oya - s.py) ** 2)
+                if da < best_a:
+                    best_a, aim_off = da, abs(wrap(math.atan2(oya - s.py, oxa - s.px) - s.th - float(view.aim[s.act])))
             reach = view.attack_range
             info = view.lib.actions[s.act]
             if info.attack is not None:
@@ -505,7 +511,8 @@ class Reference:
             if p.role == "flees":
                 out["logic"] = out["logic"] and cat != ATTACK
             else:
-                out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
+                aimed = cat != ATTACK or aim_off <= math.radians(K.AIM_LIMIT_DEG)
+                out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG) and aimed
         depths = []
         walled = []
         step = K.PENETRATION_STEP

@@ -25,6 +25,13 @@ every other part (arms, hands, legs, the sword) weighs 0: a blow on the guard do
 FACING_LIMIT_DEG = 60.0
 """Pruning rule 2: at the last frame of an action the opponent must be within this angle of
 the character's heading (reconstructed: the paper says only "face their opponents")."""
+AIM_LIMIT_DEG = 40.0
+"""Pruning rule 2 for an attack (ours, issue 12 item 8): when it starts, the nearest opponent, where it
+will be when the blow gets there (``LibView.aim_frame``), must be within this angle of the attack's
+aim (``LibView.aim``) seen from the attacker's start.  The end-of-action test alone let a kick start
+with the opponent 48-60 degrees off (a captured kick turns the body a full circle and ends facing
+again): its foot passed beside the body.  Measured on the Bandai duel (seeds 1-14): the kicks that
+landed started at -51..+18 degrees (default cutter: -31..+31), those 48-60 off all missed."""
 
 PENETRATION_DEPTH = 0.06
 """The old rule 1 (before issue 10): two bodies "brutally overlap" when core capsules (head, torso) of

@@ -13,7 +13,10 @@
    than ``PROP_CONTACT_DEPTH`` inside a standing prop's box during the action;
    fallback: free at the last frame, then dropped.
 2. Facing: at the action's last frame the nearest opponent must be within
-   ``FACING_LIMIT_DEG`` of the heading (not asked of a runaway).
+   ``FACING_LIMIT_DEG`` of the heading (not asked of a runaway); and an attack
+   must be aimed at it: the opponent nearest when the blow gets there
+   (``LibView.aim_frame``), seen from the attacker's start, within
+   ``AIM_LIMIT_DEG`` of the attack's aim (``LibView.aim``).
 3. Out of range: no attack when the nearest opponent is farther than the
    library's attack range (1 m for fists) or, if it reaches farther, the attack's own reach (a
    catch made at a run), no defence farther than 3 m.
@@ -115,6 +118,10 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
         attacking = np.zeros(n, bool)
         best_e = np.full(n, np.inf)
         ang = np.zeros(n)
+        ta = T + view.aim_frame[act]
+        best_a = np.full(n, np.inf)
+        aim_off = np.zeros(n)
+        px, py, th = b.px[:, c], b.py[:, c], b.th[:, c]
         for o in p.opponents:
             ox, oy, _ = pose2d(b, players, o, T)
             r = np.sqrt((ox - x) ** 2 + (oy - y) ** 2)
@@ -128,12 +135,19 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
             nearer = de < best_e
             best_e = np.where(nearer, de, best_e)
             ang = np.where(nearer, a, ang)
+            oxa, oya, _ = pose2d(b, players, o, ta)
+            da = np.sqrt((oxa - px) ** 2 + (oya - py) ** 2)
+            off = np.abs(wrap_angle(np.arctan2(oya - py, oxa - px) - th - view.aim[act]))
+            nearer = da < best_a
+            best_a = np.where(nearer, da, best_a)
+            aim_off = np.where(nearer, off, aim_off)
         out["range"] = ~((cat == ATTACK) & (r_min > view.action_range[act])) & ~((cat == DEFENCE) & (r_min > view.defence_range))
         out["logic"] = ~((cat == DEFENCE) & ~attacking)
         if p.role == "flees":  # a runaway does not turn on its chaser
             out["logic"] = out["logic"] & (cat != ATTACK)
         else:
-            out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG)
+            aimed = (cat != ATTACK) | (aim_off <= math.radians(K.AIM_LIMIT_DEG))
+            out["facing"] = (ang <= math.radians(K.FACING_LIMIT_DEG)) & aimed
     deepest, _ = penetration(game, b, c, T, te, parent)
     out["penetration_depth"] = deepest
     out["props"], out["props_last"] = prop_blocks(game, b, c, T, te)
