@@ -486,7 +486,7 @@ class Reference:
             x, y, _ = self.pose(c, s, T)
             xe, ye, he = self.pose(c, s, te)
             r_min, attacking, best_e, ang = math.inf, False, math.inf, 0.0
-            ta = T + int(view.aim_frame[s.act])
+            ta = T + int(view.active[s.act, 0])
             best_a, aim_off = math.inf, 0.0
             for o in p.opponents:
                 so = n.ps[o]
@@ -501,7 +501,8 @@ class Reference:
                 oxa, oya, _ = self.pose(o, so, ta)
                 da = math.sqrt((oxa - s.px) ** 2 + (oya - s.py) ** 2)
                 if da < best_a:
-                    best_a, aim_off = da, abs(wrap(math.atan2(oya - s.py, oxa - s.px) - s.th - float(view.aim[s.act])))
+                    bear = wrap(math.atan2(oya - s.py, oxa - s.px) - s.th)
+                    best_a, aim_off = da, max(float(view.aim[s.act, 0]) - bear, bear - float(view.aim[s.act, 1]), 0.0)
             reach = view.attack_range
             info = view.lib.actions[s.act]
             if info.attack is not None:
@@ -511,7 +512,7 @@ class Reference:
             if p.role == "flees":
                 out["logic"] = out["logic"] and cat != ATTACK
             else:
-                aimed = cat != ATTACK or aim_off <= math.radians(K.AIM_LIMIT_DEG)
+                aimed = cat != ATTACK or aim_off <= math.radians(K.AIM_MARGIN_DEG)
                 out["facing"] = ang <= math.radians(K.FACING_LIMIT_DEG) and aimed
         depths = []
         walled = []

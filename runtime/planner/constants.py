@@ -25,13 +25,19 @@ every other part (arms, hands, legs, the sword) weighs 0: a blow on the guard do
 FACING_LIMIT_DEG = 60.0
 """Pruning rule 2: at the last frame of an action the opponent must be within this angle of
 the character's heading (reconstructed: the paper says only "face their opponents")."""
-AIM_LIMIT_DEG = 40.0
-"""Pruning rule 2 for an attack (ours, issue 12 item 8): when it starts, the nearest opponent, where it
-will be when the blow gets there (``LibView.aim_frame``), must be within this angle of the attack's
-aim (``LibView.aim``) seen from the attacker's start.  The end-of-action test alone let a kick start
-with the opponent 48-60 degrees off (a captured kick turns the body a full circle and ends facing
-again): its foot passed beside the body.  Measured on the Bandai duel (seeds 1-14): the kicks that
-landed started at -51..+18 degrees (default cutter: -31..+31), those 48-60 off all missed."""
+AIM_MARGIN_DEG = 25.0
+"""Pruning rule 2 for an attack (ours, issue 12 item 8): when its active frames begin, the nearest
+opponent, seen from the attacker's start, must be within this angle of the arc the blow sweeps
+(``LibView.aim``).  The end-of-action test alone let a captured round kick (its foot sweeps from 70
+degrees right to 20 left, and the body turns a full circle and ends facing again) start with the
+opponent 48-60 degrees to the left: the foot passed beside the body.  The margin is the target's
+width (a torso 0.3 m across at 1 m is 17 degrees) and its step while the blow comes.  Measured on
+the Bandai duel (seeds 1-14): the kicks that landed started at -51..+18 degrees, those 48-60 to the
+left all missed."""
+AIM_REACH_SHARE = 0.5
+"""The arc counts the active frames where the striking tip reaches at least this share of its farthest
+from the root (ours): a kick's chambered foot beside the hip, or a fist still at the chin, cannot reach
+an opponent in range, and would widen the arc to the side."""
 
 PENETRATION_DEPTH = 0.06
 """The old rule 1 (before issue 10): two bodies "brutally overlap" when core capsules (head, torso) of

@@ -9,7 +9,6 @@ works for any batch of (action, frame) pairs.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,12 +66,11 @@ class LibView:
     impact_speed: np.ndarray
     """(A,) m/s."""
     aim: np.ndarray
-    """(A,) where an attack's blow goes: the floor direction from the root at the action's first frame
-    to the striking tip at its farthest from the root within the active frames, radians off the start
-    heading (0 for non-attacks).  A jab or a front kick aims near 0, a hook or a side kick off it; what
-    pruning rule 2 asks the opponent to be near when the attack starts (``constants.AIM_LIMIT_DEG``)."""
-    aim_frame: np.ndarray
-    """(A,) the frame of that farthest reach (0 for non-attacks): when the blow gets there."""
+    """(A, 2) the arc an attack's blow sweeps: the least and greatest floor bearing of the striking tip,
+    seen from the action's start (radians off its start heading), over the active frames where the tip
+    reaches at least ``constants.AIM_REACH_SHARE`` of its farthest from the root; zeros for non-attacks.
+    A jab or a thrust sweeps a few degrees about the heading, a hook or a round kick tens of degrees
+    from one side in (``libview.attack_aims``); pruning rule 2 asks the opponent to be near it."""
     node_ptr: np.ndarray
     """CSR over graph nodes: choosable actions starting at node n are node_idx[node_ptr[n]:node_ptr[n+1]]."""
     node_idx: np.ndarray
@@ -252,7 +250,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         am = np.array([set(rec.against) <= t for t in tags], bool)
         table[np.ix_(dm, am)] = rec.value
 
-    aim, aim_frame = attack_aims(root, tip, active, strike)
+    aim = attack_aims(root, tip, active, strike)
 
     speeds = impact[strike >= 0]
     fall_speed = float(np.quantile(speeds, K.FALL_QUANTILE)) if speeds.size else np.inf
@@ -291,7 +289,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         category=category, choosable=choosable, short_range=short, is_catch=is_catch, downed=downed, reeling=reeling,
         root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
         strike_part=strike, strike_other=strike_other, active=active, tip=tip, tip_other=tip_other,
-        impact_speed=impact, aim=aim, aim_frame=aim_frame,
+        impact_speed=impact, aim=aim,
         node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, kind_ptr=kind_ptr, kind_idx=kind_idx, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
         attack_range=attack_range, action_range=action_range,
@@ -302,22 +300,21 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
     )
 
 
-def attack_aims(root: np.ndarray, tip: np.ndarray, active: np.ndarray, strike: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Each attack's aim and the frame it is taken at (``LibView.aim``): the tip's floor position at its
-    farthest from the root in the active frames (full extension, where a blow lands), seen from the
-    action's start (the action frame's origin, heading 0), so that a step-in or a turn on the way counts."""
-    A = len(strike)
-    aim = np.zeros(A)
-    frame = np.zeros(A, np.int64)
+def attack_aims(root: np.ndarray, tip: np.ndarray, active: np.ndarray, strike: np.ndarray) -> np.ndarray:
+    """Each attack's arc (``LibView.aim``), seen from the action's start (the action frame's origin,
+    heading 0), so that a step in or a turn on the way counts; the frames where the tip is drawn in
+    (a kick's chambered foot beside the hip) are left out: they cannot reach an opponent in range."""
+    aim = np.zeros((len(strike), 2))
     for a in np.flatnonzero(strike >= 0):
         lo, hi = int(active[a, 0]), int(active[a, 1])
         if hi <= lo:
             continue
         rel = tip[a, lo:hi, :2] - root[a, lo:hi, :2]
-        k = lo + int(np.argmax(rel[:, 0] ** 2 + rel[:, 1] ** 2))
-        frame[a] = k
-        aim[a] = math.atan2(tip[a, k, 1], tip[a, k, 0])
-    return aim, frame
+        ext = np.hypot(rel[:, 0], rel[:, 1])
+        far = ext >= K.AIM_REACH_SHARE * ext.max()
+        bearing = np.unwrap(np.arctan2(tip[a, lo:hi, 1], tip[a, lo:hi, 0]))[far]
+        aim[a] = bearing.min(), bearing.max()
+    return aim
 
 
 # ---- a phase's motions (issue 12 item 7) ----------------------------------

@@ -14,9 +14,9 @@
    fallback: free at the last frame, then dropped.
 2. Facing: at the action's last frame the nearest opponent must be within
    ``FACING_LIMIT_DEG`` of the heading (not asked of a runaway); and an attack
-   must be aimed at it: the opponent nearest when the blow gets there
-   (``LibView.aim_frame``), seen from the attacker's start, within
-   ``AIM_LIMIT_DEG`` of the attack's aim (``LibView.aim``).
+   must be aimed at it: the opponent nearest at its first active frame, seen
+   from the attacker's start, within ``AIM_MARGIN_DEG`` of the arc its blow
+   sweeps (``LibView.aim``).
 3. Out of range: no attack when the nearest opponent is farther than the
    library's attack range (1 m for fists) or, if it reaches farther, the attack's own reach (a
    catch made at a run), no defence farther than 3 m.
@@ -118,7 +118,7 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
         attacking = np.zeros(n, bool)
         best_e = np.full(n, np.inf)
         ang = np.zeros(n)
-        ta = T + view.aim_frame[act]
+        ta = T + view.active[act, 0]
         best_a = np.full(n, np.inf)
         aim_off = np.zeros(n)
         px, py, th = b.px[:, c], b.py[:, c], b.th[:, c]
@@ -137,7 +137,8 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
             ang = np.where(nearer, a, ang)
             oxa, oya, _ = pose2d(b, players, o, ta)
             da = np.sqrt((oxa - px) ** 2 + (oya - py) ** 2)
-            off = np.abs(wrap_angle(np.arctan2(oya - py, oxa - px) - th - view.aim[act]))
+            bear = wrap_angle(np.arctan2(oya - py, oxa - px) - th)
+            off = np.maximum(np.maximum(view.aim[act, 0] - bear, bear - view.aim[act, 1]), 0.0)
             nearer = da < best_a
             best_a = np.where(nearer, da, best_a)
             aim_off = np.where(nearer, off, aim_off)
@@ -146,7 +147,7 @@ def rule_masks(game: Game, b: Batch, c: int, T: np.ndarray, parent: np.ndarray |
         if p.role == "flees":  # a runaway does not turn on its chaser
             out["logic"] = out["logic"] & (cat != ATTACK)
         else:
-            aimed = (cat != ATTACK) | (aim_off <= math.radians(K.AIM_LIMIT_DEG))
+            aimed = (cat != ATTACK) | (aim_off <= math.radians(K.AIM_MARGIN_DEG))
             out["facing"] = (ang <= math.radians(K.FACING_LIMIT_DEG)) & aimed
     deepest, _ = penetration(game, b, c, T, te, parent)
     out["penetration_depth"] = deepest
