@@ -45,14 +45,14 @@ def test_face_the_opponent_at_the_last_frame() -> None:
 
 
 def test_an_attack_is_aimed_at_the_opponent() -> None:
-    # turned 0.5 rad (29 degrees) away: every attack still ends within 60 degrees, but only those whose
-    # blow sweeps within AIM_MARGIN_DEG (25) of the opponent are kept (the toy jab's arc is 0..2 degrees,
-    # the hook's -12..-8: the opponent is 29 degrees to the right); 0.7 rad away, none
-    assert {"jab_0", "hook_0"} <= set(names(search(duel(0.8, heading_a=0.3), SearchLimits(1))))
-    kept = names(search(duel(0.8, heading_a=0.5), SearchLimits(1)))
+    # turned 0.6 rad (34 degrees) away: every attack still ends within 60 degrees, but only those whose
+    # blow sweeps within AIM_MARGIN_DEG (30) of the opponent are kept (the toy jab's arc is 0..2 degrees,
+    # the hook's -12..-8: the opponent is 34 degrees to the right); 0.8 rad away, none
+    assert {"jab_0", "hook_0"} <= set(names(search(duel(0.8, heading_a=0.4), SearchLimits(1))))
+    kept = names(search(duel(0.8, heading_a=0.6), SearchLimits(1)))
     assert "hook_0" in kept and "jab_0" not in kept and "straight_0" not in kept
     assert not any(n.startswith(("jab", "straight", "hook", "body_shot")) for n in
-                   names(search(duel(0.8, heading_a=0.7), SearchLimits(1))))
+                   names(search(duel(0.8, heading_a=0.8), SearchLimits(1))))
 
 
 def test_no_stepping_into_the_opponent() -> None:
@@ -80,11 +80,11 @@ def test_penetration_fallback_keeps_the_least_deep() -> None:
 def test_counts_like_perft() -> None:
     """Exact node counts of a fixed scene: any change to expansion or pruning shows here."""
     counts = [(r.stats.nodes, r.stats.before, r.stats.after) for r in (search(duel(0.9), SearchLimits(d, exact=True)) for d in (1, 2, 3))]
-    assert counts == [(12, 14, 11), (140, 168, 139), (1271, 1960, 1270)]  # the reference agrees (the solid rule; ATTACK_RANGE 1.2 m, issue 11: 1325 at 1 m; 1349 before attacks were aimed, issue 12)
+    assert counts == [(12, 14, 11), (140, 168, 139), (1292, 1960, 1291)]  # the reference agrees (the solid rule; ATTACK_RANGE 1.2 m, issue 11: 1325 at 1 m; 1349 before attacks were aimed, issue 12)
     # the default narrows the plies after the first: the same nodes here (the toy has one clip per kind),
     # fewer counted (only fully expanded plies count)
     narrow = search(duel(0.9), SearchLimits(3))
-    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1271, 14, 11)
+    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1292, 14, 11)
 
 
 def test_a_must_not_requirement_costs_w_a() -> None:

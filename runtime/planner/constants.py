@@ -25,7 +25,7 @@ every other part (arms, hands, legs, the sword) weighs 0: a blow on the guard do
 FACING_LIMIT_DEG = 60.0
 """Pruning rule 2: at the last frame of an action the opponent must be within this angle of
 the character's heading (reconstructed: the paper says only "face their opponents")."""
-AIM_MARGIN_DEG = 25.0
+AIM_MARGIN_DEG = 30.0
 """Pruning rule 2 for an attack (ours, issue 12 item 8): when its active frames begin, the nearest
 opponent, seen from the attacker's start, must be within this angle of the arc the blow sweeps
 (``LibView.aim``).  The end-of-action test alone let a captured round kick (its foot sweeps from 70
@@ -33,7 +33,9 @@ degrees right to 20 left, and the body turns a full circle and ends facing again
 opponent 48-60 degrees to the left: the foot passed beside the body.  The margin is the target's
 width (a torso 0.3 m across at 1 m is 17 degrees) and its step while the blow comes.  Measured on
 the Bandai duel (seeds 1-14): the kicks that landed started at -51..+18 degrees, those 48-60 to the
-left all missed."""
+left all missed; a margin of 25 landed 17 and 24 blows (burst, pause-rule cutter), 30 landed 19 and
+27 (none 17 and 23), and knockout.story's default plan kept its 9 directions with none over 5 cm
+at 30 and 35, one at 25 (9.0 cm deep)."""
 AIM_REACH_SHARE = 0.5
 """The arc counts the active frames where the striking tip reaches at least this share of its farthest
 from the root (ours): a kick's chambered foot beside the hip, or a fist still at the chin, cannot reach
