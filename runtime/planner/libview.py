@@ -65,6 +65,12 @@ class LibView:
     """(A, F, 3) the same for ``strike_other`` (zeros where there is none)."""
     impact_speed: np.ndarray
     """(A,) m/s."""
+    aim: np.ndarray
+    """(A, 2) the arc an attack's blow sweeps: the least and greatest floor bearing of the striking tip,
+    seen from the action's start (radians off its start heading), over the active frames where the tip
+    reaches at least ``constants.AIM_REACH_SHARE`` of its farthest from the root; zeros for non-attacks.
+    A jab or a thrust sweeps a few degrees about the heading, a hook or a round kick tens of degrees
+    from one side in (``libview.attack_aims``); pruning rule 2 asks the opponent to be near it."""
     node_ptr: np.ndarray
     """CSR over graph nodes: choosable actions starting at node n are node_idx[node_ptr[n]:node_ptr[n+1]]."""
     node_idx: np.ndarray
@@ -251,6 +257,8 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         am = np.array([set(rec.against) <= t for t in tags], bool)
         table[np.ix_(dm, am)] = rec.value
 
+    aim = attack_aims(root, tip, active, strike)
+
     speeds = impact[strike >= 0]
     fall_speed = float(np.quantile(speeds, K.FALL_QUANTILE)) if speeds.size else np.inf
     stagger_speed = float(np.quantile(speeds, K.STAGGER_QUANTILE)) if speeds.size else np.inf
@@ -288,7 +296,7 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         category=category, choosable=choosable, short_range=short, is_catch=is_catch, downed=downed, reeling=reeling,
         root=root, caps=caps, radii=radii, part_weight=part_weight, core=core,
         strike_part=strike, strike_other=strike_other, active=active, tip=tip, tip_other=tip_other,
-        impact_speed=impact,
+        impact_speed=impact, aim=aim,
         node_ptr=node_ptr, node_idx=node_idx, variant_of=variant_of, kind_ptr=kind_ptr, kind_idx=kind_idx, table=table, tags=tags, base=base,
         fall_speed=fall_speed, stagger_speed=stagger_speed,
         attack_range=attack_range, action_range=action_range,
@@ -297,6 +305,23 @@ def build_view(lib: MotionLibrary, records: tuple[CombinationRecord, ...] = (), 
         body_extent=body_extent, core_extent=core_extent, repeat_key=repeat_key,
         **solid_bounds(names, strike, strike_other, body_extent, grid),
     )
+
+
+def attack_aims(root: np.ndarray, tip: np.ndarray, active: np.ndarray, strike: np.ndarray) -> np.ndarray:
+    """Each attack's arc (``LibView.aim``), seen from the action's start (the action frame's origin,
+    heading 0), so that a step in or a turn on the way counts; the frames where the tip is drawn in
+    (a kick's chambered foot beside the hip) are left out: they cannot reach an opponent in range."""
+    aim = np.zeros((len(strike), 2))
+    for a in np.flatnonzero(strike >= 0):
+        lo, hi = int(active[a, 0]), int(active[a, 1])
+        if hi <= lo:
+            continue
+        rel = tip[a, lo:hi, :2] - root[a, lo:hi, :2]
+        ext = np.hypot(rel[:, 0], rel[:, 1])
+        far = ext >= K.AIM_REACH_SHARE * ext.max()
+        bearing = np.unwrap(np.arctan2(tip[a, lo:hi, 1], tip[a, lo:hi, 0]))[far]
+        aim[a] = bearing.min(), bearing.max()
+    return aim
 
 
 # ---- a phase's motions (issue 12 item 7) ----------------------------------
