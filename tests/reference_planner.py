@@ -195,7 +195,8 @@ class Reference:
                 if rule.cause_mask is not None and rule.by >= 0:
                     ok = ok and bool(rule.cause_mask[n.ps[rule.by].act])
                 if rule.after is not None:
-                    ok = ok and n.ps[rule.after[0]].ck > rule.after[1]
+                    w_ = n.ps[rule.after[0]]
+                    ok = ok and (w_.ck > rule.after[1] or (w_.ck == rule.after[1] and w_.arrived))
                 elif not rule.after_static:
                     ok = False
                 w = p.coop.w_a
@@ -453,7 +454,8 @@ class Reference:
                 if kept or t_leaf >= rule.end:
                     continue
                 if rule.after is not None:
-                    if n.ps[rule.after[0]].ck <= rule.after[1]:
+                    w_ = n.ps[rule.after[0]]
+                    if w_.ck < rule.after[1] or (w_.ck == rule.after[1] and not w_.arrived and rule.at is None):
                         continue
                 elif not rule.after_static:
                     continue

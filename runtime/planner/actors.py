@@ -337,7 +337,7 @@ def requirement_rules(a: Actor, index: dict[str, int], actors: dict[str, Actor])
                 after = (index[who], idx)
             else:
                 other = actors.get(who)
-                static = other is not None and other.path.checkpoint > idx
+                static = other is not None and other.path.reached[idx] is not None
         rules.append(Rule(
             sign=+1 if req.kind == "must" else -1, mask=a.view.mask(req.tags), start=start, end=end,
             at=req.at, radius=req.radius if req.radius is not None else K.CHECKPOINT_RADIUS,

@@ -179,7 +179,7 @@ class Directions:
                 continue
             if req.after_reaching is not None:
                 other = self.actors.get(req.after_reaching[0])
-                if other is None or other.path.checkpoint <= req.after_reaching[1]:
+                if other is None or other.path.reached[req.after_reaching[1]] is None:  # arrived there, or passed it
                     continue
             if req.kind == "must":
                 if req.by is not None and (not forced or cause is None or cause.name != req.by):

@@ -161,9 +161,10 @@ def start_edge(game: Game, b: Batch, rows: np.ndarray, c: int, actions: np.ndarr
                 ok &= forced & (causes == rule.by) if rule.by >= 0 else np.zeros_like(ok)
             if rule.cause_mask is not None and rule.by >= 0:
                 ok &= rule.cause_mask[b.act[rows, rule.by]]
-            if rule.after is not None:
+            if rule.after is not None:  # once ``who`` has reached the check point (arrived, or passed it)
                 who, idx = rule.after
-                ok &= b.ck[rows, who] > idx
+                ck = b.ck[rows, who]
+                ok &= (ck > idx) | ((ck == idx) & b.arrived[rows, who])
             elif not rule.after_static:
                 ok &= False
             w = coop.w_a

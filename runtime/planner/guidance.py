@@ -212,9 +212,10 @@ def leaf_guidance(game: Game, b: Batch) -> np.ndarray:
         if rule.by >= 0:
             met &= b.cause[:, aim.owner] == rule.by
         live = (t_leaf < rule.end) & ~met
-        if rule.after is not None:
+        if rule.after is not None:  # reached that check point; placed: on the way to it (the place is in the gap)
             who, idx = rule.after
-            live &= b.ck[:, who] > idx
+            ck = b.ck[:, who]
+            live &= (ck > idx) | ((ck == idx) & (b.arrived[:, who] | (rule.at is not None)))
         elif not rule.after_static:
             continue
         if not live.any():
