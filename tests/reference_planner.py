@@ -412,6 +412,14 @@ class Reference:
             total -= p.side * pen if self.g.folded else pen
         return total
 
+    def arrival(self, c: int, s: P, at: tuple[float, float], room: float) -> float:
+        """Seconds on the leaf's clock before player c could stand within ``room`` of ``at``, walking at
+        GUIDE_PATH_SPEED from where and when its last action ends (plus GUIDE_GET_UP lying after a fall)."""
+        t_end = s.t0 + s.dur
+        x, y, _ = self.pose(c, s, t_end)
+        lying = K.GUIDE_GET_UP if "fall" in self.pl[c].view.tags[s.act] else 0.0
+        return t_end / K.TICKS_PER_SECOND + lying + max(math.hypot(x - at[0], y - at[1]) - room, 0.0) / K.GUIDE_PATH_SPEED
+
     def guidance(self, n: Node) -> float:
         """At a closed leaf: w_a * GUIDE_SHARE * urgency * readiness over the positive requirements on a
         reaction or an attack, not kept on the line and still open (docs/planner.md)."""
@@ -460,6 +468,12 @@ class Reference:
                 elif not rule.after_static:
                     continue
                 sa, st = n.ps[actor], n.ps[target]
+                share = pv.coop.w_a * K.GUIDE_SHARE * urgency
+                if reacts and rule.at is not None and K.GUIDE_PLACE_SHARE:
+                    eta = max(max(self.arrival(target, st, rule.at, max(rule.radius - K.GUIDE_PLACE_MARGIN, 0.0)),
+                                  self.arrival(actor, sa, rule.at, self.pl[actor].view.attack_range * K.GUIDE_REACH_SHARE))
+                              - max(rule.start, now) / K.TICKS_PER_SECOND, 0.0)
+                    total -= (pv.side if self.g.folded else 1) * share * K.GUIDE_PLACE_SHARE * eta
                 gap, q = self.behind(actor, sa, target, st, t_leaf)
                 if rule.at is not None:
                     xv, yv, _ = self.pose(v, so, t_leaf)

@@ -90,3 +90,31 @@ def test_timed_path_like_reference(depth: int, first: tuple[float, float], due: 
         p.path_t = np.array([due, next_due], np.int64)
         p.path_needs = np.zeros(2, bool)
     _same(search(game, SearchLimits(depth)), reference_search(game, depth))
+
+
+@pytest.mark.parametrize("depth", [1, 2])
+@pytest.mark.parametrize("at, start_s, folded, on_path", [((1.5, 0.5), 0.0, False, False), ((3.0, 1.0), 1.0, False, False),
+                                                          ((3.0, 1.0), 1.0, True, False), ((0.8, 0.0), 0.0, False, True)])
+def test_placed_knockdown_like_reference(depth: int, at: tuple[float, float], start_s: float, folded: bool,
+                                         on_path: bool) -> None:
+    """A knock-down of B by A required at a place: the leaf estimate charges the seconds before both could
+    be there (``guidance.place_eta``); ``on_path``, the place is B's check point and the knock-down counts
+    once B has reached it (arrived, not only passed: ``at the last check point``)."""
+    import numpy as np
+
+    from runtime.planner.game import Rule
+
+    from .planner_scenes import duel, view
+
+    v = view()
+    fall = np.array(["fall" in t for t in v.tags], bool)
+    start = int(start_s * 60)
+    after = (1, 0) if on_path else None
+    rules = (Rule(+1, fall, start, 600, at=at, by=0, after=after),)
+    game = duel(0.8, rules_b=rules, folded=folded)
+    if on_path:
+        b = game.players[1]
+        b.path_xy = np.array([at])
+        b.path_t = np.array([-1], np.int64)
+        b.path_needs = np.ones(1, bool)
+    _same(search(game, SearchLimits(depth)), reference_search(game, depth))

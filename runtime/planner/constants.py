@@ -337,6 +337,14 @@ the second point (2 of 18 directions kept, 8 with it off; issue 11)."""
 GUIDE_PATH_HORIZON = 6.0
 """Seconds ahead of the root whose timed check points a leaf's estimate counts (at least the next one):
 the rest are too far for a 2-3 s tree to steer, and each would add its own pull (ours)."""
+GUIDE_PLACE_SHARE = 3.0
+"""A placed fall's leaf estimate (``guidance.place_eta``) charges this share of its guide weight (w_a *
+GUIDE_SHARE * urgency: 100 at the built-in w_a) per second before the victim and the one who must strike
+it could both be at the place (a guard held 2 s far from it: 200, a landed blow's size, above one edge's
+movement terms; ours)."""
+GUIDE_PLACE_MARGIN = 0.3
+"""Metres inside a place's radius the victim is asked to stand by the estimate: a fall begun at the very
+edge may start its clip outside it (ours)."""
 GUIDE_GET_UP = 2.0
 """Seconds a character lying at the end of a fall still needs to get up before it can walk on: the leaf
 estimate of a timed check point adds them to its lateness (the built-in libraries' get_up, ~2 s), so a

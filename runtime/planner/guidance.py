@@ -48,7 +48,7 @@ import numpy as np
 
 from . import constants as K
 from .batch import Batch, pose2d, root_batch
-from .game import Game, Player
+from .game import Game, Player, Rule
 from .geometry import wrap_angle
 from .libview import ATTACK, REACTION
 
@@ -194,6 +194,34 @@ def path_lateness(game: Game, b: Batch) -> np.ndarray:
     return out
 
 
+def _arrival(game: Game, b: Batch, c: int, at: tuple[float, float], room: float) -> np.ndarray:
+    """When (seconds, the leaf's clock) player c could stand within ``room`` of ``at``: from where and when its
+    own last action at the leaf ends, walking at ``GUIDE_PATH_SPEED``, plus ``GUIDE_GET_UP`` when it lies
+    at the end of a fall."""
+    p = game.players[c]
+    t_end = b.t0[:, c] + b.dur[:, c]
+    x, y, _ = pose2d(b, game.players, c, t_end)
+    fall = p.view.with_tag("fall")
+    lying = np.isin(b.act[:, c], fall) if fall.size else np.zeros(b.n, bool)
+    d = np.maximum(np.hypot(x - at[0], y - at[1]) - room, 0.0)
+    return t_end / K.TICKS_PER_SECOND + np.where(lying, K.GUIDE_GET_UP, 0.0) + d / K.GUIDE_PATH_SPEED
+
+
+def place_eta(game: Game, b: Batch, aim: Aim, rule: Rule) -> np.ndarray:
+    """The place's share of a placed fall's estimate, (N,): the seconds, after the root or the window's
+    opening whichever is later, before both the victim stands well inside the place (``GUIDE_PLACE_MARGIN``
+    inside its radius) and the one who must strike stands within reach of its centre, each walking at
+    ``GUIDE_PATH_SPEED`` from where and when its own last action at the leaf ends (the leaf's clock, as
+    ``path_lateness``: a long guard held far from the place costs the time it takes).  The readiness
+    term pulls by distance only, and at 2 m its pull is a few points: placed-fall's MARCO held guards for
+    6.7 s over the 2.2 m to the place (docs/planner.md)."""
+    reach = game.players[aim.actor].view.attack_range * K.GUIDE_REACH_SHARE
+    victim = _arrival(game, b, aim.target, rule.at, max(rule.radius - K.GUIDE_PLACE_MARGIN, 0.0))
+    actor = _arrival(game, b, aim.actor, rule.at, reach)
+    opens = max(rule.start, game.time) / K.TICKS_PER_SECOND
+    return np.maximum(np.maximum(victim, actor) - opens, 0.0)
+
+
 def leaf_guidance(game: Game, b: Batch) -> np.ndarray:
     """The estimate (module docstring) for every row of the leaf batch ``b``, already closed: (N,), for
     S_coop (or, ``game.folded``, for S_comp, each owner's share with its side)."""
@@ -220,6 +248,9 @@ def leaf_guidance(game: Game, b: Batch) -> np.ndarray:
             continue
         if not live.any():
             continue
+        side = pv.side if game.folded else 1  # folded (the baseline of [1]): into S_comp with the owner's side
+        if aim.reaction and rule.at is not None and K.GUIDE_PLACE_SHARE:
+            out -= np.where(live, side * aim.weight * K.GUIDE_PLACE_SHARE * place_eta(game, b, aim, rule), 0.0)
         gap, q = _gap(game, b, aim.actor, aim.target, t_leaf)
         if rule.at is not None:
             xv, yv, _ = pose2d(b, players, aim.owner, t_leaf)
@@ -232,6 +263,5 @@ def leaf_guidance(game: Game, b: Batch) -> np.ndarray:
             act_v = b.act[:, aim.target]
             out_of_it |= tv.downed[act_v] & (b.t0[:, aim.target] + b.dur[:, aim.target] > rule.start)
         ready = 1.0 / (1.0 + (gap / K.GUIDE_GAP_SCALE) ** 2) * np.cos(q / 2) ** 2
-        side = pv.side if game.folded else 1  # folded (the baseline of [1]): into S_comp with the owner's side
         out += np.where(live & in_time & ~out_of_it, side * aim.weight * ready, 0.0)
     return out
