@@ -397,6 +397,7 @@ class Reference:
             x, y, _ = self.pose(c, s, t_end)
             clock = t_end / K.TICKS_PER_SECOND + (K.GUIDE_GET_UP if "fall" in p.view.tags[s.act] else 0.0)
             cost = 0.0
+            lead = K.GUIDE_PATH_LEAD if p.role == "fights" and p.opponents else 0.0
             for j in range(s.ck, last + 1):
                 if j == s.ck:
                     d = 0.0 if s.arrived else max(math.hypot(float(p.path_xy[j, 0]) - x, float(p.path_xy[j, 1]) - y)
@@ -406,7 +407,8 @@ class Reference:
                 clock += d / v
                 if p.path_t[j] >= 0:
                     due = int(p.path_t[j]) / K.TICKS_PER_SECOND
-                    cost += max(clock - due, 0.0) ** 2
+                    if not (j == s.ck and s.arrived):  # arrived there: kept, whatever it does
+                        cost += max(clock - (due - lead), 0.0) ** 2
                     clock = max(clock, due)
             pen = p.coop.w_p * K.GUIDE_PATH_SHARE * v * v * cost
             total -= p.side * pen if self.g.folded else pen

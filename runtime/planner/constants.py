@@ -334,6 +334,14 @@ of the per-edge w_p |p - p_d|^2, which pulls by distance only, not by time left;
 counted only the current point, on the root's clock: arriving at a point made the next leg or the next
 point count and the leaf look later, so stories/circle-chase.story's runners froze 1.0-1.1 m short of
 the second point (2 of 18 directions kept, 8 with it off; issue 11)."""
+GUIDE_PATH_LEAD = 1.0
+"""Seconds before a timed check point's time from which the leaf estimate counts arriving as late (a point
+the character has arrived at costs nothing): the estimate walks at ``GUIDE_PATH_SPEED`` straight along
+the path, while a boxer facing its opponent covers it in sideways walks and steps (timed-path's ANA made
+0.64 m/s toward its point and came 1.6 s late twice with none; the judge keeps a point reached up to 1 s
+late; tests/stories/directions timed check points 13/16 -> 16/16 with it; ours).  Only for a character who
+fights (the facing rule keeps it turned to its opponent): a chase runs along its path, and with the lead
+circle-chase's runners stood (13 -> 5 of 18 kept)."""
 GUIDE_PATH_HORIZON = 6.0
 """Seconds ahead of the root whose timed check points a leaf's estimate counts (at least the next one):
 the rest are too far for a 2-3 s tree to steer, and each would add its own pull (ours)."""

@@ -29,8 +29,14 @@ attack the character must throw) and that the line has not already kept:
 
 A timed check point due beyond the tree steers the same way (``path_lateness``): a leaf pays
 w_p * GUIDE_PATH_SHARE per square metre of lateness at each timed check point ahead (seconds late at
-``GUIDE_PATH_SPEED``), walking the rest of the path from where and when the leaf leaves the character and
-waiting at each point until its time: a cost-to-go, so arriving at a point never makes a leaf look later.
+``GUIDE_PATH_SPEED``, counted from ``GUIDE_PATH_LEAD`` before its time), walking the rest of the path from
+where and when the leaf leaves the character and waiting at each point until its time: a cost-to-go, so
+arriving at a point never makes a leaf look later.
+
+A placed fall (``MARCO knocks down LUIS at (4, 2)``, ``... at the last check point``) adds the place's
+share (``place_eta``): w_a * GUIDE_SHARE * urgency * GUIDE_PLACE_SHARE per second, on the leaf's clock,
+before both the victim and the one who must strike could be at the place.  Readiness alone pulls by
+distance, a few points at 2 m, so a long guard held far from the place cost nothing.
 
 The terms go to S_coop, the score both sides share (Eq. 1): the victim's
 cooperative score gains from the required fall as the attacker's does, so at
@@ -149,8 +155,8 @@ def _window(game: Game, p: Player, c: int) -> int:
 
 def path_lateness(game: Game, b: Batch) -> np.ndarray:
     """The timed check points' share of the estimate, (N,): -w_p * GUIDE_PATH_SHARE * sum_j (v * late_j)^2
-    over each character's timed check points j from its current one to the last of ``_window``, late_j the
-    seconds after j's time it would arrive walking the rest of its path at v = ``GUIDE_PATH_SPEED`` from
+    over each character's timed check points j from its current one to the last of ``_window`` (not the one
+    it has arrived at), late_j the seconds after ``GUIDE_PATH_LEAD`` before j's time it would arrive walking the rest of its path at v = ``GUIDE_PATH_SPEED`` from
     where and when its own last action at the leaf ends (the leaf's clock: standing still costs time),
     waiting at each timed point until its time, plus ``GUIDE_GET_UP`` when the leaf leaves it lying at the
     end of a fall.  A cost-to-go of the path ahead, so reaching a check point never makes a leaf look later
@@ -174,6 +180,7 @@ def path_lateness(game: Game, b: Batch) -> np.ndarray:
         lying = np.isin(b.act[:, c], fall) if fall.size else np.zeros(b.n, bool)
         clock = t_end / K.TICKS_PER_SECOND + np.where(lying, K.GUIDE_GET_UP, 0.0)
         waiting = b.arrived[:, c]
+        lead = K.GUIDE_PATH_LEAD if p.role == "fights" and p.opponents else 0.0
         cost = np.zeros(b.n)
         for j in range(int(k[live].min()), last + 1):
             here = live & (k == j)
@@ -185,8 +192,8 @@ def path_lateness(game: Game, b: Batch) -> np.ndarray:
             arrive = clock + np.where(here, d_here, leg) / v
             if p.path_t[j] >= 0:
                 due = p.path_t[j] / K.TICKS_PER_SECOND
-                late = np.maximum(arrive - due, 0.0)
-                cost += np.where(go, late * late, 0.0)
+                late = np.maximum(arrive - (due - lead), 0.0)
+                cost += np.where(go & ~(here & waiting), late * late, 0.0)  # arrived there: kept, whatever it does
                 arrive = np.maximum(arrive, due)
             clock = np.where(go, arrive, clock)
         side = p.side if game.folded else 1
