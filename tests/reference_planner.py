@@ -195,7 +195,8 @@ class Reference:
                 if rule.cause_mask is not None and rule.by >= 0:
                     ok = ok and bool(rule.cause_mask[n.ps[rule.by].act])
                 if rule.after is not None:
-                    ok = ok and n.ps[rule.after[0]].ck > rule.after[1]
+                    w_ = n.ps[rule.after[0]]
+                    ok = ok and (w_.ck > rule.after[1] or (w_.ck == rule.after[1] and w_.arrived))
                 elif not rule.after_static:
                     ok = False
                 w = p.coop.w_a
@@ -396,6 +397,7 @@ class Reference:
             x, y, _ = self.pose(c, s, t_end)
             clock = t_end / K.TICKS_PER_SECOND + (K.GUIDE_GET_UP if "fall" in p.view.tags[s.act] else 0.0)
             cost = 0.0
+            lead = K.GUIDE_PATH_LEAD if p.role == "fights" and p.opponents else 0.0
             for j in range(s.ck, last + 1):
                 if j == s.ck:
                     d = 0.0 if s.arrived else max(math.hypot(float(p.path_xy[j, 0]) - x, float(p.path_xy[j, 1]) - y)
@@ -405,11 +407,20 @@ class Reference:
                 clock += d / v
                 if p.path_t[j] >= 0:
                     due = int(p.path_t[j]) / K.TICKS_PER_SECOND
-                    cost += max(clock - due, 0.0) ** 2
+                    if not (j == s.ck and s.arrived):  # arrived there: kept, whatever it does
+                        cost += max(clock - (due - lead), 0.0) ** 2
                     clock = max(clock, due)
             pen = p.coop.w_p * K.GUIDE_PATH_SHARE * v * v * cost
             total -= p.side * pen if self.g.folded else pen
         return total
+
+    def arrival(self, c: int, s: P, at: tuple[float, float], room: float) -> float:
+        """Seconds on the leaf's clock before player c could stand within ``room`` of ``at``, walking at
+        GUIDE_PATH_SPEED from where and when its last action ends (plus GUIDE_GET_UP lying after a fall)."""
+        t_end = s.t0 + s.dur
+        x, y, _ = self.pose(c, s, t_end)
+        lying = K.GUIDE_GET_UP if "fall" in self.pl[c].view.tags[s.act] else 0.0
+        return t_end / K.TICKS_PER_SECOND + lying + max(math.hypot(x - at[0], y - at[1]) - room, 0.0) / K.GUIDE_PATH_SPEED
 
     def guidance(self, n: Node) -> float:
         """At a closed leaf: w_a * GUIDE_SHARE * urgency * readiness over the positive requirements on a
@@ -453,11 +464,18 @@ class Reference:
                 if kept or t_leaf >= rule.end:
                     continue
                 if rule.after is not None:
-                    if n.ps[rule.after[0]].ck <= rule.after[1]:
+                    w_ = n.ps[rule.after[0]]
+                    if w_.ck < rule.after[1] or (w_.ck == rule.after[1] and not w_.arrived and rule.at is None):
                         continue
                 elif not rule.after_static:
                     continue
                 sa, st = n.ps[actor], n.ps[target]
+                share = pv.coop.w_a * K.GUIDE_SHARE * urgency
+                if reacts and rule.at is not None and K.GUIDE_PLACE_SHARE:
+                    eta = max(max(self.arrival(target, st, rule.at, max(rule.radius - K.GUIDE_PLACE_MARGIN, 0.0)),
+                                  self.arrival(actor, sa, rule.at, self.pl[actor].view.attack_range * K.GUIDE_REACH_SHARE))
+                              - max(rule.start, now) / K.TICKS_PER_SECOND, 0.0)
+                    total -= (pv.side if self.g.folded else 1) * share * K.GUIDE_PLACE_SHARE * eta
                 gap, q = self.behind(actor, sa, target, st, t_leaf)
                 if rule.at is not None:
                     xv, yv, _ = self.pose(v, so, t_leaf)

@@ -29,8 +29,14 @@ attack the character must throw) and that the line has not already kept:
 
 A timed check point due beyond the tree steers the same way (``path_lateness``): a leaf pays
 w_p * GUIDE_PATH_SHARE per square metre of lateness at each timed check point ahead (seconds late at
-``GUIDE_PATH_SPEED``), walking the rest of the path from where and when the leaf leaves the character and
-waiting at each point until its time: a cost-to-go, so arriving at a point never makes a leaf look later.
+``GUIDE_PATH_SPEED``, counted from ``GUIDE_PATH_LEAD`` before its time), walking the rest of the path from
+where and when the leaf leaves the character and waiting at each point until its time: a cost-to-go, so
+arriving at a point never makes a leaf look later.
+
+A placed fall (``MARCO knocks down LUIS at (4, 2)``, ``... at the last check point``) adds the place's
+share (``place_eta``): w_a * GUIDE_SHARE * urgency * GUIDE_PLACE_SHARE per second, on the leaf's clock,
+before both the victim and the one who must strike could be at the place.  Readiness alone pulls by
+distance, a few points at 2 m, so a long guard held far from the place cost nothing.
 
 The terms go to S_coop, the score both sides share (Eq. 1): the victim's
 cooperative score gains from the required fall as the attacker's does, so at
@@ -48,7 +54,7 @@ import numpy as np
 
 from . import constants as K
 from .batch import Batch, pose2d, root_batch
-from .game import Game, Player
+from .game import Game, Player, Rule
 from .geometry import wrap_angle
 from .libview import ATTACK, REACTION
 
@@ -149,8 +155,8 @@ def _window(game: Game, p: Player, c: int) -> int:
 
 def path_lateness(game: Game, b: Batch) -> np.ndarray:
     """The timed check points' share of the estimate, (N,): -w_p * GUIDE_PATH_SHARE * sum_j (v * late_j)^2
-    over each character's timed check points j from its current one to the last of ``_window``, late_j the
-    seconds after j's time it would arrive walking the rest of its path at v = ``GUIDE_PATH_SPEED`` from
+    over each character's timed check points j from its current one to the last of ``_window`` (not the one
+    it has arrived at), late_j the seconds after ``GUIDE_PATH_LEAD`` before j's time it would arrive walking the rest of its path at v = ``GUIDE_PATH_SPEED`` from
     where and when its own last action at the leaf ends (the leaf's clock: standing still costs time),
     waiting at each timed point until its time, plus ``GUIDE_GET_UP`` when the leaf leaves it lying at the
     end of a fall.  A cost-to-go of the path ahead, so reaching a check point never makes a leaf look later
@@ -174,6 +180,7 @@ def path_lateness(game: Game, b: Batch) -> np.ndarray:
         lying = np.isin(b.act[:, c], fall) if fall.size else np.zeros(b.n, bool)
         clock = t_end / K.TICKS_PER_SECOND + np.where(lying, K.GUIDE_GET_UP, 0.0)
         waiting = b.arrived[:, c]
+        lead = K.GUIDE_PATH_LEAD if p.role == "fights" and p.opponents else 0.0
         cost = np.zeros(b.n)
         for j in range(int(k[live].min()), last + 1):
             here = live & (k == j)
@@ -185,13 +192,41 @@ def path_lateness(game: Game, b: Batch) -> np.ndarray:
             arrive = clock + np.where(here, d_here, leg) / v
             if p.path_t[j] >= 0:
                 due = p.path_t[j] / K.TICKS_PER_SECOND
-                late = np.maximum(arrive - due, 0.0)
-                cost += np.where(go, late * late, 0.0)
+                late = np.maximum(arrive - (due - lead), 0.0)
+                cost += np.where(go & ~(here & waiting), late * late, 0.0)  # arrived there: kept, whatever it does
                 arrive = np.maximum(arrive, due)
             clock = np.where(go, arrive, clock)
         side = p.side if game.folded else 1
         out -= side * p.coop.w_p * K.GUIDE_PATH_SHARE * v * v * cost
     return out
+
+
+def _arrival(game: Game, b: Batch, c: int, at: tuple[float, float], room: float) -> np.ndarray:
+    """When (seconds, the leaf's clock) player c could stand within ``room`` of ``at``: from where and when its
+    own last action at the leaf ends, walking at ``GUIDE_PATH_SPEED``, plus ``GUIDE_GET_UP`` when it lies
+    at the end of a fall."""
+    p = game.players[c]
+    t_end = b.t0[:, c] + b.dur[:, c]
+    x, y, _ = pose2d(b, game.players, c, t_end)
+    fall = p.view.with_tag("fall")
+    lying = np.isin(b.act[:, c], fall) if fall.size else np.zeros(b.n, bool)
+    d = np.maximum(np.hypot(x - at[0], y - at[1]) - room, 0.0)
+    return t_end / K.TICKS_PER_SECOND + np.where(lying, K.GUIDE_GET_UP, 0.0) + d / K.GUIDE_PATH_SPEED
+
+
+def place_eta(game: Game, b: Batch, aim: Aim, rule: Rule) -> np.ndarray:
+    """The place's share of a placed fall's estimate, (N,): the seconds, after the root or the window's
+    opening whichever is later, before both the victim stands well inside the place (``GUIDE_PLACE_MARGIN``
+    inside its radius) and the one who must strike stands within reach of its centre, each walking at
+    ``GUIDE_PATH_SPEED`` from where and when its own last action at the leaf ends (the leaf's clock, as
+    ``path_lateness``: a long guard held far from the place costs the time it takes).  The readiness
+    term pulls by distance only, and at 2 m its pull is a few points: placed-fall's MARCO held guards for
+    6.7 s over the 2.2 m to the place (docs/planner.md)."""
+    reach = game.players[aim.actor].view.attack_range * K.GUIDE_REACH_SHARE
+    victim = _arrival(game, b, aim.target, rule.at, max(rule.radius - K.GUIDE_PLACE_MARGIN, 0.0))
+    actor = _arrival(game, b, aim.actor, rule.at, reach)
+    opens = max(rule.start, game.time) / K.TICKS_PER_SECOND
+    return np.maximum(np.maximum(victim, actor) - opens, 0.0)
 
 
 def leaf_guidance(game: Game, b: Batch) -> np.ndarray:
@@ -212,13 +247,17 @@ def leaf_guidance(game: Game, b: Batch) -> np.ndarray:
         if rule.by >= 0:
             met &= b.cause[:, aim.owner] == rule.by
         live = (t_leaf < rule.end) & ~met
-        if rule.after is not None:
+        if rule.after is not None:  # reached that check point; placed: on the way to it (the place is in the gap)
             who, idx = rule.after
-            live &= b.ck[:, who] > idx
+            ck = b.ck[:, who]
+            live &= (ck > idx) | ((ck == idx) & (b.arrived[:, who] | (rule.at is not None)))
         elif not rule.after_static:
             continue
         if not live.any():
             continue
+        side = pv.side if game.folded else 1  # folded (the baseline of [1]): into S_comp with the owner's side
+        if aim.reaction and rule.at is not None and K.GUIDE_PLACE_SHARE:
+            out -= np.where(live, side * aim.weight * K.GUIDE_PLACE_SHARE * place_eta(game, b, aim, rule), 0.0)
         gap, q = _gap(game, b, aim.actor, aim.target, t_leaf)
         if rule.at is not None:
             xv, yv, _ = pose2d(b, players, aim.owner, t_leaf)
@@ -231,6 +270,5 @@ def leaf_guidance(game: Game, b: Batch) -> np.ndarray:
             act_v = b.act[:, aim.target]
             out_of_it |= tv.downed[act_v] & (b.t0[:, aim.target] + b.dur[:, aim.target] > rule.start)
         ready = 1.0 / (1.0 + (gap / K.GUIDE_GAP_SCALE) ** 2) * np.cos(q / 2) ** 2
-        side = pv.side if game.folded else 1  # folded (the baseline of [1]): into S_comp with the owner's side
         out += np.where(live & in_time & ~out_of_it, side * aim.weight * ready, 0.0)
     return out
