@@ -478,6 +478,8 @@ def _hold_limbs(lib: MotionLibrary, pose: Mapping[str, np.ndarray], tt: np.ndarr
         pose["rots"][tt] = saved
         for part in parts:
             _rest_limb(lib, pose, tt, part, other, body, hold * share)
+        if not arm:  # no limb carries the grab's parts (nothing to keep out of the body): the hold as it is
+            return np.zeros(tt.size)
         caps = world_points(lib, pose["root"][tt], pose["rots"][tt])[2][:, arm]
         dist = segment_distance(caps[:, :, None, 0], caps[:, :, None, 1], body[:, None, :, 0], body[:, None, :, 1])
         return (radii_a[None, :, None] + radii[None, None, :] - dist).max(axis=(1, 2))
