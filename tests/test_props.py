@@ -144,3 +144,42 @@ def test_a_check_point_behind_a_wall_is_approached_round_it() -> None:
     assert detour((3.0 + m, 0.75 - m), (0.0, 2.0), wall) == pytest.approx((3.0 + m, 1.05 + m))  # then round
     assert detour((3.0 + m, 1.05 + m), (0.0, 2.0), wall) == (0.0, 2.0)  # then straight at it
     assert detour((0.0, -1.0), (0.0, -2.0), wall) == (0.0, -2.0)  # a clear way is left alone
+
+
+def test_a_drawn_body_inside_a_moving_prop_is_carried_out_of_it() -> None:
+    """``tracks.clear_of_moving_props``: a standing body whose drawn pose the car overlaps (its root 0.3 m
+    inside the car's front half as the car passes) is carried out of the box at every tick, by the 5
+    samples along each capsule, and a body the car never reaches is left exactly as it was."""
+    from types import SimpleNamespace
+
+    from compiler.compiled import Prop
+    from runtime.planner.reach import world_points
+    from runtime.planner.tracks import clear_of_moving_props
+
+    from .toylib import build_toy_library
+
+    lib = build_toy_library()
+    n = 90
+    car = Prop("CAR", (4.0, 2.0, 1.4), (-6.0, 0.0), (6.0, 0.0), 8.0, 0.5, 0.0)
+    J = lib.skeleton.joint_count
+
+    def pose(y: float) -> dict[str, np.ndarray]:
+        rots = np.zeros((n, J, 4))
+        rots[..., 0] = 1.0
+        root = np.tile([0.0, float(lib.root_height[0]), -y], (n, 1))
+        return dict(rots=rots, root=root, visible=np.ones(n, bool))
+
+    who = SimpleNamespace(view=SimpleNamespace(lib=lib))
+    hit, far = pose(0.7), pose(3.0)
+    before = far["root"].copy()
+    clear_of_moving_props(who, hit, [car])  # type: ignore[arg-type]
+    clear_of_moving_props(who, far, [car])  # type: ignore[arg-type]
+    assert np.array_equal(far["root"], before)
+    box = Box.of(car, np.arange(n))
+    caps = world_points(lib, hit["root"], hit["rots"])[2]
+    floor = np.stack([caps[..., 0], -caps[..., 2], caps[..., 1]], axis=-1)
+    k = np.linspace(0.0, 1.0, 9)
+    pts = (floor[:, :, None, 0] * (1 - k)[None, None, :, None] + floor[:, :, None, 1] * k[None, None, :, None]).reshape(n, -1, 3)
+    r = np.repeat([p.radius for p in lib.parts], k.size)
+    assert not np.array_equal(hit["root"], pose(0.7)["root"]), "the car reaches the body: it was moved"
+    assert float(box.depth(pts, r).max()) <= K.PROP_DRAWN_DEPTH + 0.01

@@ -404,3 +404,20 @@ GUIDE_GET_UP = 2.0
 """Seconds a character lying at the end of a fall still needs to get up before it can walk on: the leaf
 estimate of a timed check point adds them to its lateness (the built-in libraries' get_up, ~2 s), so a
 knock-down that would make the victim miss its time costs the line what the delay costs (ours)."""
+
+
+PROP_DRAWN_DEPTH = 0.02
+"""A drawn body's test point deeper than this in a moving prop's box is carried out of it
+(``tracks.clear_of_moving_props``): the 2 cm the honest count calls touching (issue 10 item 5); ours."""
+
+PROP_DRAWN_SAMPLES = 5
+"""Test points along each capsule for that net (its ends, quarters and middle: the three of
+``props.capsule_points`` let a limb across a box's corner sit 16 cm inside between them); ours."""
+
+PROP_DRAWN_NEAR = 1.5
+"""Only ticks where the body's root is within the box's half diagonal plus this (m) are tested: no body
+part reaches farther from its root; ours."""
+
+PROP_DRAWN_EASE = 0.7
+"""Once clear, the drawn push out of a moving prop keeps this share a tick (about 0.1 s to a tenth), so the
+body does not snap back the next tick; ours."""

@@ -122,7 +122,7 @@ def _components_in_parallel(story: CompiledStory, groups: list[list[str]], views
         # a component's blows and catches are between its own characters: its events are all the
         # contact pass (reach.rest_on_surfaces) needs
         tracks = dict(zip((a.name for a in result.actors),
-                          build_tracks(result.actors, result.events, end_tick, fps, frame_count)))
+                          build_tracks(result.actors, result.events, end_tick, fps, frame_count, story.props)))
         return fanout.pack(Simulated(result, tracks), views)
 
     def finished(_k: int, _result: bytes) -> None:
@@ -180,7 +180,7 @@ def assemble(story: CompiledStory, outcomes: list[ComponentResult | Simulated], 
     events = story_events(story, outcomes)
     built = built or {}
     missing = [by_name[c.name] for c in story.characters if c.name not in built]
-    fresh = dict(zip((a.name for a in missing), build_tracks(missing, events, end_tick, fps, frame_count)))
+    fresh = dict(zip((a.name for a in missing), build_tracks(missing, events, end_tick, fps, frame_count, story.props)))
     tracks = [built[c.name] if c.name in built else fresh[c.name] for c in story.characters]
     props = prop_tracks(story, frame_count)
     metrics = metrics_of(story, by_name, events, outcomes, tracks, props)

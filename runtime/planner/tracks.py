@@ -22,8 +22,12 @@ the BVH's FK equals the timeline's joints to float32 precision.  World axes:
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+
 import numpy as np
 
+from compiler.compiled import Prop
 from runtime.motion import rotations as R
 from runtime.motion.bodyparts import part_capsules
 from runtime.motion.library import MotionLibrary
@@ -33,7 +37,8 @@ from runtime.timeline import ActionRecord, CharacterTrack, CheckPointRecord, Eve
 from . import constants as K
 from .actors import Actor, Record
 from .geometry import place
-from .reach import rest_on_surfaces
+from .props import Box
+from .reach import rest_on_surfaces, world_points
 from .retarget import align_to_positions
 
 
@@ -143,12 +148,91 @@ HIGHLIGHT = ("left_hand", "right_hand", "sword")
 
 
 def build_tracks(actors: list[Actor], events: list[Event], end_tick: int, fps: float,
-                 frame_count: int) -> list[CharacterTrack]:
+                 frame_count: int, props: Sequence[Prop] = ()) -> list[CharacterTrack]:
     """Every actor's track, in the given order, with each landed blow's striking limb resting on the
-    body it hits (``reach.rest_on_surfaces``: rotations re-posed before resampling, joints by FK)."""
+    body it hits (``reach.rest_on_surfaces``: rotations re-posed before resampling, joints by FK), and
+    every drawn body kept out of the moving ``props`` (``clear_of_moving_props``)."""
     poses = {a.name: tick_poses(a, end_tick) for a in actors}
     rest_on_surfaces(actors, poses, events)
+    for a in actors:
+        clear_of_moving_props(a, poses[a.name], props)
     return [build_track(a, end_tick, fps, frame_count, poses[a.name]) for a in actors]
+
+
+def clear_of_moving_props(a: Actor, pose: dict[str, np.ndarray], props: Sequence[Prop]) -> None:
+    """Carry the drawn pose (``tick_poses``'s, in place: its root) out of every moving prop's box: at each
+    tick where a test point of a part (``PROP_DRAWN_SAMPLES`` along each capsule) is deeper than
+    ``PROP_DRAWN_DEPTH``, the body is moved ahead of the box's front face, or out of the side it is on,
+    by what its deepest point needs plus ``PROP_CLEARANCE``, held while it would be inside again, and eased
+back (``PROP_DRAWN_EASE`` a tick) once clear.
+
+    Issue 10 item 3 (no body more than 5 cm inside a prop): the throw (``props.throw``) carries the
+    simulated body clear of the box, but the response is drawn blended in from the particles' fitted pose
+    (``RESPONSE_BLEND_TICKS``), whose limbs can swing into the moving box for a tick or two (knockout,
+    merged code of session 5: BRUTE's upper arm 15.9 cm inside the car 4 ticks after it struck).  The
+    safety net, like ``reach.rest_on_surfaces``, works on what is drawn."""
+    moving = [p for p in props if p.end is not None and p.speed > 0]
+    if not moving or not pose["visible"].any():
+        return
+    lib = a.view.lib
+    n = pose["root"].shape[0]
+    radii = np.array([q.radius for q in lib.parts])
+    k = np.linspace(0.0, 1.0, K.PROP_DRAWN_SAMPLES)
+    for p in moving:
+        box = Box.of(p, np.arange(n))
+        floor_root = np.stack([pose["root"][:, 0], -pose["root"][:, 2]], -1)
+        reach_m = math.hypot(box.hl, box.hw) + K.PROP_DRAWN_NEAR
+        tt = np.flatnonzero(pose["visible"] & (np.linalg.norm(floor_root - box.centres, axis=1) < reach_m))
+        if tt.size == 0:
+            continue
+        caps = world_points(lib, pose["root"][tt], pose["rots"][tt])[2]
+        fc = np.stack([caps[..., 0], -caps[..., 2], caps[..., 1]], axis=-1)  # floor space (n, P, 2, 3)
+        pts = (fc[:, :, None, 0] * (1.0 - k)[None, None, :, None] + fc[:, :, None, 1] * k[None, None, :, None])
+        pts = pts.reshape(tt.size, -1, 3)
+        r = np.repeat(radii, k.size)
+        sub = Box(box.centres[tt], box.ca, box.sa, box.hl, box.hw, box.height, box.speed)
+        if not (sub.depth(pts, r).max(axis=1) > K.PROP_DRAWN_DEPTH).any():
+            continue
+        along, left = np.array([box.ca, box.sa]), np.array([-box.sa, box.ca])
+        off = np.zeros((n, 2))
+        o = np.zeros(2)
+        last = -2
+        for i, t in enumerate(tt):
+            if t != last + 1:
+                o = np.zeros(2)
+            last = int(t)
+            one = Box(box.centres[t:t + 1], box.ca, box.sa, box.hl, box.hw, box.height, box.speed)
+
+            def deep(shift: np.ndarray, i: int = i, one: Box = one) -> np.ndarray:
+                q = pts[i:i + 1].copy()
+                q[..., :2] += shift
+                return one.depth(q, r)[0]
+
+            eased = o * K.PROP_DRAWN_EASE if float(np.linalg.norm(o)) * K.PROP_DRAWN_EASE > 1e-3 else np.zeros(2)
+            if deep(eased).max() <= K.PROP_DRAWN_DEPTH:
+                o = eased  # clear: ease back towards the drawn path
+            else:
+                di = deep(o)
+                if di.max() > K.PROP_DRAWN_DEPTH:  # still inside: out ahead of the front face or out of its side
+                    q = pts[i].copy()
+                    q[:, :2] += o
+                    u, v = one.local(q[None])
+                    inside = di > -K.PROP_CLEARANCE
+                    ui, vi, ri = u[0][inside], v[0][inside], r[inside]
+                    _, vr = one.local((floor_root[t] + o)[None, None])
+                    side = 1.0 if float(vr[0, 0]) >= 0.0 else -1.0
+                    ahead = ui >= 0.0
+                    push_u = float(np.max(box.hl + ri[ahead] + K.PROP_CLEARANCE - ui[ahead], initial=0.0))
+                    push_v = float(np.max(box.hw + ri[~ahead] + K.PROP_CLEARANCE - side * vi[~ahead], initial=0.0))
+                    o = o + along * push_u + left * side * push_v
+            off[t] = o
+        t = last + 1
+        while t < n and float(np.linalg.norm(o)) * K.PROP_DRAWN_EASE > 1e-3:  # past the tested ticks: eased out
+            o = o * K.PROP_DRAWN_EASE
+            off[t] = o
+            t += 1
+        pose["root"][:, 0] += off[:, 0]
+        pose["root"][:, 2] -= off[:, 1]
 
 
 def build_track(a: Actor, end_tick: int, fps: float, frame_count: int,
