@@ -717,5 +717,5 @@ def reference_search(game: Game, depth: int, *, exact: bool = False) -> tuple[in
         ps.append(P(st.action, st.start, 0 if st.zero_length else int(view.dur[st.action]), st.x, st.y, st.heading,
                     forced=st.forced, cause=st.cause, landed=st.landed, ck=st.checkpoint, arrived=st.arrived,
                     req_done=st.req_done, hist=list(st.history)[-K.RECENT_ACTIONS:]))
-    sc, so, a, scored = ref.value(Node(ps), depth, depth if exact else min(p.view.fine_plies for p in game.players))
+    sc, so, a, scored = ref.value(Node(ps), depth, depth if exact else K.FINE_PLIES)
     return a, sc, so, scored, ref

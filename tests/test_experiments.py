@@ -199,21 +199,3 @@ def test_an_exact_chase_searches_every_variant(monkeypatch: pytest.MonkeyPatch) 
     config = chase.Config(seeds=1, length=0.5, chaser_depths=(1,), exact=True)
     run_experiment("chase", stories=project_story, config=config, jobs=1)
     assert seen == [True]
-
-
-def test_depths_reach_only_the_chase() -> None:
-    assert make_config("chase", quick=True, depths=(4, 2)).chaser_depths == (4, 2)
-    assert make_config("intelligence", quick=True, depths=(4, 2)) == make_config("intelligence", quick=True)
-
-
-def test_fine_plies_follow_the_size_of_the_graph() -> None:
-    """Running's graph (<= SMALL_GRAPH_CHOICES groups a node) searches the first reply with every
-    variant too; boxing's and the sword's stay at FINE_PLIES (docs/results.md 7a)."""
-    from runtime.motion.libraries import load_libraries
-    from runtime.planner import constants as K
-    from runtime.planner.libview import build_view
-
-    libs = load_libraries(["running", "boxing"])
-    running, boxing = build_view(libs["running"]), build_view(libs["boxing"])
-    assert int(np.diff(running.node_ptr).max()) <= K.SMALL_GRAPH_CHOICES < int(np.diff(boxing.node_ptr).max())
-    assert running.fine_plies == K.SMALL_GRAPH_FINE_PLIES > boxing.fine_plies == K.FINE_PLIES

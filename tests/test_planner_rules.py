@@ -81,10 +81,10 @@ def test_counts_like_perft() -> None:
     """Exact node counts of a fixed scene: any change to expansion or pruning shows here."""
     counts = [(r.stats.nodes, r.stats.before, r.stats.after) for r in (search(duel(0.9), SearchLimits(d, exact=True)) for d in (1, 2, 3))]
     assert counts == [(12, 14, 11), (140, 168, 139), (1292, 1960, 1291)]  # the reference agrees (the solid rule; ATTACK_RANGE 1.2 m, issue 11: 1325 at 1 m; 1349 before attacks were aimed, issue 12)
-    # the default narrows the plies after the first two (the toy's graph is small, constants.SMALL_GRAPH_CHOICES):
-    # the same nodes here (the toy has one clip per kind), fewer counted (only fully expanded plies count)
+    # the default narrows the plies after the first: the same nodes here (the toy has one clip per kind),
+    # fewer counted (only fully expanded plies count)
     narrow = search(duel(0.9), SearchLimits(3))
-    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1292, 168, 139)
+    assert (narrow.stats.nodes, narrow.stats.before, narrow.stats.after) == (1292, 14, 11)
 
 
 def test_a_must_not_requirement_costs_w_a() -> None:

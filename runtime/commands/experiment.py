@@ -40,8 +40,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--quick", action="store_true", help="smaller sizes (fewer seeds, shorter scenes)")
     p.add_argument("--exact", action="store_true",
                    help="search every variant at every ply (the paper's full tree; chase and pruning, slower)")
-    p.add_argument("--depths", type=options.count, nargs="+", default=None, metavar="D",
-                   help="chase only: the chaser depths to plan (default: per experiment)")
     p.add_argument("--json", action="store_true", help="print the numbers as JSON instead of the table")
     p.add_argument("-o", "--out", default="out/experiments", metavar="DIR",
                    help="where the plots and tables go (default: out/experiments)")
@@ -75,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     assert args.name in NAMES
     progress = None if args.quiet else line_printer(args.name)
     result = run_experiment(args.name, stories=project_story, seeds=args.seeds, quick=args.quick, jobs=jobs, progress=progress,
-                            exact=args.exact, depths=tuple(args.depths) if args.depths else None)
+                            exact=args.exact)
     paths = write_result(result, args.out)
     if args.json:
         print(json.dumps(result.payload(), indent=1))
@@ -94,7 +92,5 @@ def command_line(args: argparse.Namespace) -> str:
         words.append("--exact")
     if args.seeds is not None:
         words += ["--seeds", str(args.seeds)]
-    if args.depths:
-        words += ["--depths", *map(str, args.depths)]
     words += ["-o", args.out]
     return shlex.join(words)

@@ -124,8 +124,7 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
     tasks = sorted(((d, s, stem) for stem in scenes for d in config.chaser_depths for s in range(config.seeds)),
                    key=lambda t: (-t[0], t[1], scenes.index(t[2])))
     runs = parallel_map(lambda t: {**chase_run(story_of[t[2]], config, t[0], t[1], libraries), "scene": t[2]}, tasks,
-                        jobs=jobs, progress=progress, label=lambda t: f"{t[2]}, chaser depth {t[0]}, seed {t[1]}",
-                        outcome=lambda r: "not caught" if r["catch_s"] is None else f"caught at {r['catch_s']:.2f} s")
+                        jobs=jobs, progress=progress, label=lambda t: f"{t[2]}, chaser depth {t[0]}, seed {t[1]}")
     rows: list[dict[str, Any]] = []
     for stem, depth in ((stem, d) for stem in scenes for d in config.chaser_depths):
         mine = [r for r in runs if r["depth"] == depth and r["scene"] == stem]

@@ -109,20 +109,17 @@ def variant(story: CompiledStory, *, seed: int | None = None, length: float | No
 # ---- running -----------------------------------------------------------------
 
 def parallel_map(fn: Callable[[T], R], items: Sequence[T], *, jobs: int | None = None,
-                 progress: LineProgress | None = None, label: Callable[[T], str] = str,
-                 outcome: Callable[[R], str] | None = None) -> list[R]:
+                 progress: LineProgress | None = None, label: Callable[[T], str] = str) -> list[R]:
     """``[fn(x) for x in items]`` in forked worker processes (``fanout.fan_out``), results in order.
 
     ``fn`` and ``items`` reach the workers by fork, not pickling, so they may hold motion
     libraries; only results travel back.  ``jobs`` defaults to the number of cores; ``progress``
-    hears of each item as it is done, with ``outcome`` of its result when given (so that a long run's
-    log already holds what each item found)."""
+    hears of each item as it is done."""
     start = time.perf_counter()
 
-    def report(k: int, result: R) -> None:
+    def report(k: int, _result: R) -> None:
         if progress:
-            found = f": {outcome(result)}" if outcome else ""
-            progress(f"{label(items[k])} done ({time.perf_counter() - start:.0f} s){found}")
+            progress(f"{label(items[k])} done ({time.perf_counter() - start:.0f} s)")
 
     return fan_out(fn, items, workers=worker_count(jobs), on_done=report)
 

@@ -122,16 +122,7 @@ def run(config: Config, *, stories: StoryLoader, jobs: int | None = None,
     story = stories(config.story)
     libraries = load_libraries(c.library for c in story.characters)
     rows = parallel_map(lambda seed: bout(story, config, seed, libraries), list(range(config.seeds)), jobs=jobs,
-                        progress=progress, label=lambda seed: f"seed {seed}",
-                        outcome=lambda r: f"{r['winner']}, hits {r['hits_deeper']} to {r['hits_shallower']}, "
-                                          f"falls {r['falls_shallower']} to {r['falls_deeper']}")
-    return result_of(config, rows)
-
-
-def result_of(config: Config, rows: list[dict[str, Any]]) -> Result:
-    """The experiment's result from its bouts' rows (``bout``), in seed order: the summary and the finding
-    (also for bouts planned one by one, in several processes)."""
-    rows = sorted(rows, key=lambda r: r["seed"])
+                        progress=progress, label=lambda seed: f"seed {seed}")
     wins = sum(r["winner"] == "deeper" for r in rows)
     losses = sum(r["winner"] == "shallower" for r in rows)
     draws = len(rows) - wins - losses

@@ -34,15 +34,11 @@ from . import NAMES, module
 from .common import Column, Result, StoryLoader
 
 
-def make_config(name: str, *, seeds: int | None = None, quick: bool = False, exact: bool = False,
-                depths: tuple[int, ...] | None = None) -> Any:
+def make_config(name: str, *, seeds: int | None = None, quick: bool = False, exact: bool = False) -> Any:
     """The experiment's sizes: quick or full, with ``seeds`` seeds when given; ``exact``: every variant at
-    every ply, for the experiments whose ``Config`` has that switch (chase, pruning; the others ignore it);
-    ``depths``: the chaser depths of ``chase`` (the others ignore it)."""
+    every ply, for the experiments whose ``Config`` has that switch (chase, pruning; the others ignore it)."""
     cfg_type = module(name).Config
     config = cfg_type.quick() if quick else cfg_type.full()
-    if depths and "chaser_depths" in {f.name for f in dataclasses.fields(config)}:
-        config = dataclasses.replace(config, chaser_depths=tuple(depths))
     if exact and "exact" in {f.name for f in dataclasses.fields(config)}:
         config = dataclasses.replace(config, exact=True)
     if seeds is not None:
@@ -54,9 +50,9 @@ def make_config(name: str, *, seeds: int | None = None, quick: bool = False, exa
 
 def run_experiment(name: str, *, stories: StoryLoader, seeds: int | None = None, quick: bool = False,
                    jobs: int | None = None, progress: LineProgress | None = None, config: Any = None,
-                   exact: bool = False, depths: tuple[int, ...] | None = None) -> Result:
+                   exact: bool = False) -> Result:
     """Run experiment ``name`` on the stories ``stories`` gives, and time it (wall clock)."""
-    config = config if config is not None else make_config(name, seeds=seeds, quick=quick, exact=exact, depths=depths)
+    config = config if config is not None else make_config(name, seeds=seeds, quick=quick, exact=exact)
     start = time.perf_counter()
     result: Result = module(name).run(config, stories=stories, jobs=jobs, progress=progress)
     result.seconds = round(time.perf_counter() - start, 1)

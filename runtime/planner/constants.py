@@ -124,20 +124,6 @@ at depth 4, and this backup rule (two scores, different selections at max and mi
 no alpha-beta cut-off; narrowing the far plies, as game programs do, keeps depth 4 within a few
 times real time.  ``SearchLimits(exact=True)`` (``stagefight plan --exact``) searches every variant at every ply."""
 
-SMALL_GRAPH_CHOICES = 50
-SMALL_GRAPH_FINE_PLIES = 2
-"""Fine plies by graph size: a tree whose every player's library offers at most SMALL_GRAPH_CHOICES
-variant groups at its widest graph node searches its first SMALL_GRAPH_FINE_PLIES decisions with every
-variant (the decider's choice and the first reply), the rest one clip per kind (``LibView.fine_plies``).
-Why: where the graph is small, one clip per kind is a caricature of the opponent that a deeper tree
-plans against (docs/results.md 7a: with ``FINE_PLIES`` 1 a depth-4 chaser committed its catch against
-the runaway's median sidestep and the runaway's own, fine, choice slipped out of it in 4 of 20 runs of
-the-catch), and the reply ply costs only the ratio of groups to kinds.  Measured on the built-in
-libraries (widest node, groups / kinds): running 47 / 15 (a chase: 3.9x the nodes at depth 4, the four
-misses caught), boxing 76 / 42 and sword 85 / 46 stay at FINE_PLIES (``bench plan``'s knockout and
-duel rows unchanged); a mixed running+boxing library is as wide as boxing.  Exact search of running
-(every ply) measured 31x the nodes: too dear for a default."""
-
 
 # ---- the scene -------------------------------------------------------------------
 

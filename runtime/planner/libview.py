@@ -137,13 +137,6 @@ class LibView:
         return np.flatnonzero(self.variant_of == self.variant_of[action])
 
     @property
-    def fine_plies(self) -> int:
-        """How many decisions of a tree search every variant group when this library is in it
-        (constants.SMALL_GRAPH_CHOICES): more where the graph is small enough to afford it."""
-        widest = int(np.diff(self.node_ptr).max()) if self.node_ptr.size > 1 else 0
-        return K.SMALL_GRAPH_FINE_PLIES if widest <= K.SMALL_GRAPH_CHOICES else K.FINE_PLIES
-
-    @property
     def rest_node(self) -> int:
         """The guard pose: the node most choosable actions start from."""
         counts = np.diff(self.node_ptr)

@@ -21,6 +21,7 @@ from typing import Protocol
 
 import numpy as np
 
+from . import constants as K
 from .batch import Batch, pose2d, root_batch
 from .contact import Hits, first_hits, nearest_clips, relative_poses, response_tag
 from .evaluate import close_edge, start_edge
@@ -97,7 +98,7 @@ def search(game: Game, limits: SearchLimits, pool: SubtreePool | None = None) ->
         raise ValueError(f"a search needs a depth of at least 1, not {depth}")
     stats = SearchStats(nodes=1)
     root = root_batch(game)
-    fine = depth if limits.exact else min(p.view.fine_plies for p in game.players)
+    fine = depth if limits.exact else K.FINE_PLIES
     child, parent, action, mover = expand(game, root, stats, coarse=fine < 1)
     if child.n == 0:
         raise RuntimeError("the root has no actions to choose from")
