@@ -366,14 +366,15 @@ def test_a_grab_that_misses_keeps_no_catch() -> None:
     """Issue 11: "GUARD_A catches between 0:09 and 0:12." was reported met by a grab without contact.
     A catch is met exactly when the timeline has HOUND's catch event in the window, never by a grab alone.
     (Until the leaf guidance, HOUND grabbed once at 8.2 s, 2 m short, and this was a miss; now the guidance
-    brings it into reach and the grab makes contact: both sides of the rule are checked, whichever it is.)"""
+    brings it into reach and the grab makes contact: both sides of the rule are checked, whichever it is; since
+    session 5's solid and aim rules HOUND grabs at 1.1 s and catches at 1.28 s, so the window opens at 0:01.)"""
     text = (ROOT / "stories" / "the-catch.story").read_text().replace("Length: 20s", "Length: 10s").replace(
-        "intelligence 4", "intelligence 3") + "HOUND catches between 0:02 and 0:10.\n"
+        "intelligence 4", "intelligence 3") + "HOUND catches between 0:01 and 0:10.\n"
     tl = _plan(text, 10.0, depth=None)
     r = _outcome(tl, text.count("\n"))
-    catches = [e for e in tl.events if e.kind == "catch" and e.who == "HOUND" and 2.0 <= e.time < 10.0]
+    catches = [e for e in tl.events if e.kind == "catch" and e.who == "HOUND" and 1.0 <= e.time < 10.0]
     grabs = [a.start for c in tl.characters if c.name == "HOUND" for a in c.actions
-             if "catch" in a.tags and 2.0 <= a.start < 10.0]
+             if "catch" in a.tags and 1.0 <= a.start < 10.0]
     assert grabs, "the scene: HOUND grabs in the window"
     assert r.met == bool(catches), (r, catches)
     if not catches:
