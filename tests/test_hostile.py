@@ -300,13 +300,21 @@ def _running(pid: int) -> bool:
     return state not in ("Z", "X")
 
 
+def _interruptible() -> None:
+    """In the child, before exec: SIGINT back to its default, so that Python installs its Ctrl-C handler.
+    A child inherits an ignored SIGINT (a suite started as a background job of a non-interactive shell,
+    ``(make test &)``, ignores it), and Python then rightly leaves it ignored: the test is about what
+    stagefight does with a Ctrl-C, not about how the suite was started."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL])
 def test_a_killed_plan_leaves_no_worker_running(sig: signal.Signals, tmp_path: Path) -> None:
     proc = subprocess.Popen([sys.executable, "-m", "runtime.cli", "plan", "tests/stories/crowd.story",
                              "-o", str(tmp_path / "out"), "--jobs", "2"], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_interruptible)
     try:
         deadline = time.monotonic() + 120
         kids: list[int] = []
@@ -714,7 +722,7 @@ def test_a_killed_render_leaves_no_worker_running(sig: signal.Signals, tmp_path:
     s = story(tmp_path, text=SHORT.read_text(encoding="utf-8").replace("Length: 2s", "Length: 20s"))
     proc = subprocess.Popen([sys.executable, "-m", "runtime.cli", "render", str(s), "-o", str(tmp_path / "out"),
                              "--jobs", "2", "--depth", "1", "--size", "320x180", "-q"], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_interruptible)
     try:
         deadline = time.monotonic() + 300
         workers: list[int] = []
