@@ -97,11 +97,7 @@ def throw(pts: np.ndarray, r: np.ndarray, box: Box, side: float, aside: float = 
         if inside.any():
             u, v = b.local(p)
             u, v = u[0][inside], v[0][inside]
-            ri = r[inside]
-            ahead = u >= 0.0
-            push_u = float(np.max(box.hl + ri[ahead] + K.PROP_CLEARANCE - u[ahead], initial=0.0))
-            push_v = float(np.max(box.hw + ri[~ahead] + K.PROP_CLEARANCE - side * v[~ahead], initial=0.0))
-            o = o + along * push_u + left * side * push_v
+            o = o + push_out(box, u, v, r[inside], side)
             if float(w @ along) < box.speed:  # in contact: the body moves with the prop at least
                 w = w + along * (box.speed - float(w @ along))
         else:
@@ -110,6 +106,18 @@ def throw(pts: np.ndarray, r: np.ndarray, box: Box, side: float, aside: float = 
                 w = w * max(0.0, s - K.PROP_FRICTION * DT) / s
         out[k] = o
     return out
+
+
+def push_out(box: Box, u: np.ndarray, v: np.ndarray, r: np.ndarray, side: float) -> np.ndarray:
+    """The floor push (2,) that carries points at box coordinates (u along, v left; ``Box.local``) with
+    radii r out of ``box``, ``PROP_CLEARANCE`` clear: those in its front half ahead of its front face,
+    the rest out of the side ``side`` (+1 left of its motion)."""
+    along = np.array([box.ca, box.sa])
+    left = np.array([-box.sa, box.ca])
+    ahead = u >= 0.0
+    push_u = float(np.max(box.hl + r[ahead] + K.PROP_CLEARANCE - u[ahead], initial=0.0))
+    push_v = float(np.max(box.hw + r[~ahead] + K.PROP_CLEARANCE - side * v[~ahead], initial=0.0))
+    return along * push_u + left * side * push_v
 
 
 def slide(pts: np.ndarray, r: np.ndarray, boxes: list[Box]) -> np.ndarray | None:

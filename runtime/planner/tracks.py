@@ -37,7 +37,7 @@ from runtime.timeline import ActionRecord, CharacterTrack, CheckPointRecord, Eve
 from . import constants as K
 from .actors import Actor, Record
 from .geometry import place
-from .props import Box
+from .props import Box, push_out
 from .reach import rest_on_surfaces, world_points
 from .retarget import align_to_positions
 
@@ -193,7 +193,6 @@ back (``PROP_DRAWN_EASE`` a tick) once clear.
         sub = Box(box.centres[tt], box.ca, box.sa, box.hl, box.hw, box.height, box.speed)
         if not (sub.depth(pts, r).max(axis=1) > K.PROP_DRAWN_DEPTH).any():
             continue
-        along, left = np.array([box.ca, box.sa]), np.array([-box.sa, box.ca])
         off = np.zeros((n, 2))
         o = np.zeros(2)
         last = -2
@@ -218,13 +217,9 @@ back (``PROP_DRAWN_EASE`` a tick) once clear.
                     q[:, :2] += o
                     u, v = one.local(q[None])
                     inside = di > -K.PROP_CLEARANCE
-                    ui, vi, ri = u[0][inside], v[0][inside], r[inside]
                     _, vr = one.local((floor_root[t] + o)[None, None])
                     side = 1.0 if float(vr[0, 0]) >= 0.0 else -1.0
-                    ahead = ui >= 0.0
-                    push_u = float(np.max(box.hl + ri[ahead] + K.PROP_CLEARANCE - ui[ahead], initial=0.0))
-                    push_v = float(np.max(box.hw + ri[~ahead] + K.PROP_CLEARANCE - side * vi[~ahead], initial=0.0))
-                    o = o + along * push_u + left * side * push_v
+                    o = o + push_out(one, u[0][inside], v[0][inside], r[inside], side)
             off[t] = o
         t = last + 1
         while t < n and float(np.linalg.norm(o)) * K.PROP_DRAWN_EASE > 1e-3:  # past the tested ticks: eased out
